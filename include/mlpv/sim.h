@@ -1,0 +1,52 @@
+/* Time simulation of a plant with CVODE (BDF, error control, events). */
+#ifndef MLPV_SIM_H
+#define MLPV_SIM_H
+
+#include "mlpv/plant.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    double duration;    /* s; <= 0: until the last vehicle has left the span, plus 1 s */
+    double output_step; /* s; default 0.001 */
+    int npoints;        /* bridge output points */
+    const double *points;
+    double rtol, atol;  /* <= 0: defaults (peaks right to 4 digits) */
+    double max_step;    /* s; <= 0: no limit */
+} mlpv_sim_options;
+
+void mlpv_sim_options_default(mlpv_sim_options *o);
+
+typedef struct {
+    long steps, rhs_evals, jac_evals, lin_setups, nonlin_iters, err_test_fails, conv_fails;
+    long events, liftoffs, touchdowns;
+    double cpu_seconds;
+} mlpv_sim_stats;
+
+/* Time histories, row i at time t[i]. Arrays are nt x (columns), row-major. */
+typedef struct {
+    int nt, npoints, ncontacts, nx;
+    double *t;
+    double *points;     /* npoints */
+    double *w, *v, *a;  /* nt x npoints: bridge deflection, velocity, acceleration */
+    double *W;          /* nt x m: total contact force (0 in flight) */
+    double *zeta;       /* nt x m: contact positions */
+    int *contact;       /* nt x m: 1 in contact, 0 in flight */
+    double *x;          /* nt x nx: the state */
+    mlpv_sim_stats stats;
+} mlpv_sim_result;
+
+/* Simulate from the unloaded, undeflected state x = 0 at t = 0. */
+mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
+                          mlpv_error *err);
+void mlpv_sim_result_free(mlpv_sim_result *r);
+
+/* Default duration: until the last contact has left [0, L], plus 1 s (0 if never). */
+double mlpv_sim_default_duration(const mlpv_plant *p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,62 @@
+/* Vehicles: lumped linear systems in the SPEC realization.
+ *
+ * A vehicle with nc contacts and ns states is driven by its contact velocities u'
+ * (downward positive) and returns its dynamic contact forces y (compressive positive):
+ *     x' = A x + B u',   y = C x + D u'
+ * Its states are zero at static equilibrium; the total contact force is W = d + y with
+ * d = the static share of the weight per contact. For lift-off the model also gives
+ * F = dx'/dy (how the contact element's force enters the state equations), the index
+ * of each contact element's deflection state and its stiffness and damping, so that in
+ * free flight y can be replaced by -d. */
+#ifndef MLPV_VEHICLE_H
+#define MLPV_VEHICLE_H
+
+#include "mlpv/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define MLPV_MAX_CONTACTS 8
+
+typedef struct {
+    char model[32];
+    int ns, nc;
+    double *A, *B, *C, *D, *F; /* column-major: ns x ns, ns x nc, nc x ns, nc x nc, ns x nc */
+    char (*state_name)[32];    /* ns names, e.g. "e", "vz" */
+    double mass;               /* total mass, kg */
+    double offset[MLPV_MAX_CONTACTS];    /* m behind the front contact (offset[0] = 0) */
+    double static_share[MLPV_MAX_CONTACTS]; /* fraction of the weight on each contact */
+    int contact_state[MLPV_MAX_CONTACTS];  /* deflection state of each contact element, -1 none */
+    double contact_k[MLPV_MAX_CONTACTS], contact_c[MLPV_MAX_CONTACTS];
+    /* trajectory of the front contact */
+    double position, speed, acceleration;
+} mlpv_vehicle;
+
+/* Constructors fill *v (caller owns it; release with mlpv_vehicle_clear). */
+mlpv_status mlpv_vehicle_force(mlpv_vehicle *v, double mass, mlpv_error *err);
+mlpv_status mlpv_vehicle_sprung_mass(mlpv_vehicle *v, double mass, double stiffness,
+                                     double damping, mlpv_error *err);
+/* frequency in Hz, damping_ratio in [0, 1): k = m (2 pi f)^2, c = 2 zeta sqrt(k m). */
+mlpv_status mlpv_vehicle_sprung_mass_freq(mlpv_vehicle *v, double mass, double frequency,
+                                          double damping_ratio, mlpv_error *err);
+mlpv_status mlpv_vehicle_quarter_car(mlpv_vehicle *v, double body_mass, double axle_mass,
+                                     double ks, double cs, double kt, double ct, mlpv_error *err);
+/* Set the trajectory: front contact at `position` when t = 0. */
+mlpv_status mlpv_vehicle_set_motion(mlpv_vehicle *v, double position, double speed,
+                                    double acceleration, mlpv_error *err);
+mlpv_status mlpv_vehicle_copy(mlpv_vehicle *dst, const mlpv_vehicle *src, mlpv_error *err);
+void mlpv_vehicle_clear(mlpv_vehicle *v);
+
+/* Front-contact position and speed at time t: x0 + v t + a t^2/2; a vehicle that
+ * decelerates to rest stays at rest (it never reverses). */
+void mlpv_vehicle_motion(const mlpv_vehicle *v, double t, double *pos, double *vel);
+/* Position of contact k at time t (offsets trail the direction of travel). */
+double mlpv_vehicle_contact_position(const mlpv_vehicle *v, int k, double front);
+/* The times t >= 0 (ascending, at most `max`) at which the front reaches position x. */
+int mlpv_vehicle_times_at(const mlpv_vehicle *v, double x, double *t, int max);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

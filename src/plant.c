@@ -1,0 +1,357 @@
+/* The LPV plant: interconnection of Eqs. (9)-(20) in the SPEC realization. */
+#include "mlpv/plant.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct mlpv_plant_work {
+    double *zeta, *zetadot; /* m */
+    double *bw, *cw, *cv, *cx; /* m x ns, contact j at [j * ns] */
+    double *g;  /* m x ns: du'_j/ds = cv_j + zetadot_j cx_j */
+    double *dy; /* m x ns: dy_j/ds */
+    double *u, *y; /* m */
+    double *xdot;  /* nx scratch */
+};
+
+void mlpv_plant_free(mlpv_plant *p)
+{
+    if (!p) return;
+    mlpv_continuum_free(p->cont);
+    for (int v = 0; v < p->nveh; v++) mlpv_vehicle_clear(&p->veh[v]);
+    free(p->veh);
+    mlpv_road_free(p->road);
+    free(p->veh_offset);
+    free(p->contact_veh);
+    free(p->contact_local);
+    free(p->d);
+    free(p);
+}
+
+mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh, mlpv_road *road,
+                              double gravity, mlpv_contact_law contact, mlpv_plant **out,
+                              mlpv_error *err)
+{
+    if (!out) return MLPV_FAIL(err, MLPV_EINVAL, "output pointer is NULL");
+    *out = NULL;
+    if (!cont || !cont->eval || cont->nmodes < 1)
+        return MLPV_FAIL(err, MLPV_EINVAL, "continuum is missing or has no modes");
+    if (nveh < 0 || (nveh > 0 && !veh)) return MLPV_FAIL(err, MLPV_EINVAL, "vehicles are missing");
+    if (!isfinite(gravity) || gravity < 0)
+        return MLPV_FAIL(err, MLPV_EINVAL, "gravity must be >= 0 (got %g)", gravity);
+    if (contact != MLPV_CONTACT_BILATERAL && contact != MLPV_CONTACT_UNILATERAL)
+        return MLPV_FAIL(err, MLPV_EINVAL, "unknown contact law %d", (int)contact);
+    int m = 0, nx = 2 * cont->nmodes;
+    for (int v = 0; v < nveh; v++) {
+        if (veh[v].nc < 1 || veh[v].nc > MLPV_MAX_CONTACTS || veh[v].ns < 0)
+            return MLPV_FAIL(err, MLPV_EINVAL, "vehicle %d has %d contacts (1..%d allowed)", v + 1,
+                             veh[v].nc, MLPV_MAX_CONTACTS);
+        m += veh[v].nc;
+        nx += veh[v].ns;
+    }
+    mlpv_plant *p = calloc(1, sizeof *p);
+    if (!p) return MLPV_FAIL(err, MLPV_ENOMEM, "plant");
+    p->veh_offset = calloc((size_t)(nveh ? nveh : 1), sizeof(int));
+    p->contact_veh = calloc((size_t)(m ? m : 1), sizeof(int));
+    p->contact_local = calloc((size_t)(m ? m : 1), sizeof(int));
+    p->d = calloc((size_t)(m ? m : 1), sizeof(double));
+    if (!p->veh_offset || !p->contact_veh || !p->contact_local || !p->d) {
+        free(p->veh_offset), free(p->contact_veh), free(p->contact_local), free(p->d), free(p);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "plant");
+    }
+    p->cont = cont;
+    p->veh = veh;
+    p->nveh = nveh;
+    p->road = road;
+    p->gravity = gravity;
+    p->contact = contact;
+    p->ns = 2 * cont->nmodes;
+    p->nx = nx;
+    p->ncontacts = m;
+    int off = p->ns, j = 0;
+    for (int v = 0; v < nveh; v++) {
+        p->veh_offset[v] = off;
+        off += veh[v].ns;
+        for (int k = 0; k < veh[v].nc; k++, j++) {
+            p->contact_veh[j] = v;
+            p->contact_local[j] = k;
+            p->d[j] = veh[v].static_share[k] * veh[v].mass * gravity;
+        }
+    }
+    *out = p;
+    return MLPV_OK;
+}
+
+void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot)
+{
+    for (int j = 0; j < p->ncontacts; j++) {
+        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+        double pos, vel;
+        mlpv_vehicle_motion(v, t, &pos, &vel);
+        zeta[j] = mlpv_vehicle_contact_position(v, p->contact_local[j], pos);
+        zetadot[j] = vel;
+    }
+}
+
+void mlpv_plant_work_free(mlpv_plant_work *w)
+{
+    if (!w) return;
+    free(w->zeta), free(w->zetadot), free(w->bw), free(w->cw), free(w->cv), free(w->cx);
+    free(w->g), free(w->dy), free(w->u), free(w->y), free(w->xdot);
+    free(w);
+}
+
+mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, mlpv_error *err)
+{
+    if (!p || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    *out = NULL;
+    mlpv_plant_work *w = calloc(1, sizeof *w);
+    if (!w) return MLPV_FAIL(err, MLPV_ENOMEM, "plant workspace");
+    size_t m = (size_t)(p->ncontacts ? p->ncontacts : 1), mn = m * (size_t)p->ns;
+    w->zeta = calloc(m, sizeof(double)), w->zetadot = calloc(m, sizeof(double));
+    w->bw = calloc(mn, sizeof(double)), w->cw = calloc(mn, sizeof(double));
+    w->cv = calloc(mn, sizeof(double)), w->cx = calloc(mn, sizeof(double));
+    w->g = calloc(mn, sizeof(double)), w->dy = calloc(mn, sizeof(double));
+    w->u = calloc(m, sizeof(double)), w->y = calloc(m, sizeof(double));
+    w->xdot = calloc((size_t)p->nx, sizeof(double));
+    if (!w->zeta || !w->zetadot || !w->bw || !w->cw || !w->cv || !w->cx || !w->g || !w->dy ||
+        !w->u || !w->y || !w->xdot) {
+        mlpv_plant_work_free(w);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "plant workspace");
+    }
+    *out = w;
+    return MLPV_OK;
+}
+
+static double dot(int n, const double *a, const double *b)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++) s += a[i] * b[i];
+    return s;
+}
+
+/* Mode shapes at the current contact positions and du'/ds for each contact. */
+static void eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
+{
+    int ns = p->ns;
+    for (int j = 0; j < p->ncontacts; j++) {
+        double *bw = w->bw + (size_t)j * ns, *cv = w->cv + (size_t)j * ns;
+        double *cx = w->cx + (size_t)j * ns, *g = w->g + (size_t)j * ns;
+        p->cont->eval(p->cont, w->zeta[j], bw, w->cw + (size_t)j * ns, cv, cx);
+        for (int i = 0; i < ns; i++) g[i] = cv[i] + w->zetadot[j] * cx[i];
+    }
+}
+
+static int touching(const int *in_contact, int j)
+{
+    return !in_contact || in_contact[j];
+}
+
+void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+                    const int *in_contact, double *xdot, double *W)
+{
+    int N = p->cont->nmodes, ns = p->ns;
+    const mlpv_continuum *c = p->cont;
+    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
+    eval_contacts(p, w);
+    for (int j = 0; j < p->ncontacts; j++) {
+        double h = 0, dh = 0;
+        if (p->road) mlpv_road_eval(p->road, w->zeta[j], &h, &dh);
+        /* u' = w_t + zetadot w_x + r', r = -h (SPEC: w down, h up) */
+        w->u[j] = dot(ns, w->g + (size_t)j * ns, x) - w->zetadot[j] * dh;
+    }
+    for (int n = 0; n < N; n++) {
+        xdot[n] = c->a11[n] * x[n] + c->a12[n] * x[N + n];
+        xdot[N + n] = c->a21[n] * x[n] + c->a22[n] * x[N + n];
+    }
+    int j0 = 0;
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        int nv = veh->ns, nc = veh->nc, off = p->veh_offset[v];
+        const double *xv = x + off, *u = w->u + j0;
+        double *fv = xdot + off;
+        for (int i = 0; i < nv; i++) {
+            double s = 0;
+            for (int k = 0; k < nv; k++) s += veh->A[i + k * nv] * xv[k];
+            for (int k = 0; k < nc; k++) s += veh->B[i + k * nv] * u[k];
+            fv[i] = s;
+        }
+        for (int k = 0; k < nc; k++) {
+            double y = 0;
+            for (int i = 0; i < nv; i++) y += veh->C[k + i * nc] * xv[i];
+            for (int l = 0; l < nc; l++) y += veh->D[k + l * nc] * u[l];
+            int j = j0 + k;
+            double Wj;
+            if (touching(in_contact, j)) {
+                Wj = p->d[j] + y;
+            } else { /* free flight: the contact element carries no force, y = -d */
+                for (int i = 0; i < nv; i++) fv[i] += veh->F[i + k * nv] * (-p->d[j] - y);
+                Wj = 0;
+            }
+            w->y[j] = y;
+            if (W) W[j] = Wj;
+            if (Wj != 0) {
+                const double *bw = w->bw + (size_t)j * ns;
+                for (int i = 0; i < ns; i++) xdot[i] += bw[i] * Wj;
+            }
+        }
+        j0 += nc;
+    }
+}
+
+/* Jacobian at the contact geometry in w (positions, speeds, shapes already evaluated). */
+static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in_contact,
+                          double *J, int ld)
+{
+    int N = p->cont->nmodes, ns = p->ns, nx = p->nx;
+    const mlpv_continuum *c = p->cont;
+    for (int jc = 0; jc < nx; jc++) memset(J + (size_t)jc * ld, 0, (size_t)nx * sizeof(double));
+#define JJ(i, k) J[(size_t)(i) + (size_t)(k) * (size_t)ld]
+    for (int n = 0; n < N; n++) {
+        JJ(n, n) = c->a11[n];
+        JJ(n, N + n) = c->a12[n];
+        JJ(N + n, n) = c->a21[n];
+        JJ(N + n, N + n) = c->a22[n];
+    }
+    int j0 = 0;
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        int nv = veh->ns, nc = veh->nc, off = p->veh_offset[v];
+        for (int i = 0; i < nv; i++)
+            for (int k = 0; k < nv; k++) JJ(off + i, off + k) = veh->A[i + k * nv];
+        for (int k = 0; k < nc; k++) {
+            double *dy = w->dy + (size_t)(j0 + k) * ns; /* dy_k/ds = sum_l D_kl g_l */
+            memset(dy, 0, (size_t)ns * sizeof(double));
+            for (int l = 0; l < nc; l++) {
+                double Dkl = veh->D[k + l * nc];
+                const double *g = w->g + (size_t)(j0 + l) * ns;
+                if (Dkl != 0)
+                    for (int i = 0; i < ns; i++) dy[i] += Dkl * g[i];
+            }
+            const double *g = w->g + (size_t)(j0 + k) * ns;
+            for (int i = 0; i < nv; i++) { /* vehicle driven by u'_k */
+                double b = veh->B[i + k * nv];
+                if (b != 0)
+                    for (int q = 0; q < ns; q++) JJ(off + i, q) += b * g[q];
+            }
+        }
+        for (int k = 0; k < nc; k++) {
+            int j = j0 + k;
+            const double *dy = w->dy + (size_t)j * ns;
+            if (touching(in_contact, j)) { /* s' += bw_j (d + C xv + D u') */
+                const double *bw = w->bw + (size_t)j * ns;
+                for (int q = 0; q < ns; q++) {
+                    if (dy[q] != 0)
+                        for (int i = 0; i < ns; i++) JJ(i, q) += bw[i] * dy[q];
+                }
+                for (int q = 0; q < nv; q++) {
+                    double cq = veh->C[k + q * nc];
+                    if (cq != 0)
+                        for (int i = 0; i < ns; i++) JJ(i, off + q) += bw[i] * cq;
+                }
+            } else { /* xv' += F_k (-d - y_k) */
+                for (int i = 0; i < nv; i++) {
+                    double f = veh->F[i + k * nv];
+                    if (f == 0) continue;
+                    for (int q = 0; q < ns; q++) JJ(off + i, q) -= f * dy[q];
+                    for (int q = 0; q < nv; q++) JJ(off + i, off + q) -= f * veh->C[k + q * nc];
+                }
+            }
+        }
+        j0 += nc;
+    }
+#undef JJ
+}
+
+void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
+                         double *J, int ld)
+{
+    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
+    eval_contacts(p, w);
+    fill_jacobian(p, w, in_contact, J, ld);
+}
+
+mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const double *zetadot,
+                              mlpv_mat *A, mlpv_mat *Bd, mlpv_mat *Br, mlpv_error *err)
+{
+    if (!p || !zeta || !zetadot || !A) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    int nx = p->nx, m = p->ncontacts, ns = p->ns;
+    for (int j = 0; j < m; j++)
+        if (!isfinite(zeta[j]) || !isfinite(zetadot[j]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "contact %d: position and speed must be finite", j + 1);
+    mlpv_plant_work *w = NULL;
+    mlpv_status s = mlpv_plant_work_create(p, &w, err);
+    if (s) return s;
+    if ((s = mlpv_mat_alloc(A, nx, nx, err))) goto done;
+    if (Bd && (s = mlpv_mat_alloc(Bd, nx, m, err))) goto done;
+    if (Br && (s = mlpv_mat_alloc(Br, nx, m, err))) goto done;
+    memcpy(w->zeta, zeta, (size_t)m * sizeof(double));
+    memcpy(w->zetadot, zetadot, (size_t)m * sizeof(double));
+    eval_contacts(p, w);
+    fill_jacobian(p, w, NULL, A->data, A->ld);
+    if (Bd) /* d_j enters the continuum only: the vehicles do not feel it */
+        for (int j = 0; j < m; j++)
+            for (int i = 0; i < ns; i++) MLPV_AT(Bd, i, j) = w->bw[(size_t)j * ns + i];
+    if (Br) { /* hdot_j: u'_j -= hdot_j, felt by the vehicle and through D by the continuum */
+        int j0 = 0;
+        for (int v = 0; v < p->nveh; v++) {
+            const mlpv_vehicle *veh = &p->veh[v];
+            int nv = veh->ns, nc = veh->nc, off = p->veh_offset[v];
+            for (int l = 0; l < nc; l++) {
+                for (int i = 0; i < nv; i++) MLPV_AT(Br, off + i, j0 + l) = -veh->B[i + l * nv];
+                for (int k = 0; k < nc; k++) {
+                    double Dkl = veh->D[k + l * nc];
+                    const double *bw = w->bw + (size_t)(j0 + k) * ns;
+                    for (int i = 0; i < ns; i++) MLPV_AT(Br, i, j0 + l) -= bw[i] * Dkl;
+                }
+            }
+            j0 += nc;
+        }
+    }
+done:
+    if (s) {
+        mlpv_mat_free(A);
+        if (Bd) mlpv_mat_free(Bd);
+        if (Br) mlpv_mat_free(Br);
+    }
+    mlpv_plant_work_free(w);
+    return s;
+}
+
+int mlpv_plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+                           int j, double *delta, double *force)
+{
+    const mlpv_vehicle *veh = &p->veh[p->contact_veh[j]];
+    int k = p->contact_local[j], cs = veh->contact_state[k];
+    if (cs < 0 || veh->contact_k[k] <= 0) return 0;
+    int off = p->veh_offset[p->contact_veh[j]];
+    /* delta' = e' is the same in contact and in flight (F has no entry in that row) */
+    mlpv_plant_rhs(p, w, t, x, NULL, w->xdot, NULL);
+    double kk = veh->contact_k[k], s0 = p->d[j] / kk;
+    *delta = s0 + x[off + cs];
+    *force = kk * *delta + veh->contact_c[k] * w->xdot[off + cs];
+    return 1;
+}
+
+void mlpv_plant_bridge(const mlpv_plant *p, const double *x, const double *xdot, double pos,
+                       double *w, double *v, double *a)
+{
+    int ns = p->ns;
+    double buf[2 * 512], *cw = buf, *cv = buf + 512;
+    double *heap = NULL;
+    if (ns > 512) {
+        heap = malloc(2 * (size_t)ns * sizeof(double));
+        if (!heap) {
+            if (w) *w = NAN;
+            if (v) *v = NAN;
+            if (a) *a = NAN;
+            return;
+        }
+        cw = heap, cv = heap + ns;
+    }
+    p->cont->eval(p->cont, pos, NULL, cw, cv, NULL);
+    if (w) *w = dot(ns, cw, x);
+    if (v) *v = dot(ns, cv, x);
+    if (a) *a = xdot ? dot(ns, cv, xdot) : NAN;
+    free(heap);
+}

@@ -1,0 +1,395 @@
+/* Time simulation with CVODE: BDF with error control, stop times where the right-hand
+ * side jumps (contacts entering or leaving the span, road feature edges, a vehicle coming
+ * to rest), root finding for lift-off and touchdown, outputs by CVODE's interpolation. */
+#include "mlpv/sim.h"
+
+#include <cvode/cvode.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <time.h>
+
+void mlpv_sim_options_default(mlpv_sim_options *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->output_step = 0.001;
+}
+
+void mlpv_sim_result_free(mlpv_sim_result *r)
+{
+    if (!r) return;
+    free(r->t), free(r->points), free(r->w), free(r->v), free(r->a), free(r->W);
+    free(r->zeta), free(r->contact), free(r->x);
+    memset(r, 0, sizeof *r);
+}
+
+/* First time at which contact j is at x, or -1: contact j is at x when the front is at
+ * x - shift, shift being the contact's position relative to the front. */
+static double contact_time_at(const mlpv_plant *p, int j, double x)
+{
+    const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+    double shift = mlpv_vehicle_contact_position(v, p->contact_local[j], 0.0), t[2];
+    return mlpv_vehicle_times_at(v, x - shift, t, 2) > 0 ? t[0] : -1;
+}
+
+double mlpv_sim_default_duration(const mlpv_plant *p)
+{
+    if (!p) return 0;
+    double L = p->cont->length, tmax = 0;
+    for (int j = 0; j < p->ncontacts; j++) {
+        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+        double dir = v->speed != 0 ? v->speed : v->acceleration;
+        double te = contact_time_at(p, j, dir >= 0 ? L : 0);
+        if (te < 0) { /* never leaves: it stops; simulate until it is at rest, plus 1 s */
+            te = (v->acceleration != 0) ? fabs(v->speed / v->acceleration) : 0;
+        }
+        if (te > tmax) tmax = te;
+    }
+    return tmax + 1.0;
+}
+
+typedef struct {
+    const mlpv_plant *p;
+    mlpv_plant_work *w;
+    int *in_contact;
+    int nroot, *root_contact, *rootdir;
+    double *zetadot; /* m scratch */
+    mlpv_error *err;
+    char cvmsg[256];
+} sim_ctx;
+
+static int rhs_fn(realtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    sim_ctx *c = ud;
+    mlpv_plant_rhs(c->p, c->w, t, N_VGetArrayPointer(y), c->in_contact, N_VGetArrayPointer(ydot),
+                   NULL);
+    return 0;
+}
+
+static int jac_fn(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
+                  N_Vector t2, N_Vector t3)
+{
+    sim_ctx *c = ud;
+    mlpv_plant_jacobian(c->p, c->w, t, c->in_contact, SUNDenseMatrix_Data(J),
+                        (int)SUNDenseMatrix_LData(J) / (int)SUNDenseMatrix_Columns(J));
+    return 0;
+}
+
+/* In contact: the contact force (lift-off when it falls through 0). In flight: min of the
+ * compression and the force the element would carry (touchdown when both are >= 0). */
+static int root_fn(realtype t, N_Vector y, realtype *g, void *ud)
+{
+    sim_ctx *c = ud;
+    for (int r = 0; r < c->nroot; r++) {
+        int j = c->root_contact[r];
+        double delta, force;
+        mlpv_plant_contact_gap(c->p, c->w, t, N_VGetArrayPointer(y), j, &delta, &force);
+        g[r] = c->in_contact[j] ? force : fmin(delta, force);
+    }
+    return 0;
+}
+
+static void err_fn(int code, const char *module, const char *function, char *msg, void *ud)
+{
+    sim_ctx *c = ud;
+    if (code < 0) snprintf(c->cvmsg, sizeof c->cvmsg, "%s: %s", function, msg);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Every time in (0, T) at which the right-hand side may jump. */
+static int collect_stops(const mlpv_plant *p, double T, double **out)
+{
+    int nb = p->road ? mlpv_road_breakpoints(p->road, NULL, 0) : 0;
+    double *bp = NULL;
+    if (nb > 0) {
+        bp = malloc((size_t)nb * sizeof *bp);
+        if (!bp) return -1;
+        mlpv_road_breakpoints(p->road, bp, nb);
+    }
+    int cap = p->ncontacts * (2 + nb) * 2 + p->nveh + 1, n = 0;
+    double *s = malloc((size_t)cap * sizeof *s);
+    if (!s) {
+        free(bp);
+        return -1;
+    }
+    for (int j = 0; j < p->ncontacts; j++) {
+        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+        double shift = mlpv_vehicle_contact_position(v, p->contact_local[j], 0.0);
+        double xs[2] = {0, p->cont->length}, t[2]; /* entry to and exit from the span */
+        for (int e = 0; e < 2 + nb; e++) {
+            double x = e < 2 ? xs[e] : bp[e - 2];
+            int k = mlpv_vehicle_times_at(v, x - shift, t, 2);
+            for (int i = 0; i < k; i++)
+                if (t[i] > 0 && t[i] < T) s[n++] = t[i];
+        }
+    }
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        if (veh->speed != 0 && veh->acceleration != 0 && (veh->speed > 0) != (veh->acceleration > 0)) {
+            double ts = -veh->speed / veh->acceleration;
+            if (ts > 0 && ts < T) s[n++] = ts;
+        }
+    }
+    free(bp);
+    qsort(s, (size_t)n, sizeof *s, cmp_double);
+    int m = 0;
+    for (int i = 0; i < n; i++)
+        if (m == 0 || s[i] - s[m - 1] > 1e-12 * (1 + T)) s[m++] = s[i];
+    *out = s;
+    return m;
+}
+
+/* Absolute tolerances: rtol times the size of each kind of state (the static response of
+ * the modes to the total weight at midspan, frequency-scaled for velocities; the static
+ * compression of the contact elements), so that a state near zero is still resolved to
+ * rtol of its scale. Measured: the moving-force DAF is right to 3e-6 at rtol 1e-6. */
+static void set_atol(const mlpv_plant *p, double rtol, double atol_user, double *atol)
+{
+    int N = p->cont->nmodes, ns = p->ns;
+    if (atol_user > 0) {
+        for (int i = 0; i < p->nx; i++) atol[i] = atol_user;
+        return;
+    }
+    double Wtot = 0, s0max = 0;
+    for (int j = 0; j < p->ncontacts; j++) {
+        Wtot += p->d[j];
+        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+        int k = p->contact_local[j];
+        if (v->contact_k[k] > 0) s0max = fmax(s0max, p->d[j] / v->contact_k[k]);
+    }
+    if (Wtot <= 0) Wtot = 1e3;
+    double *bw = calloc((size_t)ns, sizeof *bw);
+    double S1 = 0, S2 = 0, w1 = sqrt(fabs(p->cont->a11[0] * p->cont->a22[0] - p->cont->a12[0] * p->cont->a21[0]));
+    if (bw) {
+        p->cont->eval(p->cont, 0.5 * p->cont->length, bw, NULL, NULL, NULL);
+        for (int n = 0; n < N; n++) {
+            const mlpv_continuum *c = p->cont;
+            double det = c->a11[n] * c->a22[n] - c->a12[n] * c->a21[n];
+            if (det == 0) continue;
+            double u = -(c->a22[n] * bw[n] - c->a12[n] * bw[N + n]) / det * Wtot;
+            double v = -(-c->a21[n] * bw[n] + c->a11[n] * bw[N + n]) / det * Wtot;
+            S1 = fmax(S1, fabs(u));
+            S2 = fmax(S2, fabs(v));
+        }
+        free(bw);
+    }
+    if (S1 <= 0) S1 = 1e-3;
+    S2 = fmax(S2, w1 * S1);
+    double Sv = fmax(fmax(s0max, 1e-6), 1e-3 * S1);
+    for (int i = 0; i < N; i++) atol[i] = rtol * S1;
+    for (int i = N; i < ns; i++) atol[i] = rtol * S2;
+    for (int i = ns; i < p->nx; i++) atol[i] = rtol * Sv;
+}
+
+/* CVODE's counters restart with each re-initialisation: add them up. */
+static void add_stats(void *cv, mlpv_sim_stats *st)
+{
+    long n[7] = {0};
+    CVodeGetNumSteps(cv, &n[0]), CVodeGetNumRhsEvals(cv, &n[1]), CVodeGetNumJacEvals(cv, &n[2]);
+    CVodeGetNumLinSolvSetups(cv, &n[3]), CVodeGetNumNonlinSolvIters(cv, &n[4]);
+    CVodeGetNumErrTestFails(cv, &n[5]), CVodeGetNumNonlinSolvConvFails(cv, &n[6]);
+    st->steps += n[0], st->rhs_evals += n[1], st->jac_evals += n[2], st->lin_setups += n[3];
+    st->nonlin_iters += n[4], st->err_test_fails += n[5], st->conv_fails += n[6];
+}
+
+static mlpv_status record(const mlpv_plant *p, sim_ctx *c, mlpv_sim_result *r, int k, double t,
+                          const double *x, double *xdot)
+{
+    int m = p->ncontacts, np = r->npoints;
+    r->t[k] = t;
+    mlpv_plant_rhs(p, c->w, t, x, c->in_contact, xdot, r->W + (size_t)k * m);
+    mlpv_plant_contacts(p, t, r->zeta + (size_t)k * m, c->zetadot);
+    for (int j = 0; j < m; j++) r->contact[(size_t)k * m + j] = c->in_contact[j];
+    for (int i = 0; i < np; i++)
+        mlpv_plant_bridge(p, x, xdot, r->points[i], &r->w[(size_t)k * np + i],
+                          &r->v[(size_t)k * np + i], &r->a[(size_t)k * np + i]);
+    memcpy(r->x + (size_t)k * p->nx, x, (size_t)p->nx * sizeof(double));
+    return MLPV_OK;
+}
+
+mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
+                          mlpv_error *err)
+{
+    if (!p || !o || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    memset(res, 0, sizeof *res);
+    double T = o->duration > 0 ? o->duration : mlpv_sim_default_duration(p);
+    double dt = o->output_step;
+    if (!(isfinite(T) && T > 0)) return MLPV_FAIL(err, MLPV_EINVAL, "duration must be > 0 (got %g)", T);
+    if (!(isfinite(dt) && dt > 0)) return MLPV_FAIL(err, MLPV_EINVAL, "output_step must be > 0 (got %g)", dt);
+    if (T / dt > 5e7) return MLPV_FAIL(err, MLPV_EINVAL, "duration / output_step = %g rows is too many", T / dt);
+    if (o->npoints < 0 || (o->npoints > 0 && !o->points))
+        return MLPV_FAIL(err, MLPV_EINVAL, "output points are missing");
+    for (int i = 0; i < o->npoints; i++)
+        if (!isfinite(o->points[i])) return MLPV_FAIL(err, MLPV_EINVAL, "output point %d is not finite", i + 1);
+    if (!(o->rtol >= 0 && o->rtol < 1) || !(o->atol >= 0) || !isfinite(o->atol))
+        return MLPV_FAIL(err, MLPV_EINVAL, "tolerances must be rtol in [0, 1) and atol >= 0");
+    double rtol = o->rtol > 0 ? o->rtol : 1e-6;
+
+    struct timespec c0, c1;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+    mlpv_status s = MLPV_OK;
+    int nx = p->nx, m = p->ncontacts, np = o->npoints;
+    int nt = (int)floor(T / dt + 1e-9) + 1;
+    sim_ctx c = {.p = p, .err = err};
+    void *cv = NULL;
+    SUNContext sun = NULL;
+    N_Vector y = NULL, av = NULL;
+    SUNMatrix J = NULL;
+    SUNLinearSolver LS = NULL;
+    double *stops = NULL, *xdot = NULL;
+    int nstops = 0;
+
+    res->nt = nt, res->npoints = np, res->ncontacts = m, res->nx = nx;
+    res->t = malloc((size_t)nt * sizeof(double));
+    res->points = malloc((size_t)(np ? np : 1) * sizeof(double));
+    res->w = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
+    res->v = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
+    res->a = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
+    res->W = malloc((size_t)nt * (m ? m : 1) * sizeof(double));
+    res->zeta = malloc((size_t)nt * (m ? m : 1) * sizeof(double));
+    res->contact = malloc((size_t)nt * (m ? m : 1) * sizeof(int));
+    res->x = malloc((size_t)nt * nx * sizeof(double));
+    c.in_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
+    c.root_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
+    c.rootdir = malloc((size_t)(m ? m : 1) * sizeof(int));
+    c.zetadot = malloc((size_t)(m ? m : 1) * sizeof(double));
+    xdot = malloc((size_t)nx * sizeof(double));
+    if (!res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
+        !res->contact || !res->x || !c.in_contact || !c.root_contact || !c.rootdir || !c.zetadot || !xdot) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "cannot allocate %d output rows", nt);
+        goto done;
+    }
+    if (np) memcpy(res->points, o->points, (size_t)np * sizeof(double));
+    if ((s = mlpv_plant_work_create(p, &c.w, err))) goto done;
+    for (int j = 0; j < m; j++) {
+        c.in_contact[j] = 1;
+        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+        int kk = p->contact_local[j];
+        if (p->contact == MLPV_CONTACT_UNILATERAL && v->contact_state[kk] >= 0 && v->contact_k[kk] > 0)
+            c.root_contact[c.nroot++] = j; /* only contacts with an element can lift off */
+    }
+    nstops = collect_stops(p, T, &stops);
+    if (nstops < 0) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "stop times");
+        goto done;
+    }
+
+    if (SUNContext_Create(NULL, &sun) != 0) {
+        s = MLPV_FAIL(err, MLPV_ESOLVER, "cannot create the SUNDIALS context");
+        goto done;
+    }
+    y = N_VNew_Serial(nx, sun);
+    av = N_VNew_Serial(nx, sun);
+    cv = CVodeCreate(CV_BDF, sun);
+    if (!y || !av || !cv) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "CVODE memory");
+        goto done;
+    }
+    N_VConst(0.0, y);
+    set_atol(p, rtol, o->atol, N_VGetArrayPointer(av));
+    J = SUNDenseMatrix(nx, nx, sun);
+    LS = J ? SUNLinSol_Dense(y, J, sun) : NULL;
+    if (!LS || CVodeSetErrHandlerFn(cv, err_fn, &c) || CVodeInit(cv, rhs_fn, 0.0, y) ||
+        CVodeSVtolerances(cv, rtol, av) || CVodeSetUserData(cv, &c) ||
+        CVodeSetLinearSolver(cv, LS, J) || CVodeSetJacFn(cv, jac_fn) ||
+        CVodeSetMaxNumSteps(cv, 10000000) ||
+        (o->max_step > 0 && CVodeSetMaxStep(cv, o->max_step)) ||
+        (c.nroot && (CVodeRootInit(cv, c.nroot, root_fn) || CVodeSetNoInactiveRootWarn(cv)))) {
+        s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE set-up failed%s%s", c.cvmsg[0] ? ": " : "", c.cvmsg);
+        goto done;
+    }
+    for (int r = 0; r < c.nroot; r++) c.rootdir[r] = -1;
+    if (c.nroot) CVodeSetRootDirection(cv, c.rootdir);
+
+    if ((s = record(p, &c, res, 0, 0.0, N_VGetArrayPointer(y), xdot))) goto done;
+    double t = 0;
+    int k = 1, ev = 0;
+    int *found = malloc((size_t)(c.nroot ? c.nroot : 1) * sizeof(int));
+    if (!found) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "root flags");
+        goto done;
+    }
+    while (k < nt) {
+        double tk = (k == nt - 1 && fabs(k * dt - T) < 1e-9 * T) ? T : k * dt;
+        while (ev < nstops && stops[ev] <= t + 1e-12 * (1 + t)) ev++;
+        double tstop = ev < nstops ? stops[ev] : T + dt;
+        CVodeSetStopTime(cv, tstop);
+        double tout = tk < tstop ? tk : tstop, tret = t;
+        int flag = CVode(cv, tout, y, &tret, CV_NORMAL);
+        if (flag < 0) {
+            s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE failed at t = %.6g s (flag %d)%s%s", tret, flag,
+                          c.cvmsg[0] ? ": " : "", c.cvmsg);
+            free(found);
+            goto done;
+        }
+        t = tret;
+        int reinit = 0;
+        if (flag == CV_ROOT_RETURN) {
+            CVodeGetRootInfo(cv, found);
+            for (int r = 0; r < c.nroot; r++) {
+                if (!found[r]) continue;
+                int j = c.root_contact[r];
+                c.in_contact[j] = !c.in_contact[j];
+                c.rootdir[r] = c.in_contact[j] ? -1 : 1;
+                if (c.in_contact[j]) res->stats.touchdowns++;
+                else res->stats.liftoffs++;
+            }
+            res->stats.events++;
+            reinit = 1;
+        }
+        if (fabs(t - tk) <= 1e-12 * (1 + tk) && flag != CV_ROOT_RETURN) {
+            if ((s = record(p, &c, res, k, tk, N_VGetArrayPointer(y), xdot))) {
+                free(found);
+                goto done;
+            }
+            k++;
+        }
+        if (t >= tstop - 1e-12 * (1 + tstop)) reinit = 1, ev++;
+        if (reinit) { /* restart: the right-hand side jumps here */
+            add_stats(cv, &res->stats);
+            if (CVodeReInit(cv, t, y) != 0) {
+                s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE restart failed at t = %.6g s", t);
+                free(found);
+                goto done;
+            }
+            if (c.nroot) CVodeSetRootDirection(cv, c.rootdir);
+            if (fabs(t - tk) <= 1e-12 * (1 + tk) && flag == CV_ROOT_RETURN) {
+                if ((s = record(p, &c, res, k, tk, N_VGetArrayPointer(y), xdot))) {
+                    free(found);
+                    goto done;
+                }
+                k++;
+            }
+        }
+    }
+    free(found);
+    add_stats(cv, &res->stats);
+    for (size_t i = 0; i < (size_t)nt * (size_t)(np ? np : 0); i++)
+        if (!isfinite(res->w[i])) {
+            s = MLPV_FAIL(err, MLPV_ENUMERIC, "the response became non-finite");
+            goto done;
+        }
+done:
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+    res->stats.cpu_seconds = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
+    if (cv) CVodeFree(&cv);
+    if (LS) SUNLinSolFree(LS);
+    if (J) SUNMatDestroy(J);
+    if (y) N_VDestroy(y);
+    if (av) N_VDestroy(av);
+    if (sun) SUNContext_Free(&sun);
+    mlpv_plant_work_free(c.w);
+    free(c.in_contact), free(c.root_contact), free(c.rootdir), free(c.zetadot), free(stops);
+    free(xdot);
+    if (s) mlpv_sim_result_free(res);
+    return s;
+}
