@@ -1,0 +1,33 @@
+/* Continuous Lyapunov equations (Bartels-Stewart) and the frozen Lyapunov test. */
+#ifndef MLPV_LYAP_H
+#define MLPV_LYAP_H
+
+#include "mlpv/matrix.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Solve  A X + X A' + Q = 0  (trans 'N')  or  A' X + X A + Q = 0  (trans 'T').
+ * A is n x n, Q symmetric n x n (checked to 1e-12 relative). X is allocated here
+ * (n x n, symmetrised); on error X is left zeroed (free it anyway, it accepts that).
+ * Method: real Schur form A = U T U' (dgees), dtrsyl on T, back-transform.
+ * Errors: MLPV_EINVAL (NULL, shapes, non-finite, non-symmetric Q, bad trans),
+ * MLPV_ENUMERIC when the equation is (nearly) singular, i.e. A has eigenvalues with
+ * lambda_i + lambda_j ~ 0 (dtrsyl perturbed them, info = 1) or the solution had to be
+ * scaled down to avoid overflow (scale < 1), or when dgees fails. */
+mlpv_status mlpv_lyap_solve(char trans, const mlpv_mat *A, const mlpv_mat *Q, mlpv_mat *X,
+                            mlpv_error *err);
+
+/* Frozen Lyapunov test: solve A'P + P A = -I and set *is_pd = 1 iff P is positive definite
+ * (smallest eigenvalue of P from dsyev > n * eps * largest), else 0. A singular equation
+ * (eigenvalues with lambda_i + lambda_j ~ 0, e.g. undamped modes) gives *is_pd = 0 and
+ * MLPV_OK: no Lyapunov certificate exists there. By Lyapunov's theorem *is_pd = 1 iff A is
+ * Hurwitz, up to rounding. Optional min_eig (NULL allowed) receives lambda_min(P)/lambda_max(P)
+ * (or -INFINITY when the equation is singular). */
+mlpv_status mlpv_lyap_check(const mlpv_mat *A, int *is_pd, double *min_eig, mlpv_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
