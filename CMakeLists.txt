@@ -30,6 +30,7 @@ macro(mlpv_require_pc var module debpkg)
   endif()
 endmacro()
 mlpv_require_pc(LAPACK lapack liblapack-dev)
+mlpv_require_pc(BLAS blas libopenblas-dev)
 mlpv_require_pc(CJSON libcjson libcjson-dev)
 find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 if(NOT SUNDIALS_FOUND)
@@ -41,7 +42,7 @@ file(GLOB MLPV_LPV_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lpv/*.c)
 file(GLOB MLPV_SYNTH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/synth/*.c)
 add_library(mlpv STATIC ${MLPV_CORE_SOURCES} ${MLPV_LPV_SOURCES} ${MLPV_SYNTH_SOURCES})
 target_include_directories(mlpv PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(mlpv PUBLIC PkgConfig::LAPACK PkgConfig::CJSON
+target_link_libraries(mlpv PUBLIC PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense m pthread)
 
 file(GLOB MLPV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)

@@ -221,6 +221,7 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
 {
     if (!p || !o || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(res, 0, sizeof *res);
+    if (!isfinite(o->duration)) return MLPV_FAIL(err, MLPV_EINVAL, "duration must be finite");
     double T = o->duration > 0 ? o->duration : mlpv_sim_default_duration(p);
     double dt = o->output_step;
     if (!(isfinite(T) && T > 0)) return MLPV_FAIL(err, MLPV_EINVAL, "duration must be > 0 (got %g)", T);

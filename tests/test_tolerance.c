@@ -1,0 +1,81 @@
+/* Time-step convergence: the same sprung-mass crossing integrated at several tolerances
+ * agrees with the tightest run, and the default tolerances give peaks to 4 digits. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "mlpv/sim.h"
+
+/* The paper's hard platoon (5 x 30 t at 15 Hz, 10 % damping, 30 m/s, 15 m apart) on the
+ * 20 m, 2 Hz, 5 % damped span with 10 modes. */
+static mlpv_plant *make_platoon(void)
+{
+    mlpv_error e;
+    mlpv_continuum *c = NULL;
+    double z = 0.05;
+    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 0, 2, &z, 1, 10, &c, &e), 0);
+    mlpv_vehicle *v = calloc(5, sizeof *v);
+    assert_non_null(v);
+    for (int i = 0; i < 5; i++) {
+        assert_int_equal(mlpv_vehicle_sprung_mass_freq(&v[i], 3e4, 15, 0.1, &e), 0);
+        assert_int_equal(mlpv_vehicle_set_motion(&v[i], -15.0 * i, 30, 0, &e), 0);
+    }
+    mlpv_plant *p = NULL;
+    assert_int_equal(mlpv_plant_create(c, v, 5, NULL, 9.81, MLPV_CONTACT_BILATERAL, &p, &e), 0);
+    return p;
+}
+
+static void peaks(const mlpv_plant *p, double rtol, double *wmax, double *fmax_, long *steps)
+{
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    double mid = 10;
+    o.points = &mid;
+    o.npoints = 1;
+    o.rtol = rtol;
+    mlpv_sim_result r;
+    mlpv_error e;
+    assert_int_equal(mlpv_simulate(p, &o, &r, &e), 0);
+    *wmax = 0, *fmax_ = 0;
+    for (int i = 0; i < r.nt; i++) {
+        *wmax = fmax(*wmax, r.w[i]);
+        for (int j = 0; j < r.ncontacts; j++)
+            *fmax_ = fmax(*fmax_, fabs(r.W[(size_t)i * r.ncontacts + j] - p->d[j]));
+    }
+    *steps = r.stats.steps;
+    mlpv_sim_result_free(&r);
+}
+
+/* Errors against rtol 1e-10 must shrink with rtol, and the default (rtol 1e-6) must give
+ * the peak deflection and the peak dynamic force to 1e-4 relative (4 digits, SPEC). */
+static void test_tolerance_convergence(void **state)
+{
+    mlpv_plant *p = make_platoon();
+    double wref, fref, w, f;
+    long steps;
+    peaks(p, 1e-10, &wref, &fref, &steps);
+    const double rtols[] = {1e-4, 1e-6, 1e-8};
+    double prev = INFINITY;
+    for (int i = 0; i < 3; i++) {
+        peaks(p, rtols[i], &w, &f, &steps);
+        double ew = fabs(w / wref - 1), ef = fabs(f / fref - 1), emax = fmax(ew, ef);
+        print_message("rtol %.0e: peak w err %.2e, peak dyn. force err %.2e, %ld steps\n", rtols[i],
+                      ew, ef, steps);
+        assert_true(emax <= prev);
+        prev = emax;
+        if (rtols[i] == 1e-6) assert_true(emax < 1e-4);
+    }
+    peaks(p, 0, &w, &f, &steps); /* the defaults */
+    assert_true(fabs(w / wref - 1) < 1e-4 && fabs(f / fref - 1) < 1e-4);
+    mlpv_plant_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_tolerance_convergence)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
