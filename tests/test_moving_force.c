@@ -102,31 +102,37 @@ static void test_fryba_daf(void **state)
 }
 
 /* A point load's modal coefficients fall like n^-4, so the midspan deflection under the
- * load with N modes is in error by ~N^-3. Measured at the instant the force passes midspan
- * (alpha = 0.1; linear interpolation between samples 3e-4 s apart, error < 1e-9 relative),
- * against the 400-term series; the log-log slope over N = 3, 5, 9, 17 must be -3 +- 0.5.
- * (The peak itself converges less regularly: it occurs off midspan, where the odd-mode
- * tails partly cancel; it is only required to improve monotonically.) */
+ * load with N modes misses the tail 2P/(mu L w1^2) sum_{odd n > N} n^-4 ~ N^-3 / 6.
+ * Measured at the instant the force passes midspan (alpha = 0.1; linear interpolation
+ * between samples 9e-4 s apart, error < 1e-8 relative) against the 400-term series:
+ * each error must equal that tail to 1 % (measured 0.05 %; the dynamic part of the high modes is smaller
+ * by alpha^2 / n^4), and the log-log slope over N = 3..17 must match the tail's own
+ * (-2.55, pre-asymptotic; -3 as N grows) to 0.05. The peak (which occurs off midspan,
+ * where odd-mode tails partly cancel) is only required to improve monotonically. */
 static void test_modal_convergence_rate(void **state)
 {
     const int Ns[] = {3, 5, 9, 17};
     double v = 0.1 * L * w1() / M_PI, T = L / v;
     double ref = fryba_deflection(L, MU, w1(), MASS * G, v, L / 2, T / 2, 400), ref_peak;
     sim_peak(0.1, 3, 1e-9, 400, &ref_peak);
-    double sx = 0, sy = 0, sxx = 0, sxy = 0, err[4], perr[4];
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, ty = 0, txy = 0, err[4], perr[4];
     for (int i = 0; i < 4; i++) {
-        double mid;
+        double mid, tail = 0;
         double peak = sim_peak_mid(0.1, Ns[i], 1e-9, 0, NULL, &mid);
-        err[i] = fabs(mid - ref) / ref;
+        for (int n = Ns[i] + 2; n < 100000; n += 2) tail += pow(n, -4.0);
+        tail *= 2 * MASS * G / (MU * L * w1() * w1()) / ref;
+        err[i] = (ref - mid) / ref;
         perr[i] = fabs(peak - ref_peak) / ref_peak;
-        double lx = log(Ns[i]), ly = log(err[i]);
-        sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-        print_message("N %2d: error under the load at midspan %.3e, of the peak %.3e\n", Ns[i],
-                      err[i], perr[i]);
+        double lx = log(Ns[i]), ly = log(err[i]), lt = log(tail);
+        sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ty += lt, txy += lx * lt;
+        print_message("N %2d: error under the load %.4e (tail predicts %.4e), of the peak %.3e\n",
+                      Ns[i], err[i], tail, perr[i]);
+        assert_true(fabs(err[i] / tail - 1) < 0.01);
     }
     double slope = (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
-    print_message("convergence slope %.3f (theory -3)\n", slope);
-    assert_true(slope < -2.5 && slope > -3.5);
+    double tslope = (4 * txy - sx * ty) / (4 * sxx - sx * sx);
+    print_message("convergence slope %.3f, of the tail %.3f\n", slope, tslope);
+    assert_true(fabs(slope - tslope) < 0.05);
     for (int i = 1; i < 4; i++) assert_true(err[i] < err[i - 1] && perr[i] < perr[i - 1]);
 }
 

@@ -1,4 +1,21 @@
-/* Scenario files (SPEC "Scenario file"): JSON with comments, checked key by key. */
+/* Scenario files (SPEC "Scenario file"): JSON with comments, checked key by key.
+ *
+ * Every key is case-sensitive; unknown and duplicate keys, wrong types, non-finite numbers
+ * and out-of-range values are errors (MLPV_ESCENARIO, err->path the JSON path such as
+ * "vehicles[2].mass", err->line the 1-based line of the value, 0 for a value from --set,
+ * whose message then ends in "(from --set)").
+ * Choices the SPEC leaves open:
+ * - bridge.model defaults to simply_supported, bridge.damping_ratio to 0 (undamped);
+ *   length, mass_per_length, modes and one of EI / first_frequency are required.
+ *   continuous, modes_table, complex_modes and dampers: "not supported yet".
+ * - vehicles[i].model, position and speed are required; a vehicle must move (speed != 0
+ *   or acceleration != 0). half_car, state_space: "not supported yet".
+ * - platoon needs exactly one entry in vehicles; copy k starts k * spacing behind it.
+ * - road absent: smooth with patch 0.24. An iso8608 profile covers from the rearmost
+ *   starting contact (or 0) to the foremost one (or L), widened by 10 m plus one second
+ *   of travel at the highest vehicle speed on each side. table files are relative to the
+ *   scenario file's directory.
+ * - analyze.speeds are speed magnitudes (> 0): each vehicle keeps its direction. */
 #ifndef MLPV_SCENARIO_H
 #define MLPV_SCENARIO_H
 
@@ -15,19 +32,22 @@ extern "C" {
 
 typedef struct {
     int present;            /* the section was given */
-    double from, to;        /* grid of vehicle 1's front-contact position (m) */
+    /* grid of vehicle 1's front-contact position (m); default (also when analyze is absent):
+     * from the span entry (0, or L when vehicle 1 travels towards -x) to vehicle 1's
+     * position when the last contact of the last vehicle leaves the span */
+    double from, to;
     int count;              /* default 201 */
     int grid_given;
     int nspeeds;
     double speeds[MLPV_MAX_SPEEDS];
-    int ninputs, noutputs;
+    int ninputs, noutputs;  /* default: inputs ["d"], outputs ["w@<L/2>"] */
     char inputs[MLPV_MAX_CHANNELS][32], outputs[MLPV_MAX_CHANNELS][32];
     int eig, h2, hinf, lyap, cqlf, pdlf, l2gain; /* compute flags (default eig, h2, hinf, lyap) */
     int modes;              /* 0: all */
     double stream_spacing;  /* > 0: periodic-stream analysis */
     int knots;              /* pdlf knots (default 5) */
     int rate_given;
-    double rate[2];
+    double rate[2];         /* parameter-rate bounds [lo, hi] for the certificates */
 } mlpv_analyze_options;
 
 typedef struct {
@@ -41,10 +61,16 @@ typedef struct {
     int duration_given;
     mlpv_analyze_options analyze;
     void *json;               /* the parsed document (cJSON *), after --set overrides */
+    void *tune;               /* its "tune" section (cJSON *, inside json), NULL if absent;
+                               * only checked to be an object: the synthesis issue owns it */
 } mlpv_scenario;
 
 /* Parse scenario text; `origin` names it in messages (a file name or "<demo>").
- * sets[k] are "PATH=VALUE" overrides (SPEC --set), applied before checking.
+ * sets[k] are "PATH=VALUE" overrides (SPEC --set), applied in order before checking:
+ * PATH is keys and [index]es ("vehicles[0].speed", "simulate.points"); VALUE is JSON, or a
+ * plain string when it does not parse ("road.profile=bump"). A missing key (and a missing
+ * object on the way) is created, then checked like the file's keys; a missing array element
+ * or a step through a value that is not an object or array is an error.
  * Errors: MLPV_ESCENARIO with err->path (JSON path) and err->line set. */
 mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char *const *sets,
                                 int nsets, mlpv_scenario **out, mlpv_error *err);
