@@ -1,0 +1,102 @@
+/* Internals of the scenario layer: scenario.c (document, simulate, analyze, tune),
+ * scenario_json.c (comments, line index, duplicates, --set), scenario_check.c (errors,
+ * paths, typed getters), scenario_model.c (bridge, vehicles -> plant), scenario_road.c. */
+#ifndef MLPV_SCENARIO_IMPL_H
+#define MLPV_SCENARIO_IMPL_H
+
+#include "mlpv/scenario.h"
+
+#include <cjson/cJSON.h>
+#include <stddef.h>
+
+/* cJSON records no positions: the index maps each node of the parsed tree to the
+ * line of its key (members) and of its value. Nodes added by --set are not in it,
+ * which is how an error knows it came from the command line. */
+typedef struct {
+    const cJSON *node;
+    int key_line, line;
+} mlpv_scn_pos;
+
+typedef struct {
+    mlpv_scn_pos *pos; /* sorted by node address */
+    size_t npos, cap;
+    mlpv_error *err;
+    char dir[1024]; /* directory of the scenario file, for relative file names */
+} mlpv_scn_ctx;
+
+/* Parse stripped text into a tree and fill the line index (syntax errors: ESCENARIO + line). */
+mlpv_status mlpv_scn_parse_tree(mlpv_scn_ctx *c, const char *text, cJSON **out);
+/* Reject duplicate keys anywhere in the tree. */
+mlpv_status mlpv_scn_check_duplicates(mlpv_scn_ctx *c, const cJSON *node, const char *path);
+/* Apply one "PATH=VALUE" override to the tree. */
+mlpv_status mlpv_scn_apply_set(mlpv_scn_ctx *c, cJSON *root, const char *set);
+void mlpv_scn_ctx_free(mlpv_scn_ctx *c);
+
+/* Line of a node's value (key = 0) or key (key = 1); 0 if the node came from --set. */
+int mlpv_scn_line(const mlpv_scn_ctx *c, const cJSON *node, int key);
+
+/* Record a scenario error at `path`, located at node's value (or key). */
+mlpv_status mlpv_scn_fail(mlpv_scn_ctx *c, const cJSON *node, const char *path, const char *fmt,
+                          ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+mlpv_status mlpv_scn_fail_key(mlpv_scn_ctx *c, const cJSON *node, const char *path, const char *fmt,
+                              ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+/* Turn an error a constructor put in c->err into a scenario error at path (ENOMEM stays). */
+mlpv_status mlpv_scn_wrap(mlpv_scn_ctx *c, const cJSON *node, const char *path, mlpv_status s);
+
+/* "parent.key" / "parent[i]" (just "key" at the root). */
+void mlpv_scn_path(char *buf, size_t size, const char *parent, const char *key);
+void mlpv_scn_path_index(char *buf, size_t size, const char *parent, int i);
+/* "a string", "an array", ... for "must be a number (got a string)". */
+const char *mlpv_scn_type_name(const cJSON *node);
+
+/* Every key of obj must be in `allowed` (NULL-terminated); keys in `later` (may be NULL)
+ * get "not supported yet". `what` names the object in the message ("a quarter_car"). */
+mlpv_status mlpv_scn_check_keys(mlpv_scn_ctx *c, const cJSON *obj, const char *path,
+                                const char *const *allowed, const char *const *later,
+                                const char *what);
+/* Must be an object (array): "must be an object (got a number)". */
+mlpv_status mlpv_scn_check_object(mlpv_scn_ctx *c, const cJSON *node, const char *path);
+mlpv_status mlpv_scn_check_array(mlpv_scn_ctx *c, const cJSON *node, const char *path);
+
+/* Number checks (flags combine). */
+enum {
+    MLPV_SCN_REQUIRED = 1, /* the key must be present */
+    MLPV_SCN_POSITIVE = 2, /* > 0 */
+    MLPV_SCN_NONNEG = 4,   /* >= 0 */
+    MLPV_SCN_RATIO = 8,    /* in [0, 1) */
+    MLPV_SCN_NONZERO = 16  /* != 0 */
+};
+mlpv_status mlpv_scn_check_number(mlpv_scn_ctx *c, const cJSON *node, const char *path, int flags,
+                                  double *out);
+/* Member `key` of obj as a number; absent: *out = def (or "is required"). *given (may be
+ * NULL) says whether it was there. */
+mlpv_status mlpv_scn_get_number(mlpv_scn_ctx *c, const cJSON *obj, const char *path,
+                                const char *key, int flags, double def, double *out, int *given);
+mlpv_status mlpv_scn_check_int(mlpv_scn_ctx *c, const cJSON *node, const char *path, long min,
+                               long max, long *out);
+mlpv_status mlpv_scn_get_int(mlpv_scn_ctx *c, const cJSON *obj, const char *path, const char *key,
+                             int flags, long min, long max, long def, long *out);
+/* Member `key` as a string; `allowed` (NULL-terminated, may be NULL for any string) lists
+ * the accepted values, `later` the ones that get "not supported yet". *out points into the
+ * tree (def when absent). */
+mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *path,
+                                const char *key, int flags, const char *def,
+                                const char *const *allowed, const char *const *later,
+                                const char **out);
+
+/* scenario_road.c: the road section (absent: smooth, patch 0.24) for these vehicles. */
+mlpv_status mlpv_scn_build_road(mlpv_scn_ctx *c, const cJSON *root, const mlpv_vehicle *veh,
+                                int nveh, double L, mlpv_road **out);
+/* scenario_model.c: continuum, vehicles, platoon, road, contact -> plant. */
+mlpv_status mlpv_scn_build_plant(mlpv_scn_ctx *c, const cJSON *root, double gravity,
+                                 mlpv_plant **out);
+
+#endif
