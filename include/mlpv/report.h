@@ -1,0 +1,80 @@
+/* Reports: result files written atomically, and the simulation summary.
+ *
+ * Every file is written to DIR/.NAME.tmp.XXXXXX and renamed onto DIR/NAME only once it
+ * is complete, so a failed or interrupted run never leaves a truncated file behind and
+ * never clobbers the previous good result. The library never prints: the functions
+ * here write files and fill an mlpv_error. */
+#ifndef MLPV_REPORT_H
+#define MLPV_REPORT_H
+
+#include "mlpv/plant.h"
+#include "mlpv/sim.h"
+
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Create a directory and its parents (mode 0777 & ~umask); an existing one is reused. */
+mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err);
+
+/* A file being written atomically. */
+typedef struct {
+    FILE *f;             /* write through this */
+    char tmp[1200];      /* DIR/.NAME.tmp.XXXXXX */
+    char final[1200];    /* DIR/NAME */
+} mlpv_afile;
+
+/* Open DIR/.NAME.tmp.XXXXXX for writing (name: a plain file name, no '/'). */
+mlpv_status mlpv_afile_open(mlpv_afile *a, const char *dir, const char *name, mlpv_error *err);
+/* Flush, check every write succeeded, close and rename onto DIR/NAME. On failure the
+ * temporary file is removed and DIR/NAME is left as it was. */
+mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err);
+/* Give up: close and remove the temporary file (safe on an unopened or committed file). */
+void mlpv_afile_abort(mlpv_afile *a);
+/* Write a whole string as DIR/NAME atomically. */
+mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char *text,
+                                   mlpv_error *err);
+
+/* What a simulation amounts to (SPEC simulate.json). Arrays are malloc'd. */
+typedef struct {
+    int npoints, ncontacts;
+    double *max_w, *min_w;        /* npoints: extreme deflection at each output point (m) */
+    double *max_W, *min_W;        /* ncontacts: extreme total contact force (N) */
+    double *max_dynamic_force;    /* ncontacts: max |W_j - d_j| (N) */
+    double *static_force;         /* ncontacts: d_j (N) */
+    double mid;                   /* L/2 */
+    double max_w_mid, t_max_w_mid;        /* peak midspan deflection and when */
+    double max_w_static_mid, t_max_static; /* peak of the same loads applied statically */
+    double DAF;                   /* max_w_mid / max_w_static_mid (NAN if no static load) */
+    double *w_mid, *w_static_mid; /* nt: midspan deflection, dynamic and static */
+    int nt;
+    double t_end;                 /* time of the last output row (s) */
+} mlpv_sim_summary;
+
+/* Summarise res (from mlpv_simulate on p). The static midspan deflection at each output
+ * time loads every contact (in flight too) with its static share d_j at its position. */
+mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
+                               mlpv_sim_summary *sum, mlpv_error *err);
+void mlpv_sim_summary_free(mlpv_sim_summary *sum);
+
+/* "w@10" style label of a point: X printed with %g. */
+void mlpv_report_point_label(char *buf, size_t size, const char *prefix, double x);
+
+/* DIR/simulate.csv. Columns: t, w@X (each point), W1..Wm, then v@X, a@X (each point),
+ * pos1..posm (contact positions, m), w_static@MID (midspan deflection under the static
+ * loads). One row per output time, numbers as %.10g. */
+mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
+                                     const mlpv_sim_result *res, const mlpv_sim_summary *sum,
+                                     mlpv_error *err);
+/* DIR/simulate.json: name, max_w, min_w, max_W, min_W, max_dynamic_force, static_force,
+ * DAF (with the peaks it is the ratio of), solver statistics. */
+mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const mlpv_plant *p,
+                                      const mlpv_sim_result *res, const mlpv_sim_summary *sum,
+                                      mlpv_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

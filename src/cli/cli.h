@@ -1,0 +1,75 @@
+/* The mlpv command: shared pieces of the subcommands. Only src/cli/ prints. */
+#ifndef MLPV_CLI_H
+#define MLPV_CLI_H
+
+#include "mlpv/report.h"
+#include "mlpv/scenario.h"
+#include "mlpv/sim.h"
+
+#include <stddef.h>
+
+/* Exit statuses (SPEC "Command line"). */
+enum { CLI_OK = 0, CLI_FAILED = 1, CLI_USAGE = 2 };
+
+#define CLI_MAX_SETS 64
+
+/* The flags every command shares. */
+typedef struct {
+    const char *outdir; /* -o DIR (NULL: the command's default) */
+    int quiet;          /* -q */
+    int help;           /* --help */
+    int nsets;
+    const char *sets[CLI_MAX_SETS]; /* --set PATH=VALUE, in order */
+    int npos;
+    const char *pos[8]; /* positional arguments */
+} cli_args;
+
+/* A command-specific flag without a value (e.g. --print-scenario takes one: has_value). */
+typedef struct {
+    const char *name; /* "--lpv" */
+    int has_value;
+    const char **value; /* where the value goes (or "1" for a switch) */
+} cli_extra_flag;
+
+/* Parse argv[1..] of a command (argv[0] is its name). Prints the reason and returns
+ * CLI_USAGE on a bad flag; extra (n entries, may be NULL) are the command's own flags. */
+int cli_parse(const char *cmd, int argc, char **argv, const cli_extra_flag *extra, int nextra,
+              cli_args *a);
+
+/* "mlpv: " + message on stderr. */
+void cli_error(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+/* A library error, prefixed with the scenario file when there is one:
+ * "mlpv: examples/x.json: vehicles[0].mass: must be > 0 (got -3), line 14". */
+void cli_report_error(const char *file, const mlpv_error *e);
+/* Exit status for a failed scenario load: 2 for a bad scenario or file, 1 otherwise. */
+int cli_load_status(mlpv_status s);
+
+/* Is gnuplot there? Asked once per process. */
+int cli_gnuplot(void);
+
+/* Default output folder: out/<name>, the name made safe as a folder name. */
+void cli_default_outdir(char *buf, size_t size, const char *name);
+
+/* Progress on stderr, only when it is a terminal, not quiet, and the work has taken more
+ * than a second: a line "label: 42%" (or the elapsed time when the fraction is unknown,
+ * frac < 0), refreshed by a helper thread while the caller works. */
+typedef struct cli_progress cli_progress;
+cli_progress *cli_progress_start(const char *label, int quiet);
+void cli_progress_set(cli_progress *p, double frac, const char *label);
+void cli_progress_done(cli_progress *p); /* clears the line; NULL accepted */
+
+/* Simulate a loaded scenario and write simulate.csv, simulate.json and the plots into
+ * dir (created if missing). On success *sum (may be NULL) receives the summary, which
+ * the caller frees. Prints a short report unless quiet. Returns an exit status. */
+int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const char *label,
+                     mlpv_sim_summary *sum);
+
+int cli_simulate(int argc, char **argv);
+int cli_demo(int argc, char **argv);
+int cli_placeholder(const char *cmd, int argc, char **argv);
+
+#endif

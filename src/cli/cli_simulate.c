@@ -1,0 +1,131 @@
+/* mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [-q] */
+#include "cli.h"
+
+#include "mlpv/plot.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static void usage(FILE *f)
+{
+    fputs("usage: mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [-q]\n"
+          "\n"
+          "Time simulation of the scenario's plant from the unloaded bridge at t = 0.\n"
+          "Writes into DIR:\n"
+          "  simulate.csv    t, w@X per output point, W1..Wm contact forces, then v@X, a@X,\n"
+          "                  pos1..posm (contact positions) and w_static@L/2\n"
+          "  simulate.json   max_w, max_dynamic_force, DAF, solver statistics\n"
+          "  simulate.png    bridge deflection above, contact forces below (simulate.gp)\n"
+          "  positions.png   contact positions against time (positions.gp)\n"
+          "\n"
+          "flags:\n"
+          "  -o, --output DIR      output folder (default out/<scenario name>); created if\n"
+          "                        missing, reused if it exists (files are replaced atomically)\n"
+          "  --set PATH=VALUE      override a scenario key, e.g. --set vehicles[0].speed=25;\n"
+          "                        repeatable, applied in order before the scenario is checked\n"
+          "  -q, --quiet           print nothing but errors\n"
+          "  -h, --help            this help\n"
+          "\n"
+          "exit status: 0 success, 1 the simulation or writing failed, 2 bad usage or scenario\n",
+          f);
+}
+
+static const char *yes_no(int n)
+{
+    return n == 1 ? "" : "s";
+}
+
+int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const char *label,
+                     mlpv_sim_summary *sum_out)
+{
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_sim_result res;
+    mlpv_sim_summary sum;
+    memset(&res, 0, sizeof res);
+    memset(&sum, 0, sizeof sum);
+    int rc = CLI_FAILED, have_sum = 0;
+    const mlpv_plant *p = sc->plant;
+
+    cli_progress *prog = cli_progress_start(label ? label : "simulating", quiet);
+    mlpv_status s = mlpv_simulate(p, &sc->sim, &res, &err);
+    cli_progress_done(prog);
+    if (s) {
+        cli_error("%s: simulation failed: %s", sc->name,
+                  err.message[0] ? err.message : mlpv_status_string(s));
+        goto done;
+    }
+    if ((s = mlpv_sim_summarize(p, &res, &sum, &err))) {
+        cli_report_error(sc->name, &err);
+        goto done;
+    }
+    have_sum = 1;
+    if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_report_simulate_csv(dir, p, &res, &sum, &err)) ||
+        (s = mlpv_report_simulate_json(dir, sc->name, p, &res, &sum, &err))) {
+        cli_report_error(NULL, &err);
+        goto done;
+    }
+    int plotted = cli_gnuplot();
+    if ((s = mlpv_plot_simulate(dir, sc->name, p, &res, plotted, &err))) {
+        cli_report_error(NULL, &err);
+        goto done;
+    }
+    if (!quiet) {
+        printf("%s: simulated %.4g s (%d rows, %ld steps, %.2f s cpu", sc->name, res.t[res.nt - 1],
+               res.nt, res.stats.steps, res.stats.cpu_seconds);
+        if (res.stats.liftoffs || res.stats.touchdowns)
+            printf(", %ld lift-off%s, %ld touchdown%s", res.stats.liftoffs, yes_no((int)res.stats.liftoffs),
+                   res.stats.touchdowns, yes_no((int)res.stats.touchdowns));
+        printf(")\n");
+        printf("  peak midspan deflection %.4g mm at t = %.4g s, static %.4g mm, DAF %.4f\n",
+               1e3 * sum.max_w_mid, sum.t_max_w_mid, 1e3 * sum.max_w_static_mid, sum.DAF);
+        double fmax = 0;
+        int jmax = 0;
+        for (int j = 0; j < sum.ncontacts; j++)
+            if (sum.max_dynamic_force[j] > fmax) fmax = sum.max_dynamic_force[j], jmax = j;
+        if (sum.ncontacts)
+            printf("  peak dynamic contact force %.4g kN (W%d)\n", 1e-3 * fmax, jmax + 1);
+        printf("  wrote %s/simulate.csv, simulate.json%s\n", dir,
+               plotted ? ", simulate.png, positions.png (and their .gp scripts)" : "");
+        if (!plotted)
+            printf("  note: gnuplot not found, plots not drawn; run gnuplot on %s/simulate.gp and "
+                   "positions.gp once it is installed\n", dir);
+    }
+    rc = CLI_OK;
+done:
+    mlpv_sim_result_free(&res);
+    if (rc == CLI_OK && sum_out) *sum_out = sum;
+    else if (have_sum) mlpv_sim_summary_free(&sum);
+    return rc;
+}
+
+int cli_simulate(int argc, char **argv)
+{
+    cli_args a;
+    int rc = cli_parse("simulate", argc, argv, NULL, 0, &a);
+    if (rc) return rc;
+    if (a.help) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (a.npos != 1) {
+        cli_error("simulate: %s (see mlpv simulate --help)",
+                  a.npos ? "expected one scenario file" : "missing the SCENARIO file");
+        return CLI_USAGE;
+    }
+    const char *file = a.pos[0];
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_scenario *sc = NULL;
+    mlpv_status s = mlpv_scenario_load(file, a.sets, a.nsets, &sc, &err);
+    if (s) {
+        cli_report_error(file, &err);
+        return cli_load_status(s);
+    }
+    char dir[1024];
+    if (a.outdir) snprintf(dir, sizeof dir, "%s", a.outdir);
+    else cli_default_outdir(dir, sizeof dir, sc->name);
+    rc = cli_run_simulate(sc, dir, a.quiet, "simulating", NULL);
+    mlpv_scenario_free(sc);
+    return rc;
+}

@@ -1,0 +1,66 @@
+/* mlpv: the command line. Dispatches to one file per command (cli_*.c). */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#ifndef MLPV_VERSION
+#define MLPV_VERSION "unknown"
+#endif
+
+static void usage(FILE *f)
+{
+    fputs("usage: mlpv COMMAND [ARGS] [-o DIR] [--set PATH=VALUE]... [-q]\n"
+          "\n"
+          "LPV analysis of structures crossed by moving loads (vehicles on bridges).\n"
+          "\n"
+          "commands:\n"
+          "  demo [-o DIR]                 the seed paper's platoon example end to end (soft and\n"
+          "                                hard suspension), checking the paper's three claims\n"
+          "  simulate SCENARIO [-o DIR]    time simulation: simulate.csv, simulate.json, plots\n"
+          "  analyze  SCENARIO [-o DIR]    (coming) frozen-parameter and Lyapunov analysis over a grid\n"
+          "  tune     SCENARIO [-o DIR]    (coming) controller synthesis, verified by simulation\n"
+          "  export   SCENARIO --lpv FILE  (coming) the gridded LPV plant (.json or .mat)\n"
+          "\n"
+          "common flags:\n"
+          "  -o, --output DIR      output folder (default out/<scenario name>)\n"
+          "  --set PATH=VALUE      override any scenario key (repeatable), e.g.\n"
+          "                        --set vehicles[0].speed=25\n"
+          "  -q, --quiet           print nothing but errors\n"
+          "  -h, --help            help (mlpv COMMAND --help: the command's flags)\n"
+          "  --version             print the version\n"
+          "\n"
+          "exit status: 0 success, 1 the work failed (a message says why),\n"
+          "             2 bad usage or a bad scenario\n"
+          "Scenario files: JSON with comments, see examples/ and the SPEC.\n",
+          f);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
+        if (argc > 2 && strcmp(cmd, "help") == 0) { /* mlpv help COMMAND */
+            char *sub[] = {argv[2], "--help", NULL};
+            if (!strcmp(argv[2], "simulate")) return cli_simulate(2, sub);
+            if (!strcmp(argv[2], "demo")) return cli_demo(2, sub);
+        }
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
+        printf("mlpv %s\n", MLPV_VERSION);
+        return CLI_OK;
+    }
+    if (!strcmp(cmd, "simulate")) return cli_simulate(argc - 1, argv + 1);
+    if (!strcmp(cmd, "demo")) return cli_demo(argc - 1, argv + 1);
+    if (!strcmp(cmd, "analyze") || !strcmp(cmd, "tune") || !strcmp(cmd, "export"))
+        return cli_placeholder(cmd, argc - 1, argv + 1);
+    if (cmd[0] == '-') cli_error("unknown flag '%s' (see mlpv --help)", cmd);
+    else cli_error("unknown command '%s' (see mlpv --help)", cmd);
+    return CLI_USAGE;
+}

@@ -1,0 +1,302 @@
+/* Result files written atomically (temporary file, then rename) and the simulation
+ * summary behind simulate.json. */
+#include "mlpv/report.h"
+
+#include "mlpv/continuum.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err)
+{
+    if (!dir || !dir[0]) return MLPV_FAIL(err, MLPV_EINVAL, "directory name is empty");
+    char buf[1024];
+    if (strlen(dir) >= sizeof buf) return MLPV_FAIL(err, MLPV_EINVAL, "directory name is too long");
+    strcpy(buf, dir);
+    for (char *p = buf + 1;; p++) {
+        if (*p != '/' && *p != '\0') continue;
+        char save = *p;
+        *p = '\0';
+        struct stat st;
+        if (stat(buf, &st) == 0) {
+            if (!S_ISDIR(st.st_mode))
+                return MLPV_FAIL(err, MLPV_EIO, "%s: exists and is not a directory", buf);
+        } else if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+            return MLPV_FAIL(err, MLPV_EIO, "cannot create directory %s: %s", buf, strerror(errno));
+        }
+        *p = save;
+        if (save == '\0') break;
+        while (p[1] == '/') p++;
+        if (p[1] == '\0') break;
+    }
+    return MLPV_OK;
+}
+
+mlpv_status mlpv_afile_open(mlpv_afile *a, const char *dir, const char *name, mlpv_error *err)
+{
+    if (!a || !dir || !name || !name[0] || strchr(name, '/'))
+        return MLPV_FAIL(err, MLPV_EINVAL, "bad output file name");
+    memset(a, 0, sizeof *a);
+    int n1 = snprintf(a->final, sizeof a->final, "%s/%s", dir, name);
+    int n2 = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp.XXXXXX", dir, name);
+    if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof a->final || (size_t)n2 >= sizeof a->tmp)
+        return MLPV_FAIL(err, MLPV_EINVAL, "output path is too long");
+    int fd = mkstemp(a->tmp);
+    if (fd < 0) {
+        mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot create %s: %s", a->final, strerror(errno));
+        a->tmp[0] = '\0';
+        return s;
+    }
+    (void)fchmod(fd, 0644); /* mkstemp makes 0600; results are meant to be shared */
+    a->f = fdopen(fd, "w");
+    if (!a->f) {
+        mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot open %s: %s", a->tmp, strerror(errno));
+        close(fd);
+        unlink(a->tmp);
+        a->tmp[0] = '\0';
+        return s;
+    }
+    return MLPV_OK;
+}
+
+void mlpv_afile_abort(mlpv_afile *a)
+{
+    if (!a) return;
+    if (a->f) fclose(a->f);
+    a->f = NULL;
+    if (a->tmp[0]) unlink(a->tmp);
+    a->tmp[0] = '\0';
+}
+
+mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err)
+{
+    if (!a || !a->f) return MLPV_FAIL(err, MLPV_EINVAL, "file is not open");
+    int bad = ferror(a->f) || fflush(a->f) != 0;
+    int e = errno;
+    if (fclose(a->f) != 0 && !bad) bad = 1, e = errno;
+    a->f = NULL;
+    if (bad) {
+        mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot write %s: %s", a->final, strerror(e));
+        mlpv_afile_abort(a);
+        return s;
+    }
+    if (rename(a->tmp, a->final) != 0) {
+        mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot rename onto %s: %s", a->final, strerror(errno));
+        mlpv_afile_abort(a);
+        return s;
+    }
+    a->tmp[0] = '\0';
+    return MLPV_OK;
+}
+
+mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char *text,
+                                   mlpv_error *err)
+{
+    mlpv_afile a;
+    mlpv_status s = mlpv_afile_open(&a, dir, name, err);
+    if (s) return s;
+    fputs(text ? text : "", a.f);
+    return mlpv_afile_commit(&a, err);
+}
+
+void mlpv_report_point_label(char *buf, size_t size, const char *prefix, double x)
+{
+    snprintf(buf, size, "%s@%g", prefix, x);
+}
+
+void mlpv_sim_summary_free(mlpv_sim_summary *sum)
+{
+    if (!sum) return;
+    free(sum->max_w), free(sum->min_w), free(sum->max_W), free(sum->min_W);
+    free(sum->max_dynamic_force), free(sum->static_force), free(sum->w_mid), free(sum->w_static_mid);
+    memset(sum, 0, sizeof *sum);
+}
+
+mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
+                               mlpv_sim_summary *sum, mlpv_error *err)
+{
+    if (!p || !res || !sum) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    memset(sum, 0, sizeof *sum);
+    mlpv_status s = MLPV_OK;
+    int np = res->npoints, m = res->ncontacts, nt = res->nt, nx = res->nx;
+    if (nt < 1 || m != p->ncontacts || nx != p->nx)
+        return MLPV_FAIL(err, MLPV_EINVAL, "the result does not belong to this plant");
+    size_t pn = (size_t)(np ? np : 1), mn = (size_t)(m ? m : 1);
+    sum->npoints = np, sum->ncontacts = m, sum->nt = nt, sum->t_end = res->t[nt - 1];
+    sum->max_w = malloc(pn * sizeof(double)), sum->min_w = malloc(pn * sizeof(double));
+    sum->max_W = malloc(mn * sizeof(double)), sum->min_W = malloc(mn * sizeof(double));
+    sum->max_dynamic_force = malloc(mn * sizeof(double));
+    sum->static_force = malloc(mn * sizeof(double));
+    sum->w_mid = malloc((size_t)nt * sizeof(double));
+    sum->w_static_mid = malloc((size_t)nt * sizeof(double));
+    if (!sum->max_w || !sum->min_w || !sum->max_W || !sum->min_W || !sum->max_dynamic_force ||
+        !sum->static_force || !sum->w_mid || !sum->w_static_mid) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary");
+        goto done;
+    }
+    for (int i = 0; i < np; i++) sum->max_w[i] = -INFINITY, sum->min_w[i] = INFINITY;
+    for (int j = 0; j < m; j++) {
+        sum->max_W[j] = -INFINITY, sum->min_W[j] = INFINITY, sum->max_dynamic_force[j] = 0;
+        sum->static_force[j] = p->d[j];
+    }
+    double L = p->cont->length;
+    sum->mid = 0.5 * L;
+    int imid = -1; /* is midspan an output point? */
+    for (int i = 0; i < np; i++)
+        if (fabs(res->points[i] - sum->mid) <= 1e-12 * L) imid = i;
+    sum->max_w_mid = -INFINITY, sum->max_w_static_mid = -INFINITY;
+    for (int k = 0; k < nt; k++) {
+        const double *w = res->w + (size_t)k * np, *W = res->W + (size_t)k * m;
+        for (int i = 0; i < np; i++) {
+            if (w[i] > sum->max_w[i]) sum->max_w[i] = w[i];
+            if (w[i] < sum->min_w[i]) sum->min_w[i] = w[i];
+        }
+        for (int j = 0; j < m; j++) {
+            if (W[j] > sum->max_W[j]) sum->max_W[j] = W[j];
+            if (W[j] < sum->min_W[j]) sum->min_W[j] = W[j];
+            double dyn = fabs(W[j] - p->d[j]);
+            if (dyn > sum->max_dynamic_force[j]) sum->max_dynamic_force[j] = dyn;
+        }
+        double wm;
+        if (imid >= 0) wm = w[imid];
+        else mlpv_plant_bridge(p, res->x + (size_t)k * nx, NULL, sum->mid, &wm, NULL, NULL);
+        double ws = 0;
+        if (m > 0 && (s = mlpv_continuum_static(p->cont, m, res->zeta + (size_t)k * m, p->d,
+                                                sum->mid, &ws, err)))
+            goto done;
+        sum->w_mid[k] = wm, sum->w_static_mid[k] = ws;
+        if (wm > sum->max_w_mid) sum->max_w_mid = wm, sum->t_max_w_mid = res->t[k];
+        if (ws > sum->max_w_static_mid) sum->max_w_static_mid = ws, sum->t_max_static = res->t[k];
+    }
+    sum->DAF = sum->max_w_static_mid > 0 ? sum->max_w_mid / sum->max_w_static_mid : NAN;
+done:
+    if (s) mlpv_sim_summary_free(sum);
+    return s;
+}
+
+mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
+                                     const mlpv_sim_result *res, const mlpv_sim_summary *sum,
+                                     mlpv_error *err)
+{
+    if (!dir || !p || !res || !sum) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    mlpv_afile a;
+    mlpv_status s = mlpv_afile_open(&a, dir, "simulate.csv", err);
+    if (s) return s;
+    int np = res->npoints, m = res->ncontacts;
+    char lab[64];
+    FILE *f = a.f;
+    fputs("t", f);
+    for (int i = 0; i < np; i++) mlpv_report_point_label(lab, sizeof lab, "w", res->points[i]), fprintf(f, ",%s", lab);
+    for (int j = 0; j < m; j++) fprintf(f, ",W%d", j + 1);
+    for (int i = 0; i < np; i++) mlpv_report_point_label(lab, sizeof lab, "v", res->points[i]), fprintf(f, ",%s", lab);
+    for (int i = 0; i < np; i++) mlpv_report_point_label(lab, sizeof lab, "a", res->points[i]), fprintf(f, ",%s", lab);
+    for (int j = 0; j < m; j++) fprintf(f, ",pos%d", j + 1);
+    mlpv_report_point_label(lab, sizeof lab, "w_static", sum->mid);
+    fprintf(f, ",%s\n", lab);
+    for (int k = 0; k < res->nt; k++) {
+        size_t kp = (size_t)k * np, km = (size_t)k * m;
+        fprintf(f, "%.10g", res->t[k]);
+        for (int i = 0; i < np; i++) fprintf(f, ",%.10g", res->w[kp + i]);
+        for (int j = 0; j < m; j++) fprintf(f, ",%.10g", res->W[km + j]);
+        for (int i = 0; i < np; i++) fprintf(f, ",%.10g", res->v[kp + i]);
+        for (int i = 0; i < np; i++) fprintf(f, ",%.10g", res->a[kp + i]);
+        for (int j = 0; j < m; j++) fprintf(f, ",%.10g", res->zeta[km + j]);
+        fprintf(f, ",%.10g\n", sum->w_static_mid[k]);
+    }
+    return mlpv_afile_commit(&a, err);
+}
+
+/* cJSON writes non-finite numbers as null: keep them visible as strings ("inf"). */
+static cJSON *num(double x)
+{
+    if (isfinite(x)) return cJSON_CreateNumber(x);
+    return cJSON_CreateString(isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf"));
+}
+
+static int add_num(cJSON *obj, const char *key, double x)
+{
+    cJSON *n = num(x);
+    return n && cJSON_AddItemToObject(obj, key, n);
+}
+
+static cJSON *per_point(const char *prefix, const double *pts, const double *v, int n)
+{
+    cJSON *o = cJSON_CreateObject();
+    char lab[64];
+    for (int i = 0; o && i < n; i++) {
+        mlpv_report_point_label(lab, sizeof lab, prefix, pts[i]);
+        if (!add_num(o, lab, v[i])) return cJSON_Delete(o), NULL;
+    }
+    return o;
+}
+
+static cJSON *per_contact(const double *v, int n)
+{
+    cJSON *o = cJSON_CreateObject();
+    char lab[32];
+    for (int j = 0; o && j < n; j++) {
+        snprintf(lab, sizeof lab, "W%d", j + 1);
+        if (!add_num(o, lab, v[j])) return cJSON_Delete(o), NULL;
+    }
+    return o;
+}
+
+static int add_obj(cJSON *root, const char *key, cJSON *o)
+{
+    return o && cJSON_AddItemToObject(root, key, o);
+}
+
+mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const mlpv_plant *p,
+                                      const mlpv_sim_result *res, const mlpv_sim_summary *sum,
+                                      mlpv_error *err)
+{
+    if (!dir || !p || !res || !sum) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    mlpv_status s = MLPV_OK;
+    char *text = NULL;
+    cJSON *root = cJSON_CreateObject(), *daf = cJSON_CreateObject(), *st = cJSON_CreateObject();
+    int np = res->npoints, m = res->ncontacts, ok = root && daf && st;
+    const mlpv_sim_stats *ss = &res->stats;
+    ok = ok && cJSON_AddStringToObject(root, "name", name ? name : "");
+    ok = ok && add_num(root, "duration", res->t[res->nt - 1]) && cJSON_AddNumberToObject(root, "rows", res->nt);
+    ok = ok && add_obj(root, "max_w", per_point("w", res->points, sum->max_w, np));
+    ok = ok && add_obj(root, "min_w", per_point("w", res->points, sum->min_w, np));
+    ok = ok && add_obj(root, "max_W", per_contact(sum->max_W, m));
+    ok = ok && add_obj(root, "min_W", per_contact(sum->min_W, m));
+    ok = ok && add_obj(root, "max_dynamic_force", per_contact(sum->max_dynamic_force, m));
+    ok = ok && add_obj(root, "static_force", per_contact(sum->static_force, m));
+    ok = ok && add_num(root, "DAF", sum->DAF);
+    ok = ok && add_num(daf, "midspan", sum->mid) && add_num(daf, "max_w", sum->max_w_mid) &&
+         add_num(daf, "t_max_w", sum->t_max_w_mid) && add_num(daf, "max_w_static", sum->max_w_static_mid) &&
+         add_num(daf, "t_max_w_static", sum->t_max_static);
+    if (ok && (ok = cJSON_AddItemToObject(root, "DAF_detail", daf))) daf = NULL;
+    ok = ok && cJSON_AddNumberToObject(st, "steps", (double)ss->steps) &&
+         cJSON_AddNumberToObject(st, "rhs_evals", (double)ss->rhs_evals) &&
+         cJSON_AddNumberToObject(st, "jac_evals", (double)ss->jac_evals) &&
+         cJSON_AddNumberToObject(st, "lin_setups", (double)ss->lin_setups) &&
+         cJSON_AddNumberToObject(st, "err_test_fails", (double)ss->err_test_fails) &&
+         cJSON_AddNumberToObject(st, "conv_fails", (double)ss->conv_fails) &&
+         cJSON_AddNumberToObject(st, "events", (double)ss->events) &&
+         cJSON_AddNumberToObject(st, "liftoffs", (double)ss->liftoffs) &&
+         cJSON_AddNumberToObject(st, "touchdowns", (double)ss->touchdowns) &&
+         add_num(st, "cpu_seconds", ss->cpu_seconds);
+    if (ok && (ok = cJSON_AddItemToObject(root, "solver", st))) st = NULL;
+    text = ok ? cJSON_Print(root) : NULL;
+    if (!text) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.json");
+        goto done;
+    }
+    mlpv_afile a;
+    if ((s = mlpv_afile_open(&a, dir, "simulate.json", err))) goto done;
+    fputs(text, a.f);
+    fputc('\n', a.f);
+    s = mlpv_afile_commit(&a, err);
+done:
+    cJSON_Delete(root), cJSON_Delete(daf), cJSON_Delete(st);
+    if (text) cJSON_free(text);
+    return s;
+}
