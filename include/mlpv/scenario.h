@@ -15,7 +15,14 @@
  *   starting contact (or 0) to the foremost one (or L), widened by 10 m plus one second
  *   of travel at the highest vehicle speed on each side. table files are relative to the
  *   scenario file's directory.
- * - analyze.speeds are speed magnitudes (> 0): each vehicle keeps its direction. */
+ * - road.features entries are profile objects with a required "profile"; the road's own
+ *   profile (default smooth) and its features are summed.
+ * - table CSV: rows "x,h" with x increasing, '#' comments and blank lines skipped, one
+ *   header line allowed; a bad row is reported as "FILE:LINE: ..." at road.file.
+ * - name: non-empty, < 128 characters, no '/' (it names the default out/<name>).
+ * - simulate.duration <= 0 means the library's default (duration_given stays 0).
+ * - analyze.speeds are speed magnitudes (> 0): each vehicle keeps its direction.
+ * Not thread-safe only in one respect: cJSON records its last parse error in a global. */
 #ifndef MLPV_SCENARIO_H
 #define MLPV_SCENARIO_H
 
