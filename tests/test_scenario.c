@@ -604,6 +604,11 @@ static void test_bad_scenarios(void **state)
             failures++;
         }
         mlpv_scenario_free(s);
+        /* the same without an error record: same status, nothing written */
+        s = NULL;
+        assert_int_equal(mlpv_scenario_parse(b->text, "<bad>", sets, b->set ? 1 : 0, &s, NULL),
+                         MLPV_ESCENARIO);
+        assert_null(s);
     }
     assert_int_equal(failures, 0);
 }
