@@ -50,20 +50,32 @@ static mlpv_status solve(char trans, const mlpv_mat *A, const mlpv_mat *Q, mlpv_
     if ((s = mlpv_mat_alloc(X, n, n, err))) return s;
     if (n == 0) return MLPV_OK;
 
-    mlpv_mat T = {0}, U = {0}, W = {0};
-    double *wr = NULL, *work = NULL;
+    mlpv_mat T = {0}, U = {0}, W = {0}, Qb = {0};
+    double *wr = NULL, *work = NULL, *d = NULL;
     int *bwork = NULL;
     if ((s = mlpv_mat_copy(&T, A, err)) || (s = mlpv_mat_alloc(&U, n, n, err)) ||
-        (s = mlpv_mat_alloc(&W, n, n, err)))
+        (s = mlpv_mat_alloc(&W, n, n, err)) || (s = mlpv_mat_copy(&Qb, Q, err)))
         goto done;
     wr = malloc(2 * (size_t)n * sizeof *wr);
+    d = malloc((size_t)n * sizeof *d);
     bwork = malloc((size_t)n * sizeof *bwork);
-    if (!wr || !bwork) {
+    if (!wr || !d || !bwork) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "Schur workspace (n = %d)", n);
         goto done;
     }
-    int sdim = 0, info = 0, lwork = -1;
+    int sdim = 0, info = 0, lwork = -1, ilo = 1, ihi = n;
     double q;
+    /* Balance first (A -> D^-1 A D, D diagonal powers of 2, exact): modal plants mix entries 1
+     * and omega^2, and unbalanced Schur blocks make dtrsyl see false near-singularity.
+     * 'N': Y = D^-1 X D^-1 solves the balanced equation with D^-1 Q D^-1; 'T': Y = D X D, DQD. */
+    dgebal_("S", &n, T.data, &T.ld, &ilo, &ihi, d, &info);
+    if (info != 0) {
+        s = MLPV_FAIL(err, MLPV_ENUMERIC, "balancing failed (dgebal info %d)", info);
+        goto done;
+    }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            MLPV_AT(&Qb, i, j) *= trans == 'N' ? 1.0 / (d[i] * d[j]) : d[i] * d[j];
     dgees_("V", "N", select_none, &n, T.data, &T.ld, &sdim, wr, wr + n, U.data, &U.ld, &q, &lwork,
            bwork, &info);
     lwork = (int)q > 3 * n ? (int)q : 3 * n;
@@ -78,7 +90,7 @@ static mlpv_status solve(char trans, const mlpv_mat *A, const mlpv_mat *Q, mlpv_
         goto done;
     }
     /* C = -U' Q U, then T Y + Y T' = C ('N') or T' Y + Y T = C ('T'); X = U Y U'. */
-    if ((s = mlpv_mat_gemm('T', 'N', 1.0, &U, Q, 0.0, &W, err)) ||
+    if ((s = mlpv_mat_gemm('T', 'N', 1.0, &U, &Qb, 0.0, &W, err)) ||
         (s = mlpv_mat_gemm('N', 'N', -1.0, &W, &U, 0.0, X, err)))
         goto done;
     double scale = 1.0;
@@ -101,19 +113,22 @@ static mlpv_status solve(char trans, const mlpv_mat *A, const mlpv_mat *Q, mlpv_
         (s = mlpv_mat_gemm('N', 'T', 1.0, &W, &U, 0.0, X, err)))
         goto done;
     for (int j = 0; j < n; j++)
-        for (int i = 0; i < j; i++) {
+        for (int i = 0; i <= j; i++) {
             double v = 0.5 * (MLPV_AT(X, i, j) + MLPV_AT(X, j, i));
+            v *= trans == 'N' ? d[i] * d[j] : 1.0 / (d[i] * d[j]);
             MLPV_AT(X, i, j) = MLPV_AT(X, j, i) = v;
         }
     if (!mlpv_mat_isfinite(X)) s = MLPV_FAIL(err, MLPV_ENUMERIC, "Lyapunov solution is not finite");
 done:
     if (s) mlpv_mat_zero(X);
     free(wr);
+    free(d);
     free(bwork);
     free(work);
     mlpv_mat_free(&T);
     mlpv_mat_free(&U);
     mlpv_mat_free(&W);
+    mlpv_mat_free(&Qb);
     return s;
 }
 
@@ -150,6 +165,18 @@ mlpv_status mlpv_lyap_check(const mlpv_mat *A, int *is_pd, double *min_eig, mlpv
         if (min_eig) *min_eig = 1.0;
         goto done;
     }
+    /* Definiteness is invariant under congruence: test S P S with S = diag(P_ii^-1/2), whose
+     * unit diagonal makes the eigenvalue threshold independent of the state scaling. */
+    for (int i = 0; i < n; i++)
+        if (!(MLPV_AT(&P, i, i) > 0)) {
+            if (min_eig) *min_eig = -1.0;
+            goto done;
+        }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++)
+            if (i != j) MLPV_AT(&P, i, j) /= sqrt(MLPV_AT(&P, i, i)) * sqrt(MLPV_AT(&P, j, j));
+    for (int i = 0; i < n; i++)
+        MLPV_AT(&P, i, i) = 1.0;
     if (!(w = malloc((size_t)n * sizeof *w))) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "eigenvalue workspace");
         goto done;
@@ -166,10 +193,9 @@ mlpv_status mlpv_lyap_check(const mlpv_mat *A, int *is_pd, double *min_eig, mlpv
                       info);
         goto done;
     }
-    /* dsyev sorts ascending: w[0] smallest, w[n-1] largest. */
-    double big = fmax(fabs(w[0]), fabs(w[n - 1]));
-    *is_pd = w[0] > (double)n * DBL_EPSILON * big;
-    if (min_eig) *min_eig = big > 0 ? w[0] / big : 0.0;
+    /* dsyev sorts ascending; the scaled matrix has trace n, so w[n-1] >= 1. */
+    *is_pd = w[0] > (double)n * DBL_EPSILON * w[n - 1];
+    if (min_eig) *min_eig = w[0];
 done:
     free(w);
     free(work);

@@ -80,6 +80,30 @@ static void test_mimo_sum(void **state)
     mlpv_ss_free(&sys);
 }
 
+/* 100 decoupled modes w_k^2/(s^2 + 2 z w_k s + w_k^2), one input and output each, w_k up to
+ * 1.3e5 rad/s (a frozen bridge's spread): H2^2 = sum_k w_k / (4 z). */
+static void test_modal_spread(void **state)
+{
+    (void)state;
+    enum { M = 100 };
+    mlpv_ss sys;
+    double h2, ref = 0, z = 0.02;
+    assert_int_equal(mlpv_ss_alloc(&sys, 2 * M, M, M, NULL), MLPV_OK);
+    for (int k = 0; k < M; k++) {
+        double w = 4 * 3.14159265358979 * (k + 1) * (k + 1);
+        MLPV_AT(&sys.A, k, M + k) = 1.0;
+        MLPV_AT(&sys.A, M + k, k) = -w * w;
+        MLPV_AT(&sys.A, M + k, M + k) = -2 * z * w;
+        MLPV_AT(&sys.B, M + k, k) = w * w;
+        MLPV_AT(&sys.C, k, k) = 1.0;
+        ref += w / (4 * z);
+    }
+    assert_int_equal(mlpv_h2_norm(&sys, &h2, NULL), MLPV_OK);
+    printf("# h2 modal spread: relative error of H2^2 %.3g\n", rel(h2 * h2, ref));
+    assert_true(rel(h2 * h2, ref) < 1e-8);
+    mlpv_ss_free(&sys);
+}
+
 static void test_infinite(void **state)
 {
     (void)state;
@@ -134,8 +158,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_first_order), cmocka_unit_test(test_second_order),
-        cmocka_unit_test(test_mimo_sum),    cmocka_unit_test(test_infinite),
-        cmocka_unit_test(test_bad_args),
+        cmocka_unit_test(test_mimo_sum),    cmocka_unit_test(test_modal_spread),
+        cmocka_unit_test(test_infinite),    cmocka_unit_test(test_bad_args),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -160,6 +160,37 @@ static void test_check(void **state)
     mlpv_mat_free(&A);
 }
 
+/* A frozen bridge: 100 modes w_k = 4 pi k^2 (up to 1.3e5 rad/s), 2% damping, states (q, q').
+ * Entries 1 and w^2 side by side: without balancing dtrsyl saw a false near-singularity. */
+static void test_modal_badly_scaled(void **state)
+{
+    (void)state;
+    enum { M = 100, N = 2 * M };
+    mlpv_mat A, Q, X;
+    int pd = 0;
+    double mn = 0;
+    assert_int_equal(mlpv_mat_alloc(&A, N, N, NULL), MLPV_OK);
+    assert_int_equal(mlpv_mat_alloc(&Q, N, N, NULL), MLPV_OK);
+    for (int k = 0; k < M; k++) {
+        double w = 4 * 3.14159265358979 * (k + 1) * (k + 1);
+        MLPV_AT(&A, k, M + k) = 1.0;
+        MLPV_AT(&A, M + k, k) = -w * w;
+        MLPV_AT(&A, M + k, M + k) = -0.04 * w;
+    }
+    for (int i = 0; i < N; i++)
+        MLPV_AT(&Q, i, i) = 1.0;
+    assert_int_equal(mlpv_lyap_check(&A, &pd, &mn, NULL), MLPV_OK);
+    assert_int_equal(pd, 1);
+    assert_true(mn > 0);
+    assert_int_equal(mlpv_lyap_solve('T', &A, &Q, &X, NULL), MLPV_OK);
+    double r = rel_residual('T', &A, &X, &Q);
+    printf("# lyap: modal n = %d, relative residual %.3g\n", N, r);
+    assert_true(r <= 10.0 * N * DBL_EPSILON);
+    mlpv_mat_free(&A);
+    mlpv_mat_free(&Q);
+    mlpv_mat_free(&X);
+}
+
 static void test_bad_args(void **state)
 {
     (void)state;
@@ -195,9 +226,9 @@ static void test_bad_args(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_residual_random), cmocka_unit_test(test_scalar_closed_form),
-        cmocka_unit_test(test_singular),        cmocka_unit_test(test_check),
-        cmocka_unit_test(test_bad_args),
+        cmocka_unit_test(test_residual_random),    cmocka_unit_test(test_scalar_closed_form),
+        cmocka_unit_test(test_singular),           cmocka_unit_test(test_check),
+        cmocka_unit_test(test_modal_badly_scaled), cmocka_unit_test(test_bad_args),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
