@@ -46,6 +46,28 @@ static void *alloc0(size_t count, size_t size, int *fail)
     return p;
 }
 
+/* In-place diagonal balancing (dgebal 'S', exact powers of 2): A -> D^-1 A D, B -> D^-1 B,
+ * C -> C D leaves G(s) unchanged and tames modal plants whose entries span 1 .. omega^2. */
+static mlpv_status balance(mlpv_ss *sys, mlpv_error *err)
+{
+    int n = sys->nx, ilo = 1, ihi = n, info = 0;
+    if (n == 0) return MLPV_OK;
+    double *d = malloc((size_t)n * sizeof *d);
+    if (!d) return MLPV_FAIL(err, MLPV_ENOMEM, "balancing workspace");
+    dgebal_("S", &n, sys->A.data, &sys->A.ld, &ilo, &ihi, d, &info);
+    if (info == 0) {
+        for (int j = 0; j < sys->nu; j++)
+            for (int i = 0; i < n; i++)
+                MLPV_AT(&sys->B, i, j) /= d[i];
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < sys->ny; i++)
+                MLPV_AT(&sys->C, i, j) *= d[j];
+    }
+    free(d);
+    if (info) return MLPV_FAIL(err, MLPV_ENUMERIC, "balancing failed (dgebal info %d)", info);
+    return MLPV_OK;
+}
+
 mlpv_status mlpv_freqresp_create(const mlpv_ss *sys, mlpv_freqresp **out, mlpv_error *err)
 {
     if (!out) return MLPV_FAIL(err, MLPV_EINVAL, "output pointer is NULL");
@@ -55,8 +77,11 @@ mlpv_status mlpv_freqresp_create(const mlpv_ss *sys, mlpv_freqresp **out, mlpv_e
     int n = sys->nx, m = sys->nu, p = sys->ny, fail = 0, info = 0, ilo = 1, lwork = -1;
     size_t nn = (size_t)n;
     double *tau = NULL, *work = NULL, *Q = NULL, q;
+    mlpv_ss bal = {0};
     mlpv_freqresp *fr = calloc(1, sizeof *fr);
     if (!fr) return MLPV_FAIL(err, MLPV_ENOMEM, "frequency response object");
+    if ((s = mlpv_ss_copy(&bal, sys, err)) || (s = balance(&bal, err))) goto done;
+    sys = &bal;
     fr->n = n, fr->m = m, fr->p = p;
     fr->H = alloc0(nn * nn, sizeof(double), &fail);
     fr->Bh = alloc0(nn * (size_t)m, sizeof(double), &fail);
@@ -119,6 +144,7 @@ done:
     free(tau);
     free(work);
     free(Q);
+    mlpv_ss_free(&bal);
     if (s)
         mlpv_freqresp_free(fr);
     else
@@ -347,6 +373,7 @@ mlpv_status mlpv_hinf_compute(const mlpv_ss *sys, double tol, double warm_freq,
     int n = sys->nx, evals = 0;
     double *pole = NULL, lb = 0, wpk = 0;
     mlpv_freqresp *fr = NULL;
+    mlpv_ss bal = {0};
     level_set ls = {0};
     res->converged = 1;
     if (sys->nu == 0 || sys->ny == 0) {
@@ -383,7 +410,9 @@ mlpv_status mlpv_hinf_compute(const mlpv_ss *sys, double tol, double warm_freq,
         res->upper = lb;
         goto finish;
     }
-    if ((s = level_set_init(&ls, sys, lb, err))) goto done;
+    if ((s = mlpv_ss_copy(&bal, sys, err)) || (s = balance(&bal, err)) ||
+        (s = level_set_init(&ls, &bal, lb, err)))
+        goto done;
     res->converged = 0;
     while (res->iterations < HINF_MAXIT) {
         double gamma = lb * (1 + 2 * tol), best = 0, wbest = 0;
@@ -427,6 +456,7 @@ finish:;
 done:
     free(pole);
     level_set_free(&ls);
+    mlpv_ss_free(&bal);
     mlpv_freqresp_free(fr);
     return s;
 }
