@@ -15,9 +15,9 @@ extern "C" {
  * Errors: MLPV_EINVAL (NULL, inconsistent shapes, non-finite entries), MLPV_ENUMERIC. */
 mlpv_status mlpv_h2_norm(const mlpv_ss *sys, double *norm, mlpv_error *err);
 
-/* Frequency response G(jw) = C (jwI - A)^-1 B + D evaluated repeatedly: A is reduced to
- * Hessenberg form once (dgehrd/dorghr), so each frequency costs one banded solve (zgbsv,
- * O(n^2 m)) and one small SVD. The object holds workspace: use one per thread. */
+/* Frequency response G(jw) = C (jwI - A)^-1 B + D evaluated repeatedly: A is balanced (dgebal)
+ * and reduced to Hessenberg form once (dgehrd/dorghr), so each frequency costs one banded solve
+ * (zgbsv, O(n^2 m)) and one small SVD. The object holds workspace: use one per thread. */
 typedef struct mlpv_freqresp mlpv_freqresp;
 
 mlpv_status mlpv_freqresp_create(const mlpv_ss *sys, mlpv_freqresp **fr, mlpv_error *err);
