@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# mlpv simulate on every example: exit status, simulate.csv columns and rows,
+# simulate.json contents, plots and scripts, the default and reused output folder.
+# Usage: bash cli_simulate.sh MLPV_BINARY SOURCE_DIR
+set -u
+MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+SRC=$(cd "$2" && pwd)
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+have_gnuplot=0
+command -v gnuplot >/dev/null 2>&1 && have_gnuplot=1
+
+# csv_check DIR HEADER_PREFIX ROWS: the header starts with HEADER_PREFIX (SPEC order:
+# t, w@X..., W1..Wm) and there are ROWS data rows.
+csv_check() {
+    local dir=$1 prefix=$2 rows=$3
+    local header
+    header=$(head -n 1 "$dir/simulate.csv")
+    case "$header" in
+        "$prefix" | "$prefix",*) ;;
+        *) fail "$dir/simulate.csv header '$header' does not start with '$prefix'" ;;
+    esac
+    local n
+    n=$(($(wc -l <"$dir/simulate.csv") - 1))
+    [ "$n" -eq "$rows" ] || fail "$dir/simulate.csv has $n rows, expected $rows"
+    # every row has as many fields as the header
+    awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit bad }' "$dir/simulate.csv" ||
+        fail "$dir/simulate.csv: rows with a different number of fields than the header"
+}
+
+# json_check DIR NPOINTS NCONTACTS: simulate.json parses and has the SPEC keys.
+json_check() {
+    python3 - "$1/simulate.json" "$2" "$3" <<'EOF' || fail "$1/simulate.json: see above"
+import json, sys
+d = json.load(open(sys.argv[1]))
+npts, m = int(sys.argv[2]), int(sys.argv[3])
+for k in ("max_w", "max_dynamic_force", "DAF", "solver", "name"):
+    assert k in d, "missing key " + k
+assert len(d["max_w"]) == npts and all(k.startswith("w@") for k in d["max_w"]), d["max_w"]
+assert len(d["max_dynamic_force"]) == m, d["max_dynamic_force"]
+assert isinstance(d["DAF"], float) and d["DAF"] > 0, d["DAF"]
+for k in ("steps", "rhs_evals", "jac_evals", "events", "liftoffs", "touchdowns", "cpu_seconds"):
+    assert k in d["solver"], "solver." + k
+EOF
+}
+
+files_check() {
+    local dir=$1 f
+    for f in simulate.csv simulate.json simulate.gp positions.gp; do
+        [ -s "$dir/$f" ] || fail "$dir/$f missing or empty"
+    done
+    if [ $have_gnuplot = 1 ]; then
+        for f in simulate.png positions.png; do
+            [ -s "$dir/$f" ] || fail "$dir/$f missing (gnuplot is installed)"
+        done
+    fi
+    if ls -A "$dir" | grep -q '\.tmp\.'; then fail "$dir: temporary files left behind"; fi
+}
+
+rows() { python3 -c "import math; print(int(math.floor(($1) / ($2) + 1e-9)) + 1)"; }
+
+# name | header prefix | duration (s) | points | contacts
+cases=(
+    "paper_soft|t,w@5,w@10,w@15,W1,W2,W3,W4,W5|80/30+1|3|5"
+    "paper_hard|t,w@5,w@10,w@15,W1,W2,W3,W4,W5|80/30+1|3|5"
+    "moving_force|t,w@5,w@10,w@15,W1|2.0|3|1"
+    "quarter_car_pothole|t,w@5,w@10,w@15,W1|20/20+1|3|1"
+    "iso_road_class_c|t,w@7.5,w@15,w@22.5,W1|50/25+1|3|1"
+)
+for c in "${cases[@]}"; do
+    IFS='|' read -r name prefix dur np m <<<"$c"
+    out="$TMP/$name"
+    "$MLPV" simulate "$SRC/examples/$name.json" -o "$out" --set simulate.output_step=0.01 -q \
+        >"$TMP/$name.stdout" 2>"$TMP/$name.stderr"
+    rc=$?
+    if [ $rc -ne 0 ]; then
+        fail "$name: exit $rc: $(cat "$TMP/$name.stderr")"
+        continue
+    fi
+    [ -s "$TMP/$name.stdout" ] && fail "$name: -q printed: $(head -c 200 "$TMP/$name.stdout")"
+    csv_check "$out" "$prefix" "$(rows "$dur" 0.01)"
+    json_check "$out" "$np" "$m"
+    files_check "$out"
+    echo "ok: $name"
+done
+
+# Validation through the whole chain: Fryba's undamped moving force at alpha = 0.25,
+# 10 modes, has a midspan DAF of 1.25788 (modal series); default output step 1 ms.
+out="$TMP/fryba"
+if "$MLPV" simulate "$SRC/examples/moving_force.json" -o "$out" -q; then
+    python3 - "$out/simulate.json" <<'EOF' || fail "moving_force DAF"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["DAF"] - 1.25788) < 2e-3, d["DAF"]
+assert all(v == 0 for v in d["max_dynamic_force"].values()), d["max_dynamic_force"]
+EOF
+    csv_check "$out" "t,w@5,w@10,w@15,W1" 2001
+    echo "ok: moving force DAF"
+else
+    fail "moving_force at the default output step"
+fi
+
+# The pothole makes the tyre leave the road (unilateral contact).
+python3 - "$TMP/quarter_car_pothole/simulate.json" <<'EOF' || fail "pothole lift-off"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["solver"]["liftoffs"] >= 1 and d["solver"]["touchdowns"] >= 1, d["solver"]
+assert d["min_W"]["W1"] == 0, d["min_W"]
+EOF
+
+# --set changes the run: three points become one, speed changes the duration.
+out="$TMP/set"
+"$MLPV" simulate "$SRC/examples/paper_soft.json" -o "$out" -q --set 'simulate.points=[10]' \
+    --set simulate.output_step=0.02 --set vehicles[0].speed=20 || fail "--set run"
+csv_check "$out" "t,w@10,W1,W2,W3,W4,W5" "$(rows 80/20+1 0.02)"
+
+# Default folder out/<scenario name> relative to the working directory; an existing
+# folder is reused, never wiped.
+mkdir -p "$TMP/cwd/out/moving-force"
+echo keep >"$TMP/cwd/out/moving-force/notes.txt"
+(cd "$TMP/cwd" && "$MLPV" simulate "$SRC/examples/moving_force.json" --set simulate.output_step=0.01 >/dev/null) ||
+    fail "simulate with the default output folder"
+[ -s "$TMP/cwd/out/moving-force/simulate.csv" ] || fail "default folder out/moving-force not used"
+[ "$(cat "$TMP/cwd/out/moving-force/notes.txt" 2>/dev/null)" = keep ] || fail "existing folder was wiped"
+# parents are created
+"$MLPV" simulate "$SRC/examples/moving_force.json" -o "$TMP/a/b/c" -q --set simulate.output_step=0.05 ||
+    fail "nested -o"
+[ -s "$TMP/a/b/c/simulate.json" ] || fail "nested -o folder not created"
+
+# the .gp scripts rerun by hand in their folder
+if [ $have_gnuplot = 1 ]; then
+    (cd "$TMP/paper_soft" && rm -f simulate.png && gnuplot simulate.gp 2>&1) || fail "gnuplot simulate.gp by hand"
+    [ -s "$TMP/paper_soft/simulate.png" ] || fail "gnuplot simulate.gp did not write simulate.png"
+fi
+
+# help and version
+"$MLPV" --help | grep -q "simulate SCENARIO" || fail "mlpv --help"
+"$MLPV" --help | grep -q "(coming)" || fail "mlpv --help: placeholders not labelled (coming)"
+"$MLPV" simulate --help | grep -q -- "--set PATH=VALUE" || fail "mlpv simulate --help"
+"$MLPV" --version | grep -Eq '^mlpv [0-9]+\.[0-9]+' || fail "mlpv --version"
+
+if [ $fails -ne 0 ]; then
+    echo "$fails failure(s)"
+    exit 1
+fi
+echo "all cli_simulate checks passed"
