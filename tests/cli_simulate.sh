@@ -135,6 +135,18 @@ if [ $have_gnuplot = 1 ]; then
     [ -s "$TMP/paper_soft/simulate.png" ] || fail "gnuplot simulate.gp did not write simulate.png"
 fi
 
+# Without gnuplot the data and the scripts are still written, with a one-line note.
+mkdir -p "$TMP/emptybin"
+out="$TMP/plain"
+PATH="$TMP/emptybin" "$MLPV" simulate "$SRC/examples/moving_force.json" -o "$out" \
+    --set simulate.output_step=0.01 >"$TMP/nognuplot.stdout" 2>&1 || fail "simulate without gnuplot: $(cat "$TMP/nognuplot.stdout")"
+grep -q 'gnuplot not found' "$TMP/nognuplot.stdout" || fail "no note when gnuplot is missing"
+[ "$(grep -c gnuplot "$TMP/nognuplot.stdout")" -eq 1 ] || fail "the gnuplot note is not one line"
+for f in simulate.csv simulate.json simulate.gp positions.gp; do
+    [ -s "$out/$f" ] || fail "without gnuplot: $f missing"
+done
+[ -e "$out/simulate.png" ] && fail "without gnuplot: simulate.png exists"
+
 # help and version
 "$MLPV" --help | grep -q "simulate SCENARIO" || fail "mlpv --help"
 "$MLPV" --help | grep -q "(coming)" || fail "mlpv --help: placeholders not labelled (coming)"

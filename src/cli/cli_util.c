@@ -175,9 +175,9 @@ static void *progress_main(void *arg)
         double el = since(&p->t0);
         if (el < 1.0) continue;
         if (p->frac >= 0)
-            fprintf(stderr, "\r%s: %3.0f%%  (%.0f s)\033[K", p->label, 100 * p->frac, el);
+            fprintf(stderr, "\r%s: %3.0f%% (%.0f s elapsed)\033[K", p->label, 100 * p->frac, el);
         else
-            fprintf(stderr, "\r%s: %.1f s\033[K", p->label, el);
+            fprintf(stderr, "\r%s... %.1f s elapsed\033[K", p->label, el);
         fflush(stderr);
         p->shown = 1;
     }
