@@ -46,7 +46,8 @@ static void sb_printf(sbuf *b, const char *fmt, ...)
             return;
         }
         size_t cap = b->cap ? b->cap : 4096;
-        while (cap <= b->n + (size_t)k) cap *= 2;
+        while (cap <= b->n + (size_t)k)
+            cap *= 2;
         char *t = realloc(b->s, cap);
         if (!t) {
             b->bad = 1;
@@ -61,9 +62,12 @@ static void sb_gpstring(sbuf *b, const char *text)
 {
     sb_printf(b, "\"");
     for (const char *c = text ? text : ""; *c; c++) {
-        if (*c == '"' || *c == '\\') sb_printf(b, "\\%c", *c);
-        else if (*c == '\n') sb_printf(b, " ");
-        else sb_printf(b, "%c", *c);
+        if (*c == '"' || *c == '\\')
+            sb_printf(b, "\\%c", *c);
+        else if (*c == '\n')
+            sb_printf(b, " ");
+        else
+            sb_printf(b, "%c", *c);
     }
     sb_printf(b, "\"");
 }
@@ -87,8 +91,10 @@ static void sb_shquote(sbuf *b, const char *w)
 {
     sb_printf(b, "'");
     for (const char *c = w; *c; c++) {
-        if (*c == '\'') sb_printf(b, "'\\''");
-        else sb_printf(b, "%c", *c);
+        if (*c == '\'')
+            sb_printf(b, "'\\''");
+        else
+            sb_printf(b, "%c", *c);
     }
     sb_printf(b, "'");
 }
@@ -134,7 +140,8 @@ static mlpv_status run_gnuplot(const char *dir, const char *script, const char *
     int rc = pclose(pipe);
     pipe = NULL;
     if (rc != 0) {
-        while (used > 0 && (out[used - 1] == '\n' || out[used - 1] == ' ')) out[--used] = '\0';
+        while (used > 0 && (out[used - 1] == '\n' || out[used - 1] == ' '))
+            out[--used] = '\0';
         for (char *c = out; *c; c++)
             if (*c == '\n') *c = ' ';
         s = MLPV_FAIL(err, MLPV_EIO, "gnuplot %s failed (status %d)%s%s", script,
@@ -155,16 +162,26 @@ done:
 mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
                              const char *png_name, int run, mlpv_error *err)
 {
-    if (!dir || !script_name || !text || !png_name) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    if (!dir || !script_name || !text || !png_name)
+        return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     mlpv_status s = mlpv_report_write_text(dir, script_name, text, err);
     if (s || !run) return s;
     return run_gnuplot(dir, script_name, png_name, err);
 }
 
 /* Column numbers (1-based) of simulate.csv, as written by mlpv_report_simulate_csv. */
-static int col_w(int i) { return 2 + i; }
-static int col_W(int np, int j) { return 2 + np + j; }
-static int col_pos(int np, int m, int j) { return 2 + np + m + 2 * np + j; }
+static int col_w(int i)
+{
+    return 2 + i;
+}
+static int col_W(int np, int j)
+{
+    return 2 + np + j;
+}
+static int col_pos(int np, int m, int j)
+{
+    return 2 + np + m + 2 * np + j;
+}
 
 mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err)
@@ -177,22 +194,31 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
     mlpv_status s = MLPV_OK;
 
     mlpv_plot_preamble(pre, sizeof pre, "simulate.png", 1000, 800);
-    sb_printf(&b, "# Drawn by mlpv: bridge deflection above, contact forces below.\n"
-                  "# Reads simulate.csv in this directory; restyle and rerun with: gnuplot simulate.gp\n%s",
-              pre);
+    sb_printf(
+        &b,
+        "# Drawn by mlpv: bridge deflection above, contact forces below.\n"
+        "# Reads simulate.csv in this directory; restyle and rerun with: gnuplot simulate.gp\n%s",
+        pre);
     sb_printf(&b, "set multiplot layout 2,1 title ");
     sb_gpstring(&b, title);
-    sb_printf(&b, "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 14\n"
-                  "set xrange [0:%.10g]\n", T);
+    sb_printf(&b,
+              "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 16\n"
+              "set xrange [0:%.10g]\n",
+              T);
     sb_printf(&b, "set ylabel \"deflection w (mm, down +)\"\nset format x \"\"\n");
     if (np > 0)
-        sb_printf(&b, "plot for [i=%d:%d] \"simulate.csv\" using 1:(1000*column(i)) with lines lw 1.5 title columnhead(i)\n",
+        sb_printf(&b,
+                  "plot for [i=%d:%d] \"simulate.csv\" using 1:(1000*column(i)) with lines lw 1.5 "
+                  "title columnhead(i)\n",
                   col_w(0), col_w(np - 1));
     else
         sb_printf(&b, "plot 0 notitle\n");
-    sb_printf(&b, "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
+    sb_printf(&b,
+              "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
     if (m > 0)
-        sb_printf(&b, "plot for [i=%d:%d] \"simulate.csv\" using 1:(column(i)/1000) with lines lw 1.2 title columnhead(i)\n",
+        sb_printf(&b,
+                  "plot for [i=%d:%d] \"simulate.csv\" using 1:(column(i)/1000) with lines lw 1.2 "
+                  "title columnhead(i)\n",
                   col_W(np, 0), col_W(np, m - 1));
     else
         sb_printf(&b, "plot 0 notitle\n");
@@ -205,23 +231,30 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
 
     b.n = 0;
     mlpv_plot_preamble(pre, sizeof pre, "positions.png", 900, 600);
-    sb_printf(&b, "# Drawn by mlpv: contact positions against time; the span 0..L is shaded,\n"
-                  "# the output points are dashed. Reads simulate.csv; rerun with: gnuplot positions.gp\n%s",
-              pre);
+    sb_printf(
+        &b,
+        "# Drawn by mlpv: contact positions against time; the span 0..L is shaded,\n"
+        "# the output points are dashed. Reads simulate.csv; rerun with: gnuplot positions.gp\n%s",
+        pre);
     sb_printf(&b, "set title ");
     sb_gpstring(&b, title);
-    sb_printf(&b, "\nset grid\nset key outside right top\nset xlabel \"t (s)\"\n"
-                  "set ylabel \"contact position x (m)\"\nset xrange [0:%.10g]\n"
-                  "set object 1 rectangle from graph 0, first 0 to graph 1, first %.10g "
-                  "fillcolor rgb \"#dde8f4\" fillstyle solid 1.0 noborder behind\n"
-                  "set label 1 \"span 0..%g m\" at graph 0.02, first %.10g offset 0,-1\n",
+    sb_printf(&b,
+              "\nset grid\nset key outside right top\nset xlabel \"t (s)\"\n"
+              "set ylabel \"contact position x (m)\"\nset xrange [0:%.10g]\n"
+              "set object 1 rectangle from graph 0, first 0 to graph 1, first %.10g "
+              "fillcolor rgb \"#dde8f4\" fillstyle solid 1.0 noborder behind\n"
+              "set label 1 \"span 0..%g m\" at graph 0.02, first %.10g offset 0,-1\n",
               T, L, L, L);
     for (int i = 0; i < np; i++)
-        sb_printf(&b, "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead dashtype 2 lc rgb \"#808080\"\n",
+        sb_printf(&b,
+                  "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead dashtype 2 "
+                  "lc rgb \"#808080\"\n",
                   res->points[i], res->points[i]);
     if (m > 0)
-        sb_printf(&b, "plot for [i=%d:%d] \"simulate.csv\" using 1:i with lines lw 1.5 title columnhead(i)\n",
-                  col_pos(np, m, 0), col_pos(np, m, m - 1));
+        sb_printf(
+            &b,
+            "plot for [i=%d:%d] \"simulate.csv\" using 1:i with lines lw 1.5 title columnhead(i)\n",
+            col_pos(np, m, 0), col_pos(np, m, m - 1));
     else
         sb_printf(&b, "plot 0 notitle\n");
     if (b.bad) {

@@ -31,7 +31,8 @@ mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err)
         }
         *p = save;
         if (save == '\0') break;
-        while (p[1] == '/') p++;
+        while (p[1] == '/')
+            p++;
         if (p[1] == '\0') break;
     }
     return MLPV_OK;
@@ -86,7 +87,8 @@ mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err)
         return s;
     }
     if (rename(a->tmp, a->final) != 0) {
-        mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot rename onto %s: %s", a->final, strerror(errno));
+        mlpv_status s =
+            MLPV_FAIL(err, MLPV_EIO, "cannot rename onto %s: %s", a->final, strerror(errno));
         mlpv_afile_abort(a);
         return s;
     }
@@ -113,7 +115,8 @@ void mlpv_sim_summary_free(mlpv_sim_summary *sum)
 {
     if (!sum) return;
     free(sum->max_w), free(sum->min_w), free(sum->max_W), free(sum->min_W);
-    free(sum->max_dynamic_force), free(sum->static_force), free(sum->w_mid), free(sum->w_static_mid);
+    free(sum->max_dynamic_force), free(sum->static_force), free(sum->w_mid),
+        free(sum->w_static_mid);
     memset(sum, 0, sizeof *sum);
 }
 
@@ -139,7 +142,8 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
         s = MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary");
         goto done;
     }
-    for (int i = 0; i < np; i++) sum->max_w[i] = -INFINITY, sum->min_w[i] = INFINITY;
+    for (int i = 0; i < np; i++)
+        sum->max_w[i] = -INFINITY, sum->min_w[i] = INFINITY;
     for (int j = 0; j < m; j++) {
         sum->max_W[j] = -INFINITY, sum->min_W[j] = INFINITY, sum->max_dynamic_force[j] = 0;
         sum->static_force[j] = p->d[j];
@@ -163,8 +167,10 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
             if (dyn > sum->max_dynamic_force[j]) sum->max_dynamic_force[j] = dyn;
         }
         double wm;
-        if (imid >= 0) wm = w[imid];
-        else mlpv_plant_bridge(p, res->x + (size_t)k * nx, NULL, sum->mid, &wm, NULL, NULL);
+        if (imid >= 0)
+            wm = w[imid];
+        else
+            mlpv_plant_bridge(p, res->x + (size_t)k * nx, NULL, sum->mid, &wm, NULL, NULL);
         double ws = 0;
         if (m > 0 && (s = mlpv_continuum_static(p->cont, m, res->zeta + (size_t)k * m, p->d,
                                                 sum->mid, &ws, err)))
@@ -191,21 +197,31 @@ mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
     char lab[64];
     FILE *f = a.f;
     fputs("t", f);
-    for (int i = 0; i < np; i++) mlpv_report_point_label(lab, sizeof lab, "w", res->points[i]), fprintf(f, ",%s", lab);
-    for (int j = 0; j < m; j++) fprintf(f, ",W%d", j + 1);
-    for (int i = 0; i < np; i++) mlpv_report_point_label(lab, sizeof lab, "v", res->points[i]), fprintf(f, ",%s", lab);
-    for (int i = 0; i < np; i++) mlpv_report_point_label(lab, sizeof lab, "a", res->points[i]), fprintf(f, ",%s", lab);
-    for (int j = 0; j < m; j++) fprintf(f, ",pos%d", j + 1);
+    for (int i = 0; i < np; i++)
+        mlpv_report_point_label(lab, sizeof lab, "w", res->points[i]), fprintf(f, ",%s", lab);
+    for (int j = 0; j < m; j++)
+        fprintf(f, ",W%d", j + 1);
+    for (int i = 0; i < np; i++)
+        mlpv_report_point_label(lab, sizeof lab, "v", res->points[i]), fprintf(f, ",%s", lab);
+    for (int i = 0; i < np; i++)
+        mlpv_report_point_label(lab, sizeof lab, "a", res->points[i]), fprintf(f, ",%s", lab);
+    for (int j = 0; j < m; j++)
+        fprintf(f, ",pos%d", j + 1);
     mlpv_report_point_label(lab, sizeof lab, "w_static", sum->mid);
     fprintf(f, ",%s\n", lab);
     for (int k = 0; k < res->nt; k++) {
         size_t kp = (size_t)k * np, km = (size_t)k * m;
         fprintf(f, "%.10g", res->t[k]);
-        for (int i = 0; i < np; i++) fprintf(f, ",%.10g", res->w[kp + i]);
-        for (int j = 0; j < m; j++) fprintf(f, ",%.10g", res->W[km + j]);
-        for (int i = 0; i < np; i++) fprintf(f, ",%.10g", res->v[kp + i]);
-        for (int i = 0; i < np; i++) fprintf(f, ",%.10g", res->a[kp + i]);
-        for (int j = 0; j < m; j++) fprintf(f, ",%.10g", res->zeta[km + j]);
+        for (int i = 0; i < np; i++)
+            fprintf(f, ",%.10g", res->w[kp + i]);
+        for (int j = 0; j < m; j++)
+            fprintf(f, ",%.10g", res->W[km + j]);
+        for (int i = 0; i < np; i++)
+            fprintf(f, ",%.10g", res->v[kp + i]);
+        for (int i = 0; i < np; i++)
+            fprintf(f, ",%.10g", res->a[kp + i]);
+        for (int j = 0; j < m; j++)
+            fprintf(f, ",%.10g", res->zeta[km + j]);
         fprintf(f, ",%.10g\n", sum->w_static_mid[k]);
     }
     return mlpv_afile_commit(&a, err);
@@ -262,7 +278,8 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
     int np = res->npoints, m = res->ncontacts, ok = root && daf && st;
     const mlpv_sim_stats *ss = &res->stats;
     ok = ok && cJSON_AddStringToObject(root, "name", name ? name : "");
-    ok = ok && add_num(root, "duration", res->t[res->nt - 1]) && cJSON_AddNumberToObject(root, "rows", res->nt);
+    ok = ok && add_num(root, "duration", res->t[res->nt - 1]) &&
+         cJSON_AddNumberToObject(root, "rows", res->nt);
     ok = ok && add_obj(root, "max_w", per_point("w", res->points, sum->max_w, np));
     ok = ok && add_obj(root, "min_w", per_point("w", res->points, sum->min_w, np));
     ok = ok && add_obj(root, "max_W", per_contact(sum->max_W, m));
@@ -271,7 +288,8 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
     ok = ok && add_obj(root, "static_force", per_contact(sum->static_force, m));
     ok = ok && add_num(root, "DAF", sum->DAF);
     ok = ok && add_num(daf, "midspan", sum->mid) && add_num(daf, "max_w", sum->max_w_mid) &&
-         add_num(daf, "t_max_w", sum->t_max_w_mid) && add_num(daf, "max_w_static", sum->max_w_static_mid) &&
+         add_num(daf, "t_max_w", sum->t_max_w_mid) &&
+         add_num(daf, "max_w_static", sum->max_w_static_mid) &&
          add_num(daf, "t_max_w_static", sum->t_max_static);
     if (ok && (ok = cJSON_AddItemToObject(root, "DAF_detail", daf))) daf = NULL;
     ok = ok && cJSON_AddNumberToObject(st, "steps", (double)ss->steps) &&

@@ -21,9 +21,9 @@ mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err);
 
 /* A file being written atomically. */
 typedef struct {
-    FILE *f;             /* write through this */
-    char tmp[1200];      /* DIR/.NAME.tmp.XXXXXX */
-    char final[1200];    /* DIR/NAME */
+    FILE *f;          /* write through this */
+    char tmp[1200];   /* DIR/.NAME.tmp.XXXXXX */
+    char final[1200]; /* DIR/NAME */
 } mlpv_afile;
 
 /* Open DIR/.NAME.tmp.XXXXXX for writing (name: a plain file name, no '/'). */
@@ -40,17 +40,17 @@ mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char
 /* What a simulation amounts to (SPEC simulate.json). Arrays are malloc'd. */
 typedef struct {
     int npoints, ncontacts;
-    double *max_w, *min_w;        /* npoints: extreme deflection at each output point (m) */
-    double *max_W, *min_W;        /* ncontacts: extreme total contact force (N) */
-    double *max_dynamic_force;    /* ncontacts: max |W_j - d_j| (N) */
-    double *static_force;         /* ncontacts: d_j (N) */
-    double mid;                   /* L/2 */
-    double max_w_mid, t_max_w_mid;        /* peak midspan deflection and when */
+    double *max_w, *min_w;         /* npoints: extreme deflection at each output point (m) */
+    double *max_W, *min_W;         /* ncontacts: extreme total contact force (N) */
+    double *max_dynamic_force;     /* ncontacts: max |W_j - d_j| (N) */
+    double *static_force;          /* ncontacts: d_j (N) */
+    double mid;                    /* L/2 */
+    double max_w_mid, t_max_w_mid; /* peak midspan deflection and when */
     double max_w_static_mid, t_max_static; /* peak of the same loads applied statically */
     double DAF;                   /* max_w_mid / max_w_static_mid (NAN if no static load) */
     double *w_mid, *w_static_mid; /* nt: midspan deflection, dynamic and static */
     int nt;
-    double t_end;                 /* time of the last output row (s) */
+    double t_end; /* time of the last output row (s) */
 } mlpv_sim_summary;
 
 /* Summarise res (from mlpv_simulate on p). The static midspan deflection at each output

@@ -1,7 +1,7 @@
 /* mlpv demo [-o DIR]: the seed paper's Section 4 platoon, soft and hard suspension, with
  * a check of the paper's three claims on our numbers (informative: exit 0 either way). */
-#include "cli.h"
 #include "cli_demo.h"
+#include "cli.h"
 
 #include "mlpv/plot.h"
 
@@ -48,7 +48,8 @@ static void vehicle_peaks(demo_case *c)
 {
     const mlpv_plant *p = c->sc->plant;
     c->nveh = p->nveh < 64 ? p->nveh : 64;
-    for (int v = 0; v < c->nveh; v++) c->veh_peak[v] = 0;
+    for (int v = 0; v < c->nveh; v++)
+        c->veh_peak[v] = 0;
     for (int j = 0; j < p->ncontacts; j++) {
         int v = p->contact_veh[j];
         if (v < c->nveh) c->veh_peak[v] = fmax(c->veh_peak[v], c->sum.max_dynamic_force[j]);
@@ -58,7 +59,8 @@ static void vehicle_peaks(demo_case *c)
 static double max_peak(const demo_case *c)
 {
     double m = 0;
-    for (int v = 0; v < c->nveh; v++) m = fmax(m, c->veh_peak[v]);
+    for (int v = 0; v < c->nveh; v++)
+        m = fmax(m, c->veh_peak[v]);
     return m;
 }
 
@@ -68,29 +70,42 @@ static mlpv_status write_compare(const char *dir, const demo_case *cs, int run, 
     const mlpv_plant *p = cs[0].sc->plant;
     int np = cs[0].sc->npoints, m = p->ncontacts, cmid = -1;
     for (int i = 0; i < np; i++)
-        if (fabs(cs[0].sc->points[i] - 0.5 * p->cont->length) <= 1e-12 * p->cont->length) cmid = 2 + i;
+        if (fabs(cs[0].sc->points[i] - 0.5 * p->cont->length) <= 1e-12 * p->cont->length)
+            cmid = 2 + i;
     int cstat = 2 + 3 * np + 2 * m; /* w_static@L/2, the last column */
     int jl = m - 1;
     char pre[1024], text[6000];
     mlpv_plot_preamble(pre, sizeof pre, "compare.png", 1000, 800);
-    int n = snprintf(text, sizeof text,
-        "# Drawn by mlpv demo: soft against hard suspension. Reads soft/simulate.csv and\n"
-        "# hard/simulate.csv; restyle and rerun with: gnuplot compare.gp\n%s"
-        "set multiplot layout 2,1 title \"Seed paper Section 4: soft (1.5 Hz) vs hard (15 Hz) suspension\"\n"
-        "set grid\nset key outside right top\nset lmargin 12\nset rmargin 24\nset xrange [0:%.10g]\n"
-        "set ylabel \"midspan deflection (mm, down +)\"\nset format x \"\"\n"
-        "plot \"soft/simulate.csv\" using 1:(1000*column(%d)) with lines lw 1.5 title \"soft\", \\\n"
-        "     \"hard/simulate.csv\" using 1:(1000*column(%d)) with lines lw 1.5 title \"hard\", \\\n"
-        "     \"soft/simulate.csv\" using 1:(1000*column(%d)) with lines dt 2 lc rgb \"gray40\" title \"static\"\n"
-        "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"dynamic contact force W - mg (kN)\"\n"
-        "plot \"soft/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 title \"soft, vehicle 1\", \\\n"
-        "     \"soft/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 title \"soft, vehicle %d\", \\\n"
-        "     \"hard/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 title \"hard, vehicle 1\", \\\n"
-        "     \"hard/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 title \"hard, vehicle %d\"\n"
-        "unset multiplot\n",
-        pre, cs[0].sum.t_end, cmid > 0 ? cmid : cstat, cmid > 0 ? cmid : cstat, cstat, np, p->d[0], np + jl, p->d[jl],
-        p->nveh, np, p->d[0], np + jl, p->d[jl], p->nveh);
-    if (n < 0 || (size_t)n >= sizeof text) return MLPV_FAIL(err, MLPV_EINVAL, "compare.gp too long");
+    int n =
+        snprintf(text, sizeof text,
+                 "# Drawn by mlpv demo: soft against hard suspension. Reads soft/simulate.csv and\n"
+                 "# hard/simulate.csv; restyle and rerun with: gnuplot compare.gp\n%s"
+                 "set multiplot layout 2,1 title \"Seed paper Section 4: soft (1.5 Hz) vs hard (15 "
+                 "Hz) suspension\"\n"
+                 "set grid\nset key outside right top\nset lmargin 12\nset rmargin 24\nset xrange "
+                 "[0:%.10g]\n"
+                 "set ylabel \"midspan deflection (mm, down +)\"\nset format x \"\"\n"
+                 "plot \"soft/simulate.csv\" using 1:(1000*column(%d)) with lines lw 1.5 title "
+                 "\"soft\", \\\n"
+                 "     \"hard/simulate.csv\" using 1:(1000*column(%d)) with lines lw 1.5 title "
+                 "\"hard\", \\\n"
+                 "     \"soft/simulate.csv\" using 1:(1000*column(%d)) with lines dt 2 lc rgb "
+                 "\"gray40\" title \"static\"\n"
+                 "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"dynamic contact force W "
+                 "- mg (kN)\"\n"
+                 "plot \"soft/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 "
+                 "title \"soft, vehicle 1\", \\\n"
+                 "     \"soft/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 "
+                 "title \"soft, vehicle %d\", \\\n"
+                 "     \"hard/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 "
+                 "title \"hard, vehicle 1\", \\\n"
+                 "     \"hard/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 "
+                 "title \"hard, vehicle %d\"\n"
+                 "unset multiplot\n",
+                 pre, cs[0].sum.t_end, cmid > 0 ? cmid : cstat, cmid > 0 ? cmid : cstat, cstat, np,
+                 p->d[0], np + jl, p->d[jl], p->nveh, np, p->d[0], np + jl, p->d[jl], p->nveh);
+    if (n < 0 || (size_t)n >= sizeof text)
+        return MLPV_FAIL(err, MLPV_EINVAL, "compare.gp too long");
     return mlpv_plot_script(dir, "compare.gp", text, "compare.png", run, err);
 }
 
@@ -196,10 +211,12 @@ int cli_demo(int argc, char **argv)
                    "20 m bridge at 2 Hz)\n");
             print_table(cs);
             check_claims(cs);
-            printf("\nwrote %s/soft/ and %s/hard/ (simulate.csv, simulate.json%s, scenario.json)%s\n",
-                   base, base, plotted ? ", simulate.png, positions.png" : "",
-                   plotted ? " and compare.png" : "");
-            if (!plotted) printf("note: gnuplot not found, plots not drawn (the .gp scripts are written)\n");
+            printf(
+                "\nwrote %s/soft/ and %s/hard/ (simulate.csv, simulate.json%s, scenario.json)%s\n",
+                base, base, plotted ? ", simulate.png, positions.png" : "",
+                plotted ? " and compare.png" : "");
+            if (!plotted)
+                printf("note: gnuplot not found, plots not drawn (the .gp scripts are written)\n");
         }
     }
     for (int k = 0; k < NCASE; k++) {

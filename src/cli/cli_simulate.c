@@ -60,7 +60,8 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
         goto done;
     }
     have_sum = 1;
-    if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_report_simulate_csv(dir, p, &res, &sum, &err)) ||
+    if ((s = mlpv_report_mkdir(dir, &err)) ||
+        (s = mlpv_report_simulate_csv(dir, p, &res, &sum, &err)) ||
         (s = mlpv_report_simulate_json(dir, sc->name, p, &res, &sum, &err))) {
         cli_report_error(NULL, &err);
         goto done;
@@ -74,8 +75,9 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
         printf("%s: simulated %.4g s (%d rows, %ld steps, %.2f s cpu", sc->name, res.t[res.nt - 1],
                res.nt, res.stats.steps, res.stats.cpu_seconds);
         if (res.stats.liftoffs || res.stats.touchdowns)
-            printf(", %ld lift-off%s, %ld touchdown%s", res.stats.liftoffs, yes_no((int)res.stats.liftoffs),
-                   res.stats.touchdowns, yes_no((int)res.stats.touchdowns));
+            printf(", %ld lift-off%s, %ld touchdown%s", res.stats.liftoffs,
+                   yes_no((int)res.stats.liftoffs), res.stats.touchdowns,
+                   yes_no((int)res.stats.touchdowns));
         printf(")\n");
         printf("  peak midspan deflection %.4g mm at t = %.4g s, static %.4g mm, DAF %.4f\n",
                1e3 * sum.max_w_mid, sum.t_max_w_mid, 1e3 * sum.max_w_static_mid, sum.DAF);
@@ -89,13 +91,16 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
                plotted ? ", simulate.png, positions.png (and their .gp scripts)" : "");
         if (!plotted)
             printf("  note: gnuplot not found, plots not drawn; run gnuplot on %s/simulate.gp and "
-                   "positions.gp once it is installed\n", dir);
+                   "positions.gp once it is installed\n",
+                   dir);
     }
     rc = CLI_OK;
 done:
     mlpv_sim_result_free(&res);
-    if (rc == CLI_OK && sum_out) *sum_out = sum;
-    else if (have_sum) mlpv_sim_summary_free(&sum);
+    if (rc == CLI_OK && sum_out)
+        *sum_out = sum;
+    else if (have_sum)
+        mlpv_sim_summary_free(&sum);
     return rc;
 }
 
@@ -123,8 +128,10 @@ int cli_simulate(int argc, char **argv)
         return cli_load_status(s);
     }
     char dir[1024];
-    if (a.outdir) snprintf(dir, sizeof dir, "%s", a.outdir);
-    else cli_default_outdir(dir, sizeof dir, sc->name);
+    if (a.outdir)
+        snprintf(dir, sizeof dir, "%s", a.outdir);
+    else
+        cli_default_outdir(dir, sizeof dir, sc->name);
     rc = cli_run_simulate(sc, dir, a.quiet, "simulating", NULL);
     mlpv_scenario_free(sc);
     return rc;

@@ -27,7 +27,8 @@ void cli_report_error(const char *file, const mlpv_error *e)
     mlpv_error_format(e, buf, sizeof buf);
     if (file && file[0] && !(e && !e->path[0] && strstr(e->message, file)))
         cli_error("%s: %s", file, buf); /* unless the message names the file already */
-    else cli_error("%s", buf);
+    else
+        cli_error("%s", buf);
 }
 
 int cli_load_status(mlpv_status s)
@@ -52,7 +53,8 @@ void cli_default_outdir(char *buf, size_t size, const char *name)
         safe[n++] = ok ? *c : '_';
     }
     safe[n] = '\0';
-    if (n == 0 || !strcmp(safe, ".") || !strcmp(safe, "..")) snprintf(safe, sizeof safe, "scenario");
+    if (n == 0 || !strcmp(safe, ".") || !strcmp(safe, ".."))
+        snprintf(safe, sizeof safe, "scenario");
     snprintf(buf, size, "out/%s", safe);
 }
 
@@ -64,7 +66,8 @@ static int flag_is(const char *arg, const char *name, int has_value, const char 
     if (strncmp(arg, name, n) != 0) return 0;
     if (arg[n] == '\0') return 1;
     if (has_value && arg[n] == '=' && name[1] == '-') return *inline_value = arg + n + 1, 1;
-    if (has_value && name[1] != '-' && name[2] == '\0') return *inline_value = arg + n, 1; /* -oDIR */
+    if (has_value && name[1] != '-' && name[2] == '\0')
+        return *inline_value = arg + n, 1; /* -oDIR */
     return 0;
 }
 

@@ -1,3 +1,4 @@
+// clang-format off
 /* The demo's scenarios: the text of examples/paper_soft.json and examples/paper_hard.json,
  * embedded so an installed mlpv runs the demo without the source tree. tests/cli_demo.sh
  * checks that `mlpv demo --print-scenario soft|hard` equals the example files byte for
@@ -87,3 +88,4 @@ const char cli_demo_hard[] =
     "    \"points\": [5.0, 10.0, 15.0] // m: \"the bridge displacement at various locations\"\n"
     "  }\n"
     "}\n";
+// clang-format on

@@ -18,7 +18,8 @@ static void usage(FILE *f)
           "  demo [-o DIR]                 the seed paper's platoon example end to end (soft and\n"
           "                                hard suspension), checking the paper's three claims\n"
           "  simulate SCENARIO [-o DIR]    time simulation: simulate.csv, simulate.json, plots\n"
-          "  analyze  SCENARIO [-o DIR]    (coming) frozen-parameter and Lyapunov analysis over a grid\n"
+          "  analyze  SCENARIO [-o DIR]    (coming) frozen-parameter and Lyapunov analysis over a "
+          "grid\n"
           "  tune     SCENARIO [-o DIR]    (coming) controller synthesis, verified by simulation\n"
           "  export   SCENARIO --lpv FILE  (coming) the gridded LPV plant (.json or .mat)\n"
           "\n"
@@ -61,7 +62,9 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "demo")) return cli_demo(argc - 1, argv + 1);
     if (!strcmp(cmd, "analyze") || !strcmp(cmd, "tune") || !strcmp(cmd, "export"))
         return cli_placeholder(cmd, argc - 1, argv + 1);
-    if (cmd[0] == '-') cli_error("unknown flag '%s' (see mlpv --help)", cmd);
-    else cli_error("unknown command '%s' (see mlpv --help)", cmd);
+    if (cmd[0] == '-')
+        cli_error("unknown flag '%s' (see mlpv --help)", cmd);
+    else
+        cli_error("unknown command '%s' (see mlpv --help)", cmd);
     return CLI_USAGE;
 }
