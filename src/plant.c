@@ -1,18 +1,12 @@
 /* The LPV plant: interconnection of Eqs. (9)-(20) in the SPEC realization. */
 #include "mlpv/plant.h"
 
+#include "plant_impl.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-struct mlpv_plant_work {
-    double *zeta, *zetadot; /* m */
-    double *bw, *cw, *cv, *cx; /* m x ns, contact j at [j * ns] */
-    double *g;  /* m x ns: du'_j/ds = cv_j + zetadot_j cx_j */
-    double *dy; /* m x ns: dy_j/ds */
-    double *u, *y; /* m */
-    double *xdot;  /* nx scratch */
-};
 
 void mlpv_plant_free(mlpv_plant *p)
 {
@@ -142,6 +136,34 @@ static void eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
     }
 }
 
+/* dy_k/ds = sum_l D_kl g_l over the contacts l of the same vehicle. */
+static void eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
+{
+    int ns = p->ns, j0 = 0;
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        int nc = veh->nc;
+        for (int k = 0; k < nc; k++) {
+            double *dy = w->dy + (size_t)(j0 + k) * ns;
+            memset(dy, 0, (size_t)ns * sizeof(double));
+            for (int l = 0; l < nc; l++) {
+                double Dkl = veh->D[k + l * nc];
+                const double *g = w->g + (size_t)(j0 + l) * ns;
+                if (Dkl != 0)
+                    for (int i = 0; i < ns; i++) dy[i] += Dkl * g[i];
+            }
+        }
+        j0 += nc;
+    }
+}
+
+void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t)
+{
+    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
+    eval_contacts(p, w);
+    eval_dy(p, w);
+}
+
 static int touching(const int *in_contact, int j)
 {
     return !in_contact || in_contact[j];
@@ -199,7 +221,7 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
     }
 }
 
-/* Jacobian at the contact geometry in w (positions, speeds, shapes already evaluated). */
+/* Jacobian at the contact geometry in w (positions, speeds, shapes, dy evaluated). */
 static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in_contact,
                           double *J, int ld)
 {
@@ -220,14 +242,6 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
         for (int i = 0; i < nv; i++)
             for (int k = 0; k < nv; k++) JJ(off + i, off + k) = veh->A[i + k * nv];
         for (int k = 0; k < nc; k++) {
-            double *dy = w->dy + (size_t)(j0 + k) * ns; /* dy_k/ds = sum_l D_kl g_l */
-            memset(dy, 0, (size_t)ns * sizeof(double));
-            for (int l = 0; l < nc; l++) {
-                double Dkl = veh->D[k + l * nc];
-                const double *g = w->g + (size_t)(j0 + l) * ns;
-                if (Dkl != 0)
-                    for (int i = 0; i < ns; i++) dy[i] += Dkl * g[i];
-            }
             const double *g = w->g + (size_t)(j0 + k) * ns;
             for (int i = 0; i < nv; i++) { /* vehicle driven by u'_k */
                 double b = veh->B[i + k * nv];
@@ -266,8 +280,7 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
 void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
                          double *J, int ld)
 {
-    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
-    eval_contacts(p, w);
+    mlpv_plant_geometry(p, w, t);
     fill_jacobian(p, w, in_contact, J, ld);
 }
 
@@ -288,6 +301,7 @@ mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const dou
     memcpy(w->zeta, zeta, (size_t)m * sizeof(double));
     memcpy(w->zetadot, zetadot, (size_t)m * sizeof(double));
     eval_contacts(p, w);
+    eval_dy(p, w);
     fill_jacobian(p, w, NULL, A->data, A->ld);
     if (Bd) /* d_j enters the continuum only: the vehicles do not feel it */
         for (int j = 0; j < m; j++)

@@ -8,9 +8,9 @@
 #include <nvector/nvector_serial.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 #include <time.h>
+
+#include "sim_linsol.h"
 
 void mlpv_sim_options_default(mlpv_sim_options *o)
 {
@@ -67,15 +67,6 @@ static int rhs_fn(realtype t, N_Vector y, N_Vector ydot, void *ud)
     sim_ctx *c = ud;
     mlpv_plant_rhs(c->p, c->w, t, N_VGetArrayPointer(y), c->in_contact, N_VGetArrayPointer(ydot),
                    NULL);
-    return 0;
-}
-
-static int jac_fn(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
-                  N_Vector t2, N_Vector t3)
-{
-    sim_ctx *c = ud;
-    mlpv_plant_jacobian(c->p, c->w, t, c->in_contact, SUNDenseMatrix_Data(J),
-                        (int)SUNDenseMatrix_LData(J) / (int)SUNDenseMatrix_Columns(J));
     return 0;
 }
 
@@ -190,6 +181,32 @@ static void set_atol(const mlpv_plant *p, double rtol, double atol_user, double 
     for (int i = ns; i < p->nx; i++) atol[i] = rtol * Sv;
 }
 
+/* The method, from the spread of the continuum's frequencies, measured on the paper's
+ * platoon. Lightly damped modes (5 %: eigenvalues 3 degrees off the imaginary axis) lie
+ * outside the stability wedges of BDF orders 3-5 and the stability regions of high-order
+ * Adams, so those orders are held to steps of ~1/|lambda_max|. With a narrow spread
+ * (|lambda_max| <= 200 |lambda_min|: 10 modes of a beam) that costs little and Adams
+ * capped at order 5 is fastest (4.3e3 steps at rtol 1e-6, 8.4e3 at 1e-10; BDF 5: 6.3e3;
+ * Adams to order 12 collapses at tight tolerances: 8.8e5 steps at 1e-10). With a wide
+ * spread the A-stable BDF 2 wins (100 modes: 7e3 steps against 2.8e4 for BDF 5) but its
+ * error falls only as rtol^1/2, so its default rtol is 1e-7 (peaks within 1e-5 of a
+ * 1e-10 run, against 3e-5 at 1e-6). */
+static int choose_method(const mlpv_plant *p, int *maxord, double *rtol)
+{
+    const mlpv_continuum *c = p->cont;
+    double lo = INFINITY, hi = 0;
+    for (int n = 0; n < c->nmodes; n++) {
+        double r = sqrt(fabs(c->a11[n] * c->a22[n] - c->a12[n] * c->a21[n])); /* |lambda_n| */
+        lo = fmin(lo, r), hi = fmax(hi, r);
+    }
+    if (hi <= 200 * lo) {
+        *maxord = 5, *rtol = 1e-6;
+        return CV_ADAMS;
+    }
+    *maxord = 2, *rtol = 1e-7;
+    return CV_BDF;
+}
+
 /* CVODE's counters restart with each re-initialisation: add them up. */
 static void add_stats(void *cv, mlpv_sim_stats *st)
 {
@@ -231,9 +248,15 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
         return MLPV_FAIL(err, MLPV_EINVAL, "output points are missing");
     for (int i = 0; i < o->npoints; i++)
         if (!isfinite(o->points[i])) return MLPV_FAIL(err, MLPV_EINVAL, "output point %d is not finite", i + 1);
+    if (o->method < MLPV_SIM_AUTO || o->method > MLPV_SIM_BDF || o->max_order < 0 ||
+        o->max_order > (o->method == MLPV_SIM_ADAMS ? 12 : 5))
+        return MLPV_FAIL(err, MLPV_EINVAL, "unknown method %d or max_order %d", (int)o->method,
+                         o->max_order);
     if (!(o->rtol >= 0 && o->rtol < 1) || !(o->atol >= 0) || !isfinite(o->atol))
         return MLPV_FAIL(err, MLPV_EINVAL, "tolerances must be rtol in [0, 1) and atol >= 0");
-    double rtol = o->rtol > 0 ? o->rtol : 1e-6;
+    double rtol;
+    int maxord, lmm = choose_method(p, &maxord, &rtol);
+    if (o->rtol > 0) rtol = o->rtol;
 
     struct timespec c0, c1;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
@@ -243,8 +266,8 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
     sim_ctx c = {.p = p, .err = err};
     void *cv = NULL;
     SUNContext sun = NULL;
-    N_Vector y = NULL, av = NULL;
-    SUNMatrix J = NULL;
+    N_Vector y = NULL, av = NULL, yk = NULL;
+    mlpv_woodbury *wb = NULL;
     SUNLinearSolver LS = NULL;
     double *stops = NULL, *xdot = NULL;
     int nstops = 0;
@@ -290,19 +313,25 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
     }
     y = N_VNew_Serial(nx, sun);
     av = N_VNew_Serial(nx, sun);
-    cv = CVodeCreate(CV_BDF, sun);
-    if (!y || !av || !cv) {
+    yk = N_VNew_Serial(nx, sun);
+    if (o->method != MLPV_SIM_AUTO) {
+        lmm = o->method == MLPV_SIM_ADAMS ? CV_ADAMS : CV_BDF;
+        maxord = lmm == CV_ADAMS ? 12 : 5;
+    }
+    if (o->max_order > 0) maxord = o->max_order;
+    cv = CVodeCreate(lmm, sun);
+    if (!y || !av || !yk || !cv) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "CVODE memory");
         goto done;
     }
     N_VConst(0.0, y);
     set_atol(p, rtol, o->atol, N_VGetArrayPointer(av));
-    J = SUNDenseMatrix(nx, nx, sun);
-    LS = J ? SUNLinSol_Dense(y, J, sun) : NULL;
+    if ((s = mlpv_woodbury_create(p, &wb, err))) goto done;
+    LS = mlpv_woodbury_sunlinsol(wb, cv, c.in_contact, sun);
     if (!LS || CVodeSetErrHandlerFn(cv, err_fn, &c) || CVodeInit(cv, rhs_fn, 0.0, y) ||
         CVodeSVtolerances(cv, rtol, av) || CVodeSetUserData(cv, &c) ||
-        CVodeSetLinearSolver(cv, LS, J) || CVodeSetJacFn(cv, jac_fn) ||
-        CVodeSetMaxNumSteps(cv, 10000000) ||
+        mlpv_woodbury_attach(cv, LS) ||
+        CVodeSetMaxNumSteps(cv, 10000000) || CVodeSetMaxOrd(cv, maxord) ||
         (o->max_step > 0 && CVodeSetMaxStep(cv, o->max_step)) ||
         (c.nroot && (CVodeRootInit(cv, c.nroot, root_fn) || CVodeSetNoInactiveRootWarn(cv)))) {
         s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE set-up failed%s%s", c.cvmsg[0] ? ": " : "", c.cvmsg);
@@ -319,22 +348,31 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
         s = MLPV_FAIL(err, MLPV_ENOMEM, "root flags");
         goto done;
     }
+    /* One step at a time; outputs inside each step come from CVODE's interpolant. */
     while (k < nt) {
-        double tk = (k == nt - 1 && fabs(k * dt - T) < 1e-9 * T) ? T : k * dt;
         while (ev < nstops && stops[ev] <= t + 1e-12 * (1 + t)) ev++;
-        double tstop = ev < nstops ? stops[ev] : T + dt;
+        double tstop = ev < nstops ? stops[ev] : T;
         CVodeSetStopTime(cv, tstop);
-        double tout = tk < tstop ? tk : tstop, tret = t;
-        int flag = CVode(cv, tout, y, &tret, CV_NORMAL);
+        double tret = t;
+        int flag = CVode(cv, tstop, y, &tret, CV_ONE_STEP);
         if (flag < 0) {
             s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE failed at t = %.6g s (flag %d)%s%s", tret, flag,
                           c.cvmsg[0] ? ": " : "", c.cvmsg);
-            free(found);
-            goto done;
+            break;
         }
+        for (; k < nt; k++) {
+            double tk = k == nt - 1 && fabs(k * dt - T) < 1e-9 * T ? T : k * dt;
+            if (tk > tret + 1e-12 * (1 + tret)) break;
+            if (CVodeGetDky(cv, fmin(tk, tret), 0, yk) != 0) {
+                s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE interpolation failed at t = %.6g s", tk);
+                break;
+            }
+            if ((s = record(p, &c, res, k, tk, N_VGetArrayPointer(yk), xdot))) break;
+        }
+        if (s) break;
         t = tret;
-        int reinit = 0;
-        if (flag == CV_ROOT_RETURN) {
+        int reinit = t >= tstop - 1e-12 * (1 + tstop);
+        if (flag == CV_ROOT_RETURN) { /* lift-off or touchdown: switch the contact */
             CVodeGetRootInfo(cv, found);
             for (int r = 0; r < c.nroot; r++) {
                 if (!found[r]) continue;
@@ -347,32 +385,16 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
             res->stats.events++;
             reinit = 1;
         }
-        if (fabs(t - tk) <= 1e-12 * (1 + tk) && flag != CV_ROOT_RETURN) {
-            if ((s = record(p, &c, res, k, tk, N_VGetArrayPointer(y), xdot))) {
-                free(found);
-                goto done;
-            }
-            k++;
+        if (!reinit || k >= nt) continue;
+        add_stats(cv, &res->stats); /* restart: the right-hand side jumps here */
+        if (CVodeReInit(cv, t, y) != 0) {
+            s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE restart failed at t = %.6g s", t);
+            break;
         }
-        if (t >= tstop - 1e-12 * (1 + tstop)) reinit = 1, ev++;
-        if (reinit) { /* restart: the right-hand side jumps here */
-            add_stats(cv, &res->stats);
-            if (CVodeReInit(cv, t, y) != 0) {
-                s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE restart failed at t = %.6g s", t);
-                free(found);
-                goto done;
-            }
-            if (c.nroot) CVodeSetRootDirection(cv, c.rootdir);
-            if (fabs(t - tk) <= 1e-12 * (1 + tk) && flag == CV_ROOT_RETURN) {
-                if ((s = record(p, &c, res, k, tk, N_VGetArrayPointer(y), xdot))) {
-                    free(found);
-                    goto done;
-                }
-                k++;
-            }
-        }
+        if (c.nroot) CVodeSetRootDirection(cv, c.rootdir);
     }
     free(found);
+    if (s) goto done;
     add_stats(cv, &res->stats);
     for (size_t i = 0; i < (size_t)nt * (size_t)(np ? np : 0); i++)
         if (!isfinite(res->w[i])) {
@@ -384,9 +406,10 @@ done:
     res->stats.cpu_seconds = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
     if (cv) CVodeFree(&cv);
     if (LS) SUNLinSolFree(LS);
-    if (J) SUNMatDestroy(J);
+    mlpv_woodbury_free(wb);
     if (y) N_VDestroy(y);
     if (av) N_VDestroy(av);
+    if (yk) N_VDestroy(yk);
     if (sun) SUNContext_Free(&sun);
     mlpv_plant_work_free(c.w);
     free(c.in_contact), free(c.root_contact), free(c.rootdir), free(c.zetadot), free(stops);

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "mlpv/sim.h"
+#include "sim_linsol.h"
 
 /* Bridge with 6 modes, a quarter car, a sprung mass and a force; optional road bump. */
 static mlpv_plant *make_mixed(double speed, int with_road)
@@ -186,6 +187,49 @@ static void test_parked_vehicle_static(void **state)
     parked_run(0, 1e-4);
 }
 
+/* The structured (Woodbury) Newton solve equals a dense LU solve of I - gamma J, in
+ * contact and with a contact in flight, for gamma from 1e-5 to 1e-1 s: to 1e-10 relative
+ * (the condition number of I - gamma J stays below ~1e4 here, so a backward-stable dense
+ * solve is good to ~1e-12). */
+static void test_woodbury_solve(void **state)
+{
+    mlpv_plant *p = make_mixed(12, 1);
+    mlpv_plant_work *w = NULL;
+    mlpv_woodbury *wb = NULL;
+    mlpv_error e;
+    assert_int_equal(mlpv_plant_work_create(p, &w, &e), 0);
+    assert_int_equal(mlpv_woodbury_create(p, &wb, &e), 0);
+    int n = p->nx;
+    mlpv_mat M, X;
+    assert_int_equal(mlpv_mat_alloc(&M, n, n, &e), 0);
+    assert_int_equal(mlpv_mat_alloc(&X, n, 1, &e), 0);
+    double *b = calloc((size_t)n, sizeof *b), *x = calloc((size_t)n, sizeof *x);
+    int flags[2][3] = {{1, 1, 1}, {1, 0, 1}};
+    const double gammas[] = {1e-5, 1e-3, 1e-1};
+    double worst = 0;
+    for (int f = 0; f < 2; f++)
+        for (int gi = 0; gi < 3; gi++) {
+            double t = 0.4, g = gammas[gi];
+            mlpv_plant_jacobian(p, w, t, flags[f], M.data, M.ld);
+            for (int j = 0; j < n; j++)
+                for (int i = 0; i < n; i++) MLPV_AT(&M, i, j) = (i == j) - g * MLPV_AT(&M, i, j);
+            for (int i = 0; i < n; i++) b[i] = X.data[i] = cos(0.3 * i) + 0.1 * i;
+            assert_int_equal(mlpv_mat_solve(&M, &X, &e), 0);
+            assert_int_equal(mlpv_woodbury_setup(wb, t, g, flags[f]), 0);
+            mlpv_woodbury_solve(wb, b, x);
+            double num = 0, den = 0;
+            for (int i = 0; i < n; i++) num = fmax(num, fabs(x[i] - X.data[i])), den = fmax(den, fabs(X.data[i]));
+            worst = fmax(worst, num / den);
+        }
+    print_message("Woodbury against dense LU: worst relative difference %.2e\n", worst);
+    assert_true(worst < 1e-10);
+    free(b), free(x);
+    mlpv_mat_free(&M), mlpv_mat_free(&X);
+    mlpv_woodbury_free(wb);
+    mlpv_plant_work_free(w);
+    mlpv_plant_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -193,6 +237,7 @@ int main(void)
         cmocka_unit_test(test_frozen_off_span),
         cmocka_unit_test(test_frozen_equals_jacobian),
         cmocka_unit_test(test_parked_vehicle_static),
+        cmocka_unit_test(test_woodbury_solve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

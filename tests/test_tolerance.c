@@ -12,12 +12,12 @@
 
 /* The paper's hard platoon (5 x 30 t at 15 Hz, 10 % damping, 30 m/s, 15 m apart) on the
  * 20 m, 2 Hz, 5 % damped span with 10 modes. */
-static mlpv_plant *make_platoon(void)
+static mlpv_plant *make_platoon(int modes)
 {
     mlpv_error e;
     mlpv_continuum *c = NULL;
     double z = 0.05;
-    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 0, 2, &z, 1, 10, &c, &e), 0);
+    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 0, 2, &z, 1, modes, &c, &e), 0);
     mlpv_vehicle *v = calloc(5, sizeof *v);
     assert_non_null(v);
     for (int i = 0; i < 5; i++) {
@@ -29,7 +29,8 @@ static mlpv_plant *make_platoon(void)
     return p;
 }
 
-static void peaks(const mlpv_plant *p, double rtol, double *wmax, double *fmax_, long *steps)
+static void peaks(const mlpv_plant *p, double rtol, mlpv_sim_method method, double *wmax,
+                  double *fmax_, long *steps)
 {
     mlpv_sim_options o;
     mlpv_sim_options_default(&o);
@@ -37,6 +38,7 @@ static void peaks(const mlpv_plant *p, double rtol, double *wmax, double *fmax_,
     o.points = &mid;
     o.npoints = 1;
     o.rtol = rtol;
+    o.method = method;
     mlpv_sim_result r;
     mlpv_error e;
     assert_int_equal(mlpv_simulate(p, &o, &r, &e), 0);
@@ -54,14 +56,14 @@ static void peaks(const mlpv_plant *p, double rtol, double *wmax, double *fmax_,
  * the peak deflection and the peak dynamic force to 1e-4 relative (4 digits, SPEC). */
 static void test_tolerance_convergence(void **state)
 {
-    mlpv_plant *p = make_platoon();
+    mlpv_plant *p = make_platoon(10);
     double wref, fref, w, f;
     long steps;
-    peaks(p, 1e-10, &wref, &fref, &steps);
+    peaks(p, 1e-10, MLPV_SIM_AUTO, &wref, &fref, &steps);
     const double rtols[] = {1e-4, 1e-6, 1e-8};
     double prev = INFINITY;
     for (int i = 0; i < 3; i++) {
-        peaks(p, rtols[i], &w, &f, &steps);
+        peaks(p, rtols[i], MLPV_SIM_AUTO, &w, &f, &steps);
         double ew = fabs(w / wref - 1), ef = fabs(f / fref - 1), emax = fmax(ew, ef);
         print_message("rtol %.0e: peak w err %.2e, peak dyn. force err %.2e, %ld steps\n", rtols[i],
                       ew, ef, steps);
@@ -69,13 +71,29 @@ static void test_tolerance_convergence(void **state)
         prev = emax;
         if (rtols[i] == 1e-6) assert_true(emax < 1e-4);
     }
-    peaks(p, 0, &w, &f, &steps); /* the defaults */
+    peaks(p, 0, MLPV_SIM_AUTO, &w, &f, &steps); /* the defaults */
+    assert_true(fabs(w / wref - 1) < 1e-4 && fabs(f / fref - 1) < 1e-4);
+    mlpv_plant_free(p);
+}
+
+/* With 30 modes the default method is BDF of order 2 (see sim.c): its defaults must still
+ * give 4 digits against an independent integration, BDF to order 5 at rtol 1e-10. */
+static void test_tolerance_many_modes(void **state)
+{
+    mlpv_plant *p = make_platoon(30);
+    double wref, fref, w, f;
+    long sref, steps;
+    peaks(p, 1e-10, MLPV_SIM_BDF, &wref, &fref, &sref);
+    peaks(p, 0, MLPV_SIM_AUTO, &w, &f, &steps);
+    print_message("30 modes: defaults %ld steps, peak w err %.2e, peak dyn. force err %.2e "
+                  "(reference %ld steps)\n", steps, fabs(w / wref - 1), fabs(f / fref - 1), sref);
     assert_true(fabs(w / wref - 1) < 1e-4 && fabs(f / fref - 1) < 1e-4);
     mlpv_plant_free(p);
 }
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_tolerance_convergence)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_tolerance_convergence),
+                                       cmocka_unit_test(test_tolerance_many_modes)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -8,6 +8,8 @@
 extern "C" {
 #endif
 
+typedef enum { MLPV_SIM_AUTO = 0, MLPV_SIM_ADAMS = 1, MLPV_SIM_BDF = 2 } mlpv_sim_method;
+
 typedef struct {
     double duration;    /* s; <= 0: until the last vehicle has left the span, plus 1 s */
     double output_step; /* s; default 0.001 */
@@ -15,6 +17,8 @@ typedef struct {
     const double *points;
     double rtol, atol;  /* <= 0: defaults (peaks right to 4 digits) */
     double max_step;    /* s; <= 0: no limit */
+    mlpv_sim_method method; /* AUTO: chosen from the modes' frequency spread (sim.c) */
+    int max_order;      /* 0: the method's default for AUTO, else 1..5 (BDF), 1..12 (Adams) */
 } mlpv_sim_options;
 
 void mlpv_sim_options_default(mlpv_sim_options *o);

@@ -1,0 +1,31 @@
+/* Private: a linear solver for Newton's systems (I - gamma J) x = b that uses the plant's
+ * structure: J = blockdiag(continuum 2x2 mode blocks, vehicle block) + U V^T with rank at
+ * most 2 m (m contacts), solved by the Woodbury identity. Setup O(N m^2 + nv^3), solve
+ * O(N m + nv^2) instead of O(n^3) and O(n^2) for a dense LU. */
+#ifndef MLPV_SIM_LINSOL_H
+#define MLPV_SIM_LINSOL_H
+
+#include <sundials/sundials_linearsolver.h>
+
+#include "plant_impl.h"
+
+typedef struct mlpv_woodbury mlpv_woodbury;
+
+mlpv_status mlpv_woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv_error *err);
+void mlpv_woodbury_free(mlpv_woodbury *wb);
+/* Factor I - gamma J(t) with the contact flags (NULL: all touching). Returns 0, or 1 if a
+ * factor is singular (CVODE then retries with a smaller step). */
+int mlpv_woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in_contact);
+/* x = (I - gamma J)^-1 b; x and b may be the same array. */
+void mlpv_woodbury_solve(mlpv_woodbury *wb, const double *b, double *x);
+
+/* A SUNDIALS matrix-embedded linear solver around it for CVODE; `cvode_mem` gives the
+ * current time and gamma at each setup, `in_contact` the contact flags. */
+SUNLinearSolver mlpv_woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
+                                        SUNContext sun);
+
+/* Give CVODE the solver (CVodeSetLinearSolver plus the hook that makes CVODE call its
+ * setup). Returns 0 or -1. */
+int mlpv_woodbury_attach(void *cvode_mem, SUNLinearSolver S);
+
+#endif
