@@ -368,6 +368,8 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
                 break;
             }
             if ((s = record(p, &c, res, k, tk, N_VGetArrayPointer(yk), xdot))) break;
+            if (o->progress && (k * 100) / nt != ((k - 1) * 100) / nt)
+                o->progress(o->progress_ctx, (double)k / nt);
         }
         if (s) break;
         t = tret;

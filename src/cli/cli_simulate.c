@@ -35,6 +35,11 @@ static const char *yes_no(int n)
     return n == 1 ? "" : "s";
 }
 
+static void progress_cb(void *ctx, double fraction)
+{
+    cli_progress_set(ctx, fraction, NULL);
+}
+
 int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const char *label,
                      mlpv_sim_summary *sum_out)
 {
@@ -48,7 +53,10 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
     const mlpv_plant *p = sc->plant;
 
     cli_progress *prog = cli_progress_start(label ? label : "simulating", quiet);
-    mlpv_status s = mlpv_simulate(p, &sc->sim, &res, &err);
+    mlpv_sim_options opt = sc->sim;
+    opt.progress = progress_cb;
+    opt.progress_ctx = prog;
+    mlpv_status s = mlpv_simulate(p, &opt, &res, &err);
     cli_progress_done(prog);
     if (s) {
         cli_error("%s: simulation failed: %s", sc->name,
