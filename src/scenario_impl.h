@@ -93,6 +93,10 @@ mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *p
                                 const char **out);
 
 /* scenario_road.c: the road section (absent: smooth, patch 0.24) for these vehicles. */
+/* The bridge section (scenario_bridge.c) and one vehicle (scenario_vehicle.c). */
+mlpv_status mlpv_scn_build_bridge(mlpv_scn_ctx *c, const cJSON *root, mlpv_continuum **out);
+mlpv_status mlpv_scn_build_vehicle(mlpv_scn_ctx *c, const cJSON *v, const char *P,
+                                   mlpv_vehicle *out);
 mlpv_status mlpv_scn_build_road(mlpv_scn_ctx *c, const cJSON *root, const mlpv_vehicle *veh,
                                 int nveh, double L, mlpv_road **out);
 /* scenario_model.c: continuum, vehicles, platoon, road, contact -> plant. */
