@@ -22,6 +22,45 @@ void mlpv_plant_free(mlpv_plant *p)
     free(p);
 }
 
+/* Largest velocity feed-through |cw(x).bw(x')| over 41 x 41 span positions, times the
+ * largest contact damping |D_jj|: the gain of the loop u' -> y -> W -> u' that integral
+ * causality needs to be absent. */
+static mlpv_status check_loop(mlpv_plant *p, mlpv_error *err)
+{
+    enum { K = 41 };
+    int ns = p->ns;
+    double Dmax = 0, ft = 0;
+    for (int v = 0; v < p->nveh; v++)
+        for (int k = 0; k < p->veh[v].nc; k++)
+            Dmax = fmax(Dmax, fabs(p->veh[v].D[k + k * p->veh[v].nc]));
+    double *cw = malloc((size_t)K * ns * sizeof *cw), *bw = malloc((size_t)K * ns * sizeof *bw);
+    if (!cw || !bw) {
+        free(cw), free(bw);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "algebraic-loop check");
+    }
+    for (int i = 0; i < K; i++) {
+        double x = p->cont->length * i / (K - 1);
+        p->cont->eval(p->cont, x, bw + (size_t)i * ns, cw + (size_t)i * ns, NULL, NULL);
+    }
+    for (int i = 0; i < K; i++)
+        for (int j = 0; j < K; j++) {
+            double s = 0;
+            for (int q = 0; q < ns; q++) s += cw[(size_t)i * ns + q] * bw[(size_t)j * ns + q];
+            ft = fmax(ft, fabs(s));
+        }
+    free(cw), free(bw);
+    p->loop_gain = Dmax * ft;
+    if (!(p->loop_gain <= 1e-2))
+        return MLPV_FAIL(err, MLPV_EINVAL,
+                         "algebraic loop: the %s continuum's velocity has a feed-through of %.3g "
+                         "m/s per N from the contact forces (Phi^T Omega^-1 conj(Psi) != 0, seed "
+                         "paper Sec. 3), and velocity-driven vehicles with contact damping %.3g N s/m "
+                         "close a loop of gain %.3g > 1e-2; keep more modes so the feed-through "
+                         "cancels, or use contacts without damping",
+                         p->cont->model, ft, Dmax, p->loop_gain);
+    return MLPV_OK;
+}
+
 mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh, mlpv_road *road,
                               double gravity, mlpv_contact_law contact, mlpv_plant **out,
                               mlpv_error *err)
@@ -71,6 +110,12 @@ mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh,
             p->contact_local[j] = k;
             p->d[j] = veh[v].static_share[k] * veh[v].mass * gravity;
         }
+    }
+    mlpv_status s = check_loop(p, err);
+    if (s) {
+        p->cont = NULL, p->veh = NULL, p->road = NULL, p->nveh = 0; /* the caller keeps them */
+        mlpv_plant_free(p);
+        return s;
     }
     *out = p;
     return MLPV_OK;

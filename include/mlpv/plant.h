@@ -35,6 +35,12 @@ typedef struct {
     int *veh_offset; /* first state of vehicle v in x (nveh) */
     int *contact_veh, *contact_local; /* vehicle and local index of contact j (m) */
     double *d;       /* static force of contact j, N (m) */
+    /* Algebraic-loop check (seed paper Sec. 3): the continuum's velocity feed-through
+     * w_t(x) <- cw(x).bw(x') W (zero for real modes, small for truncated complex modes)
+     * times the vehicles' largest |D| (contact damping): the relative error of the contact
+     * damper forces if it is neglected. The plant neglects it up to 1e-2 and refuses to
+     * build above (MLPV_EINVAL, with an explanation). */
+    double loop_gain;
 } mlpv_plant;
 
 /* Build a plant from its parts; on success the plant owns cont, the vehicles array
