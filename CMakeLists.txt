@@ -36,6 +36,11 @@ find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS cvode nvecserial sunlinsoldense 
 if(NOT SUNDIALS_FOUND)
   message(FATAL_ERROR "mlpv needs SUNDIALS CVODE 6.x: install the Debian package 'libsundials-dev'")
 endif()
+find_library(CSDP_LIBRARY sdp)
+find_path(CSDP_INCLUDE_DIR csdp/declarations.h)
+if(NOT CSDP_LIBRARY OR NOT CSDP_INCLUDE_DIR)
+  message(FATAL_ERROR "mlpv needs CSDP: install the Debian package 'libsdp-dev' (apt-get install libsdp-dev)")
+endif()
 
 file(GLOB MLPV_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 file(GLOB MLPV_LPV_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lpv/*.c)
@@ -44,6 +49,8 @@ add_library(mlpv STATIC ${MLPV_CORE_SOURCES} ${MLPV_LPV_SOURCES} ${MLPV_SYNTH_SO
 target_include_directories(mlpv PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(mlpv PUBLIC PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense m pthread)
+target_include_directories(mlpv PRIVATE ${CSDP_INCLUDE_DIR})
+target_link_libraries(mlpv PUBLIC ${CSDP_LIBRARY})
 
 file(GLOB MLPV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 if(MLPV_CLI_SOURCES)
