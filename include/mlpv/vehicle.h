@@ -42,6 +42,34 @@ mlpv_status mlpv_vehicle_sprung_mass_freq(mlpv_vehicle *v, double mass, double f
                                           double damping_ratio, mlpv_error *err);
 mlpv_status mlpv_vehicle_quarter_car(mlpv_vehicle *v, double body_mass, double axle_mass,
                                      double ks, double cs, double kt, double ct, mlpv_error *err);
+/* One axle of a half car: the quarter-car axle keys (N/m, N s/m, kg). */
+typedef struct {
+    double axle_mass, suspension_stiffness, suspension_damping, tyre_stiffness, tyre_damping;
+} mlpv_axle;
+/* Half car: rigid body (body_mass, pitch_inertia about its centre of gravity) on two
+ * axles; contacts front (offset 0) and rear (offset axle_spacing), the centre of gravity
+ * cg_to_front behind the front axle (0 < cg_to_front < axle_spacing). All displacements
+ * down positive, pitch positive nose-down. States (zero at static equilibrium):
+ *   e_tf, e_tr  tyre compressions        e_sf, e_sr  suspension compressions
+ *   v_b, omega  body bounce velocity at the centre of gravity, pitch rate
+ *   v_f, v_r    axle velocities
+ * Static shares by the lever rule: front (body_mass b / L + front axle_mass) / mass,
+ * b = axle_spacing - cg_to_front. Both tyres can lift off (contact elements e_tf, e_tr). */
+mlpv_status mlpv_vehicle_half_car(mlpv_vehicle *v, double body_mass, double pitch_inertia,
+                                  double axle_spacing, double cg_to_front, const mlpv_axle *front,
+                                  const mlpv_axle *rear, mlpv_error *err);
+/* Any linear vehicle in the convention above: ns states (0 allowed: a pure feedthrough D),
+ * nc contacts (1..MLPV_MAX_CONTACTS). A (ns x ns), B (ns x nc), C (nc x ns), D (nc x nc)
+ * are column-major like every matrix here (the scenario's row-major arrays are
+ * transposed on reading); A, B, C may be NULL when ns = 0. axle_offsets: m behind the
+ * front contact, first 0, non-decreasing; static_share: >= 0, summing to 1 (within 1e-9),
+ * so contact k carries static_share[k] * mass * g. The matrices give no contact element,
+ * so such a vehicle cannot lift off: contact_state is -1 and under unilateral contact its
+ * contacts stay bilateral (W may go negative). States are named x1..xns. */
+mlpv_status mlpv_vehicle_state_space(mlpv_vehicle *v, int ns, int nc, const double *A,
+                                     const double *B, const double *C, const double *D,
+                                     const double *axle_offsets, double mass,
+                                     const double *static_share, mlpv_error *err);
 /* Set the trajectory: front contact at `position` when t = 0. */
 mlpv_status mlpv_vehicle_set_motion(mlpv_vehicle *v, double position, double speed,
                                     double acceleration, mlpv_error *err);
