@@ -42,6 +42,28 @@ mlpv_status mlpv_continuum_simply_supported(double length, double mass_per_lengt
                                             int ndamping, int nmodes, mlpv_continuum **out,
                                             mlpv_error *err);
 
+/* Continuous Euler-Bernoulli beam over nspans spans (lengths spans[j] > 0, length = their
+ * sum), pinned at both ends and at every inner support (w = 0 there, slope and moment
+ * continuous). EI and mass_per_length: nEI / nmass values, 1 (uniform) or nspans (one per
+ * span). Exact modes (Wittrick-Williams count, bisection to 1e-13 relative), mass-
+ * normalised, sign such that phi'(0) > 0. damping as for simply_supported. */
+mlpv_status mlpv_continuum_continuous(int nspans, const double *spans, const double *EI, int nEI,
+                                      const double *mass_per_length, int nmass,
+                                      const double *damping, int ndamping, int nmodes,
+                                      mlpv_continuum **out, mlpv_error *err);
+
+/* Real modes from a table, as exported by finite-element programs: n rows x[i] (from 0,
+ * strictly increasing; length = x[n-1]) and phi (n x N, column-major, mode m in column m),
+ * natural frequencies freq_hz (N, Hz), damping as for simply_supported. Shapes and slopes
+ * are not-a-knot cubic splines (errors O(h^4) and O(h^3)). Checked: n >= 4, finite values,
+ * every mode within 1e-3 of its max |phi| of 0 at both ends (supports), and mass-normalised:
+ * mass_per_length * int phi^2 (exact quadrature of the spline) within 1 % of 1 (the modes
+ * are used as given, not rescaled). */
+mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi, int N,
+                                       const double *freq_hz, const double *damping,
+                                       int ndamping, double mass_per_length,
+                                       mlpv_continuum **out, mlpv_error *err);
+
 void mlpv_continuum_free(mlpv_continuum *c);
 
 /* Eigenvalues of the free continuum, 2N of them (re, im each of length 2N). */
