@@ -137,6 +137,7 @@ void mlpv_plant_work_free(mlpv_plant_work *w)
     if (!w) return;
     free(w->zeta), free(w->zetadot), free(w->bw), free(w->cw), free(w->cv), free(w->cx);
     free(w->g), free(w->dy), free(w->u), free(w->y), free(w->xdot);
+    free(w->mA), free(w->mB), free(w->mC), free(w->mD), free(w->mbuf), free(w->moff);
     free(w);
 }
 
@@ -153,8 +154,15 @@ mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, m
     w->g = calloc(mn, sizeof(double)), w->dy = calloc(mn, sizeof(double));
     w->u = calloc(m, sizeof(double)), w->y = calloc(m, sizeof(double));
     w->xdot = calloc((size_t)p->nx, sizeof(double));
+    size_t nv = (size_t)(p->nveh ? p->nveh : 1), msz = 0;
+    w->mA = calloc(nv, sizeof *w->mA), w->mB = calloc(nv, sizeof *w->mB);
+    w->mC = calloc(nv, sizeof *w->mC), w->mD = calloc(nv, sizeof *w->mD);
+    w->moff = calloc(nv, sizeof *w->moff);
+    for (int v = 0; v < p->nveh; v++)
+        if (w->moff) w->moff[v] = msz, msz += p->veh[v].nknots ? (size_t)mlpv_vehicle_mats_size(&p->veh[v]) : 0;
+    w->mbuf = calloc(msz ? msz : 1, sizeof(double));
     if (!w->zeta || !w->zetadot || !w->bw || !w->cw || !w->cv || !w->cx || !w->g || !w->dy ||
-        !w->u || !w->y || !w->xdot) {
+        !w->u || !w->y || !w->xdot || !w->mA || !w->mB || !w->mC || !w->mD || !w->moff || !w->mbuf) {
         mlpv_plant_work_free(w);
         return MLPV_FAIL(err, MLPV_ENOMEM, "plant workspace");
     }
@@ -177,7 +185,17 @@ static void eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
         double *bw = w->bw + (size_t)j * ns, *cv = w->cv + (size_t)j * ns;
         double *cx = w->cx + (size_t)j * ns, *g = w->g + (size_t)j * ns;
         p->cont->eval(p->cont, w->zeta[j], bw, w->cw + (size_t)j * ns, cv, cx);
+        double so = p->veh[p->contact_veh[j]].sense_offset[p->contact_local[j]];
+        if (so != 0) p->cont->eval(p->cont, w->zeta[j] + so, NULL, NULL, cv, cx); /* sensor */
         for (int i = 0; i < ns; i++) g[i] = cv[i] + w->zetadot[j] * cx[i];
+    }
+    int j0 = 0; /* each vehicle's matrices where its front contact is */
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        double front = w->zeta[j0] - mlpv_vehicle_contact_position(veh, 0, 0.0);
+        mlpv_vehicle_mats(veh, front, w->mbuf + w->moff[v], &w->mA[v], &w->mB[v], &w->mC[v],
+                          &w->mD[v]);
+        j0 += veh->nc;
     }
 }
 
@@ -192,7 +210,7 @@ static void eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
             double *dy = w->dy + (size_t)(j0 + k) * ns;
             memset(dy, 0, (size_t)ns * sizeof(double));
             for (int l = 0; l < nc; l++) {
-                double Dkl = veh->D[k + l * nc];
+                double Dkl = w->mD[v][k + l * nc];
                 const double *g = w->g + (size_t)(j0 + l) * ns;
                 if (Dkl != 0)
                     for (int i = 0; i < ns; i++) dy[i] += Dkl * g[i];
@@ -223,8 +241,10 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
     eval_contacts(p, w);
     for (int j = 0; j < p->ncontacts; j++) {
         double h = 0, dh = 0;
-        if (p->road) mlpv_road_eval(p->road, w->zeta[j], &h, &dh);
-        /* u' = w_t + zetadot w_x + r', r = -h (SPEC: w down, h up) */
+        if (p->road)
+            mlpv_road_eval(p->road, w->zeta[j] + p->veh[p->contact_veh[j]].sense_offset[p->contact_local[j]],
+                           &h, &dh);
+        /* u' = w_t + zetadot w_x + r', r = -h (SPEC: w down, h up), at the sensed point */
         w->u[j] = dot(ns, w->g + (size_t)j * ns, x) - w->zetadot[j] * dh;
     }
     for (int n = 0; n < N; n++) {
@@ -236,17 +256,18 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
         const mlpv_vehicle *veh = &p->veh[v];
         int nv = veh->ns, nc = veh->nc, off = p->veh_offset[v];
         const double *xv = x + off, *u = w->u + j0;
+        const double *A = w->mA[v], *B = w->mB[v], *C = w->mC[v], *D = w->mD[v];
         double *fv = xdot + off;
         for (int i = 0; i < nv; i++) {
             double s = 0;
-            for (int k = 0; k < nv; k++) s += veh->A[i + k * nv] * xv[k];
-            for (int k = 0; k < nc; k++) s += veh->B[i + k * nv] * u[k];
+            for (int k = 0; k < nv; k++) s += A[i + k * nv] * xv[k];
+            for (int k = 0; k < nc; k++) s += B[i + k * nv] * u[k];
             fv[i] = s;
         }
         for (int k = 0; k < nc; k++) {
             double y = 0;
-            for (int i = 0; i < nv; i++) y += veh->C[k + i * nc] * xv[i];
-            for (int l = 0; l < nc; l++) y += veh->D[k + l * nc] * u[l];
+            for (int i = 0; i < nv; i++) y += C[k + i * nc] * xv[i];
+            for (int l = 0; l < nc; l++) y += D[k + l * nc] * u[l];
             int j = j0 + k;
             double Wj;
             if (touching(in_contact, j)) {
@@ -285,11 +306,11 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
         const mlpv_vehicle *veh = &p->veh[v];
         int nv = veh->ns, nc = veh->nc, off = p->veh_offset[v];
         for (int i = 0; i < nv; i++)
-            for (int k = 0; k < nv; k++) JJ(off + i, off + k) = veh->A[i + k * nv];
+            for (int k = 0; k < nv; k++) JJ(off + i, off + k) = w->mA[v][i + k * nv];
         for (int k = 0; k < nc; k++) {
             const double *g = w->g + (size_t)(j0 + k) * ns;
             for (int i = 0; i < nv; i++) { /* vehicle driven by u'_k */
-                double b = veh->B[i + k * nv];
+                double b = w->mB[v][i + k * nv];
                 if (b != 0)
                     for (int q = 0; q < ns; q++) JJ(off + i, q) += b * g[q];
             }
@@ -304,7 +325,7 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
                         for (int i = 0; i < ns; i++) JJ(i, q) += bw[i] * dy[q];
                 }
                 for (int q = 0; q < nv; q++) {
-                    double cq = veh->C[k + q * nc];
+                    double cq = w->mC[v][k + q * nc];
                     if (cq != 0)
                         for (int i = 0; i < ns; i++) JJ(i, off + q) += bw[i] * cq;
                 }
@@ -313,7 +334,7 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
                     double f = veh->F[i + k * nv];
                     if (f == 0) continue;
                     for (int q = 0; q < ns; q++) JJ(off + i, q) -= f * dy[q];
-                    for (int q = 0; q < nv; q++) JJ(off + i, off + q) -= f * veh->C[k + q * nc];
+                    for (int q = 0; q < nv; q++) JJ(off + i, off + q) -= f * w->mC[v][k + q * nc];
                 }
             }
         }
@@ -357,9 +378,9 @@ mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const dou
             const mlpv_vehicle *veh = &p->veh[v];
             int nv = veh->ns, nc = veh->nc, off = p->veh_offset[v];
             for (int l = 0; l < nc; l++) {
-                for (int i = 0; i < nv; i++) MLPV_AT(Br, off + i, j0 + l) = -veh->B[i + l * nv];
+                for (int i = 0; i < nv; i++) MLPV_AT(Br, off + i, j0 + l) = -w->mB[v][i + l * nv];
                 for (int k = 0; k < nc; k++) {
-                    double Dkl = veh->D[k + l * nc];
+                    double Dkl = w->mD[v][k + l * nc];
                     const double *bw = w->bw + (size_t)(j0 + k) * ns;
                     for (int i = 0; i < ns; i++) MLPV_AT(Br, i, j0 + l) -= bw[i] * Dkl;
                 }

@@ -2,6 +2,8 @@
 #ifndef MLPV_PLANT_IMPL_H
 #define MLPV_PLANT_IMPL_H
 
+#include <stddef.h>
+
 #include "mlpv/plant.h"
 
 struct mlpv_plant_work {
@@ -11,9 +13,13 @@ struct mlpv_plant_work {
     double *dy;                /* m x ns: dy_j/ds = sum_l D_jl g_l (same vehicle) */
     double *u, *y;             /* m */
     double *xdot;              /* nx scratch */
+    /* each vehicle's A, B, C, D at the current positions (its own, or its schedule's) */
+    const double **mA, **mB, **mC, **mD; /* nveh */
+    double *mbuf;                        /* scratch for scheduled vehicles */
+    size_t *moff;                        /* nveh offsets into mbuf */
 };
 
-/* Contact positions, speeds and shapes at time t, with g and dy. */
+/* Contact positions, speeds and shapes at time t, with g, dy and the vehicles' matrices. */
 void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t);
 
 #endif

@@ -114,9 +114,9 @@ int mlpv_woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in
 #define QQ(i, k) wb->Q[(size_t)(off + (i)) + (size_t)(off + (k)) * (size_t)nv]
         for (int i = 0; i < nvv; i++) {
             for (int k = 0; k < nvv; k++) {
-                double a = veh->A[i + k * nvv];
+                double a = w->mA[v][i + k * nvv];
                 for (int l = 0; l < nc; l++) /* flight: xv' -= F_l C_l xv */
-                    if (!touching(in_contact, j0 + l)) a -= veh->F[i + l * nvv] * veh->C[l + k * nc];
+                    if (!touching(in_contact, j0 + l)) a -= veh->F[i + l * nvv] * w->mC[v][l + k * nc];
                 QQ(i, k) = (i == k) - gamma * a;
             }
         }
@@ -127,15 +127,15 @@ int mlpv_woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in
                 double *U = wb->Z + (size_t)r * n, *Vr = wb->V + (size_t)r * n;
                 memcpy(U, w->bw + (size_t)j * ns, (size_t)ns * sizeof(double));
                 memcpy(Vr, w->dy + (size_t)j * ns, (size_t)ns * sizeof(double));
-                for (int q = 0; q < nvv; q++) Vr[ns + off + q] = veh->C[k + q * nc];
+                for (int q = 0; q < nvv; q++) Vr[ns + off + q] = w->mC[v][k + q * nc];
                 r++;
             }
             double *U = wb->Z + (size_t)r * n, *Vr = wb->V + (size_t)r * n; /* [0; B~_k] [g_k; 0]^T */
             int nonzero = 0;
             for (int i = 0; i < nvv; i++) {
-                double b = veh->B[i + k * nvv];
+                double b = w->mB[v][i + k * nvv];
                 for (int l = 0; l < nc; l++)
-                    if (!touching(in_contact, j0 + l)) b -= veh->F[i + l * nvv] * veh->D[l + k * nc];
+                    if (!touching(in_contact, j0 + l)) b -= veh->F[i + l * nvv] * w->mD[v][l + k * nc];
                 U[ns + off + i] = b;
                 nonzero |= b != 0;
             }

@@ -17,7 +17,67 @@ void mlpv_vehicle_clear(mlpv_vehicle *v)
     free(v->D);
     free(v->F);
     free(v->state_name);
+    free(v->knots);
+    free(v->sched);
     memset(v, 0, sizeof *v);
+}
+
+int mlpv_vehicle_mats_size(const mlpv_vehicle *v)
+{
+    return v->ns * v->ns + 2 * v->ns * v->nc + v->nc * v->nc;
+}
+
+void mlpv_vehicle_mats(const mlpv_vehicle *v, double front, double *buf, const double **A,
+                       const double **B, const double **C, const double **D)
+{
+    int ns = v->ns, nc = v->nc, sz = mlpv_vehicle_mats_size(v);
+    if (v->nknots == 0) {
+        *A = v->A, *B = v->B, *C = v->C, *D = v->D;
+        return;
+    }
+    const double *m0, *m1;
+    double f = 0;
+    int n = v->nknots;
+    if (!(front > v->knots[0])) m0 = m1 = v->sched; /* clamped; NaN lands here too */
+    else if (front >= v->knots[n - 1]) m0 = m1 = v->sched + (size_t)(n - 1) * sz;
+    else {
+        int k = 0;
+        while (front >= v->knots[k + 1]) k++;
+        f = (front - v->knots[k]) / (v->knots[k + 1] - v->knots[k]);
+        m0 = v->sched + (size_t)k * sz, m1 = m0 + sz;
+    }
+    for (int i = 0; i < sz; i++) buf[i] = m0[i] + f * (m1[i] - m0[i]);
+    *A = buf, *B = buf + ns * ns, *C = *B + ns * nc, *D = *C + nc * ns;
+}
+
+mlpv_status mlpv_vehicle_set_schedule(mlpv_vehicle *v, int nknots, const double *knots,
+                                      const double *mats, mlpv_error *err)
+{
+    if (!v || (nknots > 0 && (!knots || !mats)))
+        return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    if (nknots < 0) return MLPV_FAIL(err, MLPV_EINVAL, "nknots must be >= 0 (got %d)", nknots);
+    int sz = mlpv_vehicle_mats_size(v);
+    for (int k = 0; k < nknots; k++)
+        if (!isfinite(knots[k]) || (k > 0 && !(knots[k] > knots[k - 1])))
+            return MLPV_FAIL(err, MLPV_EINVAL, "schedule knots must be finite and ascending (knot %d)",
+                             k + 1);
+    for (size_t i = 0; i < (size_t)nknots * sz; i++)
+        if (!isfinite(mats[i]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "schedule matrices must be finite");
+    double *kn = NULL, *sc = NULL;
+    if (nknots > 0) {
+        kn = malloc((size_t)nknots * sizeof *kn);
+        sc = malloc((size_t)nknots * sz * sizeof *sc);
+        if (!kn || !sc) {
+            free(kn), free(sc);
+            return MLPV_FAIL(err, MLPV_ENOMEM, "schedule");
+        }
+        memcpy(kn, knots, (size_t)nknots * sizeof *kn);
+        memcpy(sc, mats, (size_t)nknots * sz * sizeof *sc);
+    }
+    free(v->knots), free(v->sched);
+    v->knots = kn, v->sched = sc, v->nknots = nknots;
+    return MLPV_OK;
 }
 
 static mlpv_status alloc_model(mlpv_vehicle *v, const char *model, int ns, int nc, mlpv_error *err)
@@ -148,6 +208,34 @@ mlpv_status mlpv_vehicle_quarter_car(mlpv_vehicle *v, double mb, double ma, doub
     return MLPV_OK;
 }
 
+mlpv_status mlpv_vehicle_controller(mlpv_vehicle *v, int ns, const double *A, const double *B,
+                                    const double *C, double D, double actuator_x,
+                                    double sensor_x, mlpv_error *err)
+{
+    if (!v) return MLPV_FAIL(err, MLPV_EINVAL, "vehicle is NULL");
+    if (ns < 0 || ns > 64) return MLPV_FAIL(err, MLPV_EINVAL, "controller order must be 0..64 (got %d)", ns);
+    if (ns > 0 && (!A || !B || !C)) return MLPV_FAIL(err, MLPV_EINVAL, "controller matrices are NULL");
+    if (!isfinite(D) || !isfinite(actuator_x) || !isfinite(sensor_x))
+        return MLPV_FAIL(err, MLPV_EINVAL, "controller gain and positions must be finite");
+    for (int i = 0; i < ns * ns; i++)
+        if (!isfinite(A[i])) return MLPV_FAIL(err, MLPV_EINVAL, "controller A must be finite");
+    for (int i = 0; i < ns; i++)
+        if (!isfinite(B[i]) || !isfinite(C[i]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "controller B and C must be finite");
+    mlpv_status s = alloc_model(v, "controller", ns, 1, err);
+    if (s) return s;
+    if (ns > 0) {
+        memcpy(v->A, A, (size_t)(ns * ns) * sizeof(double));
+        memcpy(v->B, B, (size_t)ns * sizeof(double));
+        memcpy(v->C, C, (size_t)ns * sizeof(double));
+    }
+    v->D[0] = D;
+    for (int i = 0; i < ns; i++) snprintf(v->state_name[i], sizeof v->state_name[i], "k%d", i + 1);
+    v->position = actuator_x;
+    v->sense_offset[0] = sensor_x - actuator_x;
+    return MLPV_OK;
+}
+
 mlpv_status mlpv_vehicle_set_motion(mlpv_vehicle *v, double position, double speed,
                                     double acceleration, mlpv_error *err)
 {
@@ -170,6 +258,7 @@ mlpv_status mlpv_vehicle_copy(mlpv_vehicle *dst, const mlpv_vehicle *src, mlpv_e
     char(*names)[32] = dst->state_name;
     *dst = *src;
     dst->A = A, dst->B = B, dst->C = C, dst->D = D, dst->F = F, dst->state_name = names;
+    dst->nknots = 0, dst->knots = NULL, dst->sched = NULL;
     int ns = src->ns, nc = src->nc;
     memcpy(A, src->A, (size_t)(ns * ns) * sizeof(double));
     memcpy(B, src->B, (size_t)(ns * nc) * sizeof(double));
@@ -177,6 +266,11 @@ mlpv_status mlpv_vehicle_copy(mlpv_vehicle *dst, const mlpv_vehicle *src, mlpv_e
     memcpy(D, src->D, (size_t)(nc * nc) * sizeof(double));
     memcpy(F, src->F, (size_t)(ns * nc) * sizeof(double));
     memcpy(names, src->state_name, (size_t)ns * sizeof *names);
+    if (src->nknots > 0 &&
+        (s = mlpv_vehicle_set_schedule(dst, src->nknots, src->knots, src->sched, err))) {
+        mlpv_vehicle_clear(dst);
+        return s;
+    }
     return MLPV_OK;
 }
 

@@ -31,7 +31,34 @@ typedef struct {
     double contact_k[MLPV_MAX_CONTACTS], contact_c[MLPV_MAX_CONTACTS];
     /* trajectory of the front contact */
     double position, speed, acceleration;
+    /* Where contact k senses its velocity u'_k, relative to the contact (m, along +x):
+     * 0 for a tyre; a structural controller acts at one point and senses at another. */
+    double sense_offset[MLPV_MAX_CONTACTS];
+    /* Gain schedule (0 knots: time invariant): A, B, C, D at each knot (front-contact
+     * positions, ascending), linear in between, constant outside; see mlpv_vehicle_mats. */
+    int nknots;
+    double *knots, *sched; /* nknots; nknots x mlpv_vehicle_mats_size(v) */
 } mlpv_vehicle;
+
+/* A structural controller [K_c] (seed paper Fig. 2) as a parked, weightless "vehicle":
+ * its one contact sits at the actuator (force on the structure, downward positive) and
+ * senses the structure's velocity at the sensor (downward positive), through
+ * x' = A x + B v_s, force = C x + D v_s (ns >= 0 states; A, B, C may be NULL if ns = 0).
+ * Velocity feedback of gain g is ns = 0, D = -g. It never lifts off and carries no weight. */
+mlpv_status mlpv_vehicle_controller(mlpv_vehicle *v, int ns, const double *A, const double *B,
+                                    const double *C, double D, double actuator_x,
+                                    double sensor_x, mlpv_error *err);
+
+/* Number of doubles in one set of A, B, C, D. */
+int mlpv_vehicle_mats_size(const mlpv_vehicle *v);
+/* Matrices at front-contact position `front`: the vehicle's own when it has no schedule,
+ * else interpolated into buf (mlpv_vehicle_mats_size doubles). */
+void mlpv_vehicle_mats(const mlpv_vehicle *v, double front, double *buf, const double **A,
+                       const double **B, const double **C, const double **D);
+/* Give the vehicle a schedule: mats holds nknots sets of A, B, C, D (each set
+ * column-major, in that order, mlpv_vehicle_mats_size doubles); knots strictly ascending. */
+mlpv_status mlpv_vehicle_set_schedule(mlpv_vehicle *v, int nknots, const double *knots,
+                                      const double *mats, mlpv_error *err);
 
 /* Constructors fill *v (caller owns it; release with mlpv_vehicle_clear). */
 mlpv_status mlpv_vehicle_force(mlpv_vehicle *v, double mass, mlpv_error *err);
