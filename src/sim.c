@@ -1,6 +1,7 @@
-/* Time simulation with CVODE: BDF with error control, stop times where the right-hand
- * side jumps (contacts entering or leaving the span, road feature edges, a vehicle coming
- * to rest), root finding for lift-off and touchdown, outputs by CVODE's interpolation. */
+/* Time simulation with CVODE: Adams or BDF (chosen from the modal spread) with error control,
+ * stop times where the right-hand side jumps (contacts entering or leaving the span, road
+ * feature edges, a vehicle coming to rest), root finding for lift-off and touchdown,
+ * outputs by CVODE's interpolation. */
 #include "mlpv/sim.h"
 
 #include <cvode/cvode.h>

@@ -1,4 +1,5 @@
-/* Time simulation of a plant with CVODE (BDF, error control, events). */
+/* Time simulation of a plant with CVODE (Adams or BDF by the modal spread, error control,
+ * stop times and lift-off events). */
 #ifndef MLPV_SIM_H
 #define MLPV_SIM_H
 

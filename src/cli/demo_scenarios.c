@@ -51,7 +51,7 @@ const char cli_demo_soft[] =
 const char cli_demo_hard[] =
     "// The seed paper's Section 4 example (Tsao, Tan, Pesterev, Yang, Bergman: \"Control\n"
     "// oriented formulation for structures interacting with moving loads\"), hard suspension.\n"
-    "// Run it with `mlpv simulate examples/paper_soft.json`; `mlpv demo` runs it together with\n"
+    "// Run it with `mlpv simulate examples/paper_hard.json`; `mlpv demo` runs it together with\n"
     "// paper_soft.json (which differs only in the name and the vehicle frequency) and checks\n"
     "// the paper's three claims. Compare the plots with the paper's Figure 4.\n"
     "{\n"

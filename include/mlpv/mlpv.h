@@ -1,0 +1,23 @@
+/* mlpv: LPV analysis and control of structures interacting with moving loads.
+ * One include for the whole public API; each module's header says what it promises. */
+#ifndef MLPV_MLPV_H
+#define MLPV_MLPV_H
+
+#include "mlpv/status.h"   /* status codes, the error record */
+#include "mlpv/matrix.h"   /* column-major dense matrices over LAPACK */
+#include "mlpv/ss.h"       /* LTI state space with named channels */
+#include "mlpv/continuum.h" /* the bridge behind one modal interface */
+#include "mlpv/dampers.h"  /* non-self-adjoint continuum: beam + discrete dampers */
+#include "mlpv/vehicle.h"  /* vehicles, structural controllers, gain schedules */
+#include "mlpv/road.h"     /* road profiles and the tyre patch */
+#include "mlpv/plant.h"    /* the LPV plant: frozen matrices, right-hand side */
+#include "mlpv/sim.h"      /* time simulation */
+#include "mlpv/scenario.h" /* scenario files */
+#include "mlpv/report.h"   /* result files */
+#include "mlpv/plot.h"     /* gnuplot figures */
+#include "mlpv/lyap.h"     /* Lyapunov equations */
+#include "mlpv/norms.h"    /* H2 and H-infinity norms */
+#include "mlpv/eigtrack.h" /* eigenvalue tracking along a grid */
+#include "mlpv/lpv.h"      /* the LPV form: channels, Gamma blocks */
+
+#endif
