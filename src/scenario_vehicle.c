@@ -1,4 +1,9 @@
-/* Scenario: one vehicle object -> a vehicle model with its motion. */
+/* Scenario: one vehicle object -> a vehicle model with its motion.
+ * half_car: front and rear are objects with the quarter-car axle keys (tyre_damping
+ * optional, 0). state_space: A, B, C, D row-major nested arrays (one row per state for
+ * A and B, per axle for C and D), stored column-major; A's rows give the number of
+ * states, axle_offsets the number of contacts; D may be left out (zero), static_share
+ * too when there is one axle (1). */
 #include "scenario_impl.h"
 
 #include <errno.h>
@@ -8,8 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const VEH_MODELS[] = {"force", "sprung_mass", "quarter_car", NULL};
-static const char *const VEH_LATER[] = {"half_car", "state_space", NULL};
+static const char *const VEH_MODELS[] = {"force",    "sprung_mass", "quarter_car",
+                                         "half_car", "state_space", NULL};
 static const char *const FORCE_KEYS[] = {"model",        "position", "speed",
                                          "acceleration", "mass",     NULL};
 static const char *const SPRUNG_KEYS[] = {"model",         "position",  "speed",   "acceleration",
@@ -26,6 +31,15 @@ static const char *const QC_KEYS[] = {"model",
                                       "tyre_stiffness",
                                       "tyre_damping",
                                       NULL};
+static const char *const HC_KEYS[] = {
+    "model",        "position",    "speed", "acceleration", "body_mass", "pitch_inertia",
+    "axle_spacing", "cg_to_front", "front", "rear",         NULL};
+static const char *const AXLE_KEYS[] = {"axle_mass",          "suspension_stiffness",
+                                        "suspension_damping", "tyre_stiffness",
+                                        "tyre_damping",       NULL};
+static const char *const SS_KEYS[] = {
+    "model", "position", "speed",        "acceleration", "A", "B", "C",
+    "D",     "mass",     "axle_offsets", "static_share", NULL};
 
 static mlpv_status build_sprung(mlpv_scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
 {
@@ -80,19 +94,195 @@ static mlpv_status build_quarter(mlpv_scn_ctx *c, const cJSON *v, const char *P,
     return mlpv_scn_wrap(c, v, P, mlpv_vehicle_quarter_car(out, mb, ma, ks, cs, kt, ct, c->err));
 }
 
+/* front / rear of a half_car: an object with the quarter-car axle keys. */
+static mlpv_status get_axle(mlpv_scn_ctx *c, const cJSON *v, const char *P, const char *key,
+                            mlpv_axle *ax)
+{
+    const int R = MLPV_SCN_REQUIRED, POS = MLPV_SCN_POSITIVE, NN = MLPV_SCN_NONNEG;
+    const cJSON *o = cJSON_GetObjectItemCaseSensitive(v, key);
+    char p[160];
+    mlpv_scn_path(p, sizeof p, P, key);
+    if (!o) return mlpv_scn_fail(c, v, p, "is required (an object with the axle's keys)");
+    mlpv_status st;
+    if ((st = mlpv_scn_check_object(c, o, p)) ||
+        (st = mlpv_scn_check_keys(c, o, p, AXLE_KEYS, NULL, "a half_car axle")) ||
+        (st = mlpv_scn_get_number(c, o, p, "axle_mass", R | POS, 0, &ax->axle_mass, NULL)) ||
+        (st = mlpv_scn_get_number(c, o, p, "suspension_stiffness", R | POS, 0,
+                                  &ax->suspension_stiffness, NULL)) ||
+        (st = mlpv_scn_get_number(c, o, p, "suspension_damping", R | NN, 0, &ax->suspension_damping,
+                                  NULL)) ||
+        (st = mlpv_scn_get_number(c, o, p, "tyre_stiffness", R | POS, 0, &ax->tyre_stiffness,
+                                  NULL)) ||
+        (st = mlpv_scn_get_number(c, o, p, "tyre_damping", NN, 0, &ax->tyre_damping, NULL)))
+        return st;
+    return MLPV_OK;
+}
+
+static mlpv_status build_half(mlpv_scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
+{
+    const int RP = MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE;
+    mlpv_status st;
+    double mb, I, L, a;
+    mlpv_axle front, rear;
+    if ((st = mlpv_scn_get_number(c, v, P, "body_mass", RP, 0, &mb, NULL)) ||
+        (st = mlpv_scn_get_number(c, v, P, "pitch_inertia", RP, 0, &I, NULL)) ||
+        (st = mlpv_scn_get_number(c, v, P, "axle_spacing", RP, 0, &L, NULL)) ||
+        (st = mlpv_scn_get_number(c, v, P, "cg_to_front", RP, 0, &a, NULL)))
+        return st;
+    if (!(a < L)) {
+        char p[160];
+        mlpv_scn_path(p, sizeof p, P, "cg_to_front");
+        return mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(v, "cg_to_front"), p,
+                             "must be < axle_spacing = %g (the centre of gravity lies between "
+                             "the axles; got %g)",
+                             L, a);
+    }
+    if ((st = get_axle(c, v, P, "front", &front)) || (st = get_axle(c, v, P, "rear", &rear)))
+        return st;
+    return mlpv_scn_wrap(c, v, P, mlpv_vehicle_half_car(out, mb, I, L, a, &front, &rear, c->err));
+}
+
+/* Member `key`: an array of numbers; n entries when n >= 0, else 1..MLPV_MAX_CONTACTS. */
+static mlpv_status get_vector(mlpv_scn_ctx *c, const cJSON *v, const char *P, const char *key,
+                              int n, int flags, double *out, int *count)
+{
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(v, key);
+    char p[160];
+    mlpv_scn_path(p, sizeof p, P, key);
+    mlpv_status st;
+    if (!a) return mlpv_scn_fail(c, v, p, "is required");
+    if ((st = mlpv_scn_check_array(c, a, p))) return st;
+    int got = cJSON_GetArraySize(a);
+    if (n >= 0 && got != n)
+        return mlpv_scn_fail(c, a, p, "must have %d entr%s, one per axle (got %d)", n,
+                             n == 1 ? "y" : "ies", got);
+    if (n < 0 && (got < 1 || got > MLPV_MAX_CONTACTS))
+        return mlpv_scn_fail(c, a, p, "must have 1..%d entries, one per axle (got %d)",
+                             MLPV_MAX_CONTACTS, got);
+    int i = 0;
+    for (const cJSON *e = a->child; e; e = e->next, i++) {
+        char pe[160];
+        mlpv_scn_path_index(pe, sizeof pe, p, i);
+        if ((st = mlpv_scn_check_number(c, e, pe, flags, &out[i]))) return st;
+    }
+    if (count) *count = got;
+    return MLPV_OK;
+}
+
+/* Member `key`: `rows` arrays of `cols` numbers (row-major, as written), stored
+ * column-major into out (rows x cols). Absent and optional: zeros. */
+static mlpv_status get_matrix(mlpv_scn_ctx *c, const cJSON *v, const char *P, const char *key,
+                              int rows, int cols, const char *rows_are, int required, double *out)
+{
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(v, key);
+    char p[160];
+    mlpv_scn_path(p, sizeof p, P, key);
+    mlpv_status st;
+    if (!a) return required ? mlpv_scn_fail(c, v, p, "is required") : MLPV_OK;
+    if ((st = mlpv_scn_check_array(c, a, p))) return st;
+    if (cJSON_GetArraySize(a) != rows)
+        return mlpv_scn_fail(c, a, p, "must have %d row%s, one per %s (got %d)", rows,
+                             rows == 1 ? "" : "s", rows_are, cJSON_GetArraySize(a));
+    int i = 0;
+    for (const cJSON *row = a->child; row; row = row->next, i++) {
+        char pr[160];
+        mlpv_scn_path_index(pr, sizeof pr, p, i);
+        if ((st = mlpv_scn_check_array(c, row, pr))) return st;
+        if (cJSON_GetArraySize(row) != cols)
+            return mlpv_scn_fail(c, row, pr, "must have %d entr%s (got %d)", cols,
+                                 cols == 1 ? "y" : "ies", cJSON_GetArraySize(row));
+        int j = 0;
+        for (const cJSON *e = row->child; e; e = e->next, j++) {
+            char pe[160];
+            mlpv_scn_path_index(pe, sizeof pe, pr, j);
+            if ((st = mlpv_scn_check_number(c, e, pe, 0, &out[i + (size_t)j * rows]))) return st;
+        }
+    }
+    return MLPV_OK;
+}
+
+/* A state_space vehicle: A gives the number of states (its rows), axle_offsets the number
+ * of contacts. D is optional (zero); static_share may be left out for one axle. */
+static mlpv_status build_state_space(mlpv_scn_ctx *c, const cJSON *v, const char *P,
+                                     mlpv_vehicle *out)
+{
+    enum { MAX_NS = 1024 }; /* far above any lumped vehicle; bounds the allocation */
+    mlpv_status st;
+    double mass, off[MLPV_MAX_CONTACTS], share[MLPV_MAX_CONTACTS] = {1};
+    double *A = NULL, *B = NULL, *C = NULL, *D = NULL;
+    int nc = 0;
+    char p[160];
+    if ((st = mlpv_scn_get_number(c, v, P, "mass", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &mass,
+                                  NULL)) ||
+        (st = get_vector(c, v, P, "axle_offsets", -1, 0, off, &nc)))
+        return st;
+    mlpv_scn_path(p, sizeof p, P, "axle_offsets");
+    const cJSON *ao = cJSON_GetObjectItemCaseSensitive(v, "axle_offsets");
+    for (int k = 0; k < nc; k++) {
+        char pk[160];
+        mlpv_scn_path_index(pk, sizeof pk, p, k);
+        const cJSON *e = cJSON_GetArrayItem(ao, k);
+        if (k == 0 && off[0] != 0)
+            return mlpv_scn_fail(c, e, pk,
+                                 "must be 0 (offsets are measured from the front "
+                                 "contact; got %g)",
+                                 off[0]);
+        if (k > 0 && off[k] < off[k - 1])
+            return mlpv_scn_fail(c, e, pk, "must be >= the offset before it (%g; got %g)",
+                                 off[k - 1], off[k]);
+    }
+    mlpv_scn_path(p, sizeof p, P, "static_share");
+    const cJSON *sh = cJSON_GetObjectItemCaseSensitive(v, "static_share");
+    if (sh || nc > 1) {
+        if ((st = get_vector(c, v, P, "static_share", nc, MLPV_SCN_NONNEG, share, NULL))) return st;
+        double sum = 0;
+        for (int k = 0; k < nc; k++)
+            sum += share[k];
+        if (!(fabs(sum - 1) <= 1e-9))
+            return mlpv_scn_fail(c, sh, p, "must sum to 1 (got %.12g)", sum);
+    }
+    mlpv_scn_path(p, sizeof p, P, "A");
+    const cJSON *aj = cJSON_GetObjectItemCaseSensitive(v, "A");
+    if (!aj) return mlpv_scn_fail(c, v, p, "is required");
+    if ((st = mlpv_scn_check_array(c, aj, p))) return st;
+    int ns = cJSON_GetArraySize(aj);
+    if (ns > MAX_NS)
+        return mlpv_scn_fail(c, aj, p, "too many states (%d rows, at most %d)", ns, MAX_NS);
+    size_t a = (size_t)ns * ns, b = (size_t)ns * nc;
+    A = calloc(a ? a : 1, sizeof *A), B = calloc(b ? b : 1, sizeof *B);
+    C = calloc(b ? b : 1, sizeof *C), D = calloc((size_t)nc * nc, sizeof *D);
+    if (!A || !B || !C || !D) {
+        st = MLPV_FAIL(c->err, MLPV_ENOMEM, "state_space matrices (%d states)", ns);
+        goto done;
+    }
+    if ((st = get_matrix(c, v, P, "A", ns, ns, "state", 1, A)) ||
+        (st = get_matrix(c, v, P, "B", ns, nc, "state", 1, B)) ||
+        (st = get_matrix(c, v, P, "C", nc, ns, "axle", 1, C)) ||
+        (st = get_matrix(c, v, P, "D", nc, nc, "axle", 0, D)))
+        goto done;
+    st = mlpv_scn_wrap(c, v, P,
+                       mlpv_vehicle_state_space(out, ns, nc, A, B, C, D, off, mass, share, c->err));
+done:
+    free(A), free(B), free(C), free(D);
+    return st;
+}
+
 /* One vehicle: its model's keys, then the motion. A vehicle must move: speed or
  * acceleration must be non-zero (a parked load has no crossing to simulate or analyse). */
-mlpv_status mlpv_scn_build_vehicle(mlpv_scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
+mlpv_status mlpv_scn_build_vehicle(mlpv_scn_ctx *c, const cJSON *v, const char *P,
+                                   mlpv_vehicle *out)
 {
     mlpv_status st;
     const char *model;
     if ((st = mlpv_scn_check_object(c, v, P)) ||
-        (st = mlpv_scn_get_string(c, v, P, "model", MLPV_SCN_REQUIRED, NULL, VEH_MODELS, VEH_LATER,
+        (st = mlpv_scn_get_string(c, v, P, "model", MLPV_SCN_REQUIRED, NULL, VEH_MODELS, NULL,
                                   &model)))
         return st;
     const char *const *keys = !strcmp(model, "force")         ? FORCE_KEYS
                               : !strcmp(model, "sprung_mass") ? SPRUNG_KEYS
-                                                              : QC_KEYS;
+                              : !strcmp(model, "quarter_car") ? QC_KEYS
+                              : !strcmp(model, "half_car")    ? HC_KEYS
+                                                              : SS_KEYS;
     char what[48];
     snprintf(what, sizeof what, "a %s", model);
     double x0, speed, acc;
@@ -115,10 +305,13 @@ mlpv_status mlpv_scn_build_vehicle(mlpv_scn_ctx *c, const cJSON *v, const char *
         st = mlpv_scn_wrap(c, v, P, mlpv_vehicle_force(out, m, c->err));
     } else if (!strcmp(model, "sprung_mass")) {
         st = build_sprung(c, v, P, out);
-    } else {
+    } else if (!strcmp(model, "quarter_car")) {
         st = build_quarter(c, v, P, out);
+    } else if (!strcmp(model, "half_car")) {
+        st = build_half(c, v, P, out);
+    } else {
+        st = build_state_space(c, v, P, out);
     }
     if (st) return st;
     return mlpv_scn_wrap(c, v, P, mlpv_vehicle_set_motion(out, x0, speed, acc, c->err));
 }
-

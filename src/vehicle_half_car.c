@@ -58,10 +58,8 @@ mlpv_status mlpv_vehicle_half_car(mlpv_vehicle *v, double mb, double I, double L
 {
     if (!v) return MLPV_FAIL(err, MLPV_EINVAL, "vehicle is NULL");
     if (!positive(mb)) return MLPV_FAIL(err, MLPV_EINVAL, "body_mass must be > 0 (got %g)", mb);
-    if (!positive(I))
-        return MLPV_FAIL(err, MLPV_EINVAL, "pitch_inertia must be > 0 (got %g)", I);
-    if (!positive(L))
-        return MLPV_FAIL(err, MLPV_EINVAL, "axle_spacing must be > 0 (got %g)", L);
+    if (!positive(I)) return MLPV_FAIL(err, MLPV_EINVAL, "pitch_inertia must be > 0 (got %g)", I);
+    if (!positive(L)) return MLPV_FAIL(err, MLPV_EINVAL, "axle_spacing must be > 0 (got %g)", L);
     if (!(isfinite(a) && a > 0 && a < L))
         return MLPV_FAIL(err, MLPV_EINVAL,
                          "cg_to_front must be between 0 and axle_spacing = %g (got %g)", L, a);
@@ -103,9 +101,10 @@ mlpv_status mlpv_vehicle_half_car(mlpv_vehicle *v, double mb, double I, double L
     double share[2] = {(mb * b / L + front->axle_mass) / M, (mb * a / L + rear->axle_mass) / M};
     if ((s = mlpv_vehicle_state_space(v, NS, 2, A, B, C, D, off, M, share, err))) return s;
     snprintf(v->model, sizeof v->model, "half_car");
-    static const char *const names[NS] = {"e_tf", "e_tr", "e_sf", "e_sr",
-                                          "v_b",  "omega", "v_f", "v_r"};
-    for (int i = 0; i < NS; i++) snprintf(v->state_name[i], sizeof v->state_name[i], "%s", names[i]);
+    static const char *const names[NS] = {"e_tf", "e_tr",  "e_sf", "e_sr",
+                                          "v_b",  "omega", "v_f",  "v_r"};
+    for (int i = 0; i < NS; i++)
+        snprintf(v->state_name[i], sizeof v->state_name[i], "%s", names[i]);
     for (int i = 0; i < 2; i++) {
         /* in flight the tyre force y_i acts on its axle only */
         AT(v->F, NS, VF + i, i) = -1 / ax[i]->axle_mass;

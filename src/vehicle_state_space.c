@@ -19,8 +19,8 @@ static mlpv_status check_finite(const double *M, int rows, int cols, const char 
     for (int j = 0; j < cols; j++)
         for (int i = 0; i < rows; i++)
             if (!isfinite(M[i + (size_t)j * rows]))
-                return MLPV_FAIL(err, MLPV_EINVAL, "%s[%d][%d] must be finite (got %g)", name, i,
-                                 j, M[i + (size_t)j * rows]);
+                return MLPV_FAIL(err, MLPV_EINVAL, "%s[%d][%d] must be finite (got %g)", name, i, j,
+                                 M[i + (size_t)j * rows]);
     return MLPV_OK;
 }
 
@@ -87,9 +87,11 @@ mlpv_status mlpv_vehicle_state_space(mlpv_vehicle *v, int ns, int nc, const doub
     if (b) memcpy(v->B, B, b * sizeof(double));
     if (b) memcpy(v->C, C, b * sizeof(double));
     memcpy(v->D, D, d * sizeof(double));
-    for (int i = 0; i < ns; i++) snprintf(v->state_name[i], sizeof v->state_name[i], "x%d", i + 1);
+    for (int i = 0; i < ns; i++)
+        snprintf(v->state_name[i], sizeof v->state_name[i], "x%d", i + 1);
     v->mass = mass;
-    for (int k = 0; k < MLPV_MAX_CONTACTS; k++) v->contact_state[k] = -1;
+    for (int k = 0; k < MLPV_MAX_CONTACTS; k++)
+        v->contact_state[k] = -1;
     for (int k = 0; k < nc; k++) {
         v->offset[k] = axle_offsets[k];
         v->static_share[k] = static_share[k];

@@ -44,18 +44,18 @@ static void second_order(double mb, double I, double L, double a, const mlpv_axl
     M[0] = mb, M[5] = I, M[10] = f->axle_mass, M[15] = r->axle_mass;
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++) {
-            K[i + 4 * j] = f->suspension_stiffness * gf[i] * gf[j] +
-                           r->suspension_stiffness * gr[i] * gr[j];
-            C[i + 4 * j] = f->suspension_damping * gf[i] * gf[j] +
-                           r->suspension_damping * gr[i] * gr[j];
+            K[i + 4 * j] =
+                f->suspension_stiffness * gf[i] * gf[j] + r->suspension_stiffness * gr[i] * gr[j];
+            C[i + 4 * j] =
+                f->suspension_damping * gf[i] * gf[j] + r->suspension_damping * gr[i] * gr[j];
         }
     K[10] += f->tyre_stiffness, K[15] += r->tyre_stiffness;
     C[10] += f->tyre_damping, C[15] += r->tyre_damping;
 }
 
 /* Eigenvalues of [0 I; -M^-1 K -M^-1 C] for an n-DOF model with diagonal M. */
-static void second_order_eig(int n, const double *M, const double *C, const double *K,
-                             double *re, double *im)
+static void second_order_eig(int n, const double *M, const double *C, const double *K, double *re,
+                             double *im)
 {
     mlpv_mat A;
     mlpv_error e;
@@ -177,7 +177,8 @@ static void test_parked_off_span(void **state)
     assert_int_equal(mlpv_simulate(p, &o, &r, &e), 0);
     double worst_x = 0, worst_W = 0;
     for (int i = 0; i < r.nt; i++) {
-        for (int k = 0; k < r.nx; k++) worst_x = fmax(worst_x, fabs(r.x[(size_t)i * r.nx + k]));
+        for (int k = 0; k < r.nx; k++)
+            worst_x = fmax(worst_x, fabs(r.x[(size_t)i * r.nx + k]));
         for (int j = 0; j < 2; j++)
             worst_W = fmax(worst_W, fabs(r.W[(size_t)i * 2 + j] - p->d[j]));
     }
@@ -279,7 +280,8 @@ static void test_flight_rhs(void **state)
     int n = p->nx, off = p->ns;
     double *x = calloc((size_t)n, sizeof *x), *f1 = calloc((size_t)n, sizeof *x);
     double *f0 = calloc((size_t)n, sizeof *x), W[2];
-    for (int i = 0; i < n; i++) x[i] = 1e-3 * sin(1.0 + i);
+    for (int i = 0; i < n; i++)
+        x[i] = 1e-3 * sin(1.0 + i);
     int flight[2][2] = {{0, 1}, {1, 0}};
     const mlpv_axle *ax[2] = {&FRONT, &REAR};
     double arm[2] = {A_CG, -(LS - A_CG)};

@@ -20,7 +20,8 @@ static const double M2 = 2e4, K2 = 1.6e7, C2 = 3e4;   /* ~4.5 Hz, 8 % */
 static void sprung_matrices(double m, double k, double c, double A[4], double B[2], double C[2],
                             double D[1])
 {
-    A[0] = 0, A[1] = -k / m, A[2] = 1, A[3] = -c / m; /* e' = vz - u', m vz' = -(k e + c (vz - u')) */
+    A[0] = 0, A[1] = -k / m, A[2] = 1,
+    A[3] = -c / m; /* e' = vz - u', m vz' = -(k e + c (vz - u')) */
     B[0] = -1, B[1] = c / m;
     C[0] = k, C[1] = c; /* y = k e + c (vz - u') */
     D[0] = -c;
@@ -47,7 +48,8 @@ static void assert_same_mat(const mlpv_mat *a, const mlpv_mat *b)
     assert_int_equal(a->rows, b->rows);
     assert_int_equal(a->cols, b->cols);
     for (int j = 0; j < a->cols; j++)
-        for (int i = 0; i < a->rows; i++) assert_true(MLPV_AT(a, i, j) == MLPV_AT(b, i, j));
+        for (int i = 0; i < a->rows; i++)
+            assert_true(MLPV_AT(a, i, j) == MLPV_AT(b, i, j));
 }
 
 /* Frozen A, Bd, Br at 9 positions across the span (and off it), at the vehicles' speed:
@@ -60,7 +62,8 @@ static void frozen_identical(const mlpv_plant *p, const mlpv_plant *q)
         double t = 0.1 * g, zeta[4], zd[4], zq[4], zdq[4];
         mlpv_plant_contacts(p, t, zeta, zd);
         mlpv_plant_contacts(q, t, zq, zdq);
-        for (int j = 0; j < m; j++) assert_true(zeta[j] == zq[j] && zd[j] == zdq[j]);
+        for (int j = 0; j < m; j++)
+            assert_true(zeta[j] == zq[j] && zd[j] == zdq[j]);
         mlpv_mat A, Bd, Br, A2, Bd2, Br2;
         mlpv_error e;
         assert_int_equal(mlpv_plant_frozen(p, zeta, zd, &A, &Bd, &Br, &e), 0);
@@ -162,7 +165,7 @@ static void test_two_contacts(void **state)
             A[(2 + i) + 4 * (2 + j)] = a2[i + 2 * j];
         }
     for (int i = 0; i < 2; i++) {
-        B[i] = b1[i], B[(2 + i) + 4] = b2[i];     /* B: 4 x 2 */
+        B[i] = b1[i], B[(2 + i) + 4] = b2[i];         /* B: 4 x 2 */
         C[2 * i] = c1[i], C[1 + 2 * (2 + i)] = c2[i]; /* C: 2 x 4 */
     }
     D[0] = d1[0], D[3] = d2[0];
@@ -206,7 +209,8 @@ static void test_no_liftoff(void **state)
     simulate(pb, 1e-10, &rb);
     simulate(ps, 1e-10, &rs);
     double Wmin = INFINITY;
-    for (int i = 0; i < ru.nt; i++) Wmin = fmin(Wmin, ru.W[i]);
+    for (int i = 0; i < ru.nt; i++)
+        Wmin = fmin(Wmin, ru.W[i]);
     print_message("pothole: state_space min W %.0f N, lift-offs %ld; sprung_mass lift-offs %ld\n",
                   Wmin, ru.stats.liftoffs, rs.stats.liftoffs);
     assert_true(rs.stats.liftoffs >= 1); /* the physical model does fly */
@@ -252,10 +256,9 @@ static void test_bad_input(void **state)
         mlpv_vehicle v;
         mlpv_error e;
         memset(&e, 0, sizeof e);
-        mlpv_status s =
-            mlpv_vehicle_state_space(&v, cases[i].ns, cases[i].nc, cases[i].A, cases[i].B,
-                                     cases[i].C, cases[i].D, cases[i].off, cases[i].mass,
-                                     cases[i].share, &e);
+        mlpv_status s = mlpv_vehicle_state_space(&v, cases[i].ns, cases[i].nc, cases[i].A,
+                                                 cases[i].B, cases[i].C, cases[i].D, cases[i].off,
+                                                 cases[i].mass, cases[i].share, &e);
         if (s != MLPV_EINVAL || !strstr(e.message, cases[i].msg))
             print_error("case %zu: status %d, message \"%s\"\n", i, s, e.message);
         assert_int_equal(s, MLPV_EINVAL);
