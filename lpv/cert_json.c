@@ -1,0 +1,146 @@
+/* certificate.json: the three certificates with the grid and the state names they refer to.
+ * P matrices are in the original coordinates of the (reduced) plant, rows as nested arrays;
+ * they are written only for a certified result (a failed candidate is no certificate). */
+#include "mlpv/cert.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+/* %.17g, as raw text: cJSON's own printing may drop the last bit, and a P read back must be
+ * the P that was checked. */
+static cJSON *num(double v)
+{
+    char buf[40];
+    if (!isfinite(v)) return cJSON_CreateNull();
+    snprintf(buf, sizeof buf, "%.17g", v);
+    return cJSON_CreateRaw(buf);
+}
+
+static cJSON *matrix(const mlpv_mat *M)
+{
+    cJSON *rows = cJSON_CreateArray();
+    for (int i = 0; rows && i < M->rows; i++) {
+        cJSON *row = cJSON_CreateArray();
+        if (!row || !cJSON_AddItemToArray(rows, row)) {
+            cJSON_Delete(row), cJSON_Delete(rows);
+            return NULL;
+        }
+        for (int j = 0; j < M->cols; j++)
+            if (!cJSON_AddItemToArray(row, num(MLPV_AT(M, i, j)))) {
+                cJSON_Delete(rows);
+                return NULL;
+            }
+    }
+    return rows;
+}
+
+static cJSON *vector(const double *v, int n)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; a && i < n; i++)
+        if (!cJSON_AddItemToArray(a, num(v[i]))) {
+            cJSON_Delete(a);
+            return NULL;
+        }
+    return a;
+}
+
+/* Adds item to obj under key; returns 0 (and deletes item) on failure. */
+static int add(cJSON *obj, const char *key, cJSON *item)
+{
+    if (item && cJSON_AddItemToObject(obj, key, item)) return 1;
+    cJSON_Delete(item);
+    return 0;
+}
+
+static cJSON *result(const mlpv_cert_result *r)
+{
+    cJSON *o = cJSON_CreateObject(), *sdp = cJSON_CreateObject();
+    int certified = r->status == MLPV_CERT_CERTIFIED, ok = o && sdp;
+    ok = ok && add(o, "status", cJSON_CreateString(mlpv_cert_status_name(r->status)));
+    ok = ok && add(o, "message", cJSON_CreateString(r->message));
+    ok = ok && add(o, "margin", num(r->margin)) && add(o, "check", num(r->check));
+    ok = ok && add(o, "rate", vector(r->rate, 2));
+    if (r->kind == MLPV_CERT_L2GAIN) ok = ok && add(o, "gamma", num(certified ? r->gamma : NAN));
+    if (r->kind != MLPV_CERT_CQLF && r->knots) ok = ok && add(o, "knots", vector(r->knots, r->nknots));
+    if (!certified || !r->P) {
+        ok = ok && add(o, "P", cJSON_CreateNull());
+    } else if (r->kind == MLPV_CERT_CQLF) {
+        ok = ok && add(o, "P", matrix(&r->P[0]));
+    } else {
+        cJSON *Ps = cJSON_CreateArray();
+        ok = ok && add(o, "P", Ps);
+        for (int j = 0; ok && j < r->nknots; j++) {
+            cJSON *m = matrix(&r->P[j]);
+            ok = m && cJSON_AddItemToArray(Ps, m);
+            if (!ok) cJSON_Delete(m);
+        }
+    }
+    ok = ok && add(sdp, "variables", cJSON_CreateNumber(r->sdp_vars)) &&
+         add(sdp, "blocks", cJSON_CreateNumber(r->sdp_blocks)) &&
+         add(sdp, "size", cJSON_CreateNumber(r->sdp_size)) &&
+         add(sdp, "csdp_code", cJSON_CreateNumber(r->csdp_code)) &&
+         add(sdp, "seconds", num(r->sdp_seconds));
+    if (ok) {
+        ok = add(o, "sdp", sdp);
+        sdp = NULL;
+    }
+    ok = ok && add(o, "seconds", num(r->seconds));
+    cJSON_Delete(sdp);
+    if (!ok) cJSON_Delete(o);
+    return ok ? o : NULL;
+}
+
+mlpv_status mlpv_cert_to_json(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
+                              const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
+                              struct cJSON **json, mlpv_error *err)
+{
+    if (json) *json = NULL;
+    if (!g || !json || !g->theta || !g->xname) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    const mlpv_cert_result *res[3] = {cqlf, pdlf, l2gain};
+    for (int i = 0; i < 3; i++)
+        if (res[i] && res[i]->nx && res[i]->nx != g->nx)
+            return MLPV_FAIL(err, MLPV_EINVAL, "%s has %d states, the grid %d",
+                             mlpv_cert_kind_name(res[i]->kind), res[i]->nx, g->nx);
+    cJSON *o = cJSON_CreateObject(), *names = cJSON_CreateArray();
+    int ok = o && names;
+    for (int i = 0; i < 3 && ok; i++)
+        if (res[i]) ok = add(o, mlpv_cert_kind_name((mlpv_cert_kind)i), result(res[i]));
+    ok = ok && add(o, "modes", cJSON_CreateNumber(g->modes));
+    for (int i = 0; ok && i < g->nx; i++) {
+        cJSON *s = cJSON_CreateString(g->xname[i]);
+        ok = s && cJSON_AddItemToArray(names, s);
+        if (!ok) cJSON_Delete(s);
+    }
+    if (ok) {
+        ok = add(o, "states", names);
+        names = NULL;
+    }
+    ok = ok && add(o, "grid", vector(g->theta, g->ngrid));
+    cJSON_Delete(names);
+    if (!ok) {
+        cJSON_Delete(o);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON");
+    }
+    *json = o;
+    return MLPV_OK;
+}
+
+mlpv_status mlpv_cert_write_json(FILE *f, const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
+                                 const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
+                                 mlpv_error *err)
+{
+    if (!f) return MLPV_FAIL(err, MLPV_EINVAL, "file is NULL");
+    cJSON *o = NULL;
+    mlpv_status s = mlpv_cert_to_json(g, cqlf, pdlf, l2gain, &o, err);
+    if (s) return s;
+    char *text = cJSON_Print(o);
+    cJSON_Delete(o);
+    if (!text) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON text");
+    int bad = fputs(text, f) < 0 || fputc('\n', f) == EOF;
+    free(text);
+    if (bad) return MLPV_FAIL(err, MLPV_EIO, "writing certificate JSON failed");
+    return MLPV_OK;
+}
