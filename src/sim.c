@@ -140,11 +140,15 @@ static int collect_stops(const mlpv_plant *p, double T, double **out)
     return m;
 }
 
-/* Absolute tolerances: rtol times the size of each kind of state (the static response of
- * the modes to the total weight at midspan, frequency-scaled for velocities; the static
- * compression of the contact elements), so that a state near zero is still resolved to
- * rtol of its scale. Measured: the moving-force DAF is right to 3e-6 at rtol 1e-6. */
-static void set_atol(const mlpv_plant *p, double rtol, double atol_user, double *atol)
+/* Absolute tolerances: rtol times the size of each kind of state: the static response of
+ * the modes to the total weight at midspan (velocities frequency-scaled), the static
+ * compression of the contact elements. Mode n's share is scaled by (w_1/w_n)^2 for its
+ * displacement and w_1/w_n for its velocity, so every mode's error in the bridge
+ * acceleration is alike (accel = 1: the Adams case, measured on the paper platoon with
+ * 10 modes against rtol 1e-10: peak a within 1.2e-5, v 2.5e-8, w 2.1e-7, for 23 % more
+ * steps); with many modes (BDF 2) that would triple the steps, so there the scaling is
+ * w_1/w_n on displacements only (30 modes: peak a within 1.0e-4, w 5.6e-6). */
+static void set_atol(const mlpv_plant *p, double rtol, double atol_user, int accel, double *atol)
 {
     int N = p->cont->nmodes, ns = p->ns;
     if (atol_user > 0) {
@@ -177,8 +181,13 @@ static void set_atol(const mlpv_plant *p, double rtol, double atol_user, double 
     if (S1 <= 0) S1 = 1e-3;
     S2 = fmax(S2, w1 * S1);
     double Sv = fmax(fmax(s0max, 1e-6), 1e-3 * S1);
-    for (int i = 0; i < N; i++) atol[i] = rtol * S1;
-    for (int i = N; i < ns; i++) atol[i] = rtol * S2;
+    for (int i = 0; i < N; i++) { /* mode n's share of an acceleration error ~ w_n^2 q_n */
+        const mlpv_continuum *c = p->cont;
+        double wn = sqrt(fabs(c->a11[i] * c->a22[i] - c->a12[i] * c->a21[i]));
+        double r = wn > w1 ? w1 / wn : 1;
+        atol[i] = rtol * S1 * (accel ? r * r : r);
+        atol[N + i] = rtol * S2 * (accel ? r : 1);
+    }
     for (int i = ns; i < p->nx; i++) atol[i] = rtol * Sv;
 }
 
@@ -326,7 +335,7 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
         goto done;
     }
     N_VConst(0.0, y);
-    set_atol(p, rtol, o->atol, N_VGetArrayPointer(av));
+    set_atol(p, rtol, o->atol, lmm == CV_ADAMS, N_VGetArrayPointer(av));
     if ((s = mlpv_woodbury_create(p, &wb, err))) goto done;
     LS = mlpv_woodbury_sunlinsol(wb, cv, c.in_contact, sun);
     if (!LS || CVodeSetErrHandlerFn(cv, err_fn, &c) || CVodeInit(cv, rhs_fn, 0.0, y) ||

@@ -86,6 +86,24 @@ for c in "${cases[@]}"; do
     echo "ok: $name"
 done
 
+# Every other example runs too (the issue: "a test that runs every example"): exit 0, a
+# CSV that starts with t and a bridge column, a summary that parses.
+for f in "$SRC"/examples/*.json; do
+    name=$(basename "$f" .json)
+    case " paper_soft paper_hard moving_force quarter_car_pothole iso_road_class_c " in
+    *" $name "*) continue ;;
+    esac
+    grep -q '"simulate"\|"vehicles"' "$f" || continue
+    out="$TMP/any_$name"
+    if ! "$MLPV" simulate "$f" -o "$out" --set simulate.output_step=0.01 -q >/dev/null 2>"$TMP/any_$name.err"; then
+        fail "$name: exit $?: $(head -c 300 "$TMP/any_$name.err")"
+        continue
+    fi
+    head -1 "$out/simulate.csv" | grep -q '^t,w@' || fail "$name: simulate.csv header: $(head -1 "$out/simulate.csv")"
+    python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$out/simulate.json" || fail "$name: simulate.json"
+    echo "ok: $name (any example)"
+done
+
 # Validation through the whole chain: Fryba's undamped moving force at alpha = 0.25,
 # 10 modes, has a midspan DAF of 1.25788 (modal series); default output step 1 ms.
 out="$TMP/fryba"

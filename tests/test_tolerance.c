@@ -29,6 +29,8 @@ static mlpv_plant *make_platoon(int modes)
     return p;
 }
 
+static double g_amax, g_vmax; /* peak |a|, |v| at midspan of the last run */
+
 static void peaks(const mlpv_plant *p, double rtol, mlpv_sim_method method, double *wmax,
                   double *fmax_, long *steps)
 {
@@ -42,9 +44,10 @@ static void peaks(const mlpv_plant *p, double rtol, mlpv_sim_method method, doub
     mlpv_sim_result r;
     mlpv_error e;
     assert_int_equal(mlpv_simulate(p, &o, &r, &e), 0);
-    *wmax = 0, *fmax_ = 0;
+    *wmax = 0, *fmax_ = 0, g_amax = 0, g_vmax = 0;
     for (int i = 0; i < r.nt; i++) {
         *wmax = fmax(*wmax, r.w[i]);
+        g_amax = fmax(g_amax, fabs(r.a[i])), g_vmax = fmax(g_vmax, fabs(r.v[i]));
         for (int j = 0; j < r.ncontacts; j++)
             *fmax_ = fmax(*fmax_, fabs(r.W[(size_t)i * r.ncontacts + j] - p->d[j]));
     }
@@ -71,8 +74,14 @@ static void test_tolerance_convergence(void **state)
         prev = emax;
         if (rtols[i] == 1e-6) assert_true(emax < 1e-4);
     }
+    double aref, vref;
+    peaks(p, 1e-10, MLPV_SIM_AUTO, &wref, &fref, &steps);
+    aref = g_amax, vref = g_vmax;
     peaks(p, 0, MLPV_SIM_AUTO, &w, &f, &steps); /* the defaults */
+    print_message("defaults: peak a err %.2e, peak v err %.2e\n", fabs(g_amax / aref - 1),
+                  fabs(g_vmax / vref - 1));
     assert_true(fabs(w / wref - 1) < 1e-4 && fabs(f / fref - 1) < 1e-4);
+    assert_true(fabs(g_amax / aref - 1) < 1e-4 && fabs(g_vmax / vref - 1) < 1e-4);
     mlpv_plant_free(p);
 }
 
@@ -84,7 +93,11 @@ static void test_tolerance_many_modes(void **state)
     double wref, fref, w, f;
     long sref, steps;
     peaks(p, 1e-10, MLPV_SIM_BDF, &wref, &fref, &sref);
+    double aref = g_amax;
     peaks(p, 0, MLPV_SIM_AUTO, &w, &f, &steps);
+    print_message("30 modes: defaults: peak a err %.2e (BDF 2: 4 digits for w and W; a to ~1e-4, "
+                  "see sim.c)\n", fabs(g_amax / aref - 1));
+    assert_true(fabs(g_amax / aref - 1) < 3e-4);
     print_message("30 modes: defaults %ld steps, peak w err %.2e, peak dyn. force err %.2e "
                   "(reference %ld steps)\n", steps, fabs(w / wref - 1), fabs(f / fref - 1), sref);
     assert_true(fabs(w / wref - 1) < 1e-4 && fabs(f / fref - 1) < 1e-4);

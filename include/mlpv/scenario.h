@@ -9,7 +9,7 @@
  *   length, mass_per_length, modes and one of EI / first_frequency are required.
  *   continuous, modes_table, complex_modes and dampers: "not supported yet".
  * - vehicles[i].model, position and speed are required; a vehicle must move (speed != 0
- *   or acceleration != 0). half_car, state_space: "not supported yet".
+ *   or acceleration != 0). Models: force, sprung_mass, quarter_car, half_car, state_space.
  * - platoon needs exactly one entry in vehicles; copy k starts k * spacing behind it.
  * - road absent: smooth with patch 0.24. An iso8608 profile covers from the rearmost
  *   starting contact (or 0) to the foremost one (or L), widened by 10 m plus one second
