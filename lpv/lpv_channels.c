@@ -52,8 +52,8 @@ static mlpv_status count_inputs(const mlpv_plant *p, const char *const *in, int 
             long k = contact_number(s);
             if (k == 0 && strcmp(s, "d0") != 0)
                 return MLPV_FAIL(err, MLPV_EINVAL,
-                                 "unknown input \"%.40s\" (allowed: d, dK with K in 1..%d, road)", s,
-                                 m);
+                                 "unknown input \"%.40s\" (allowed: d, dK with K in 1..%d, road)",
+                                 s, m);
             if (k < 1 || k > m)
                 return MLPV_FAIL(err, MLPV_EINVAL, "input \"%.40s\": contact %ld is not in 1..%d",
                                  s, k, m);
@@ -85,7 +85,8 @@ static mlpv_status count_outputs(const mlpv_plant *p, const char *const *out, in
 {
     double L = p->cont->length;
     int nsusp = 0;
-    for (int v = 0; v < p->nveh; v++) nsusp += susp_state(p, v) >= 0;
+    for (int v = 0; v < p->nveh; v++)
+        nsusp += susp_state(p, v) >= 0;
     *ny = 0;
     for (int i = 0; i < n; i++) {
         const char *s = out[i];
@@ -98,8 +99,8 @@ static mlpv_status count_outputs(const mlpv_plant *p, const char *const *out, in
                              "W, susp)",
                              s, L);
         if (k == -2)
-            return MLPV_FAIL(err, MLPV_EINVAL, "output \"%.40s\": point %g is outside the span [0, %g]",
-                             s, x, L);
+            return MLPV_FAIL(err, MLPV_EINVAL,
+                             "output \"%.40s\": point %g is outside the span [0, %g]", s, x, L);
         if (k == MLPV_OUT_SUSP && nsusp == 0)
             return MLPV_FAIL(err, MLPV_EINVAL, "output \"susp\": no vehicle has a suspension");
         if (k == MLPV_OUT_FORCE && p->ncontacts == 0)
@@ -157,8 +158,8 @@ static void fill_outputs(const mlpv_plant *p, const char *const *out, int n, mlp
 }
 
 mlpv_status mlpv_lpv_channels_parse(const mlpv_plant *p, const char *const *inputs, int ninputs,
-                                    const char *const *outputs, int noutputs,
-                                    mlpv_lpv_channels *ch, mlpv_error *err)
+                                    const char *const *outputs, int noutputs, mlpv_lpv_channels *ch,
+                                    mlpv_error *err)
 {
     if (!ch) return MLPV_FAIL(err, MLPV_EINVAL, "channels are NULL");
     memset(ch, 0, sizeof *ch);

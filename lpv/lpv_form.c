@@ -14,7 +14,8 @@ void mlpv_lpv_name_states(const mlpv_plant *p, mlpv_ss *sys)
 {
     const mlpv_continuum *c = p->cont;
     int N = c->nmodes, real = 1;
-    for (int n = 0; n < N; n++) real = real && c->a11[n] == 0 && c->a12[n] == 1;
+    for (int n = 0; n < N; n++)
+        real = real && c->a11[n] == 0 && c->a12[n] == 1;
     for (int n = 0; n < N; n++) {
         snprintf(sys->xname[n], MLPV_NAME_LEN, "%s%d", real ? "q" : "sR", n + 1);
         snprintf(sys->xname[N + n], MLPV_NAME_LEN, "%s%d", real ? "dq" : "sI", n + 1);
@@ -37,12 +38,14 @@ static void force_row(const mlpv_plant *p, const mlpv_lpv_channels *ch, const do
         double Dkl = veh->D[k + l * nc];
         if (Dkl == 0) continue;
         const double *gl = g + (size_t)(j0 + l) * ns;
-        for (int i = 0; i < ns; i++) MLPV_AT(&sys->C, r, i) += Dkl * gl[i];
+        for (int i = 0; i < ns; i++)
+            MLPV_AT(&sys->C, r, i) += Dkl * gl[i];
         for (int c = 0; c < ch->nu; c++)
             if (ch->in_kind[c] == MLPV_IN_ROAD && ch->in_contact[c] == j0 + l)
                 MLPV_AT(&sys->D, r, c) -= Dkl;
     }
-    for (int i = 0; i < veh->ns; i++) MLPV_AT(&sys->C, r, off + i) = veh->C[k + i * nc];
+    for (int i = 0; i < veh->ns; i++)
+        MLPV_AT(&sys->C, r, off + i) = veh->C[k + i * nc];
 }
 
 mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, const double *zeta,
@@ -62,8 +65,8 @@ mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, co
     }
     mlpv_mat A = {0}, Bd = {0}, Br = {0};
     double *buf = NULL;
-    mlpv_status s = mlpv_plant_frozen(p, zeta, zetadot, &A, need_d ? &Bd : NULL,
-                                      need_r ? &Br : NULL, err);
+    mlpv_status s =
+        mlpv_plant_frozen(p, zeta, zetadot, &A, need_d ? &Bd : NULL, need_r ? &Br : NULL, err);
     if (s) return s;
     if ((s = mlpv_ss_alloc(sys, nx, ch->nu, ch->ny, err))) goto done;
     /* cw, cv at a point (2 ns), then g_j for every contact (m ns) */
@@ -78,13 +81,16 @@ mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, co
     for (int j = 0; j < m; j++) {
         double *gj = g + (size_t)j * ns;
         p->cont->eval(p->cont, zeta[j], NULL, NULL, gj, cx);
-        for (int i = 0; i < ns; i++) gj[i] += zetadot[j] * cx[i];
+        for (int i = 0; i < ns; i++)
+            gj[i] += zetadot[j] * cx[i];
     }
     free(cx);
-    for (int j = 0; j < nx; j++) memcpy(&MLPV_AT(&sys->A, 0, j), &MLPV_AT(&A, 0, j), (size_t)nx * sizeof(double));
+    for (int j = 0; j < nx; j++)
+        memcpy(&MLPV_AT(&sys->A, 0, j), &MLPV_AT(&A, 0, j), (size_t)nx * sizeof(double));
     for (int c = 0; c < ch->nu; c++) {
         const mlpv_mat *Bsrc = ch->in_kind[c] == MLPV_IN_ROAD ? &Br : &Bd;
-        for (int i = 0; i < nx; i++) MLPV_AT(&sys->B, i, c) = MLPV_AT(Bsrc, i, ch->in_contact[c]);
+        for (int i = 0; i < nx; i++)
+            MLPV_AT(&sys->B, i, c) = MLPV_AT(Bsrc, i, ch->in_contact[c]);
         memcpy(sys->uname[c], ch->uname[c], MLPV_NAME_LEN);
     }
     for (int r = 0; r < ch->ny; r++) {
@@ -94,18 +100,21 @@ mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, co
             p->cont->eval(p->cont, ch->out_x[r], NULL, cw, cv, NULL);
             const double *c0 = k == MLPV_OUT_W ? cw : cv;
             if (k != MLPV_OUT_A) {
-                for (int i = 0; i < ns; i++) MLPV_AT(&sys->C, r, i) = c0[i];
+                for (int i = 0; i < ns; i++)
+                    MLPV_AT(&sys->C, r, i) = c0[i];
                 continue;
             }
             /* a = cv.s' with s' the continuum rows of A x + B u */
             for (int j = 0; j < nx; j++) {
                 double t = 0;
-                for (int i = 0; i < ns; i++) t += cv[i] * MLPV_AT(&A, i, j);
+                for (int i = 0; i < ns; i++)
+                    t += cv[i] * MLPV_AT(&A, i, j);
                 MLPV_AT(&sys->C, r, j) = t;
             }
             for (int c = 0; c < ch->nu; c++) {
                 double t = 0;
-                for (int i = 0; i < ns; i++) t += cv[i] * MLPV_AT(&sys->B, i, c);
+                for (int i = 0; i < ns; i++)
+                    t += cv[i] * MLPV_AT(&sys->B, i, c);
                 MLPV_AT(&sys->D, r, c) = t;
             }
         } else if (k == MLPV_OUT_FORCE) {

@@ -24,7 +24,8 @@ static void vehicle_input(const mlpv_plant *p, int l, int cu, double sign, const
     int v = p->contact_veh[l], kl = p->contact_local[l];
     const mlpv_vehicle *veh = &p->veh[v];
     int nv = veh->ns, nc = veh->nc, off = p->veh_offset[v], j0 = l - kl;
-    for (int i = 0; i < nv; i++) MLPV_AT(&P->B, off + i, cu) += sign * veh->B[i + kl * nv];
+    for (int i = 0; i < nv; i++)
+        MLPV_AT(&P->B, off + i, cu) += sign * veh->B[i + kl * nv];
     for (int r = 0; r < nyrow; r++) { /* yrow[r]: contact of output row r, or -1 */
         int j = yrow[r];
         if (j >= j0 && j < j0 + nc) MLPV_AT(&P->D, r, cu) += sign * veh->D[(j - j0) + kl * nc];
@@ -56,15 +57,20 @@ mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlp
         const mlpv_vehicle *veh = &p->veh[v];
         int nv = veh->ns, off = p->veh_offset[v];
         for (int i = 0; i < nv; i++)
-            for (int k = 0; k < nv; k++) MLPV_AT(&P->A, off + i, off + k) = veh->A[i + k * nv];
+            for (int k = 0; k < nv; k++)
+                MLPV_AT(&P->A, off + i, off + k) = veh->A[i + k * nv];
     }
     /* Output rows carrying a vehicle force: W rows of the chosen outputs and the Wt rows. */
-    for (int r = 0; r < nout; r++) yrow[r] = -1;
+    for (int r = 0; r < nout; r++)
+        yrow[r] = -1;
     for (int r = 0; r < ny; r++)
         if (ch->out_kind[r] == MLPV_OUT_FORCE) yrow[r] = ch->out_index[r];
-    for (int j = 0; j < m; j++) yrow[ny + j] = j;
-    for (int i = 0; i < ns; i++) MLPV_AT(&P->B, i, nu + i) = 1; /* s' = A_c s + F */
-    for (int l = 0; l < m; l++) vehicle_input(p, l, nu + ns + l, 1.0, yrow, nout, P);
+    for (int j = 0; j < m; j++)
+        yrow[ny + j] = j;
+    for (int i = 0; i < ns; i++)
+        MLPV_AT(&P->B, i, nu + i) = 1; /* s' = A_c s + F */
+    for (int l = 0; l < m; l++)
+        vehicle_input(p, l, nu + ns + l, 1.0, yrow, nout, P);
     for (int cu = 0; cu < nu; cu++) {
         int j = ch->in_contact[cu];
         if (ch->in_kind[cu] == MLPV_IN_ROAD)
@@ -78,7 +84,8 @@ mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlp
         if (j < 0) continue;
         const mlpv_vehicle *veh = &p->veh[p->contact_veh[j]];
         int k = p->contact_local[j], off = p->veh_offset[p->contact_veh[j]];
-        for (int i = 0; i < veh->ns; i++) MLPV_AT(&P->C, r, off + i) = veh->C[k + i * veh->nc];
+        for (int i = 0; i < veh->ns; i++)
+            MLPV_AT(&P->C, r, off + i) = veh->C[k + i * veh->nc];
     }
     for (int r = 0; r < ny; r++) {
         int k = ch->out_kind[r];
@@ -87,12 +94,14 @@ mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlp
         if (k != MLPV_OUT_W && k != MLPV_OUT_V && k != MLPV_OUT_A) continue;
         c->eval(c, ch->out_x[r], NULL, cw, cv, NULL);
         if (k != MLPV_OUT_A) {
-            for (int i = 0; i < ns; i++) MLPV_AT(&P->C, r, i) = (k == MLPV_OUT_W ? cw : cv)[i];
+            for (int i = 0; i < ns; i++)
+                MLPV_AT(&P->C, r, i) = (k == MLPV_OUT_W ? cw : cv)[i];
             continue;
         }
         for (int i = 0; i < ns; i++) { /* a = cv.(A_c s + F) */
             double t = 0;
-            for (int q = 0; q < ns; q++) t += cv[q] * MLPV_AT(&P->A, q, i);
+            for (int q = 0; q < ns; q++)
+                t += cv[q] * MLPV_AT(&P->A, q, i);
             MLPV_AT(&P->C, r, i) = t;
             MLPV_AT(&P->D, r, nu + i) = cv[i];
         }
@@ -132,8 +141,10 @@ mlpv_status mlpv_lpv_gamma_eval(const mlpv_plant *p, const double *zeta, const d
     int ns = p->ns, N = c->nmodes, m = p->ncontacts, real = 1;
     for (int j = 0; j < m; j++)
         if (!isfinite(zeta[j]) || !isfinite(zetadot[j]))
-            return MLPV_FAIL(err, MLPV_EINVAL, "contact %d: position and speed must be finite", j + 1);
-    for (int n = 0; n < N; n++) real = real && c->a11[n] == 0 && c->a12[n] == 1;
+            return MLPV_FAIL(err, MLPV_EINVAL, "contact %d: position and speed must be finite",
+                             j + 1);
+    for (int n = 0; n < N; n++)
+        real = real && c->a11[n] == 0 && c->a12[n] == 1;
     mlpv_status s;
     if ((s = mlpv_mat_alloc(&g->Gb, ns, m, err)) || (s = mlpv_mat_alloc(&g->Gv, ns, m, err)) ||
         (s = mlpv_mat_alloc(&g->Gx, ns, m, err)) ||
@@ -167,8 +178,9 @@ mlpv_status mlpv_ss_lft(const mlpv_ss *P, const mlpv_mat *Delta, mlpv_ss *cl, ml
     if (!P || !Delta || !Delta->data) return MLPV_FAIL(err, MLPV_EINVAL, "plant or block missing");
     int np = Delta->rows, nq = Delta->cols, nx = P->nx, nw = P->nu - np, nz = P->ny - nq;
     if (nw < 0 || nz < 0)
-        return MLPV_FAIL(err, MLPV_EINVAL, "block %d x %d does not fit a plant with %d inputs, %d outputs",
-                         np, nq, P->nu, P->ny);
+        return MLPV_FAIL(err, MLPV_EINVAL,
+                         "block %d x %d does not fit a plant with %d inputs, %d outputs", np, nq,
+                         P->nu, P->ny);
     mlpv_mat E = {0}, M = {0}, MC = {0}, MD = {0};
     mlpv_status s;
     /* M = (I - Delta D_qp)^-1 Delta, so that p = M (C_q x + D_qw w). */
@@ -179,7 +191,8 @@ mlpv_status mlpv_ss_lft(const mlpv_ss *P, const mlpv_mat *Delta, mlpv_ss *cl, ml
         (s = mlpv_mat_alloc(&MC, np, nx, err)) || (s = mlpv_mat_alloc(&MD, np, nw, err)) ||
         (s = mlpv_mat_gemm('N', 'N', -1.0, Delta, &Dqp, 0.0, &E, err)))
         goto done;
-    for (int i = 0; i < np; i++) MLPV_AT(&E, i, i) += 1;
+    for (int i = 0; i < np; i++)
+        MLPV_AT(&E, i, i) += 1;
     if ((s = mlpv_mat_solve(&E, &M, err))) {
         s = MLPV_FAIL(err, MLPV_ENUMERIC, "ill-posed loop: I - Delta D is singular");
         goto done;
@@ -189,12 +202,16 @@ mlpv_status mlpv_ss_lft(const mlpv_ss *P, const mlpv_mat *Delta, mlpv_ss *cl, ml
         (s = mlpv_ss_alloc(cl, nx, nw, nz, err)))
         goto done;
     for (int j = 0; j < nx; j++) {
-        for (int i = 0; i < nx; i++) MLPV_AT(&cl->A, i, j) = MLPV_AT(&P->A, i, j);
-        for (int i = 0; i < nz; i++) MLPV_AT(&cl->C, i, j) = MLPV_AT(&P->C, i, j);
+        for (int i = 0; i < nx; i++)
+            MLPV_AT(&cl->A, i, j) = MLPV_AT(&P->A, i, j);
+        for (int i = 0; i < nz; i++)
+            MLPV_AT(&cl->C, i, j) = MLPV_AT(&P->C, i, j);
     }
     for (int j = 0; j < nw; j++) {
-        for (int i = 0; i < nx; i++) MLPV_AT(&cl->B, i, j) = MLPV_AT(&P->B, i, j);
-        for (int i = 0; i < nz; i++) MLPV_AT(&cl->D, i, j) = MLPV_AT(&P->D, i, j);
+        for (int i = 0; i < nx; i++)
+            MLPV_AT(&cl->B, i, j) = MLPV_AT(&P->B, i, j);
+        for (int i = 0; i < nz; i++)
+            MLPV_AT(&cl->D, i, j) = MLPV_AT(&P->D, i, j);
     }
     if ((s = mlpv_mat_gemm('N', 'N', 1.0, &Bp, &MC, 1.0, &cl->A, err)) ||
         (s = mlpv_mat_gemm('N', 'N', 1.0, &Bp, &MD, 1.0, &cl->B, err)) ||

@@ -100,8 +100,10 @@ static void test_lft_equals_frozen(void **state)
         assert_true(dA < 1e-12 && dB < 1e-12 && dC < 1e-12 && dD < 1e-12);
         /* The road input reaches W through D_v (tyre damping): D has entries. */
         assert_true(mlpv_mat_maxabs(&fz.D) > 0);
-        for (int i = 0; i < ch.ny; i++) assert_string_equal(fz.yname[i], cl.yname[i]);
-        for (int i = 0; i < ch.nu; i++) assert_string_equal(fz.uname[i], cl.uname[i]);
+        for (int i = 0; i < ch.ny; i++)
+            assert_string_equal(fz.yname[i], cl.yname[i]);
+        for (int i = 0; i < ch.nu; i++)
+            assert_string_equal(fz.uname[i], cl.uname[i]);
         mlpv_ss_free(&fz), mlpv_ss_free(&cl), mlpv_lpv_gamma_free(&g);
     }
     mlpv_ss_free(&outer);
@@ -151,7 +153,8 @@ static void test_rows_match_rhs(void **state)
     int nx = p->nx, m = p->ncontacts;
     double t = 0.31, zeta[3], zetadot[3], W[3];
     double *x = calloc((size_t)nx, sizeof *x), *xd = calloc((size_t)nx, sizeof *x);
-    for (int i = 0; i < nx; i++) x[i] = 1e-3 * cos(0.7 + 1.3 * i);
+    for (int i = 0; i < nx; i++)
+        x[i] = 1e-3 * cos(0.7 + 1.3 * i);
     mlpv_plant_contacts(p, t, zeta, zetadot);
     mlpv_plant_work *w = NULL;
     assert_int_equal(mlpv_plant_work_create(p, &w, &e), 0);
@@ -160,8 +163,10 @@ static void test_rows_match_rhs(void **state)
     assert_int_equal(mlpv_lpv_frozen(p, &ch, zeta, zetadot, &fz, &e), 0);
     for (int r = 0; r < ch.ny; r++) {
         double y = 0, ref, scale = 0;
-        for (int i = 0; i < nx; i++) y += MLPV_AT(&fz.C, r, i) * x[i];
-        for (int i = 0; i < nx; i++) scale += fabs(MLPV_AT(&fz.C, r, i) * x[i]);
+        for (int i = 0; i < nx; i++)
+            y += MLPV_AT(&fz.C, r, i) * x[i];
+        for (int i = 0; i < nx; i++)
+            scale += fabs(MLPV_AT(&fz.C, r, i) * x[i]);
         for (int j = 0; j < m; j++) { /* inputs d1..dm */
             y += MLPV_AT(&fz.D, r, j) * p->d[j];
             scale += fabs(MLPV_AT(&fz.D, r, j) * p->d[j]);
@@ -197,11 +202,11 @@ static void test_bad_channels(void **state)
     const struct {
         const char *in, *out, *msg;
     } bad[] = {
-        {"x", "w@10", "unknown input"},     {"d0", "w@10", "not in 1..3"},
-        {"d4", "w@10", "not in 1..3"},      {"dd", "w@10", "unknown input"},
-        {"d", "w@30", "outside the span"},  {"d", "w@-1", "outside the span"},
-        {"d", "q@1", "unknown output"},     {"d", "w@", "unknown output"},
-        {"d", "w@1x", "unknown output"},    {"d", "Wx", "unknown output"},
+        {"x", "w@10", "unknown input"},      {"d0", "w@10", "not in 1..3"},
+        {"d4", "w@10", "not in 1..3"},       {"dd", "w@10", "unknown input"},
+        {"d", "w@30", "outside the span"},   {"d", "w@-1", "outside the span"},
+        {"d", "q@1", "unknown output"},      {"d", "w@", "unknown output"},
+        {"d", "w@1x", "unknown output"},     {"d", "Wx", "unknown output"},
         {"road", "w@nan", "unknown output"},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
@@ -233,10 +238,8 @@ static void test_bad_channels(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_channels_expand),
-        cmocka_unit_test(test_lft_equals_frozen),
-        cmocka_unit_test(test_gamma_blocks),
-        cmocka_unit_test(test_rows_match_rhs),
+        cmocka_unit_test(test_channels_expand), cmocka_unit_test(test_lft_equals_frozen),
+        cmocka_unit_test(test_gamma_blocks),    cmocka_unit_test(test_rows_match_rhs),
         cmocka_unit_test(test_bad_channels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

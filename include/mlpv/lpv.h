@@ -33,11 +33,11 @@ enum { MLPV_OUT_W = 0, MLPV_OUT_V = 1, MLPV_OUT_A = 2, MLPV_OUT_FORCE = 3, MLPV_
 /* Channel names expanded to one entry per column (inputs) and row (outputs). */
 typedef struct {
     int nu, ny;
-    int *in_kind;    /* nu: MLPV_IN_* */
-    int *in_contact; /* nu: contact, 0-based */
-    int *out_kind;   /* ny: MLPV_OUT_* */
-    int *out_index;  /* ny: contact (W), state of x (susp), -1 for bridge outputs */
-    double *out_x;   /* ny: bridge point (w, v, a), NAN otherwise */
+    int *in_kind;                 /* nu: MLPV_IN_* */
+    int *in_contact;              /* nu: contact, 0-based */
+    int *out_kind;                /* ny: MLPV_OUT_* */
+    int *out_index;               /* ny: contact (W), state of x (susp), -1 for bridge outputs */
+    double *out_x;                /* ny: bridge point (w, v, a), NAN otherwise */
     char (*uname)[MLPV_NAME_LEN]; /* "d1".."dm", "road1".. */
     char (*yname)[MLPV_NAME_LEN]; /* "w@10", "W3", "susp2" */
 } mlpv_lpv_channels;
@@ -46,8 +46,8 @@ typedef struct {
  * unknown name, no channel, dK with K outside 1..m, X not a number or outside [0, L],
  * "susp" when no vehicle has a suspension, more than 4096 columns or rows. */
 mlpv_status mlpv_lpv_channels_parse(const mlpv_plant *p, const char *const *inputs, int ninputs,
-                                    const char *const *outputs, int noutputs,
-                                    mlpv_lpv_channels *ch, mlpv_error *err);
+                                    const char *const *outputs, int noutputs, mlpv_lpv_channels *ch,
+                                    mlpv_error *err);
 void mlpv_lpv_channels_free(mlpv_lpv_channels *ch); /* NULL and a zeroed struct accepted */
 
 /* The frozen generalized plant at contact positions zeta and speeds zetadot (m each):

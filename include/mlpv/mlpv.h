@@ -19,5 +19,7 @@
 #include "mlpv/norms.h"    /* H2 and H-infinity norms */
 #include "mlpv/eigtrack.h" /* eigenvalue tracking along a grid */
 #include "mlpv/lpv.h"      /* the LPV form: channels, Gamma blocks */
+#include "mlpv/analyze.h"  /* frozen-parameter sweeps over position x speed */
+#include "mlpv/report_analyze.h" /* analyze.csv, eig.csv, analyze.json, their plots */
 
 #endif

@@ -1,5 +1,6 @@
 /* mlpv demo [-o DIR]: the seed paper's Section 4 platoon, soft and hard suspension, with
  * a check of the paper's three claims on our numbers (informative: exit 0 either way). */
+#include "cli_analyze.h"
 #include "cli_demo.h"
 #include "cli.h"
 
@@ -200,6 +201,12 @@ int cli_demo(int argc, char **argv)
         }
         vehicle_peaks(&cs[k]);
     }
+    cli_analyze_summary map; /* the hard platoon's frozen stability map (mlpv analyze) */
+    if (rc == CLI_OK) {
+        char dir[1100];
+        snprintf(dir, sizeof dir, "%s/%s", base, CASE_NAME[1]);
+        rc = cli_run_analyze(cs[1].sc, dir, 1, 0, "demo: stability map of the hard platoon", &map);
+    }
     if (rc == CLI_OK) {
         int plotted = cli_gnuplot();
         mlpv_error_clear(&err);
@@ -211,6 +218,12 @@ int cli_demo(int argc, char **argv)
                    "20 m bridge at 2 Hz)\n");
             print_table(cs);
             check_claims(cs);
+            printf("\nfrozen stability map of the hard platoon (%d positions, %s/hard/analyze.csv):\n"
+                   "  worst spectral abscissa %.4g 1/s at %g m, minimum damping ratio %.4g at %g m,\n"
+                   "  max H-infinity d -> w@%g %.4g at %.4g rad/s (%g m); stable at %d of %d points\n",
+                   map.npoints, base, map.worst_abscissa, map.worst_position, map.min_damping,
+                   map.min_damping_position, 0.5 * cs[1].sc->plant->cont->length, map.max_hinf,
+                   map.max_hinf_freq, map.max_hinf_position, map.stable, map.npoints);
             printf(
                 "\nwrote %s/soft/ and %s/hard/ (simulate.csv, simulate.json%s, scenario.json)%s\n",
                 base, base, plotted ? ", simulate.png, positions.png" : "",

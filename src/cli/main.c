@@ -1,5 +1,6 @@
 /* mlpv: the command line. Dispatches to one file per command (cli_*.c). */
 #include "cli.h"
+#include "cli_analyze.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -18,8 +19,8 @@ static void usage(FILE *f)
           "  demo [-o DIR]                 the seed paper's platoon example end to end (soft and\n"
           "                                hard suspension), checking the paper's three claims\n"
           "  simulate SCENARIO [-o DIR]    time simulation: simulate.csv, simulate.json, plots\n"
-          "  analyze  SCENARIO [-o DIR]    (coming) frozen-parameter and Lyapunov analysis over a "
-          "grid\n"
+          "  analyze  SCENARIO [-o DIR]    frozen eigenvalues, H2/H-infinity norms and the frozen\n"
+          "                                Lyapunov test over a position (x speed) grid\n"
           "  tune     SCENARIO [-o DIR]    (coming) controller synthesis, verified by simulation\n"
           "  export   SCENARIO --lpv FILE  (coming) the gridded LPV plant (.json or .mat)\n"
           "\n"
@@ -50,6 +51,7 @@ int main(int argc, char **argv)
             char *sub[] = {argv[2], "--help", NULL};
             if (!strcmp(argv[2], "simulate")) return cli_simulate(2, sub);
             if (!strcmp(argv[2], "demo")) return cli_demo(2, sub);
+            if (!strcmp(argv[2], "analyze")) return cli_analyze(2, sub);
         }
         usage(stdout);
         return CLI_OK;
@@ -60,7 +62,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "simulate")) return cli_simulate(argc - 1, argv + 1);
     if (!strcmp(cmd, "demo")) return cli_demo(argc - 1, argv + 1);
-    if (!strcmp(cmd, "analyze") || !strcmp(cmd, "tune") || !strcmp(cmd, "export"))
+    if (!strcmp(cmd, "analyze")) return cli_analyze(argc - 1, argv + 1);
+    if (!strcmp(cmd, "tune") || !strcmp(cmd, "export"))
         return cli_placeholder(cmd, argc - 1, argv + 1);
     if (cmd[0] == '-')
         cli_error("unknown flag '%s' (see mlpv --help)", cmd);

@@ -1,0 +1,237 @@
+/* mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
+#include "cli_analyze.h"
+#include "cli.h"
+
+#include "mlpv/report_analyze.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEFAULT_THREADS 2
+
+/* OpenBLAS runs its own thread pool inside every call; with our worker threads on top the
+ * two oversubscribe the cores (seen: 40x slower with 5 workers on 2 cores). The command owns
+ * the process, so it asks OpenBLAS, when that is the BLAS, to stay on the calling thread. */
+#if defined(__GNUC__)
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+#endif
+
+static void usage(FILE *f)
+{
+    fputs("usage: mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q]\n"
+          "\n"
+          "Frozen-parameter analysis of the scenario's LPV plant over a grid of positions of\n"
+          "vehicle 1's front contact (analyze.grid; default: from the span entry until the last\n"
+          "vehicle has left, 201 points), every vehicle where it is when vehicle 1 is there, and\n"
+          "optionally over speeds (analyze.speeds: every vehicle at that speed). At each point:\n"
+          "frozen eigenvalues, spectral abscissa, minimum damping ratio, H2 and H-infinity norms\n"
+          "from analyze.inputs (d, dK, road) to analyze.outputs (w@X, v@X, a@X, W, susp), and\n"
+          "whether the frozen Lyapunov equation has a positive definite solution.\n"
+          "Writes into DIR:\n"
+          "  analyze.csv     position,[speed,]time,abscissa,min_damping,h2,hinf,hinf_freq,lyap\n"
+          "                  (inf where a norm is unbounded: D != 0 for H2, or an unstable point)\n"
+          "  eig.csv         position,[speed,]re,im,branch: every frozen eigenvalue, matched\n"
+          "                  from one position to the next (branch) so root loci are curves\n"
+          "  analyze.json    grid, channels, worst abscissa and where, max H-infinity and where\n"
+          "  stability.png, norms.png, rootloci.png, heatmap.png (speed axis only), with their\n"
+          "                  .gp scripts\n"
+          "Frozen results depend on the realization (see the SPEC and analyze.json).\n"
+          "\n"
+          "flags:\n"
+          "  -o, --output DIR      output folder (default out/<scenario name>)\n"
+          "  --set PATH=VALUE      override a scenario key, e.g. --set analyze.grid.count=401\n"
+          "  --threads N           worker threads (default 2); results do not depend on N\n"
+          "  -q, --quiet           print nothing but errors\n"
+          "  -h, --help            this help\n"
+          "\n"
+          "exit status: 0 success, 1 the analysis or writing failed, 2 bad usage or scenario\n",
+          f);
+}
+
+static void on_progress(void *ctx, double frac)
+{
+    cli_progress_set(ctx, frac, NULL);
+}
+
+static void fill_summary(const mlpv_analysis *r, cli_analyze_summary *s)
+{
+    memset(s, 0, sizeof *s);
+    s->npoints = r->npoints;
+    s->worst_abscissa = s->worst_position = s->min_damping = s->min_damping_position = NAN;
+    s->max_hinf = s->max_hinf_position = s->max_hinf_freq = NAN;
+    for (int k = 0; k < r->npoints; k++) {
+        s->stable += r->abscissa[k] < 0;
+        s->lyapunov += r->lyap[k] == 1;
+        if (!isnan(r->min_damping[k]) && !(r->min_damping[k] >= s->min_damping))
+            s->min_damping = r->min_damping[k], s->min_damping_position = r->position[k];
+    }
+    int k = mlpv_analysis_worst_abscissa(r);
+    if (k >= 0) s->worst_abscissa = r->abscissa[k], s->worst_position = r->position[k];
+    k = mlpv_analysis_max_hinf(r);
+    if (k >= 0)
+        s->max_hinf = r->hinf[k], s->max_hinf_position = r->position[k],
+        s->max_hinf_freq = r->hinf_freq[k];
+    s->seconds = r->seconds;
+}
+
+static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
+                         const mlpv_lpv_channels *ch, const cli_analyze_summary *s, int threads,
+                         const char *dir, int plotted)
+{
+    const mlpv_analyze_options *a = &sc->analyze;
+    printf("%s: analyzed %d position%s", sc->name, r->npos, r->npos == 1 ? "" : "s");
+    if (r->nspeeds) printf(" x %d speed%s", r->nspeeds, r->nspeeds == 1 ? "" : "s");
+    printf(" (%d states, %d input%s, %d output%s, %d thread%s, %.3f s)\n", r->nx, ch->nu,
+           ch->nu == 1 ? "" : "s", ch->ny, ch->ny == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
+           r->seconds);
+    printf(
+        "  worst frozen spectral abscissa %.4g 1/s at position %g m; stable at %d of %d points\n",
+        s->worst_abscissa, s->worst_position, s->stable, s->npoints);
+    printf("  minimum damping ratio %.4g at position %g m\n", s->min_damping,
+           s->min_damping_position);
+    if (a->hinf && !isnan(s->max_hinf))
+        printf("  max H-infinity norm %.6g at %.4g rad/s, position %g m\n", s->max_hinf,
+               s->max_hinf_freq, s->max_hinf_position);
+    if (a->lyap)
+        printf("  frozen Lyapunov certificate at %d of %d points\n", s->lyapunov, s->npoints);
+    if (r->nfailed)
+        printf("  warning: %d point%s failed numerically (nan in analyze.csv): %s\n", r->nfailed,
+               r->nfailed == 1 ? "" : "s", r->first_failure);
+    printf("  wrote %s/analyze.csv, %sanalyze.json%s%s%s%s\n", dir, a->eig ? "eig.csv, " : "",
+           plotted ? ", stability.png, norms.png" : "",
+           plotted && r->nspeeds ? ", heatmap.png" : "", plotted && a->eig ? ", rootloci.png" : "",
+           plotted ? " (and their .gp scripts)" : "");
+    if (!plotted)
+        printf("  note: gnuplot not found, plots not drawn; run gnuplot on the .gp scripts in %s "
+               "once it is installed\n",
+               dir);
+    if (a->cqlf || a->pdlf || a->l2gain)
+        printf("  note: the Lyapunov certificates (cqlf, pdlf, l2gain) are not computed by this "
+               "command yet\n");
+    if (a->stream_spacing > 0)
+        printf("  note: the periodic-stream analysis (analyze.stream) is not computed by this "
+               "command yet\n");
+}
+
+int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
+                    const char *label, cli_analyze_summary *sum)
+{
+    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_plant *p = sc->plant;
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_lpv_channels ch;
+    mlpv_analysis r;
+    memset(&ch, 0, sizeof ch);
+    memset(&r, 0, sizeof r);
+    int rc = CLI_FAILED;
+    if (threads <= 0) threads = DEFAULT_THREADS;
+    const char *in[MLPV_MAX_CHANNELS], *out[MLPV_MAX_CHANNELS];
+    for (int i = 0; i < a->ninputs; i++)
+        in[i] = a->inputs[i];
+    for (int i = 0; i < a->noutputs; i++)
+        out[i] = a->outputs[i];
+    double *pos = malloc((size_t)a->count * sizeof *pos);
+    if (!pos) {
+        cli_error("%s: out of memory for %d grid points", sc->name, a->count);
+        return CLI_FAILED;
+    }
+    for (int i = 0; i < a->count; i++) /* both ends exact */
+        pos[i] = a->count == 1 ? a->from
+                               : (i == a->count - 1
+                                      ? a->to
+                                      : a->from + (a->to - a->from) * i / (double)(a->count - 1));
+    mlpv_status s = mlpv_lpv_channels_parse(p, in, a->ninputs, out, a->noutputs, &ch, &err);
+    if (s) {
+        cli_report_error(sc->name, &err);
+        rc = CLI_USAGE; /* the scenario checks channels already: only the C API gets here */
+        goto done;
+    }
+    mlpv_analyze_opts o;
+    mlpv_analyze_opts_default(&o);
+    o.npos = a->count, o.position = pos, o.nspeeds = a->nspeeds, o.speeds = a->speeds;
+    /* eigenvalues always: the abscissa and damping columns are cheap and always wanted;
+     * analyze.compute without "eig" only drops eig.csv and the root loci */
+    o.eig = 1, o.h2 = a->h2, o.hinf = a->hinf, o.lyap = a->lyap, o.threads = threads;
+#if defined(__GNUC__)
+    if (threads > 1 && openblas_set_num_threads) openblas_set_num_threads(1);
+#endif
+    cli_progress *prog = cli_progress_start(label ? label : "analyzing", quiet);
+    o.progress = prog ? on_progress : NULL, o.progress_ctx = prog;
+    s = mlpv_analyze(p, &ch, &o, &r, &err);
+    cli_progress_done(prog);
+    if (s) {
+        cli_error("%s: analysis failed: %s", sc->name,
+                  err.message[0] ? err.message : mlpv_status_string(s));
+        goto done;
+    }
+    mlpv_analyze_info info = {sc->name, &ch, in, a->ninputs, out, a->noutputs, threads, 1e-7};
+    if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_report_analyze_csv(dir, &r, &err)) ||
+        (a->eig && (s = mlpv_report_eig_csv(dir, &r, &err))) ||
+        (s = mlpv_report_analyze_json(dir, &r, &info, &err))) {
+        cli_report_error(NULL, &err);
+        goto done;
+    }
+    int plotted = cli_gnuplot();
+    if ((s = mlpv_plot_analyze(dir, sc->name, &r, a->eig, plotted, &err))) {
+        cli_report_error(NULL, &err);
+        goto done;
+    }
+    cli_analyze_summary su;
+    fill_summary(&r, &su);
+    if (!quiet) print_report(sc, &r, &ch, &su, threads, dir, plotted);
+    if (sum) *sum = su;
+    rc = CLI_OK;
+done:
+    free(pos);
+    mlpv_analysis_free(&r);
+    mlpv_lpv_channels_free(&ch);
+    return rc;
+}
+
+int cli_analyze(int argc, char **argv)
+{
+    const char *threads_s = NULL;
+    cli_extra_flag extra[] = {{"--threads", 1, &threads_s}};
+    cli_args a;
+    int rc = cli_parse("analyze", argc, argv, extra, 1, &a);
+    if (rc) return rc;
+    if (a.help) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (a.npos != 1) {
+        cli_error("analyze: %s (see mlpv analyze --help)",
+                  a.npos ? "expected one scenario file" : "missing the SCENARIO file");
+        return CLI_USAGE;
+    }
+    int threads = DEFAULT_THREADS;
+    if (threads_s) {
+        char *e;
+        long t = strtol(threads_s, &e, 10);
+        if (*e || e == threads_s || t < 1 || t > 256) {
+            cli_error("analyze: --threads: expected an integer in 1..256 (got '%s')", threads_s);
+            return CLI_USAGE;
+        }
+        threads = (int)t;
+    }
+    const char *file = a.pos[0];
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_scenario *sc = NULL;
+    mlpv_status s = mlpv_scenario_load(file, a.sets, a.nsets, &sc, &err);
+    if (s) {
+        cli_report_error(file, &err);
+        return cli_load_status(s);
+    }
+    char dir[1024];
+    if (a.outdir)
+        snprintf(dir, sizeof dir, "%s", a.outdir);
+    else
+        cli_default_outdir(dir, sizeof dir, sc->name);
+    rc = cli_run_analyze(sc, dir, a.quiet, threads, "analyzing", NULL);
+    mlpv_scenario_free(sc);
+    return rc;
+}

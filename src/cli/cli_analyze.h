@@ -1,0 +1,24 @@
+/* mlpv analyze: shared with the demo, which adds the hard platoon's stability map. */
+#ifndef MLPV_CLI_ANALYZE_H
+#define MLPV_CLI_ANALYZE_H
+
+#include "mlpv/scenario.h"
+
+/* What a run found, for callers that print their own report. */
+typedef struct {
+    int npoints, stable, lyapunov;
+    double worst_abscissa, worst_position; /* largest frozen abscissa (1/s) and where (m) */
+    double min_damping, min_damping_position;
+    double max_hinf, max_hinf_position, max_hinf_freq;
+    double seconds;
+} cli_analyze_summary;
+
+/* Analyze a loaded scenario (its analyze section, or the defaults) into dir: analyze.csv,
+ * eig.csv, analyze.json and the plots. threads <= 0: the default (2). Prints a short report
+ * unless quiet; sum may be NULL. Returns an exit status. */
+int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
+                    const char *label, cli_analyze_summary *sum);
+
+int cli_analyze(int argc, char **argv);
+
+#endif
