@@ -1,0 +1,349 @@
+/* Time per crossing of the paper's hard platoon (5 x 30 t sprung masses at 15 Hz, 30 m/s,
+ * 15 m apart, on the 20 m, 2 Hz, 5 % damped span), 10 and 100 modes, against baselines
+ * measured in the same run:
+ *   (a) fixed-step RK4 on mlpv_plant_rhs, at the largest step (halved from a
+ *       stability-safe start) that gives mlpv's peaks to 1e-4;
+ *   (b) SciPy's solve_ivp DOP853 at rtol 1e-6 on an independent numpy model
+ *       (simulate_scipy.py), when a python3 with SciPy is found.
+ * Wall clock (CLOCK_MONOTONIC), best of several repetitions: other jobs share the cores.
+ * Usage: bench_simulate [--no-scipy] [--quick]   (MLPV_PYTHON: the interpreter to try first) */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "mlpv/sim.h"
+
+#define NVEH 5
+#define TOL_RK4 1e-4   /* RK4 peaks vs mlpv's */
+#define TOL_SCIPY 1e-3 /* SciPy peaks vs mlpv's */
+
+static const double points[3] = {5.0, 10.0, 15.0};
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void die(const char *what, const mlpv_error *e)
+{
+    fprintf(stderr, "bench_simulate: %s: %s\n", what, e ? e->message : "failed");
+    exit(2);
+}
+
+static mlpv_plant *make_platoon(int modes)
+{
+    mlpv_error e;
+    mlpv_continuum *c = NULL;
+    double z = 0.05;
+    if (mlpv_continuum_simply_supported(20, 1e4, 0, 2, &z, 1, modes, &c, &e)) die("continuum", &e);
+    mlpv_vehicle *v = calloc(NVEH, sizeof *v);
+    if (!v) die("vehicles", NULL);
+    for (int i = 0; i < NVEH; i++)
+        if (mlpv_vehicle_sprung_mass_freq(&v[i], 3e4, 15.0, 0.10, &e) ||
+            mlpv_vehicle_set_motion(&v[i], -15.0 * i, 30.0, 0, &e))
+            die("vehicle", &e);
+    mlpv_plant *p = NULL;
+    if (mlpv_plant_create(c, v, NVEH, NULL, 9.81, MLPV_CONTACT_BILATERAL, &p, &e)) die("plant", &e);
+    return p;
+}
+
+typedef struct {
+    double wmax, fmax; /* peak midspan deflection, peak |dynamic contact force| */
+} peaks;
+
+/* Same definitions everywhere: over the output times, w(L/2) (down positive) and
+ * max_j |W_j - d_j|. */
+static void peaks_update(peaks *pk, double wmid, int m, const double *W, const double *d)
+{
+    pk->wmax = fmax(pk->wmax, wmid);
+    for (int j = 0; j < m; j++)
+        pk->fmax = fmax(pk->fmax, fabs(W[j] - d[j]));
+}
+
+static double rel(double a, double b)
+{
+    return fabs(a / b - 1);
+}
+
+/* One mlpv crossing with the defaults; returns its wall time. */
+static double run_mlpv(const mlpv_plant *p, peaks *pk, mlpv_sim_stats *st)
+{
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    o.points = points;
+    o.npoints = 3;
+    mlpv_sim_result r;
+    mlpv_error e;
+    double t0 = now();
+    if (mlpv_simulate(p, &o, &r, &e)) die("mlpv_simulate", &e);
+    double el = now() - t0;
+    if (pk) {
+        *pk = (peaks){-INFINITY, 0};
+        for (int i = 0; i < r.nt; i++)
+            peaks_update(pk, r.w[(size_t)i * 3 + 1], r.ncontacts, r.W + (size_t)i * r.ncontacts,
+                         p->d);
+    }
+    if (st) *st = r.stats;
+    mlpv_sim_result_free(&r);
+    return el;
+}
+
+/* Plain fixed-step RK4 over the default duration with h = dt / nsub, recording what mlpv
+ * records cheaply (deflection at the three points, the contact forces) every dt. Contacts
+ * entering and leaving need nothing: the mode shapes are zero off the span. */
+static double run_rk4(const mlpv_plant *p, int nsub, peaks *pk, long *nrhs)
+{
+    const double dt = 0.001, h = dt / nsub;
+    int nx = p->nx, m = p->ncontacts, ns = p->ns;
+    double T = mlpv_sim_default_duration(p);
+    int nt = (int)floor(T / dt + 1e-9) + 1;
+    mlpv_error e;
+    mlpv_plant_work *w = NULL;
+    if (mlpv_plant_work_create(p, &w, &e)) die("plant work", &e);
+    double *buf = calloc((size_t)nx * 6 + (size_t)ns * 3, sizeof *buf);
+    double *out_w = malloc((size_t)nt * 3 * sizeof *out_w),
+           *out_W = malloc((size_t)nt * m * sizeof *out_W);
+    if (!buf || !out_w || !out_W) die("rk4 memory", NULL);
+    double *x = buf, *xt = x + nx, *k1 = xt + nx, *k2 = k1 + nx, *k3 = k2 + nx, *k4 = k3 + nx;
+    double *cw = k4 + nx; /* deflection vectors of the three points, ns each */
+    for (int i = 0; i < 3; i++)
+        p->cont->eval(p->cont, points[i], NULL, cw + (size_t)i * ns, NULL, NULL);
+
+    double t0 = now();
+    long nf = 0;
+    for (int k = 0; k < nt; k++) {
+        for (int i = 0; i < 3; i++) {
+            double acc = 0;
+            for (int q = 0; q < ns; q++)
+                acc += cw[(size_t)i * ns + q] * x[q];
+            out_w[(size_t)k * 3 + i] = acc;
+        }
+        for (int s = 0; s < nsub; s++) {
+            double ts = k * dt + s * h;
+            /* k1 at an output time also gives that row's contact forces */
+            mlpv_plant_rhs(p, w, ts, x, NULL, k1, s == 0 ? out_W + (size_t)k * m : NULL);
+            nf++;
+            if (k == nt - 1) break; /* the last row is recorded */
+            for (int i = 0; i < nx; i++)
+                xt[i] = x[i] + 0.5 * h * k1[i];
+            mlpv_plant_rhs(p, w, ts + 0.5 * h, xt, NULL, k2, NULL);
+            for (int i = 0; i < nx; i++)
+                xt[i] = x[i] + 0.5 * h * k2[i];
+            mlpv_plant_rhs(p, w, ts + 0.5 * h, xt, NULL, k3, NULL);
+            for (int i = 0; i < nx; i++)
+                xt[i] = x[i] + h * k3[i];
+            mlpv_plant_rhs(p, w, ts + h, xt, NULL, k4, NULL);
+            nf += 3;
+            for (int i = 0; i < nx; i++)
+                x[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        }
+    }
+    double el = now() - t0;
+    if (pk) {
+        *pk = (peaks){-INFINITY, 0};
+        for (int k = 0; k < nt; k++)
+            peaks_update(pk, out_w[(size_t)k * 3 + 1], m, out_W + (size_t)k * m, p->d);
+        if (!isfinite(pk->wmax) || !isfinite(pk->fmax)) pk->wmax = pk->fmax = NAN;
+    }
+    if (nrhs) *nrhs = nf;
+    free(buf), free(out_w), free(out_W);
+    mlpv_plant_work_free(w);
+    return el;
+}
+
+/* A python3 that imports SciPy: MLPV_PYTHON, then python3 on PATH, then Debian's. */
+static const char *find_python(void)
+{
+    static char chosen[512];
+    const char *cand[3] = {getenv("MLPV_PYTHON"), "python3", "/usr/bin/python3"};
+    for (int i = 0; i < 3; i++) {
+        if (!cand[i] || !cand[i][0] || strlen(cand[i]) > 400) continue;
+        char cmd[600];
+        snprintf(cmd, sizeof cmd, "'%s' -c 'import numpy, scipy.integrate' >/dev/null 2>&1",
+                 cand[i]);
+        if (system(cmd) == 0) {
+            snprintf(chosen, sizeof chosen, "%s", cand[i]);
+            return chosen;
+        }
+    }
+    return NULL;
+}
+
+/* The script next to this source file (CMake compiles with absolute paths), or
+ * MLPV_SCIPY_SCRIPT. */
+static void script_path(char *buf, size_t n)
+{
+    const char *env = getenv("MLPV_SCIPY_SCRIPT");
+    if (env && env[0]) {
+        snprintf(buf, n, "%s", env);
+        return;
+    }
+    snprintf(buf, n, "%s", __FILE__);
+    char *slash = strrchr(buf, '/');
+    if (slash)
+        slash[1] = 0;
+    else
+        buf[0] = 0;
+    strncat(buf, "simulate_scipy.py", n - strlen(buf) - 1);
+}
+
+/* Runs the SciPy baseline; 0 on success. */
+static int run_scipy(const char *py, int modes, int repeat, double *secs, peaks *pk, long *nfev)
+{
+    char script[1024], cmd[2048], line[512];
+    script_path(script, sizeof script);
+    snprintf(cmd, sizeof cmd, "'%s' '%s' --modes %d --rtol 1e-6 --repeat %d", py, script, modes,
+             repeat);
+    FILE *f = popen(cmd, "r");
+    if (!f) return -1;
+    int ok = 0;
+    while (fgets(line, sizeof line, f))
+        if (sscanf(line, "result time_s=%lf wmax=%lf fmax=%lf nfev=%ld", secs, &pk->wmax, &pk->fmax,
+                   nfev) == 4)
+            ok = 1;
+    int rc = pclose(f);
+    return ok && rc == 0 ? 0 : -1;
+}
+
+typedef struct {
+    int modes;
+    double t_mlpv, t_rk4, t_scipy; /* t_scipy < 0: not run */
+    double h_rk4;
+    int pass_scipy;
+} row;
+
+static int bench_case(int modes, const char *py, int quick, row *out)
+{
+    int fails = 0, reps = quick ? 2 : (modes <= 10 ? 15 : 7);
+    mlpv_plant *p = make_platoon(modes);
+    printf("\n== %d modes (nx = %d), default duration %.4f s, output step 1 ms ==\n", modes, p->nx,
+           mlpv_sim_default_duration(p));
+
+    peaks ref;
+    mlpv_sim_stats st;
+    double tm = INFINITY, cpu = INFINITY;
+    run_mlpv(p, &ref, &st); /* warm-up, and the reference peaks */
+    for (int r = 0; r < reps; r++) {
+        mlpv_sim_stats sr;
+        tm = fmin(tm, run_mlpv(p, NULL, &sr));
+        cpu = fmin(cpu, sr.cpu_seconds); /* process CPU: shows how much of the wall is load */
+    }
+    printf(
+        "mlpv:  %9.3f ms/crossing (best of %d; CPU %.3f ms)  peaks w(L/2) %.9g m, |W-d| %.9g N\n",
+        1e3 * tm, reps, 1e3 * cpu, ref.wmax, ref.fmax);
+    printf("       stats: %ld steps, %ld rhs evals, %ld jac evals, %ld lin setups, %ld nonlin "
+           "iters, %ld err test fails, %ld conv fails\n",
+           st.steps, st.rhs_evals, st.jac_evals, st.lin_setups, st.nonlin_iters, st.err_test_fails,
+           st.conv_fails);
+
+    /* (a) RK4: halve from the largest h = dt / 2^k with h omega_max < 2.8 */
+    const mlpv_continuum *c = p->cont;
+    double wmax_mode = sqrt(-c->a21[c->nmodes - 1]), dt = 0.001;
+    int nsub = 1;
+    while (dt / nsub * wmax_mode >= 2.8)
+        nsub *= 2;
+    peaks pr = {0, 0};
+    long nrhs = 0;
+    int found = 0;
+    for (int it = 0; it < 12 && !found; it++, nsub *= 2) {
+        run_rk4(p, nsub, &pr, &nrhs);
+        double ew = rel(pr.wmax, ref.wmax), ef = rel(pr.fmax, ref.fmax);
+        printf("rk4 search: h = %.4g s (h*omega_max = %.3f): peak errors w %.2e, force %.2e%s\n",
+               dt / nsub, dt / nsub * wmax_mode, ew, ef,
+               ew <= TOL_RK4 && ef <= TOL_RK4 ? "  <- ok" : "");
+        if (ew <= TOL_RK4 && ef <= TOL_RK4) found = 1;
+        if (found) break;
+    }
+    double tr = INFINITY;
+    int rreps = quick ? 1 : (modes <= 10 ? 5 : 3);
+    if (found) {
+        for (int r = 0; r < rreps; r++)
+            tr = fmin(tr, run_rk4(p, nsub, NULL, NULL));
+        printf("rk4:   %9.3f ms/crossing (best of %d), h = %.4g s, %ld rhs evals   mlpv is %.1fx "
+               "faster\n",
+               1e3 * tr, rreps, dt / nsub, nrhs, tr / tm);
+    } else {
+        printf("rk4:   no step down to %.3g s matched mlpv's peaks to %.0e\n", dt / nsub, TOL_RK4);
+        fails++;
+    }
+
+    /* (b) SciPy */
+    double ts = -1;
+    int pass = -1;
+    if (py) {
+        peaks ps;
+        long nfev = 0;
+        int srep = quick || modes > 10 ? 1 : 3;
+        if (run_scipy(py, modes, srep, &ts, &ps, &nfev) == 0) {
+            double ew = rel(ps.wmax, ref.wmax), ef = rel(ps.fmax, ref.fmax);
+            pass = ew <= TOL_SCIPY && ef <= TOL_SCIPY;
+            printf("scipy: %9.3f ms/crossing (best of %d), DOP853 rtol 1e-6, max step 5/omega_max, "
+                   "%ld rhs evals   mlpv is "
+                   "%.0fx faster\n",
+                   1e3 * ts, srep, nfev, ts / tm);
+            printf("       peaks w(L/2) %.9g m, |W-d| %.9g N: agree with mlpv to %.1e, %.1e (%s "
+                   "%.0e)\n",
+                   ps.wmax, ps.fmax, ew, ef, pass ? "within" : "NOT within", TOL_SCIPY);
+            if (!pass) fails++;
+        } else {
+            printf("scipy: %s failed, skipped\n", py);
+            ts = -1;
+        }
+    }
+    *out = (row){modes, tm, found ? tr : NAN, ts, dt / nsub, pass};
+    mlpv_plant_free(p);
+    return fails;
+}
+
+int main(int argc, char **argv)
+{
+    int use_scipy = 1, quick = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--no-scipy"))
+            use_scipy = 0;
+        else if (!strcmp(argv[i], "--quick"))
+            quick = 1;
+        else {
+            fprintf(stderr, "usage: %s [--no-scipy] [--quick]\n", argv[0]);
+            return 2;
+        }
+    }
+    const char *py = use_scipy ? find_python() : NULL;
+    printf("bench_simulate: paper's hard platoon, wall clock, best of repetitions\n");
+    if (use_scipy && !py)
+        printf("scipy: no python3 with numpy and scipy (tried $MLPV_PYTHON, python3, "
+               "/usr/bin/python3): skipped\n");
+    else if (py)
+        printf("scipy: using %s\n", py);
+
+    const int modes[2] = {10, 100};
+    const double target[2] = {0.020, 0.5};
+    row rows[2];
+    int fails = 0;
+    for (int i = 0; i < 2; i++)
+        fails += bench_case(modes[i], py, quick, &rows[i]);
+
+    printf("\n| modes | mlpv ms | RK4 h (s) | RK4 ms | RK4/mlpv | SciPy ms | SciPy/mlpv | target "
+           "met |\n");
+    printf("|------:|--------:|----------:|-------:|---------:|---------:|-----------:|:-----------"
+           "|\n");
+    for (int i = 0; i < 2; i++) {
+        const row *r = &rows[i];
+        char sp[32] = "-", sr[32] = "-", tg[96];
+        if (r->t_scipy > 0) {
+            snprintf(sp, sizeof sp, "%.0f", 1e3 * r->t_scipy);
+            snprintf(sr, sizeof sr, "%.0fx", r->t_scipy / r->t_mlpv);
+        }
+        snprintf(tg, sizeof tg, "< %g ms: %s; >= 100x SciPy: %s", 1e3 * target[i],
+                 r->t_mlpv < target[i] ? "yes" : "NO",
+                 r->t_scipy > 0 ? (r->t_scipy / r->t_mlpv >= 100 ? "yes" : "NO") : "n/a");
+        printf("| %5d | %7.2f | %9.4g | %6.1f | %7.1fx | %8s | %10s | %s |\n", r->modes,
+               1e3 * r->t_mlpv, r->h_rk4, 1e3 * r->t_rk4, r->t_rk4 / r->t_mlpv, sp, sr, tg);
+    }
+    return fails ? 1 : 0;
+}
