@@ -8,9 +8,11 @@
  * V' + |y|^2 / gamma - gamma |u|^2 <= 0 then maps back with P = s^2 g0 T^-1 P~ T^-1.
  *   cqlf, pdlf: min t  s.t. A~'P~ + P~A~ + r dP~ <= t I at every LMI, I/kappa <= P~_j <= I
  *   l2gain:     min gamma~ + 1e-6 s  s.t. the bounded-real LMI <= -eps I, eps I <= P~_j <= s I
- * and, when the l2gain optimum misses our check, up to two more passes with gamma~ fixed just
- * above it (factor 1 + b, then 1 + 100 b, b = gamma_backoff): min t + 1e-6 s s.t. the
- * bounded-real LMI <= t I (a centred P). */
+ * and, unless the l2gain optimum passes our check with room (check <= -1e-8; the optimum
+ * sits on the boundary of the LMIs), up to three more passes with gamma~ fixed just above it
+ * (factor 1 + b 10^i, i = 0, 1, 2, b = gamma_backoff): min t + 1e-6 s s.t. the bounded-real
+ * LMI <= t I and -t I <= P~_j <= s I (a centred P), until one passes with room; the last
+ * certified pass is kept. */
 #include "cert_impl.h"
 
 #include "mlpv/norms.h"
@@ -21,6 +23,7 @@
 #include <time.h>
 
 #define SIZE_WEIGHT 1e-6 /* l2gain: objective weight of the bound on P */
+#define COMFORT 1e-8     /* l2gain: a check this far below 0 needs no further pass */
 
 static double now(void)
 {
@@ -216,8 +219,12 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced *b
     double lower = l2 ? o->eps : 1.0 / o->kappa;
     for (int j = 0; j < nk && !s; j++) {
         if (!(s = mlpv_lmi_block(L, n, MLPV_LMI_PSD, &blk, err)) &&
-            !(s = mlpv_lmi_add_var(L, blk, 0, P[j], 1.0, err)) && lower > 0)
-            s = mlpv_lmi_add_const(L, blk, 0, 0, &In, -lower, err);
+            !(s = mlpv_lmi_add_var(L, blk, 0, P[j], 1.0, err))) {
+            if (l2 && !isnan(gfix)) /* centring pass: P_j >= -t I, as strict as the LMIs */
+                s = mlpv_lmi_add_scalar(L, blk, 0, 0, *obj, NULL, n, 1.0, err);
+            else if (lower > 0)
+                s = mlpv_lmi_add_const(L, blk, 0, 0, &In, -lower, err);
+        }
         if (!s && !(s = mlpv_lmi_block(L, n, MLPV_LMI_NSD, &blk, err)) &&
             !(s = mlpv_lmi_add_var(L, blk, 0, P[j], 1.0, err)))
             s = l2 ? mlpv_lmi_add_scalar(L, blk, 0, 0, sv, NULL, n, -1.0, err)
@@ -288,6 +295,26 @@ static mlpv_status candidate(const mlpv_cert_grid *g, const balanced *b, int l2,
     return s ? s : mlpv_cert_verify(g, o, res, err);
 }
 
+/* A copy of a certified l2gain result while a later pass tries for more room. */
+static mlpv_status keep_result(const mlpv_cert_result *res, mlpv_cert_result *kept,
+                               mlpv_error *err)
+{
+    if (!kept->P) {
+        kept->nknots = res->nknots;
+        kept->P = calloc((size_t)res->nknots, sizeof *kept->P);
+        if (!kept->P) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate copy");
+    }
+    for (int j = 0; j < res->nknots; j++) {
+        mlpv_mat_free(&kept->P[j]);
+        mlpv_status s = mlpv_mat_copy(&kept->P[j], &res->P[j], err);
+        if (s) return s;
+    }
+    kept->gamma = res->gamma, kept->check = res->check, kept->margin = res->margin;
+    kept->status = res->status;
+    memcpy(kept->message, res->message, sizeof kept->message);
+    return MLPV_OK;
+}
+
 static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
                            mlpv_cert_kind kind, mlpv_cert_result *res, mlpv_error *err)
 {
@@ -310,6 +337,8 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
     int nk = kind == MLPV_CERT_CQLF || g->ngrid < 2 ? 1 : o.knots;
     balanced b;
     memset(&b, 0, sizeof b);
+    mlpv_cert_result kept;
+    memset(&kept, 0, sizeof kept);
     mlpv_lmi_sym *P = calloc((size_t)nk, sizeof *P);
     double *y = NULL;
     mlpv_sdp_info info;
@@ -340,15 +369,23 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
     if ((s = candidate(g, &b, l2, b.g0 * best, &o, nk, P, y, res, err))) goto done;
     /* l2gain: CSDP's optimum sits on the boundary of the LMIs, so it may miss our strict check;
      * then fix gamma a little above it and centre P (min t with the LMI <= t I) */
-    for (int pass = 0; pass < 2 && l2 && res->status != MLPV_CERT_CERTIFIED &&
-                       info.outcome != MLPV_SDP_FAILED;
+    for (int pass = 0; pass < 3 && l2 && info.outcome != MLPV_SDP_FAILED &&
+                       !(res->status == MLPV_CERT_CERTIFIED && res->check <= -COMFORT);
          pass++) {
-        double gfix = best * (1 + (pass ? 100 : 1) * o.gamma_backoff);
+        if (res->status == MLPV_CERT_CERTIFIED && (s = keep_result(res, &kept, err))) goto done;
+        double gfix = best * (1 + o.gamma_backoff * pow(10, pass));
         free(y);
         if ((s = solve(g, &b, l2, gfix, &o, nk, P, &obj, &y, &info, res, err))) goto done;
         if (!y || info.outcome == MLPV_SDP_INFEASIBLE || info.outcome == MLPV_SDP_UNBOUNDED)
             continue;
         if ((s = candidate(g, &b, l2, b.g0 * gfix, &o, nk, P, y, res, err))) goto done;
+    }
+    if (kept.P && res->status != MLPV_CERT_CERTIFIED) { /* the thin pass it was, then */
+        mlpv_mat *tmp = res->P;
+        res->P = kept.P, kept.P = tmp;
+        res->gamma = kept.gamma, res->check = kept.check, res->margin = kept.margin;
+        res->status = kept.status;
+        memcpy(res->message, kept.message, sizeof res->message);
     }
     if (res->status == MLPV_CERT_CERTIFIED) {
         if (info.outcome != MLPV_SDP_SOLVED)
@@ -368,6 +405,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
 done:
     if (s) mlpv_cert_result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
     balanced_free(&b, b.At ? nm : 0);
+    mlpv_cert_result_free(&kept);
     free(P), free(y);
     res->seconds = now() - start;
     return s;

@@ -74,8 +74,8 @@ typedef struct {
     double kappa;      /* cqlf, pdlf: I / kappa <= P <= I in balanced coordinates (default 1e6) */
     double eps;        /* l2gain: LMIs <= -eps I and P >= eps I, balanced (default 1e-7) */
     double min_margin; /* our check: scale-free margin required (default 1e-10) */
-    double gamma_backoff; /* l2gain: re-solve at gamma (1 + b), then (1 + 100 b), when the
-                           * optimum fails our check (default 1e-5) */
+    double gamma_backoff; /* l2gain: re-solve at gamma (1 + b 10^i), i = 0..2, until our check
+                           * passes with room (default 1e-5) */
     int balance;       /* 1 (default): diagonal state balancing before the SDP */
     mlpv_sdp_options sdp;
 } mlpv_cert_options;
