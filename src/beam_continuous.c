@@ -19,10 +19,10 @@
 #include <string.h>
 
 typedef struct {
-    int ns;      /* spans */
-    double *xs;  /* ns + 1 support positions */
-    double *b;   /* beta[n * ns + j] (1/m) */
-    double *cf;  /* coefficients A, B, C, D at cf[(n * ns + j) * 4] */
+    int ns;     /* spans */
+    double *xs; /* ns + 1 support positions */
+    double *b;  /* beta[n * ns + j] (1/m) */
+    double *cf; /* coefficients A, B, C, D at cf[(n * ns + j) * 4] */
 } cb_beam;
 
 static void cb_free(void *p)
@@ -43,8 +43,10 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
     int lo = 0, hi = ns; /* span j with xs[j] <= x < xs[j + 1] (last span for x = L) */
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
-        if (x >= b->xs[mid]) lo = mid;
-        else hi = mid;
+        if (x >= b->xs[mid])
+            lo = mid;
+        else
+            hi = mid;
     }
     double xi = x - b->xs[lo], l = b->xs[lo + 1] - b->xs[lo];
     for (int n = 0; n < N; n++) {
@@ -52,7 +54,8 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
         if (inside) {
             double be = b->b[n * ns + lo];
             const double *k = &b->cf[(size_t)(n * ns + lo) * 4];
-            double s = sin(be * xi), co = cos(be * xi), e1 = exp(-be * xi), e2 = exp(-be * (l - xi));
+            double s = sin(be * xi), co = cos(be * xi), e1 = exp(-be * xi),
+                   e2 = exp(-be * (l - xi));
             phi = k[0] * s + k[1] * co + k[2] * e1 + k[3] * e2;
             dphi = be * (k[0] * co - k[1] * s - k[2] * e1 + k[3] * e2);
         }
@@ -93,9 +96,9 @@ static void span_stiffness(double EI, double l, double u, double *kaa, double *k
             if (n == 4) bq = 1.0 / 24;
             if (n > 3) a *= u / n;
             if (n > 4) bq *= u / n;
-            f += 0.5 * (pi + qi - pr + qr) * a; /* sin cosh - cos sinh */
-            g += (n % 4 == 3 ? 2.0 : 0.0) * a;  /* sinh - sin */
-            d += -0.5 * (pr + qr) * bq;          /* 1 - cos cosh */
+            f += 0.5 * (pi + qi - pr + qr) * a;   /* sin cosh - cos sinh */
+            g += (n % 4 == 3 ? 2.0 : 0.0) * a;    /* sinh - sin */
+            d += -0.5 * (pr + qr) * bq;           /* 1 - cos cosh */
             double npr = pr - pi, npi = pr + pi;  /* times (1 + i) */
             double nqr = -qr - qi, nqi = qr - qi; /* times (-1 + i) */
             pr = npr, pi = npi, qr = nqr, qi = nqi;
@@ -161,8 +164,8 @@ static void assemble(const cb_prob *p, double w, double *M)
 #define M_(r, j, col) M[(size_t)(4 * (j) + (col)) * (size_t)n4 + (size_t)(r)]
     int r = 0;
     double b0 = span_beta(p, 0, w), E0 = exp(-b0 * p->l[0]);
-    M_(r, 0, 1) = 1, M_(r, 0, 2) = 1, M_(r, 0, 3) = E0, r++;   /* w(0) = 0 */
-    M_(r, 0, 1) = -1, M_(r, 0, 2) = 1, M_(r, 0, 3) = E0, r++;  /* w''(0) = 0 */
+    M_(r, 0, 1) = 1, M_(r, 0, 2) = 1, M_(r, 0, 3) = E0, r++;  /* w(0) = 0 */
+    M_(r, 0, 1) = -1, M_(r, 0, 2) = 1, M_(r, 0, 3) = E0, r++; /* w''(0) = 0 */
     for (int j = 0; j + 1 < p->ns; j++) {
         double ba = span_beta(p, j, w), ua = ba * p->l[j], Ea = exp(-ua);
         double bb = span_beta(p, j + 1, w), Eb = exp(-bb * p->l[j + 1]);
@@ -257,7 +260,8 @@ mlpv_status mlpv_continuum_continuous(int nspans, const double *spans, const dou
     int N = nmodes, ns = nspans, n4 = 4 * ns, lwork = -1, info = 0;
     mlpv_continuum *c = calloc(1, sizeof *c);
     cb_beam *b = calloc(1, sizeof *b);
-    cb_prob p = {ns, spans, malloc(sizeof(double) * (size_t)ns), malloc(sizeof(double) * (size_t)ns)};
+    cb_prob p = {ns, spans, malloc(sizeof(double) * (size_t)ns),
+                 malloc(sizeof(double) * (size_t)ns)};
     double *w = malloc(sizeof(double) * (size_t)N);
     double *M = malloc(sizeof(double) * (size_t)n4 * (size_t)n4);
     double *VT = malloc(sizeof(double) * (size_t)n4 * (size_t)n4);
@@ -305,8 +309,10 @@ mlpv_status mlpv_continuum_continuous(int nspans, const double *spans, const dou
         if (n && count_below(&p, lo) > n) lo = 0; /* multiple root: restart from 0 */
         for (int it = 0; it < 400 && up - lo > 1e-13 * up; it++) {
             double mid = 0.5 * (lo + up);
-            if (count_below(&p, mid) > n) up = mid;
-            else lo = mid;
+            if (count_below(&p, mid) > n)
+                up = mid;
+            else
+                lo = mid;
         }
         w[n] = 0.5 * (lo + up);
     }

@@ -19,8 +19,8 @@
 
 typedef struct {
     int n;
-    double *x;      /* n knots */
-    double *y, *s;  /* n x N values and spline slopes, column-major */
+    double *x;     /* n knots */
+    double *y, *s; /* n x N values and spline slopes, column-major */
 } mt_table;
 
 static void mt_free(void *p)
@@ -41,8 +41,10 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
     int lo = 0, hi = n - 1; /* interval [x_lo, x_lo+1] */
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
-        if (x >= t->x[mid]) lo = mid;
-        else hi = mid;
+        if (x >= t->x[mid])
+            lo = mid;
+        else
+            hi = mid;
     }
     double h = t->x[lo + 1] - t->x[lo], u = (x - t->x[lo]) / h, u2 = u * u, u3 = u2 * u;
     /* cubic Hermite basis and its derivative (times h) */
@@ -83,7 +85,8 @@ static int spline_slopes(int n, int N, const double *x, const double *y, double 
         b[0] = ((DX(0) + 2 * x31) * DX(1) * DD(0) + DX(0) * DX(0) * DD(1)) / x31;
         for (int i = 1; i < n - 1; i++)
             b[i] = 3 * (DX(i) * DD(i - 1) + DX(i - 1) * DD(i));
-        b[n - 1] = (DX(n - 2) * DX(n - 2) * DD(n - 3) + (2 * xn + DX(n - 2)) * DX(n - 3) * DD(n - 2)) / xn;
+        b[n - 1] =
+            (DX(n - 2) * DX(n - 2) * DD(n - 3) + (2 * xn + DX(n - 2)) * DX(n - 3) * DD(n - 2)) / xn;
 #undef DX
 #undef DD
     }
@@ -119,15 +122,17 @@ static double spline_sq_integral(const mlpv_continuum *c, int m)
 }
 
 mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi, int N,
-                                       const double *freq_hz, const double *damping,
-                                       int ndamping, double mass_per_length,
-                                       mlpv_continuum **out, mlpv_error *err)
+                                       const double *freq_hz, const double *damping, int ndamping,
+                                       double mass_per_length, mlpv_continuum **out,
+                                       mlpv_error *err)
 {
     if (!out) return MLPV_FAIL(err, MLPV_EINVAL, "output pointer is NULL");
     *out = NULL;
     if (!x || !phi || !freq_hz) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    if (n < 4) return MLPV_FAIL(err, MLPV_EINVAL, "a modes table needs at least 4 rows (got %d)", n);
-    if (N < 1) return MLPV_FAIL(err, MLPV_EINVAL, "a modes table needs at least 1 mode (got %d)", N);
+    if (n < 4)
+        return MLPV_FAIL(err, MLPV_EINVAL, "a modes table needs at least 4 rows (got %d)", n);
+    if (N < 1)
+        return MLPV_FAIL(err, MLPV_EINVAL, "a modes table needs at least 1 mode (got %d)", N);
     if (!(isfinite(mass_per_length) && mass_per_length > 0))
         return MLPV_FAIL(err, MLPV_EINVAL, "mass_per_length must be > 0 (got %g)", mass_per_length);
     if (x[0] != 0)
@@ -254,8 +259,10 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
             char *e;
             (void)strtod(q, &e);
             if (e != q) {
-                st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: expected a header row (x,phi1,...,phiN)"
-                               " before the numbers", path, lineno, (int)(q - line) + 1);
+                st = MLPV_FAIL(err, MLPV_EINVAL,
+                               "%s:%d:%d: expected a header row (x,phi1,...,phiN)"
+                               " before the numbers",
+                               path, lineno, (int)(q - line) + 1);
                 goto done;
             }
             for (char *p = q;; ncol++) {
@@ -271,8 +278,10 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
             }
             ncol++;
             if (ncol < 2) {
-                st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:1: the header needs x and at least one "
-                               "mode column (x,phi1,...)", path, lineno);
+                st = MLPV_FAIL(err, MLPV_EINVAL,
+                               "%s:%d:1: the header needs x and at least one "
+                               "mode column (x,phi1,...)",
+                               path, lineno);
                 goto done;
             }
             if (!(row = malloc(sizeof(double) * (size_t)ncol))) goto nomem;
@@ -294,8 +303,9 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
                 int len = 0;
                 while (p[len] && p[len] != ',' && !is_blank(p[len]) && len < 20)
                     len++;
-                st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number ('%.*s')",
-                               path, lineno, col, k + 1, nm, len, p);
+                st =
+                    MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number ('%.*s')",
+                              path, lineno, col, k + 1, nm, len, p);
                 goto done;
             }
             if (!isfinite(v)) {
@@ -320,14 +330,18 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
             break;
         }
         if (k + 1 < ncol) {
-            st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: %d columns, the header has %d (%s "
-                           "missing)", path, lineno, (int)strcspn(line, "\r\n") + 1, k + 1, ncol,
+            st = MLPV_FAIL(err, MLPV_EINVAL,
+                           "%s:%d:%d: %d columns, the header has %d (%s "
+                           "missing)",
+                           path, lineno, (int)strcspn(line, "\r\n") + 1, k + 1, ncol,
                            names[k + 1 < 64 ? k + 1 : 63]);
             goto done;
         }
         if (n == 0 && row[0] != 0) {
-            st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: the first x must be 0 (the left "
-                           "support), got %g", path, lineno, (int)(q - line) + 1, row[0]);
+            st = MLPV_FAIL(err, MLPV_EINVAL,
+                           "%s:%d:%d: the first x must be 0 (the left "
+                           "support), got %g",
+                           path, lineno, (int)(q - line) + 1, row[0]);
             goto done;
         }
         if (n && !(row[0] > x[n - 1])) {

@@ -1,7 +1,7 @@
 /* Scenario: the bridge section -> a continuum model (simply_supported, continuous,
  * modes_table; dampers on the first two turn it into the complex-mode form). */
-#include "modes_table.h"
 #include "mlpv/dampers.h"
+#include "modes_table.h"
 #include "scenario_impl.h"
 
 #include <math.h>
@@ -15,14 +15,13 @@
 
 static const char *const BRIDGE_MODELS[] = {"simply_supported", "continuous", "modes_table", NULL};
 static const char *const BRIDGE_LATER[] = {"complex_modes", NULL};
-static const char *const SS_KEYS[] = {"model",           "length",        "mass_per_length", "EI",
-                                      "first_frequency", "damping_ratio", "modes",
-                                      "dampers",         NULL};
+static const char *const SS_KEYS[] = {"model", "length",          "mass_per_length",
+                                      "EI",    "first_frequency", "damping_ratio",
+                                      "modes", "dampers",         NULL};
 static const char *const CONT_KEYS[] = {"model",         "spans", "EI",      "mass_per_length",
                                         "damping_ratio", "modes", "dampers", NULL};
-static const char *const MT_KEYS[] = {"model",         "file",           "frequencies",
-                                      "damping_ratio", "mass_per_length", "modes",
-                                      NULL};
+static const char *const MT_KEYS[] = {"model",           "file",  "frequencies", "damping_ratio",
+                                      "mass_per_length", "modes", NULL};
 static const char *const DAMPER_KEYS[] = {"x", "c", NULL};
 
 /* The base real-mode beam, rebuilt by mlpv_continuum_with_dampers at growing sizes. */
@@ -167,8 +166,7 @@ fail:
 }
 
 /* simply_supported and continuous: the beam, then the dampers if any. */
-static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous,
-                              mlpv_continuum **out)
+static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous, mlpv_continuum **out)
 {
     const char *P = "bridge";
     mlpv_status st;
@@ -177,8 +175,9 @@ static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous,
     double *damp = NULL, *dx = NULL, *dc = NULL;
     int ndamp = 0, nd = 0, has_ei = 0, has_f1 = 0;
     long modes;
-    if ((st = mlpv_scn_check_keys(c, b, P, continuous ? CONT_KEYS : SS_KEYS, NULL,
-                                  continuous ? "a continuous bridge" : "a simply_supported bridge")))
+    if ((st =
+             mlpv_scn_check_keys(c, b, P, continuous ? CONT_KEYS : SS_KEYS, NULL,
+                                 continuous ? "a continuous bridge" : "a simply_supported bridge")))
         return st;
     if (continuous) {
         if ((st = get_spans(c, b, P, &bb.spans, &bb.ns)) ||
@@ -219,8 +218,8 @@ static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous,
             st = mlpv_continuum_continuous(bb.ns, bb.spans, bb.EIs, bb.nEI, bb.mus, bb.nmu, damp,
                                            ndamp, (int)modes, out, c->err);
         else
-            st = mlpv_continuum_simply_supported(bb.L, bb.mu, bb.EI, bb.f1, damp, ndamp,
-                                                 (int)modes, out, c->err);
+            st = mlpv_continuum_simply_supported(bb.L, bb.mu, bb.EI, bb.f1, damp, ndamp, (int)modes,
+                                                 out, c->err);
         st = mlpv_scn_wrap(c, b, P, st);
         goto done;
     }
@@ -272,14 +271,16 @@ static mlpv_status build_table(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum *
     const cJSON *fn = cJSON_GetObjectItemCaseSensitive(b, "file");
     if (!file[0]) return mlpv_scn_fail(c, fn, "bridge.file", "must not be empty");
     char full[2048];
-    if (file[0] == '/' || !c->dir[0]) snprintf(full, sizeof full, "%s", file);
-    else snprintf(full, sizeof full, "%s/%s", c->dir, file);
+    if (file[0] == '/' || !c->dir[0])
+        snprintf(full, sizeof full, "%s", file);
+    else
+        snprintf(full, sizeof full, "%s/%s", c->dir, file);
     if ((st = mlpv_scn_wrap(c, fn, "bridge.file", mlpv_modes_table_read_csv(full, &t, c->err))))
         return st;
     const cJSON *fv = cJSON_GetObjectItemCaseSensitive(b, "frequencies");
     if (!fv) {
-        st = mlpv_scn_fail(c, b, "bridge.frequencies", "is required (Hz, one per mode column of %s)",
-                           full);
+        st = mlpv_scn_fail(c, b, "bridge.frequencies",
+                           "is required (Hz, one per mode column of %s)", full);
         goto done;
     }
     if ((st = mlpv_scn_check_array(c, fv, "bridge.frequencies"))) goto done;
@@ -289,8 +290,8 @@ static mlpv_status build_table(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum *
                            cJSON_GetArraySize(fv));
         goto done;
     }
-    if ((st = number_or_array(c, b, P, "frequencies", MLPV_SCN_POSITIVE, t.N, "per mode column",
-                              0, &fr, &nfr)) ||
+    if ((st = number_or_array(c, b, P, "frequencies", MLPV_SCN_POSITIVE, t.N, "per mode column", 0,
+                              &fr, &nfr)) ||
         (st = mlpv_scn_get_int(c, b, P, "modes", 0, 1, t.N, t.N, &modes)) ||
         (st = number_or_array(c, b, P, "damping_ratio", MLPV_SCN_RATIO, t.N, "per mode column", 0,
                               &damp, &ndamp)))

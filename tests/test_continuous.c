@@ -83,7 +83,8 @@ static void test_two_equal_spans(void **state)
         assert_true(fabs(c->a22[n] + 2 * ZETA * omega(c, n)) < 1e-12 * omega(c, n));
     }
     print_message("two equal spans, %d modes: max relative frequency error %.2e "
-                  "(lambda l of mode 2 = %.10f)\n", N, worst, lam[1]);
+                  "(lambda l of mode 2 = %.10f)\n",
+                  N, worst, lam[1]);
     assert_true(worst < 1e-10);
     mlpv_continuum_free(c);
 }
@@ -186,14 +187,20 @@ static void test_support_conditions(void **state)
             if (k > 0 && k < 3) {
                 double h = 1e-3, d;
                 double p0 = phi_at(c, xk, n, &d);
-                double sl = (3 * p0 - 4 * phi_at(c, xk - h, n, NULL) + phi_at(c, xk - 2 * h, n, NULL)) / (2 * h);
-                double sr = (-3 * p0 + 4 * phi_at(c, xk + h, n, NULL) - phi_at(c, xk + 2 * h, n, NULL)) / (2 * h);
+                double sl =
+                    (3 * p0 - 4 * phi_at(c, xk - h, n, NULL) + phi_at(c, xk - 2 * h, n, NULL)) /
+                    (2 * h);
+                double sr =
+                    (-3 * p0 + 4 * phi_at(c, xk + h, n, NULL) - phi_at(c, xk + 2 * h, n, NULL)) /
+                    (2 * h);
                 worst1 = fmax(worst1, fmax(fabs(sl - sr), fabs(sl - d)) / (beta * pmax));
                 h = 1e-2;
-                double cl = (2 * p0 - 5 * phi_at(c, xk - h, n, NULL) + 4 * phi_at(c, xk - 2 * h, n, NULL) -
-                             phi_at(c, xk - 3 * h, n, NULL)) / (h * h);
-                double cr = (2 * p0 - 5 * phi_at(c, xk + h, n, NULL) + 4 * phi_at(c, xk + 2 * h, n, NULL) -
-                             phi_at(c, xk + 3 * h, n, NULL)) / (h * h);
+                double cl = (2 * p0 - 5 * phi_at(c, xk - h, n, NULL) +
+                             4 * phi_at(c, xk - 2 * h, n, NULL) - phi_at(c, xk - 3 * h, n, NULL)) /
+                            (h * h);
+                double cr = (2 * p0 - 5 * phi_at(c, xk + h, n, NULL) +
+                             4 * phi_at(c, xk + 2 * h, n, NULL) - phi_at(c, xk + 3 * h, n, NULL)) /
+                            (h * h);
                 double mmax = fmax(EI3[k - 1], EI3[k]) * beta * beta * pmax;
                 worst2 = fmax(worst2, fabs(EI3[k - 1] * cl - EI3[k] * cr) / mmax);
             }
@@ -251,8 +258,8 @@ static void scan(int ns, const double *l, const double *EI, const double *m, int
         prev = f, lo = w;
     }
     print_message("%d spans: transfer-matrix scan (step %.2e of w_N) found %d roots, mode 1 %.6f "
-                  "rad/s, mode %d %.6f rad/s\n", ns, 1.02 / steps, found, omega(c, 0), N,
-                  omega(c, N - 1));
+                  "rad/s, mode %d %.6f rad/s\n",
+                  ns, 1.02 / steps, found, omega(c, 0), N, omega(c, N - 1));
     assert_int_equal(found, N);
     mlpv_continuum_free(c);
 }
@@ -305,7 +312,8 @@ static void test_high_modes(void **state)
         s += (i == 0 || i == 60000 ? 0.5 : 1) * MU * p * p * h;
     }
     print_message("spans 20 + 40, %d modes: %d exact sine frequencies matched to %.2e; mode %d "
-                  "(%.1f rad/s) int m phi^2 = %.10f\n", N, checked, worst, N, omega(c, N - 1), s);
+                  "(%.1f rad/s) int m phi^2 = %.10f\n",
+                  N, checked, worst, N, omega(c, N - 1), s);
     assert_true(checked > 40 && worst < 1e-10);
     assert_true(fabs(s - 1) < 1e-6);
     mlpv_continuum_free(c);
@@ -334,9 +342,9 @@ static void test_bad_input(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_two_equal_spans),    cmocka_unit_test(test_one_span_is_simply_supported),
-        cmocka_unit_test(test_orthonormal),        cmocka_unit_test(test_support_conditions),
-        cmocka_unit_test(test_no_root_skipped),    cmocka_unit_test(test_high_modes),
+        cmocka_unit_test(test_two_equal_spans), cmocka_unit_test(test_one_span_is_simply_supported),
+        cmocka_unit_test(test_orthonormal),     cmocka_unit_test(test_support_conditions),
+        cmocka_unit_test(test_no_root_skipped), cmocka_unit_test(test_high_modes),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -148,7 +148,8 @@ static void test_ss_modes_reproduced(void **state)
     shape_errors(401, 10, &ew2, &ex2);
     double bound = 5.0 / 384 * pow(0.1 * 10 * M_PI / L, 4);
     print_message("h = 0.1: shape %.2e (bound %.2e), slope %.2e; h = 0.05: shape %.2e, slope "
-                  "%.2e; ratios %.1f, %.1f\n", ew1, bound, ex1, ew2, ex2, ew1 / ew2, ex1 / ex2);
+                  "%.2e; ratios %.1f, %.1f\n",
+                  ew1, bound, ex1, ew2, ex2, ew1 / ew2, ex1 / ex2);
     assert_true(ew1 < 2 * bound);
     assert_true(ew1 / ew2 > 12 && ex1 / ex2 > 6);
 }
@@ -196,7 +197,8 @@ static void test_crossing(void **state)
     assert_int_equal(mlpv_continuum_simply_supported(L, MU, 0, F1, &ZETA, 1, 5, &s, &e), 0);
     double wt = peak_mid(c), ws = peak_mid(s);
     print_message("crossing: peak midspan deflection table %.9e, simply supported %.9e, "
-                  "relative difference %.2e\n", wt, ws, fabs(wt / ws - 1));
+                  "relative difference %.2e\n",
+                  wt, ws, fabs(wt / ws - 1));
     assert_true(fabs(wt / ws - 1) < 1e-4);
     unlink(p);
 }
@@ -217,8 +219,7 @@ static void expect_bad_csv(const char *name, const char *text, const char *want)
     char full[256];
     snprintf(full, sizeof full, "%s:%s", p, want);
     if (st == MLPV_OK || !strstr(e.message, full))
-        print_error("%s: got status %d \"%s\", want \"%s\"\n", name, st, st ? e.message : "",
-                    full);
+        print_error("%s: got status %d \"%s\", want \"%s\"\n", name, st, st ? e.message : "", full);
     assert_int_equal(st, MLPV_EINVAL);
     assert_non_null(strstr(e.message, full));
     assert_null(t.x);
@@ -228,7 +229,8 @@ static void expect_bad_csv(const char *name, const char *text, const char *want)
 #define ROWS "0,0,0\n5,0.004,0.004\n10,0.0056,0\n15,0.004,-0.004\n"
 static void test_bad_tables(void **state)
 {
-    expect_bad_csv("unsorted.csv", "x,phi1,phi2\n" ROWS "12,0,0\n", "6:1: x must increase (got 12 after 15)");
+    expect_bad_csv("unsorted.csv", "x,phi1,phi2\n" ROWS "12,0,0\n",
+                   "6:1: x must increase (got 12 after 15)");
     expect_bad_csv("missing.csv", "x,phi1,phi2\n0,0,0\n5,0.004\n10,0,0\n15,0,0\n",
                    "3:8: 2 columns, the header has 3 (phi2 missing)");
     expect_bad_csv("extra.csv", "x,phi1,phi2\n0,0,0\n5,0.004,1,2\n10,0,0\n15,0,0\n",
@@ -273,7 +275,8 @@ static void test_bad_modes(void **state)
     assert_non_null(strstr(e.message, "mode 2 does not vanish at the supports"));
     assert_int_equal(mlpv_continuum_modes_table(n, x, phi, 1, (double[]){-1}, &ZETA, 1, MU, &c, &e),
                      MLPV_EINVAL);
-    assert_int_equal(mlpv_continuum_modes_table(3, x, phi, 1, f, &ZETA, 1, MU, &c, &e), MLPV_EINVAL);
+    assert_int_equal(mlpv_continuum_modes_table(3, x, phi, 1, f, &ZETA, 1, MU, &c, &e),
+                     MLPV_EINVAL);
     assert_null(c);
 }
 

@@ -90,7 +90,7 @@ static double omega(const mlpv_continuum *c, int n)
 static void test_continuous(void **state)
 {
     mlpv_scenario *s = parse_ok(BRIDGE(TWO_SPAN "\"mass_per_length\": 1e4, \"modes\": 4,\n"
-                                              "\"damping_ratio\": [0.01, 0.02, 0.03, 0.04]"),
+                                                "\"damping_ratio\": [0.01, 0.02, 0.03, 0.04]"),
                                 NULL, 0);
     const mlpv_continuum *c = s->plant->cont;
     assert_string_equal(c->model, "continuous");
@@ -124,9 +124,10 @@ static void test_continuous(void **state)
 /* A table file relative to the scenario's folder; modes keeps the first columns. */
 static void test_modes_table(void **state)
 {
-    mlpv_scenario *s = parse_ok(BRIDGE(TABLE "\"file\": \"modes.csv\", \"frequencies\": [2, 8, 18],\n"
-                                             "\"damping_ratio\": [0.01, 0.02, 0.03], \"modes\": 2"),
-                                NULL, 0);
+    mlpv_scenario *s =
+        parse_ok(BRIDGE(TABLE "\"file\": \"modes.csv\", \"frequencies\": [2, 8, 18],\n"
+                              "\"damping_ratio\": [0.01, 0.02, 0.03], \"modes\": 2"),
+                 NULL, 0);
     const mlpv_continuum *c = s->plant->cont;
     assert_string_equal(c->model, "modes_table");
     assert_int_equal(c->nmodes, 2);
@@ -191,27 +192,32 @@ typedef struct {
 } bad_case;
 
 static const bad_case BAD[] = {
-    {"spans missing", BRIDGE("\"model\": \"continuous\", \"EI\": 2.5938e9,\n\"mass_per_length\": "
-                             "1e4, \"modes\": 3"),
+    {"spans missing",
+     BRIDGE("\"model\": \"continuous\", \"EI\": 2.5938e9,\n\"mass_per_length\": "
+            "1e4, \"modes\": 3"),
      "bridge.spans", 2, "is required"},
-    {"spans a number", BRIDGE("\"model\": \"continuous\", \"EI\": 1, \"mass_per_length\": 1,\n"
-                              "\"spans\": 20, \"modes\": 3"),
+    {"spans a number",
+     BRIDGE("\"model\": \"continuous\", \"EI\": 1, \"mass_per_length\": 1,\n"
+            "\"spans\": 20, \"modes\": 3"),
      "bridge.spans", 4, "must be an array"},
-    {"spans empty", BRIDGE("\"model\": \"continuous\", \"EI\": 1, \"mass_per_length\": 1,\n"
-                           "\"spans\": [], \"modes\": 3"),
+    {"spans empty",
+     BRIDGE("\"model\": \"continuous\", \"EI\": 1, \"mass_per_length\": 1,\n"
+            "\"spans\": [], \"modes\": 3"),
      "bridge.spans", 4, "1 to 200 spans"},
-    {"span negative", BRIDGE("\"model\": \"continuous\", \"EI\": 1, \"mass_per_length\": 1,\n"
-                             "\"spans\": [20,\n-5], \"modes\": 3"),
+    {"span negative",
+     BRIDGE("\"model\": \"continuous\", \"EI\": 1, \"mass_per_length\": 1,\n"
+            "\"spans\": [20,\n-5], \"modes\": 3"),
      "bridge.spans[1]", 5, "must be > 0"},
-    {"EI given twice", BRIDGE(TWO_SPAN "\"EI\": [1, 2, 3]"), "bridge.EI", 4,
-     "duplicate"},
-    {"EI array wrong length", BRIDGE("\"model\": \"continuous\", \"spans\": [20, 20],\n"
-                                     "\"EI\": [1, 2, 3], \"mass_per_length\": 1, \"modes\": 3"),
+    {"EI given twice", BRIDGE(TWO_SPAN "\"EI\": [1, 2, 3]"), "bridge.EI", 4, "duplicate"},
+    {"EI array wrong length",
+     BRIDGE("\"model\": \"continuous\", \"spans\": [20, 20],\n"
+            "\"EI\": [1, 2, 3], \"mass_per_length\": 1, \"modes\": 3"),
      "bridge.EI", 4, "one entry per span (2), got 3"},
     {"mass per span zero", BRIDGE(TWO_SPAN "\"mass_per_length\": [1e4,\n0], \"modes\": 3"),
      "bridge.mass_per_length[1]", 5, "must be > 0"},
-    {"EI missing (continuous)", BRIDGE("\"model\": \"continuous\", \"spans\": [20],\n"
-                                       "\"mass_per_length\": 1, \"modes\": 3"),
+    {"EI missing (continuous)",
+     BRIDGE("\"model\": \"continuous\", \"spans\": [20],\n"
+            "\"mass_per_length\": 1, \"modes\": 3"),
      "bridge.EI", 2, "is required"},
     {"length on a continuous bridge", BRIDGE(TWO_SPAN "\"length\": 40"), "bridge.length", 4,
      "unknown key (allowed in a continuous bridge"},
@@ -224,8 +230,8 @@ static const bad_case BAD[] = {
      "not supported yet"},
     /* modes_table */
     {"file missing", BRIDGE(TABLE "\"frequencies\": [1]"), "bridge.file", 2, "is required"},
-    {"file not found", BRIDGE(TABLE "\"file\": \"nope.csv\", \"frequencies\": [1]"),
-     "bridge.file", 4, "nope.csv': No such file"},
+    {"file not found", BRIDGE(TABLE "\"file\": \"nope.csv\", \"frequencies\": [1]"), "bridge.file",
+     4, "nope.csv': No such file"},
     {"file unsorted", BRIDGE(TABLE "\"file\": \"sorted.csv\", \"frequencies\": [2, 8, 18]"),
      "bridge.file", 4, "sorted.csv:53:1: x must increase (got 10 after 10.2)"},
     {"file not mass-normalised",
@@ -251,8 +257,9 @@ static const bad_case BAD[] = {
      BRIDGE(TABLE "\"file\": \"modes.csv\", \"frequencies\": [2, 8, 18],\n"
                   "\"damping_ratio\": [0.1, 0.1]"),
      "bridge.damping_ratio", 5, "one entry per mode column (3), got 2"},
-    {"EI on a table", BRIDGE(TABLE "\"file\": \"modes.csv\", \"frequencies\": [2, 8, 18],\n"
-                                   "\"EI\": 1"),
+    {"EI on a table",
+     BRIDGE(TABLE "\"file\": \"modes.csv\", \"frequencies\": [2, 8, 18],\n"
+                  "\"EI\": 1"),
      "bridge.EI", 5, "unknown key (allowed in a modes_table bridge"},
     {"dampers on a table",
      BRIDGE(TABLE "\"file\": \"modes.csv\", \"frequencies\": [2, 8, 18],\n\"dampers\": []"),
@@ -262,8 +269,9 @@ static const bad_case BAD[] = {
      "bridge.dampers", 5, "must be an array"},
     {"damper not an object", BRIDGE(SS "\"modes\": 3,\n\"dampers\": [5]"), "bridge.dampers[0]", 5,
      "must be an object"},
-    {"damper outside", BRIDGE(SS "\"modes\": 3, \"dampers\": [{\"x\": 5, \"c\": 1},\n"
-                                 "{\"x\": 25, \"c\": 1}]"),
+    {"damper outside",
+     BRIDGE(SS "\"modes\": 3, \"dampers\": [{\"x\": 5, \"c\": 1},\n"
+               "{\"x\": 25, \"c\": 1}]"),
      "bridge.dampers[1].x", 5, "must be on the bridge, in [0, 20] (got 25)"},
     {"damper outside (continuous)",
      BRIDGE(TWO_SPAN "\"mass_per_length\": 1e4, \"modes\": 3,\n\"dampers\": [{\"x\": -1, "
@@ -273,8 +281,9 @@ static const bad_case BAD[] = {
      "bridge.dampers[0].c", 5, "must be >= 0"},
     {"damper c missing", BRIDGE(SS "\"modes\": 3,\n\"dampers\": [{\"x\": 5}]"),
      "bridge.dampers[0].c", 5, "is required"},
-    {"damper unknown key", BRIDGE(SS "\"modes\": 3,\n\"dampers\": [{\"x\": 5, \"c\": 1, "
-                                     "\"k\": 1}]"),
+    {"damper unknown key",
+     BRIDGE(SS "\"modes\": 3,\n\"dampers\": [{\"x\": 5, \"c\": 1, "
+               "\"k\": 1}]"),
      "bridge.dampers[0].k", 5, "unknown key (allowed in a damper: x, c)"},
     {"damping per mode with dampers",
      BRIDGE(SS "\"modes\": 2, \"damping_ratio\": [0.01,\n0.02], \"dampers\": [{\"x\": 5, \"c\": "
