@@ -131,15 +131,24 @@ int main(int argc, char **argv)
     if (openblas_set_num_threads) openblas_set_num_threads(1); /* see cli_analyze.c */
 #endif
     mlpv_analysis cold = {0}, raw = {0}, warm = {0}, par = {0}, serial = {0};
-    double tc, tr, tw, tp, ts, cc, cr, cw, cp, cs;
-    int reps = 5;
+    int reps = 7;
     double t0 = now();
-    if (run(p, &ch, pos, 0, 1, NPOS, reps, &cold, &tc, &cc) ||
-        run(p, &ch, pos, 1, 1, NPOS, reps, &raw, &tr, &cr) ||
-        run(p, &ch, pos, 2, 1, NPOS, reps, &warm, &tw, &cw) ||
-        run(p, &ch, pos, 2, 1, 16, reps, &serial, &ts, &cs) ||
-        run(p, &ch, pos, 2, 2, 16, reps, &par, &tp, &cp))
-        return 1;
+    /* Interleaved repetitions (every configuration once per round, best of the rounds): a
+     * load change on a shared machine then hits all configurations alike. */
+    double tc = INFINITY, tr = INFINITY, tw = INFINITY, tp = INFINITY, ts = INFINITY;
+    double cc = INFINITY, cr = INFINITY, cw = INFINITY, cp = INFINITY, cs = INFINITY;
+    for (int k = 0; k < reps; k++) {
+        double a[5], c[5];
+        if (run(p, &ch, pos, 0, 1, NPOS, 1, &cold, &a[0], &c[0]) ||
+            run(p, &ch, pos, 1, 1, NPOS, 1, &raw, &a[1], &c[1]) ||
+            run(p, &ch, pos, 2, 1, NPOS, 1, &warm, &a[2], &c[2]) ||
+            run(p, &ch, pos, 2, 1, 16, 1, &serial, &a[3], &c[3]) ||
+            run(p, &ch, pos, 2, 2, 16, 1, &par, &a[4], &c[4]))
+            return 1;
+        tc = fmin(tc, a[0]), tr = fmin(tr, a[1]), tw = fmin(tw, a[2]), ts = fmin(ts, a[3]);
+        tp = fmin(tp, a[4]), cc = fmin(cc, c[0]), cr = fmin(cr, c[1]), cw = fmin(cw, c[2]);
+        cs = fmin(cs, c[3]), cp = fmin(cp, c[4]);
+    }
     printf("bench_analyze: %s, %d positions, %d states, %d inputs -> %d output, H-infinity tol 1e-7"
            " (best of %d)\n",
            sc->name, NPOS, p->nx, ch.nu, ch.ny, reps);
