@@ -28,14 +28,19 @@ void mlpv_lpv_name_states(const mlpv_plant *p, mlpv_ss *sys)
 
 /* Row r of C, D for the dynamic contact force y_j = C_v x_v + D_v u' of contact j, with
  * u'_l = g_l.s - hdot_l (g_l = cv(zeta_l) + zetadot_l cx(zeta_l), stored at g + l ns). */
-static void force_row(const mlpv_plant *p, const mlpv_lpv_channels *ch, const double *g, int j,
-                      int r, mlpv_ss *sys)
+static mlpv_status force_row(const mlpv_plant *p, const mlpv_lpv_channels *ch, const double *g,
+                             const double *zeta, int j, int r, mlpv_ss *sys, mlpv_error *err)
 {
     int ns = p->ns, v = p->contact_veh[j], k = p->contact_local[j];
     const mlpv_vehicle *veh = &p->veh[v];
     int nc = veh->nc, j0 = j - k, off = p->veh_offset[v];
+    /* the vehicle's matrices where its front contact is (a gain schedule moves them) */
+    double *mbuf = malloc((size_t)mlpv_vehicle_mats_size(veh) * sizeof *mbuf + sizeof(double));
+    if (!mbuf) return MLPV_FAIL(err, MLPV_ENOMEM, "vehicle matrices");
+    const double *A, *B, *C, *D;
+    mlpv_vehicle_mats(veh, zeta[j0] - mlpv_vehicle_contact_position(veh, 0, 0.0), mbuf, &A, &B, &C, &D);
     for (int l = 0; l < nc; l++) {
-        double Dkl = veh->D[k + l * nc];
+        double Dkl = D[k + l * nc];
         if (Dkl == 0) continue;
         const double *gl = g + (size_t)(j0 + l) * ns;
         for (int i = 0; i < ns; i++)
@@ -45,7 +50,9 @@ static void force_row(const mlpv_plant *p, const mlpv_lpv_channels *ch, const do
                 MLPV_AT(&sys->D, r, c) -= Dkl;
     }
     for (int i = 0; i < veh->ns; i++)
-        MLPV_AT(&sys->C, r, off + i) = veh->C[k + i * nc];
+        MLPV_AT(&sys->C, r, off + i) = C[k + i * nc];
+    free(mbuf);
+    return MLPV_OK;
 }
 
 mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, const double *zeta,
@@ -80,7 +87,8 @@ mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, co
     double *cw = buf, *cv = buf + ns, *g = buf + 2 * ns;
     for (int j = 0; j < m; j++) {
         double *gj = g + (size_t)j * ns;
-        p->cont->eval(p->cont, zeta[j], NULL, NULL, gj, cx);
+        const mlpv_vehicle *vj = &p->veh[p->contact_veh[j]]; /* velocity at the sensed point */
+        p->cont->eval(p->cont, zeta[j] + vj->sense_offset[p->contact_local[j]], NULL, NULL, gj, cx);
         for (int i = 0; i < ns; i++)
             gj[i] += zetadot[j] * cx[i];
     }
@@ -118,7 +126,7 @@ mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, co
                 MLPV_AT(&sys->D, r, c) = t;
             }
         } else if (k == MLPV_OUT_FORCE) {
-            force_row(p, ch, g, ch->out_index[r], r, sys);
+            if ((s = force_row(p, ch, g, zeta, ch->out_index[r], r, sys, err))) goto done;
         } else {
             MLPV_AT(&sys->C, r, ch->out_index[r]) = 1;
         }

@@ -38,6 +38,15 @@ mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlp
     if (!P) return MLPV_FAIL(err, MLPV_EINVAL, "system is NULL");
     memset(P, 0, sizeof *P);
     if (!p || !ch) return MLPV_FAIL(err, MLPV_EINVAL, "plant or channels missing");
+    for (int v = 0; v < p->nveh; v++) { /* the outer plant must be time invariant */
+        int moved = p->veh[v].nknots > 0;
+        for (int k = 0; k < p->veh[v].nc; k++) moved |= p->veh[v].sense_offset[k] != 0;
+        if (moved)
+            return MLPV_FAIL(err, MLPV_EINVAL,
+                             "vehicle %d is gain scheduled or senses away from its contact: the "
+                             "Gamma-block split covers time-invariant vehicles at their contacts",
+                             v + 1);
+    }
     const mlpv_continuum *c = p->cont;
     int nx = p->nx, ns = p->ns, N = c->nmodes, m = p->ncontacts, nu = ch->nu, ny = ch->ny;
     int nin = nu + ns + m, nout = ny + m + ns;

@@ -15,11 +15,13 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
     const ss_beam *b = c->impl;
     int N = c->nmodes;
     double L = c->length;
-    int inside = (x >= 0 && x <= L);
+    int inside = (x > 0 && x < L); /* exactly 0 at the supports, not sin(n pi) ~ 1e-16 */
+    int at_end = (x == 0 || x == L);
     double t = M_PI * x / L, s1 = sin(t), c1 = cos(t);
     double sn = s1, cn = c1;
     for (int n = 0; n < N; n++) {
         double phi = 0, dphi = 0;
+        if (at_end) dphi = b->amp * (n + 1) * M_PI / L * (x == 0 || n % 2 == 1 ? 1 : -1);
         if (inside) {
             phi = b->amp * sn;
             dphi = b->amp * (n + 1) * M_PI / L * cn;
