@@ -1,6 +1,7 @@
 /* The LPV plant: interconnection of Eqs. (9)-(20) in the SPEC realization. */
 #include "mlpv/plant.h"
 
+#include "mlpv/element.h"
 #include "plant_impl.h"
 
 #include <math.h>
@@ -79,6 +80,13 @@ mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh,
         if (veh[v].nc < 1 || veh[v].nc > MLPV_MAX_CONTACTS || veh[v].ns < 0)
             return MLPV_FAIL(err, MLPV_EINVAL, "vehicle %d has %d contacts (1..%d allowed)", v + 1,
                              veh[v].nc, MLPV_MAX_CONTACTS);
+        for (int e = 0; e < veh[v].nelem; e++) /* the preloads hold under one gravity only */
+            if (veh[v].elem[e].ns != veh[v].ns ||
+                !(fabs(veh[v].elem[e].gravity - gravity) <= 1e-12 * (1 + gravity)))
+                return MLPV_FAIL(err, MLPV_EINVAL,
+                                 "vehicle %d, element %s: built for gravity %g (the plant's is "
+                                 "%g) or for another vehicle",
+                                 v + 1, veh[v].elem[e].name, veh[v].elem[e].gravity, gravity);
         m += veh[v].nc;
         nx += veh[v].ns;
     }
@@ -138,6 +146,8 @@ void mlpv_plant_work_free(mlpv_plant_work *w)
     free(w->zeta), free(w->zetadot), free(w->bw), free(w->cw), free(w->cv), free(w->cx);
     free(w->g), free(w->dy), free(w->u), free(w->y), free(w->xdot);
     free(w->mA), free(w->mB), free(w->mC), free(w->mD), free(w->mbuf), free(w->moff);
+    free(w->tbuf), free(w->toff), free(w->eoff), free(w->edF), free(w->eka), free(w->eca);
+    free(w->edelta), free(w->erate);
     free(w);
 }
 
@@ -161,8 +171,23 @@ mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, m
     for (int v = 0; v < p->nveh; v++)
         if (w->moff) w->moff[v] = msz, msz += p->veh[v].nknots ? (size_t)mlpv_vehicle_mats_size(&p->veh[v]) : 0;
     w->mbuf = calloc(msz ? msz : 1, sizeof(double));
+    size_t tsz = 0, ne = 0;
+    w->toff = calloc(nv, sizeof *w->toff), w->eoff = calloc(nv, sizeof *w->eoff);
+    for (int v = 0; v < p->nveh && w->toff && w->eoff; v++) {
+        w->toff[v] = tsz, w->eoff[v] = (int)ne;
+        if (p->veh[v].nelem) tsz += (size_t)mlpv_vehicle_mats_size(&p->veh[v]);
+        ne += (size_t)p->veh[v].nelem;
+    }
+    w->nelem = (int)ne;
+    if (!ne) ne = 1;
+    w->tbuf = calloc(tsz ? tsz : 1, sizeof(double));
+    w->edF = calloc(ne, sizeof(double)), w->eka = calloc(ne, sizeof(double));
+    w->eca = calloc(ne, sizeof(double)), w->edelta = calloc(ne, sizeof(double));
+    w->erate = calloc(ne, sizeof(double));
     if (!w->zeta || !w->zetadot || !w->bw || !w->cw || !w->cv || !w->cx || !w->g || !w->dy ||
-        !w->u || !w->y || !w->xdot || !w->mA || !w->mB || !w->mC || !w->mD || !w->moff || !w->mbuf) {
+        !w->u || !w->y || !w->xdot || !w->mA || !w->mB || !w->mC || !w->mD || !w->moff || !w->mbuf ||
+        !w->toff || !w->eoff || !w->tbuf || !w->edF || !w->eka || !w->eca || !w->edelta ||
+        !w->erate) {
         mlpv_plant_work_free(w);
         return MLPV_FAIL(err, MLPV_ENOMEM, "plant workspace");
     }
@@ -232,13 +257,10 @@ static int touching(const int *in_contact, int j)
     return !in_contact || in_contact[j];
 }
 
-void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
-                    const int *in_contact, double *xdot, double *W)
+/* Contact velocities u' at the state x (geometry in w evaluated). */
+static void eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
 {
-    int N = p->cont->nmodes, ns = p->ns;
-    const mlpv_continuum *c = p->cont;
-    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
-    eval_contacts(p, w);
+    int ns = p->ns;
     for (int j = 0; j < p->ncontacts; j++) {
         double h = 0, dh = 0;
         if (p->road)
@@ -247,6 +269,45 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
         /* u' = w_t + zetadot w_x + r', r = -h (SPEC: w down, h up), at the sensed point */
         w->u[j] = dot(ns, w->g + (size_t)j * ns, x) - w->zetadot[j] * dh;
     }
+}
+
+/* Vehicle v's elements at its states xv and contact velocities u: deflections, rates, the
+ * corrections dF and their derivatives. A contact element in flight carries nothing (the
+ * flight terms remove its whole force), so its correction is 0 there. */
+static void eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, const double *xv,
+                          const double *u, const int *in_contact, int j0)
+{
+    const mlpv_vehicle *veh = &p->veh[v];
+    for (int e = 0; e < veh->nelem; e++) {
+        const mlpv_element *el = &veh->elem[e];
+        int i = w->eoff[v] + e;
+        double delta = dot(veh->ns, el->a, xv), rate = dot(veh->ns, el->r, xv);
+        for (int k = 0; k < veh->nc; k++) rate += el->q[k] * u[k];
+        w->edelta[i] = delta, w->erate[i] = rate;
+        if (el->contact >= 0 && in_contact && !in_contact[j0 + el->contact])
+            w->edF[i] = w->eka[i] = w->eca[i] = 0;
+        else
+            mlpv_element_correction(el, delta, rate, &w->edF[i], &w->eka[i], &w->eca[i]);
+    }
+}
+
+void mlpv_plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x)
+{
+    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
+    eval_contacts(p, w);
+    eval_u(p, w, x);
+    for (int v = 0, j0 = 0; v < p->nveh; j0 += p->veh[v].nc, v++)
+        if (p->veh[v].nelem) eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, NULL, j0);
+}
+
+void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+                    const int *in_contact, double *xdot, double *W)
+{
+    int N = p->cont->nmodes, ns = p->ns;
+    const mlpv_continuum *c = p->cont;
+    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
+    eval_contacts(p, w);
+    eval_u(p, w, x);
     for (int n = 0; n < N; n++) {
         xdot[n] = c->a11[n] * x[n] + c->a12[n] * x[N + n];
         xdot[N + n] = c->a21[n] * x[n] + c->a22[n] * x[N + n];
@@ -264,10 +325,19 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
             for (int k = 0; k < nc; k++) s += B[i + k * nv] * u[k];
             fv[i] = s;
         }
+        if (veh->nelem) { /* nonlinear corrections on top of the linear model */
+            eval_elements(p, w, v, xv, u, in_contact, j0);
+            for (int e = 0; e < veh->nelem; e++) {
+                double dF = w->edF[w->eoff[v] + e];
+                if (dF != 0)
+                    for (int i = 0; i < nv; i++) fv[i] += veh->elem[e].F[i] * dF;
+            }
+        }
         for (int k = 0; k < nc; k++) {
             double y = 0;
             for (int i = 0; i < nv; i++) y += C[k + i * nc] * xv[i];
             for (int l = 0; l < nc; l++) y += D[k + l * nc] * u[l];
+            for (int e = 0; e < veh->nelem; e++) y += veh->elem[e].h[k] * w->edF[w->eoff[v] + e];
             int j = j0 + k;
             double Wj;
             if (touching(in_contact, j)) {
@@ -343,10 +413,88 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
 #undef JJ
 }
 
+/* Vehicle v's matrices plus the elements' rank-1 tangents (their ka, ca in w):
+ * A += F (ka a + ca r)^T, B += F ca q^T, C += h (ka a + ca r)^T, D += h ca q^T. */
+static void add_tangents(const mlpv_plant *p, mlpv_plant_work *w, int v)
+{
+    const mlpv_vehicle *veh = &p->veh[v];
+    int nv = veh->ns, nc = veh->nc;
+    double *A = w->tbuf + w->toff[v], *B = A + nv * nv, *C = B + nv * nc, *D = C + nc * nv;
+    memcpy(A, w->mA[v], (size_t)(nv * nv) * sizeof(double));
+    memcpy(B, w->mB[v], (size_t)(nv * nc) * sizeof(double));
+    memcpy(C, w->mC[v], (size_t)(nc * nv) * sizeof(double));
+    memcpy(D, w->mD[v], (size_t)(nc * nc) * sizeof(double));
+    for (int e = 0; e < veh->nelem; e++) {
+        const mlpv_element *el = &veh->elem[e];
+        double ka = w->eka[w->eoff[v] + e], ca = w->eca[w->eoff[v] + e];
+        if (ka == 0 && ca == 0) continue;
+        for (int q = 0; q < nv; q++) {
+            double g = ka * el->a[q] + ca * el->r[q];
+            if (g == 0) continue;
+            for (int i = 0; i < nv; i++) A[i + q * nv] += el->F[i] * g;
+            for (int k = 0; k < nc; k++) C[k + q * nc] += el->h[k] * g;
+        }
+        for (int l = 0; l < nc; l++) {
+            double g = ca * el->q[l];
+            if (g == 0) continue;
+            for (int i = 0; i < nv; i++) B[i + l * nv] += el->F[i] * g;
+            for (int k = 0; k < nc; k++) D[k + l * nc] += el->h[k] * g;
+        }
+    }
+    w->mA[v] = A, w->mB[v] = B, w->mC[v] = C, w->mD[v] = D;
+}
+
+void mlpv_plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,
+                        const int *in_contact)
+{
+    if (!x || w->nelem == 0) return;
+    eval_u(p, w, x);
+    for (int v = 0, j0 = 0; v < p->nveh; j0 += p->veh[v].nc, v++) {
+        if (!p->veh[v].nelem) continue;
+        eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, in_contact, j0);
+        add_tangents(p, w, v);
+    }
+    eval_dy(p, w);
+}
+
+/* Frozen analysis: the tangents at the elements' stated points (lin_delta, lin_rate). */
+static void tangent_at_stated(const mlpv_plant *p, mlpv_plant_work *w)
+{
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        if (!veh->nelem) continue;
+        for (int e = 0; e < veh->nelem; e++) {
+            const mlpv_element *el = &veh->elem[e];
+            int i = w->eoff[v] + e;
+            w->eka[i] = w->eca[i] = 0;
+            if (el->lin_set)
+                mlpv_element_correction(el, el->lin_delta, el->lin_rate, NULL, &w->eka[i], &w->eca[i]);
+        }
+        add_tangents(p, w, v);
+    }
+    eval_dy(p, w);
+}
+
+const char *mlpv_plant_linearization(const mlpv_plant *p)
+{
+    for (int v = 0; p && v < p->nveh; v++)
+        for (int e = 0; e < p->veh[v].nelem; e++)
+            if (p->veh[v].elem[e].lin_set) return "linearize_at";
+    return "static_equilibrium";
+}
+
 void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
                          double *J, int ld)
 {
     mlpv_plant_geometry(p, w, t);
+    fill_jacobian(p, w, in_contact, J, ld);
+}
+
+void mlpv_plant_jacobian_at(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+                            const int *in_contact, double *J, int ld)
+{
+    mlpv_plant_geometry(p, w, t);
+    mlpv_plant_tangent(p, w, x, in_contact);
     fill_jacobian(p, w, in_contact, J, ld);
 }
 
@@ -368,6 +516,7 @@ mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const dou
     memcpy(w->zetadot, zetadot, (size_t)m * sizeof(double));
     eval_contacts(p, w);
     eval_dy(p, w);
+    if (strcmp(mlpv_plant_linearization(p), "static_equilibrium")) tangent_at_stated(p, w);
     fill_jacobian(p, w, NULL, A->data, A->ld);
     if (Bd) /* d_j enters the continuum only: the vehicles do not feel it */
         for (int j = 0; j < m; j++)
@@ -407,6 +556,16 @@ int mlpv_plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, co
     int off = p->veh_offset[p->contact_veh[j]];
     /* delta' = e' is the same in contact and in flight (F has no entry in that row) */
     mlpv_plant_rhs(p, w, t, x, NULL, w->xdot, NULL);
+    for (int e = 0; e < veh->nelem; e++) { /* a contact element with laws */
+        const mlpv_element *el = &veh->elem[e];
+        if (el->contact != k) continue;
+        double fs, fd, rate = w->xdot[off + cs];
+        *delta = el->delta0 + x[off + cs];
+        mlpv_law_eval(&el->spring, *delta, &fs, NULL);
+        mlpv_law_eval(&el->damper, rate, &fd, NULL);
+        *force = fs + fd;
+        return 1;
+    }
     double kk = veh->contact_k[k], s0 = p->d[j] / kk;
     *delta = s0 + x[off + cs];
     *force = kk * *delta + veh->contact_c[k] * w->xdot[off + cs];

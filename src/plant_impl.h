@@ -17,9 +17,24 @@ struct mlpv_plant_work {
     const double **mA, **mB, **mC, **mD; /* nveh */
     double *mbuf;                        /* scratch for scheduled vehicles */
     size_t *moff;                        /* nveh offsets into mbuf */
+    /* nonlinear elements: each vehicle's tangent A, B, C, D (vehicles with elements) and
+     * each element's correction and its derivatives, elements numbered over all vehicles */
+    double *tbuf;
+    size_t *toff;     /* nveh offsets into tbuf */
+    int *eoff, nelem; /* first element of vehicle v; total */
+    double *edF, *eka, *eca, *edelta, *erate; /* nelem */
 };
 
 /* Contact positions, speeds and shapes at time t, with g, dy and the vehicles' matrices. */
 void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t);
+/* After mlpv_plant_geometry: replace the vehicles' matrices in w by their tangents at the
+ * state x (the elements' laws linearised there; x = NULL: the linear model). */
+void mlpv_plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,
+                        const int *in_contact);
+/* Dense Jacobian at the state x (mlpv_plant_jacobian is the one at x = NULL). */
+void mlpv_plant_jacobian_at(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+                            const int *in_contact, double *J, int ld);
+/* Every element's dynamic deflection and rate at (t, x), in w->edelta and w->erate. */
+void mlpv_plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x);
 
 #endif

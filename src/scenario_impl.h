@@ -22,6 +22,7 @@ typedef struct {
     size_t npos, cap;
     mlpv_error *err;
     char dir[1024]; /* directory of the scenario file, for relative file names */
+    double gravity; /* set before the vehicles are built: nonlinear laws' preloads need it */
 } mlpv_scn_ctx;
 
 /* Parse stripped text into a tree and fill the line index (syntax errors: ESCENARIO + line). */

@@ -93,6 +93,7 @@ mlpv_status mlpv_scn_build_plant(mlpv_scn_ctx *c, const cJSON *root, double grav
     int nveh = 0;
     mlpv_road *road = NULL;
     const char *law;
+    c->gravity = gravity;
     if ((st = mlpv_scn_build_bridge(c, root, &cont)) || (st = build_vehicles(c, root, &veh, &nveh)) ||
         (st = mlpv_scn_build_road(c, root, veh, nveh, cont->length, &road)) ||
         (st = mlpv_scn_get_string(c, root, "", "contact", 0, "bilateral", LAWS, NULL, &law)))

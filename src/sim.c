@@ -1,7 +1,8 @@
 /* Time simulation with CVODE: Adams or BDF (chosen from the modal spread) with error control,
  * stop times where the right-hand side jumps (contacts entering or leaving the span, road
- * feature edges, a vehicle coming to rest), root finding for lift-off and touchdown,
- * outputs by CVODE's interpolation. */
+ * feature edges, a vehicle coming to rest), root finding for lift-off and touchdown and for
+ * the kinks of nonlinear elements (so no step straddles one), outputs by CVODE's
+ * interpolation. */
 #include "mlpv/sim.h"
 
 #include <cvode/cvode.h>
@@ -11,6 +12,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "mlpv/element.h"
 #include "sim_linsol.h"
 
 void mlpv_sim_options_default(mlpv_sim_options *o)
@@ -57,7 +59,11 @@ typedef struct {
     const mlpv_plant *p;
     mlpv_plant_work *w;
     int *in_contact;
-    int nroot, *root_contact, *rootdir;
+    int nroot, *root_contact, *rootdir; /* lift-off roots first, then the kinks */
+    int nlift;
+    int *kink_elem, *kink_rate;         /* element (over all vehicles); 1 on its rate */
+    double *kink_at;                    /* the kink's total deflection or rate */
+    double *delta0;                     /* each element's static compression */
     double *zetadot; /* m scratch */
     mlpv_error *err;
     char cvmsg[256];
@@ -76,11 +82,19 @@ static int rhs_fn(realtype t, N_Vector y, N_Vector ydot, void *ud)
 static int root_fn(realtype t, N_Vector y, realtype *g, void *ud)
 {
     sim_ctx *c = ud;
-    for (int r = 0; r < c->nroot; r++) {
+    for (int r = 0; r < c->nlift; r++) {
         int j = c->root_contact[r];
         double delta, force;
         mlpv_plant_contact_gap(c->p, c->w, t, N_VGetArrayPointer(y), j, &delta, &force);
         g[r] = c->in_contact[j] ? force : fmin(delta, force);
+    }
+    if (c->nroot > c->nlift) {
+        mlpv_plant_element_state(c->p, c->w, t, N_VGetArrayPointer(y));
+        for (int r = c->nlift; r < c->nroot; r++) {
+            int i = r - c->nlift, e = c->kink_elem[i];
+            double arg = c->kink_rate[i] ? c->w->erate[e] : c->delta0[e] + c->w->edelta[e];
+            g[r] = arg - c->kink_at[i];
+        }
     }
     return 0;
 }
@@ -243,8 +257,50 @@ static mlpv_status record(const mlpv_plant *p, sim_ctx *c, mlpv_sim_result *r, i
     return MLPV_OK;
 }
 
+/* The kinks of every element's laws, as root functions after the nlift lift-off ones. */
+static mlpv_status collect_kinks(const mlpv_plant *p, sim_ctx *c, mlpv_error *err)
+{
+    int nk = 0, ne = 0;
+    for (int v = 0; v < p->nveh; v++)
+        for (int e = 0; e < p->veh[v].nelem; e++, ne++)
+            nk += mlpv_law_kinks(&p->veh[v].elem[e].spring, NULL, 0) +
+                  mlpv_law_kinks(&p->veh[v].elem[e].damper, NULL, 0);
+    size_t n = (size_t)(c->nlift + nk);
+    int *rc = realloc(c->root_contact, (n ? n : 1) * sizeof(int));
+    if (rc) c->root_contact = rc;
+    int *rd = realloc(c->rootdir, (n ? n : 1) * sizeof(int));
+    if (rd) c->rootdir = rd;
+    c->kink_elem = malloc((size_t)(nk ? nk : 1) * sizeof(int));
+    c->kink_rate = malloc((size_t)(nk ? nk : 1) * sizeof(int));
+    c->kink_at = malloc((size_t)(nk ? nk : 1) * sizeof(double));
+    c->delta0 = malloc((size_t)(ne ? ne : 1) * sizeof(double));
+    if (!rc || !rd || !c->kink_elem || !c->kink_rate || !c->kink_at || !c->delta0)
+        return MLPV_FAIL(err, MLPV_ENOMEM, "element kinks");
+    int k = 0, i = 0;
+    for (int v = 0; v < p->nveh; v++)
+        for (int e = 0; e < p->veh[v].nelem; e++, i++) {
+            const mlpv_element *el = &p->veh[v].elem[e];
+            c->delta0[i] = el->delta0;
+            for (int which = 0; which < 2; which++) {
+                const mlpv_law *l = which ? &el->damper : &el->spring;
+                int m = mlpv_law_kinks(l, c->kink_at + k, nk - k);
+                for (int q = 0; q < m; q++) c->kink_elem[k + q] = i, c->kink_rate[k + q] = which;
+                k += m;
+            }
+        }
+    c->nroot = c->nlift + nk;
+    return MLPV_OK;
+}
+
 mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
                           mlpv_error *err)
+{
+    return mlpv_simulate_events(p, o, NULL, NULL, res, err);
+}
+
+mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
+                                 mlpv_sim_event_fn event, void *event_ctx, mlpv_sim_result *res,
+                                 mlpv_error *err)
 {
     if (!p || !o || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(res, 0, sizeof *res);
@@ -311,6 +367,8 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
         if (p->contact == MLPV_CONTACT_UNILATERAL && v->contact_state[kk] >= 0 && v->contact_k[kk] > 0)
             c.root_contact[c.nroot++] = j; /* only contacts with an element can lift off */
     }
+    c.nlift = c.nroot;
+    if ((s = collect_kinks(p, &c, err))) goto done;
     nstops = collect_stops(p, T, &stops);
     if (nstops < 0) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "stop times");
@@ -347,7 +405,7 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
         s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE set-up failed%s%s", c.cvmsg[0] ? ": " : "", c.cvmsg);
         goto done;
     }
-    for (int r = 0; r < c.nroot; r++) c.rootdir[r] = -1;
+    for (int r = 0; r < c.nroot; r++) c.rootdir[r] = r < c.nlift ? -1 : 0;
     if (c.nroot) CVodeSetRootDirection(cv, c.rootdir);
 
     if ((s = record(p, &c, res, 0, 0.0, N_VGetArrayPointer(y), xdot))) goto done;
@@ -388,11 +446,16 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
             CVodeGetRootInfo(cv, found);
             for (int r = 0; r < c.nroot; r++) {
                 if (!found[r]) continue;
+                if (r >= c.nlift) { /* a kink: nothing switches, CVODE only restarts */
+                    if (event) event(event_ctx, t, N_VGetArrayPointer(y), 2, c.kink_elem[r - c.nlift]);
+                    continue;
+                }
                 int j = c.root_contact[r];
                 c.in_contact[j] = !c.in_contact[j];
                 c.rootdir[r] = c.in_contact[j] ? -1 : 1;
                 if (c.in_contact[j]) res->stats.touchdowns++;
                 else res->stats.liftoffs++;
+                if (event) event(event_ctx, t, N_VGetArrayPointer(y), c.in_contact[j] ? 1 : 0, j);
             }
             res->stats.events++;
             reinit = 1;
@@ -425,6 +488,7 @@ done:
     if (sun) SUNContext_Free(&sun);
     mlpv_plant_work_free(c.w);
     free(c.in_contact), free(c.root_contact), free(c.rootdir), free(c.zetadot), free(stops);
+    free(c.kink_elem), free(c.kink_rate), free(c.kink_at), free(c.delta0);
     free(xdot);
     if (s) mlpv_sim_result_free(res);
     return s;

@@ -91,11 +91,21 @@ static int touching(const int *in_contact, int j)
 
 int mlpv_woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in_contact)
 {
+    return mlpv_woodbury_setup_at(wb, t, NULL, gamma, in_contact);
+}
+
+/* Nonlinear elements need no structure of their own: their tangents are rank-1 terms in
+ * the vehicle block (A) and in the columns driven by u' (B) and the rows of the contact
+ * forces (C, D), which mlpv_plant_tangent folds into the vehicle's matrices. */
+int mlpv_woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double gamma,
+                           const int *in_contact)
+{
     const mlpv_plant *p = wb->p;
     const mlpv_continuum *c = p->cont;
     mlpv_plant_work *w = wb->w;
     int N = c->nmodes, ns = wb->ns, nv = wb->nv, n = wb->n, info = 0;
     mlpv_plant_geometry(p, w, t);
+    mlpv_plant_tangent(p, w, x, in_contact);
     wb->gamma = gamma;
     for (int k = 0; k < N; k++) { /* [1 - g a11, -g a12; -g a21, 1 - g a22]^-1 */
         double a = 1 - gamma * c->a11[k], b = -gamma * c->a12[k];
@@ -214,7 +224,8 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A)
     void *ud;
     if (CVodeGetNonlinearSystemData(wb->cv, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1, &ud))
         return -1;
-    return mlpv_woodbury_setup(wb, tcur, gamma, wb->in_contact);
+    /* the Jacobian at the predicted state, as CVODE's own direct solvers do */
+    return mlpv_woodbury_setup_at(wb, tcur, N_VGetArrayPointer(ypred), gamma, wb->in_contact);
 }
 
 static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)

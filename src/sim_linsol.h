@@ -16,6 +16,9 @@ void mlpv_woodbury_free(mlpv_woodbury *wb);
 /* Factor I - gamma J(t) with the contact flags (NULL: all touching). Returns 0, or 1 if a
  * factor is singular (CVODE then retries with a smaller step). */
 int mlpv_woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in_contact);
+/* The same at the state x (nonlinear elements linearised there; NULL: the linear model). */
+int mlpv_woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double gamma,
+                           const int *in_contact);
 /* x = (I - gamma J)^-1 b; x and b may be the same array. */
 void mlpv_woodbury_solve(mlpv_woodbury *wb, const double *b, double *x);
 

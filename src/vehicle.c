@@ -1,6 +1,8 @@
 /* Vehicle models in the SPEC realization, and their trajectories. */
 #include "mlpv/vehicle.h"
 
+#include "mlpv/element.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +21,11 @@ void mlpv_vehicle_clear(mlpv_vehicle *v)
     free(v->state_name);
     free(v->knots);
     free(v->sched);
+    for (int e = 0; e < v->nelem; e++) {
+        mlpv_law_clear(&v->elem[e].spring);
+        mlpv_law_clear(&v->elem[e].damper);
+    }
+    free(v->elem);
     memset(v, 0, sizeof *v);
 }
 
@@ -259,6 +266,7 @@ mlpv_status mlpv_vehicle_copy(mlpv_vehicle *dst, const mlpv_vehicle *src, mlpv_e
     *dst = *src;
     dst->A = A, dst->B = B, dst->C = C, dst->D = D, dst->F = F, dst->state_name = names;
     dst->nknots = 0, dst->knots = NULL, dst->sched = NULL;
+    dst->nelem = 0, dst->elem = NULL;
     int ns = src->ns, nc = src->nc;
     memcpy(A, src->A, (size_t)(ns * ns) * sizeof(double));
     memcpy(B, src->B, (size_t)(ns * nc) * sizeof(double));
@@ -271,6 +279,11 @@ mlpv_status mlpv_vehicle_copy(mlpv_vehicle *dst, const mlpv_vehicle *src, mlpv_e
         mlpv_vehicle_clear(dst);
         return s;
     }
+    for (int e = 0; e < src->nelem; e++)
+        if ((s = mlpv_vehicle_add_element(dst, &src->elem[e], err))) {
+            mlpv_vehicle_clear(dst);
+            return s;
+        }
     return MLPV_OK;
 }
 

@@ -19,6 +19,8 @@ extern "C" {
 
 #define MLPV_MAX_CONTACTS 8
 
+struct mlpv_element; /* mlpv/element.h */
+
 typedef struct {
     char model[32];
     int ns, nc;
@@ -38,6 +40,9 @@ typedef struct {
      * positions, ascending), linear in between, constant outside; see mlpv_vehicle_mats. */
     int nknots;
     double *knots, *sched; /* nknots; nknots x mlpv_vehicle_mats_size(v) */
+    /* Nonlinear elements (mlpv/element.h): corrections on top of the linear model. */
+    int nelem;
+    struct mlpv_element *elem;
 } mlpv_vehicle;
 
 /* A structural controller [K_c] (seed paper Fig. 2) as a parked, weightless "vehicle":

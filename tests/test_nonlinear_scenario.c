@@ -1,0 +1,166 @@
+/* Scenario keys of element laws: a law object reaches the model (against the C
+ * constructors), a number stays the linear model bit for bit, a platoon copies the
+ * elements, and bad laws are refused with their path and line. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mlpv/element.h"
+#include "mlpv/scenario.h"
+
+static mlpv_scenario *parse_ok(const char *text)
+{
+    mlpv_scenario *s = NULL;
+    mlpv_error err;
+    mlpv_status st = mlpv_scenario_parse(text, "<test>", NULL, 0, &s, &err);
+    if (st) {
+        char buf[800];
+        mlpv_error_format(&err, buf, sizeof buf);
+        print_error("unexpected error: %s\n", buf);
+    }
+    assert_int_equal(st, MLPV_OK);
+    return s;
+}
+
+#define BR                                                                                         \
+    "\"bridge\": {\"length\": 20, \"mass_per_length\": 1e4, \"EI\": 2.5938e9, \"modes\": 3},\n"
+/* quarter car: "{" line 1, bridge 2, model 3, masses 4, suspension 5, tyre 6 */
+#define QC(SUSP, TYRE, EXTRA)                                                                      \
+    "{\n" BR "\"vehicles\": [{\"model\": \"quarter_car\", \"position\": 0, \"speed\": 20,\n"       \
+    "\"body_mass\": 400, \"axle_mass\": 60,\n" SUSP ",\n" TYRE "}]" EXTRA "\n}\n"
+#define SUSP_LIN "\"suspension_stiffness\": 4e5, \"suspension_damping\": 2e3"
+#define TYRE_LIN "\"tyre_stiffness\": 2e6"
+#define BILIN "{\"law\": \"bilinear\", \"bump\": 1e3, \"rebound\": 3e3}"
+/* sprung mass: "{" 1, bridge 2, model 3, mass 4, stiffness 5, damping 6 */
+#define SM(K, C)                                                                                   \
+    "{\n" BR "\"vehicles\": [{\"model\": \"sprung_mass\", \"position\": 0, \"speed\": 20,\n"       \
+    "\"mass\": 3e4,\n\"stiffness\": " K ",\n\"damping\": " C "}]\n}\n"
+
+/* A bilinear suspension damper gives the quarter car whose linear model has the mean rate
+ * and one element "suspension", exactly as mlpv_vehicle_quarter_car_laws builds it. */
+static void test_laws_reach_the_model(void **state)
+{
+    mlpv_scenario *s = parse_ok(QC("\"suspension_stiffness\": 4e5, \"suspension_damping\": " BILIN,
+                                   TYRE_LIN, ", \"platoon\": {\"count\": 2, \"spacing\": 10}"));
+    mlpv_law l[4];
+    mlpv_error e;
+    mlpv_law_linear(&l[0], 4e5), mlpv_law_linear(&l[2], 2e6), mlpv_law_linear(&l[3], 0);
+    assert_int_equal(mlpv_law_bilinear(&l[1], 1e3, 3e3, &e), 0);
+    mlpv_vehicle ref;
+    assert_int_equal(mlpv_vehicle_quarter_car_laws(&ref, 400, 60, l, 9.81, &e), 0);
+    for (int v = 0; v < 2; v++) {
+        const mlpv_vehicle *got = &s->plant->veh[v];
+        assert_memory_equal(got->A, ref.A, 16 * sizeof(double));
+        assert_int_equal(got->nelem, 1);
+        assert_string_equal(got->elem[0].name, "suspension");
+        assert_int_equal(got->elem[0].damper.kind, MLPV_LAW_BILINEAR);
+        assert_true(got->elem[0].c0 == 2e3);
+    }
+    mlpv_vehicle_clear(&ref);
+    mlpv_scenario_free(s);
+    /* a spring table with linear interpolation, a coulomb tyre damper, a half car's stop */
+    s = parse_ok(SM("{\"law\": \"piecewise\", \"interpolation\": \"linear\", \"points\": [[0, 0], "
+                    "[0.01, 3e6], [0.02, 9e6]]}",
+                    "{\"law\": \"coulomb\", \"force\": 500, \"smoothing\": 0.01}"));
+    const mlpv_element *el = &s->plant->veh[0].elem[0];
+    assert_int_equal(el->spring.kind, MLPV_LAW_PIECEWISE);
+    assert_int_equal(el->spring.linear, 1);
+    assert_true(fabs(el->delta0 - 3e4 * 9.81 / 3e8) < 1e-15);
+    assert_true(fabs(el->c0 - 5e4) < 1e-9);
+    mlpv_scenario_free(s);
+}
+
+/* Numbers are the linear model as before: no element at all. */
+static void test_numbers_stay_linear(void **state)
+{
+    mlpv_scenario *s = parse_ok(QC(SUSP_LIN, TYRE_LIN, ""));
+    assert_int_equal(s->plant->veh[0].nelem, 0);
+    mlpv_scenario_free(s);
+}
+
+typedef struct {
+    const char *what, *text, *path;
+    int line;
+    const char *msg;
+} bad_case;
+
+static const bad_case BAD[] = {
+    {"non-monotone spring table",
+     SM("{\"law\": \"piecewise\", \"points\": [[0, 0], [0.01, 3e6],\n[0.02, 2e6]]}", "1e4"),
+     "vehicles[0].stiffness.points[2]", 6, "not monotone"},
+    {"table abscissae not increasing",
+     SM("{\"law\": \"piecewise\", \"points\": [[0, 0], [0.02, 3e6], [0.01, 4e6]]}", "1e4"),
+     "vehicles[0].stiffness.points[2]", 5, "must increase"},
+    {"negative bump rate",
+     QC("\"suspension_stiffness\": 4e5, \"suspension_damping\": {\"law\": \"bilinear\", \"bump\": "
+        "-1e3, \"rebound\": 3e3}",
+        TYRE_LIN, ""),
+     "vehicles[0].suspension_damping.bump", 5, "must be >= 0 (got -1000)"},
+    {"unknown law",
+     QC("\"suspension_stiffness\": {\"law\": \"magic\"}, \"suspension_damping\": 2e3", TYRE_LIN,
+        ""),
+     "vehicles[0].suspension_stiffness.law", 5, "magic"},
+    {"damper law on a spring",
+     QC("\"suspension_stiffness\": " BILIN ", \"suspension_damping\": 2e3", TYRE_LIN, ""),
+     "vehicles[0].suspension_stiffness.law", 5, "is a damper law"},
+    {"bump stop on a damper",
+     QC(SUSP_LIN,
+        "\"tyre_stiffness\": 2e6, \"tyre_damping\": {\"law\": \"bump_stop\", \"base\": "
+        "1, \"gap\": 0.01, \"stiffness\": 1e6}",
+        ""),
+     "vehicles[0].tyre_damping.law", 6, "is a spring law"},
+    {"damper table with force at rest",
+     SM("1e7", "{\"law\": \"piecewise\", \"points\": [[-1, -1e3], [1, 3e3]]}"),
+     "vehicles[0].damping", 6, "velocity 0"},
+    {"unknown key in a law",
+     SM("1e7", "{\"law\": \"coulomb\", \"force\": 100, \"smothing\": 0.01}"),
+     "vehicles[0].damping.smothing", 6, "unknown key"},
+    {"a string for a law", SM("\"soft\"", "1e4"), "vehicles[0].stiffness", 5, "must be a number"},
+    {"law mixed with frequency",
+     "{\n" BR "\"vehicles\": [{\"model\": \"sprung_mass\", \"position\": 0, \"speed\": 20,\n"
+     "\"mass\": 3e4, \"frequency\": 3,\n\"damping\": " BILIN "}]\n}\n",
+     "vehicles[0].frequency", 4, "cannot be combined"},
+    {"spring table too short for the load",
+     SM("{\"law\": \"piecewise\", \"points\": [[0, 0], [0.01, 1e3], [0.02, 1.1e3]]}", "1e4"),
+     "vehicles[0]", 3, "static load"},
+};
+
+static void test_bad_laws(void **state)
+{
+    int failures = 0;
+    for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
+        const bad_case *b = &BAD[i];
+        mlpv_scenario *s = NULL;
+        mlpv_error err;
+        memset(&err, 0, sizeof err);
+        mlpv_status st = mlpv_scenario_parse(b->text, "<bad>", NULL, 0, &s, &err);
+        int ok = st == MLPV_ESCENARIO && !s && !strcmp(err.path, b->path) && err.line == b->line &&
+                 strstr(err.message, b->msg);
+        if (!ok) {
+            print_error("case %zu \"%s\": status %d, path \"%s\", line %d, message \"%s\" "
+                        "(want path \"%s\", line %d, \"%s\")\n",
+                        i, b->what, (int)st, err.path, err.line, err.message, b->path, b->line,
+                        b->msg);
+            failures++;
+        }
+        mlpv_scenario_free(s);
+    }
+    assert_int_equal(failures, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_laws_reach_the_model),
+        cmocka_unit_test(test_numbers_stay_linear),
+        cmocka_unit_test(test_bad_laws),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
