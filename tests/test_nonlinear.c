@@ -447,6 +447,136 @@ static void test_platoon_piecewise_spring(void **state)
         mlpv_sim_result_free(&r[i]), mlpv_plant_free(pp[i]);
 }
 
+/* The element rows (a, r, q, F, h) of every model: with laws that are two straight lines
+ * meeting at the static point (a spring table kinked at delta0, a bilinear damper), the
+ * model at any state is exactly a LINEAR model, the one with each element's rates on its
+ * side of the kink. So the right-hand side and contact forces at random states must equal
+ * those of the linear constructors with those rates, to 1e-12 relative (rounding); a
+ * wrong row would put an O(1) force in the wrong place. */
+enum { SPRUNG, QUARTER, HALF };
+static const double HB = 1.2e4, HI = 5e4, HL = 4.5, HA = 1.8, HMA[2] = {700, 900};
+static const double HK[2][4] = {{3e5, 1e4, 1.6e6, 500}, {3.5e5, 1.2e4, 1.8e6, 600}};
+
+/* Static forces of the elements in the order the constructor attaches them. */
+static int element_loads(int model, double *F)
+{
+    if (model == SPRUNG) return F[0] = 2e4 * G, 1;
+    if (model == QUARTER) return F[0] = MB * G, F[1] = (MB + MA) * G, 2;
+    double b = HL - HA, body[2] = {HB * b / HL, HB * HA / HL};
+    for (int i = 0; i < 2; i++)
+        F[2 * i] = body[i] * G, F[2 * i + 1] = (body[i] + HMA[i]) * G;
+    return 4;
+}
+
+/* k[e], c[e]: the rates per element (spring, damper); laws: NULL for the linear model. */
+static mlpv_plant *rows_plant(int model, const double *k, const double *c, int with_laws)
+{
+    mlpv_error e;
+    mlpv_continuum *cont = NULL;
+    double z = 0.03;
+    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 0, 2, &z, 1, 4, &cont, &e), 0);
+    mlpv_vehicle *v = calloc(1, sizeof *v);
+    assert_non_null(v);
+    double F[4];
+    int ne = element_loads(model, F);
+    mlpv_law l[8]; /* spring, damper per element */
+    for (int i = 0; i < ne && with_laws; i++) {
+        double d0 = F[i] / k[2 * i], x[3] = {0, d0, 2 * d0};
+        double f[3] = {0, F[i], F[i] + k[2 * i + 1] * d0};
+        assert_int_equal(mlpv_law_piecewise(&l[2 * i], 3, x, f, 1, 1, &e), 0);
+        assert_int_equal(mlpv_law_bilinear(&l[2 * i + 1], c[2 * i + 1], c[2 * i], &e), 0);
+    }
+    if (model == SPRUNG) {
+        if (with_laws)
+            assert_int_equal(mlpv_vehicle_sprung_mass_laws(v, 2e4, &l[0], &l[1], G, &e), 0);
+        else
+            assert_int_equal(mlpv_vehicle_sprung_mass(v, 2e4, k[0], c[0], &e), 0);
+    } else if (model == QUARTER) {
+        mlpv_law q[4] = {l[0], l[1], l[2], l[3]};
+        if (with_laws)
+            assert_int_equal(mlpv_vehicle_quarter_car_laws(v, MB, MA, q, G, &e), 0);
+        else
+            assert_int_equal(mlpv_vehicle_quarter_car(v, MB, MA, k[0], c[0], k[2], c[2], &e), 0);
+    } else {
+        mlpv_law fl[4] = {l[0], l[1], l[2], l[3]}, rl[4] = {l[4], l[5], l[6], l[7]};
+        mlpv_axle ax[2];
+        for (int i = 0; i < 2; i++) {
+            ax[i].axle_mass = HMA[i];
+            ax[i].suspension_stiffness = k[4 * i], ax[i].suspension_damping = c[4 * i];
+            ax[i].tyre_stiffness = k[4 * i + 2], ax[i].tyre_damping = c[4 * i + 2];
+        }
+        if (with_laws)
+            assert_int_equal(
+                mlpv_vehicle_half_car_laws(v, HB, HI, HL, HA, HMA[0], HMA[1], fl, rl, G, &e), 0);
+        else
+            assert_int_equal(mlpv_vehicle_half_car(v, HB, HI, HL, HA, &ax[0], &ax[1], &e), 0);
+    }
+    for (int i = 0; i < 2 * ne && with_laws; i++)
+        mlpv_law_clear(&l[i]);
+    assert_int_equal(mlpv_vehicle_set_motion(v, 12, 15, 0, &e), 0);
+    mlpv_plant *p = NULL;
+    assert_int_equal(mlpv_plant_create(cont, v, 1, NULL, G, MLPV_CONTACT_BILATERAL, &p, &e), 0);
+    return p;
+}
+
+static void test_rows_match_linear_models(void **state)
+{
+    for (int model = SPRUNG; model <= HALF; model++) {
+        double F[4], kk[8], cc[8], k[8], c[8];
+        int ne = element_loads(model, F);
+        for (int i = 0; i < ne; i++) { /* [2i]: below the kink (rebound), [2i+1]: above */
+            double k0 = model == HALF      ? HK[i / 2][2 * (i % 2)]
+                        : model == QUARTER ? (i ? KT : KS)
+                                           : 3e6;
+            double c0 = model == HALF      ? HK[i / 2][2 * (i % 2) + 1]
+                        : model == QUARTER ? (i ? 300 : CS)
+                                           : 5e4;
+            kk[2 * i] = k0, kk[2 * i + 1] = 1.7 * k0, cc[2 * i] = 2.5 * c0, cc[2 * i + 1] = c0;
+        }
+        mlpv_plant *pn = rows_plant(model, kk, cc, 1);
+        mlpv_plant_work *w = NULL;
+        mlpv_error e;
+        assert_int_equal(mlpv_plant_work_create(pn, &w, &e), 0);
+        int n = pn->nx, m = pn->ncontacts;
+        double *x = calloc((size_t)n, sizeof *x), *f0 = calloc((size_t)n, sizeof *x);
+        double *f1 = calloc((size_t)n, sizeof *x), W0[2], W1[2], worst = 0;
+        for (int trial = 0; trial < 8; trial++) {
+            for (int i = 0; i < n; i++)
+                x[i] = (i < pn->ns ? 1e-4 : 3e-3) * sin(1.3 * i + 2.1 * trial);
+            for (int i = pn->ns; i < n; i++)
+                if (!strncmp(pn->veh[0].state_name[i - pn->ns], "v", 1) ||
+                    !strcmp(pn->veh[0].state_name[i - pn->ns], "omega"))
+                    x[i] *= 100; /* velocities ~0.3 m/s */
+            double t = 0.1 + 0.05 * trial;
+            mlpv_plant_element_state(pn, w, t, x);
+            for (int i = 0; i < ne; i++) { /* the linear model on each element's side */
+                k[2 * i] = w->edelta[i] > 0 ? kk[2 * i + 1] : kk[2 * i];
+                c[2 * i] = w->erate[i] > 0 ? cc[2 * i + 1] : cc[2 * i];
+            }
+            mlpv_plant *pl = rows_plant(model, k, c, 0);
+            mlpv_plant_work *wl = NULL;
+            assert_int_equal(mlpv_plant_work_create(pl, &wl, &e), 0);
+            mlpv_plant_rhs(pn, w, t, x, NULL, f0, W0);
+            mlpv_plant_rhs(pl, wl, t, x, NULL, f1, W1);
+            double sf = 0, df = 0;
+            for (int i = 0; i < n; i++)
+                sf = fmax(sf, fabs(f1[i])), df = fmax(df, fabs(f0[i] - f1[i]));
+            for (int j = 0; j < m; j++)
+                df = fmax(df, fabs(W0[j] - W1[j]) / fabs(W1[j]) * sf);
+            worst = fmax(worst, df / sf);
+            mlpv_plant_work_free(wl);
+            mlpv_plant_free(pl);
+        }
+        print_message("model %d (%d elements): worst relative difference from the linear model "
+                      "on each side %.1e\n",
+                      model, ne, worst);
+        assert_true(worst < 1e-12);
+        free(x), free(f0), free(f1);
+        mlpv_plant_work_free(w);
+        mlpv_plant_free(pn);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -456,6 +586,7 @@ int main(void)
         cmocka_unit_test(test_bump_stop_engages_at_gap),
         cmocka_unit_test(test_bilinear_energy),
         cmocka_unit_test(test_platoon_piecewise_spring),
+        cmocka_unit_test(test_rows_match_linear_models),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
