@@ -1,6 +1,7 @@
 /* mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
 #include "cli_analyze.h"
 #include "cli.h"
+#include "cli_certify.h"
 
 #include "mlpv/report_analyze.h"
 
@@ -107,9 +108,6 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
         printf("  note: gnuplot not found, plots not drawn; run gnuplot on the .gp scripts in %s "
                "once it is installed\n",
                dir);
-    if (a->cqlf || a->pdlf || a->l2gain)
-        printf("  note: the Lyapunov certificates (cqlf, pdlf, l2gain) are not computed by this "
-               "command yet\n");
     if (a->stream_spacing > 0)
         printf("  note: the periodic-stream analysis (analyze.stream) is not computed by this "
                "command yet\n");
@@ -181,7 +179,13 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
     }
     cli_analyze_summary su;
     fill_summary(&r, &su);
+    su.certified = -1;
     if (!quiet) print_report(sc, &r, &ch, &su, threads, dir, plotted);
+    if (a->cqlf || a->pdlf || a->l2gain) {
+        cli_cert_summary cs;
+        if ((rc = cli_run_certify(sc, &ch, pos, a->count, dir, quiet, &cs))) goto done;
+        su.certified = cs.computed[1] ? cs.certified[1] : cs.computed[0] ? cs.certified[0] : -1;
+    }
     if (sum) *sum = su;
     rc = CLI_OK;
 done:

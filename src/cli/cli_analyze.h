@@ -11,6 +11,7 @@ typedef struct {
     double min_damping, min_damping_position;
     double max_hinf, max_hinf_position, max_hinf_freq;
     double seconds;
+    int certified; /* pdlf (else cqlf) certificate found: 1, not found: 0, not asked: -1 */
 } cli_analyze_summary;
 
 /* Analyze a loaded scenario (its analyze section, or the defaults) into dir: analyze.csv,

@@ -1,7 +1,9 @@
 /* mlpv demo [-o DIR]: the seed paper's Section 4 platoon, soft and hard suspension, with
  * a check of the paper's three claims on our numbers (informative: exit 0 either way). */
 #include "cli_analyze.h"
+#include "cli_certify.h"
 #include "cli_demo.h"
+#include "cli_tune.h"
 #include "cli.h"
 
 #include "mlpv/plot.h"
@@ -202,10 +204,21 @@ int cli_demo(int argc, char **argv)
         vehicle_peaks(&cs[k]);
     }
     cli_analyze_summary map; /* the hard platoon's frozen stability map (mlpv analyze) */
+    cli_cert_summary cert;   /* and its crossing certificate */
     if (rc == CLI_OK) {
         char dir[1100];
         snprintf(dir, sizeof dir, "%s/%s", base, CASE_NAME[1]);
         rc = cli_run_analyze(cs[1].sc, dir, 1, 0, "demo: stability map of the hard platoon", &map);
+        if (rc == CLI_OK) { /* is the crossing itself certified? a parameter-dependent Lyapunov
+                             * function over 21 positions, 3 modes, 9 knots: ~5 s */
+            mlpv_scenario crt = *cs[1].sc; /* read-only copy with its own analyze options */
+            crt.analyze.pdlf = 1, crt.analyze.cqlf = crt.analyze.l2gain = 0;
+            crt.analyze.modes = 3, crt.analyze.knots = 9, crt.analyze.rate_given = 0;
+            double pos[21];
+            for (int i = 0; i < 21; i++)
+                pos[i] = crt.analyze.from + (crt.analyze.to - crt.analyze.from) * i / 20.0;
+            rc = cli_run_certify(&crt, NULL, pos, 21, dir, 1, &cert);
+        }
     }
     if (rc == CLI_OK) {
         int plotted = cli_gnuplot();
@@ -224,6 +237,10 @@ int cli_demo(int argc, char **argv)
                    map.npoints, base, map.worst_abscissa, map.worst_position, map.min_damping,
                    map.min_damping_position, 0.5 * cs[1].sc->plant->cont->length, map.max_hinf,
                    map.max_hinf_freq, map.max_hinf_position, map.stable, map.npoints);
+            printf("  the moving crossing at 30 m/s is %s by a parameter-dependent Lyapunov "
+                   "function\n  (pdlf, %d modes, %d positions, 9 knots%s; %s/hard/certificate.json)\n",
+                   cert.certified[1] ? "CERTIFIED stable" : "NOT certified", cert.modes, cert.ngrid,
+                   cert.certified[1] ? ", checked independently" : "", base);
             printf(
                 "\nwrote %s/soft/ and %s/hard/ (simulate.csv, simulate.json%s, scenario.json)%s\n",
                 base, base, plotted ? ", simulate.png, positions.png" : "",
@@ -232,6 +249,7 @@ int cli_demo(int argc, char **argv)
                 printf("note: gnuplot not found, plots not drawn (the .gp scripts are written)\n");
         }
     }
+    if (rc == CLI_OK) rc = cli_demo_tune(base, a.sets, a.nsets, a.quiet); /* a tuned platoon */
     for (int k = 0; k < NCASE; k++) {
         if (cs[k].ok) mlpv_sim_summary_free(&cs[k].sum);
         mlpv_scenario_free(cs[k].sc);
