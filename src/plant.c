@@ -225,7 +225,7 @@ static void eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
 }
 
 /* dy_k/ds = sum_l D_kl g_l over the contacts l of the same vehicle. */
-static void eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
+void mlpv_plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
 {
     int ns = p->ns, j0 = 0;
     for (int v = 0; v < p->nveh; v++) {
@@ -249,7 +249,7 @@ void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t)
 {
     mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
     eval_contacts(p, w);
-    eval_dy(p, w);
+    mlpv_plant_eval_dy(p, w);
 }
 
 static int touching(const int *in_contact, int j)
@@ -257,8 +257,7 @@ static int touching(const int *in_contact, int j)
     return !in_contact || in_contact[j];
 }
 
-/* Contact velocities u' at the state x (geometry in w evaluated). */
-static void eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
+void mlpv_plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
 {
     int ns = p->ns;
     for (int j = 0; j < p->ncontacts; j++) {
@@ -271,35 +270,6 @@ static void eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
     }
 }
 
-/* Vehicle v's elements at its states xv and contact velocities u: deflections, rates, the
- * corrections dF and their derivatives. A contact element in flight carries nothing (the
- * flight terms remove its whole force), so its correction is 0 there. */
-static void eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, const double *xv,
-                          const double *u, const int *in_contact, int j0)
-{
-    const mlpv_vehicle *veh = &p->veh[v];
-    for (int e = 0; e < veh->nelem; e++) {
-        const mlpv_element *el = &veh->elem[e];
-        int i = w->eoff[v] + e;
-        double delta = dot(veh->ns, el->a, xv), rate = dot(veh->ns, el->r, xv);
-        for (int k = 0; k < veh->nc; k++) rate += el->q[k] * u[k];
-        w->edelta[i] = delta, w->erate[i] = rate;
-        if (el->contact >= 0 && in_contact && !in_contact[j0 + el->contact])
-            w->edF[i] = w->eka[i] = w->eca[i] = 0;
-        else
-            mlpv_element_correction(el, delta, rate, &w->edF[i], &w->eka[i], &w->eca[i]);
-    }
-}
-
-void mlpv_plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x)
-{
-    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
-    eval_contacts(p, w);
-    eval_u(p, w, x);
-    for (int v = 0, j0 = 0; v < p->nveh; j0 += p->veh[v].nc, v++)
-        if (p->veh[v].nelem) eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, NULL, j0);
-}
-
 void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
                     const int *in_contact, double *xdot, double *W)
 {
@@ -307,7 +277,7 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
     const mlpv_continuum *c = p->cont;
     mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
     eval_contacts(p, w);
-    eval_u(p, w, x);
+    mlpv_plant_eval_u(p, w, x);
     for (int n = 0; n < N; n++) {
         xdot[n] = c->a11[n] * x[n] + c->a12[n] * x[N + n];
         xdot[N + n] = c->a21[n] * x[n] + c->a22[n] * x[N + n];
@@ -326,7 +296,7 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
             fv[i] = s;
         }
         if (veh->nelem) { /* nonlinear corrections on top of the linear model */
-            eval_elements(p, w, v, xv, u, in_contact, j0);
+            mlpv_plant_eval_elements(p, w, v, xv, u, in_contact, j0);
             for (int e = 0; e < veh->nelem; e++) {
                 double dF = w->edF[w->eoff[v] + e];
                 if (dF != 0)
@@ -413,76 +383,6 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
 #undef JJ
 }
 
-/* Vehicle v's matrices plus the elements' rank-1 tangents (their ka, ca in w):
- * A += F (ka a + ca r)^T, B += F ca q^T, C += h (ka a + ca r)^T, D += h ca q^T. */
-static void add_tangents(const mlpv_plant *p, mlpv_plant_work *w, int v)
-{
-    const mlpv_vehicle *veh = &p->veh[v];
-    int nv = veh->ns, nc = veh->nc;
-    double *A = w->tbuf + w->toff[v], *B = A + nv * nv, *C = B + nv * nc, *D = C + nc * nv;
-    memcpy(A, w->mA[v], (size_t)(nv * nv) * sizeof(double));
-    memcpy(B, w->mB[v], (size_t)(nv * nc) * sizeof(double));
-    memcpy(C, w->mC[v], (size_t)(nc * nv) * sizeof(double));
-    memcpy(D, w->mD[v], (size_t)(nc * nc) * sizeof(double));
-    for (int e = 0; e < veh->nelem; e++) {
-        const mlpv_element *el = &veh->elem[e];
-        double ka = w->eka[w->eoff[v] + e], ca = w->eca[w->eoff[v] + e];
-        if (ka == 0 && ca == 0) continue;
-        for (int q = 0; q < nv; q++) {
-            double g = ka * el->a[q] + ca * el->r[q];
-            if (g == 0) continue;
-            for (int i = 0; i < nv; i++) A[i + q * nv] += el->F[i] * g;
-            for (int k = 0; k < nc; k++) C[k + q * nc] += el->h[k] * g;
-        }
-        for (int l = 0; l < nc; l++) {
-            double g = ca * el->q[l];
-            if (g == 0) continue;
-            for (int i = 0; i < nv; i++) B[i + l * nv] += el->F[i] * g;
-            for (int k = 0; k < nc; k++) D[k + l * nc] += el->h[k] * g;
-        }
-    }
-    w->mA[v] = A, w->mB[v] = B, w->mC[v] = C, w->mD[v] = D;
-}
-
-void mlpv_plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,
-                        const int *in_contact)
-{
-    if (!x || w->nelem == 0) return;
-    eval_u(p, w, x);
-    for (int v = 0, j0 = 0; v < p->nveh; j0 += p->veh[v].nc, v++) {
-        if (!p->veh[v].nelem) continue;
-        eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, in_contact, j0);
-        add_tangents(p, w, v);
-    }
-    eval_dy(p, w);
-}
-
-/* Frozen analysis: the tangents at the elements' stated points (lin_delta, lin_rate). */
-static void tangent_at_stated(const mlpv_plant *p, mlpv_plant_work *w)
-{
-    for (int v = 0; v < p->nveh; v++) {
-        const mlpv_vehicle *veh = &p->veh[v];
-        if (!veh->nelem) continue;
-        for (int e = 0; e < veh->nelem; e++) {
-            const mlpv_element *el = &veh->elem[e];
-            int i = w->eoff[v] + e;
-            w->eka[i] = w->eca[i] = 0;
-            if (el->lin_set)
-                mlpv_element_correction(el, el->lin_delta, el->lin_rate, NULL, &w->eka[i], &w->eca[i]);
-        }
-        add_tangents(p, w, v);
-    }
-    eval_dy(p, w);
-}
-
-const char *mlpv_plant_linearization(const mlpv_plant *p)
-{
-    for (int v = 0; p && v < p->nveh; v++)
-        for (int e = 0; e < p->veh[v].nelem; e++)
-            if (p->veh[v].elem[e].lin_set) return "linearize_at";
-    return "static_equilibrium";
-}
-
 void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
                          double *J, int ld)
 {
@@ -515,8 +415,8 @@ mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const dou
     memcpy(w->zeta, zeta, (size_t)m * sizeof(double));
     memcpy(w->zetadot, zetadot, (size_t)m * sizeof(double));
     eval_contacts(p, w);
-    eval_dy(p, w);
-    if (strcmp(mlpv_plant_linearization(p), "static_equilibrium")) tangent_at_stated(p, w);
+    mlpv_plant_eval_dy(p, w);
+    if (strcmp(mlpv_plant_linearization(p), "static_equilibrium")) mlpv_plant_tangent_stated(p, w);
     fill_jacobian(p, w, NULL, A->data, A->ld);
     if (Bd) /* d_j enters the continuum only: the vehicles do not feel it */
         for (int j = 0; j < m; j++)

@@ -27,6 +27,16 @@ struct mlpv_plant_work {
 
 /* Contact positions, speeds and shapes at time t, with g, dy and the vehicles' matrices. */
 void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t);
+/* Contact velocities u' at the state x into w->u (geometry in w evaluated). */
+void mlpv_plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x);
+/* w->dy from w->g and the vehicles' D in w. */
+void mlpv_plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w);
+/* element_law_plant.c: vehicle v's elements at its states xv and contact velocities u
+ * (its first contact is j0): deflections, rates, corrections and their derivatives. */
+void mlpv_plant_eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, const double *xv,
+                              const double *u, const int *in_contact, int j0);
+/* The vehicles' matrices in w replaced by the tangents at the elements' stated points. */
+void mlpv_plant_tangent_stated(const mlpv_plant *p, mlpv_plant_work *w);
 /* After mlpv_plant_geometry: replace the vehicles' matrices in w by their tangents at the
  * state x (the elements' laws linearised there; x = NULL: the linear model). */
 void mlpv_plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,

@@ -4,6 +4,7 @@
 #ifndef MLPV_SCENARIO_IMPL_H
 #define MLPV_SCENARIO_IMPL_H
 
+#include "mlpv/element.h"
 #include "mlpv/scenario.h"
 
 #include <cjson/cJSON.h>
@@ -92,6 +93,19 @@ mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *p
                                 const char *key, int flags, const char *def,
                                 const char *const *allowed, const char *const *later,
                                 const char **out);
+
+/* element_law_scenario.c: member `key` of obj as an element law (mlpv/element.h): a number
+ * (a linear law, checked with `flags` as a plain number) or a law object; spring says
+ * whether it is a stiffness key. Absent: *given = 0 and the linear law `def`. */
+mlpv_status mlpv_scn_get_law(mlpv_scn_ctx *c, const cJSON *obj, const char *path, const char *key,
+                             int flags, int spring, double def, mlpv_law *out, int *given);
+/* The quarter-car axle keys (MLPV_SCN_AXLE_LAW_KEYS) as laws (tyre_damping optional, 0). */
+mlpv_status mlpv_scn_get_axle_laws(mlpv_scn_ctx *c, const cJSON *obj, const char *path,
+                                   mlpv_law laws[4]);
+extern const char *const MLPV_SCN_AXLE_LAW_KEYS[];
+/* Whether any of keys (NULL-terminated) is an object in obj (a law, not a number). */
+int mlpv_scn_any_law(const cJSON *obj, const char *const *keys);
+void mlpv_scn_clear_laws(mlpv_law *laws, int n);
 
 /* scenario_road.c: the road section (absent: smooth, patch 0.24) for these vehicles. */
 /* The bridge section (scenario_bridge.c) and one vehicle (scenario_vehicle.c). */
