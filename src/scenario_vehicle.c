@@ -5,10 +5,7 @@
  * states, axle_offsets the number of contacts; D may be left out (zero), static_share
  * too when there is one axle (1).
  * Every stiffness and damping key of sprung_mass, quarter_car and half_car axles may be a
- * number (linear) or a law object (mlpv/element.h): {"law": "bilinear", "bump", "rebound"},
- * {"law": "piecewise", "points": [[arg, force], ...], "interpolation": "pchip" | "linear"},
- * {"law": "bump_stop", "base", "gap", "stiffness"}, {"law": "coulomb", "force",
- * "smoothing"}. */
+ * number (linear) or a law object (mlpv/element.h, parsed in element_law_scenario.c). */
 #include "scenario_impl.h"
 
 #include "mlpv/element.h"

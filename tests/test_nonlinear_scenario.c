@@ -77,6 +77,34 @@ static void test_laws_reach_the_model(void **state)
     mlpv_scenario_free(s);
 }
 
+/* A half car with a bilinear front damper and a bump stop at the rear: two elements, by
+ * name, on a vehicle whose linear model is the half car with the laws' tangents. */
+static void test_half_car_laws(void **state)
+{
+    mlpv_scenario *s = parse_ok(
+        "{\n" BR "\"vehicles\": [{\"model\": \"half_car\", \"position\": 0, \"speed\": 20,\n"
+        "\"body_mass\": 1.2e4, \"pitch_inertia\": 5e4, \"axle_spacing\": 4.5, \"cg_to_front\": "
+        "1.8,\n\"front\": {\"axle_mass\": 700, \"suspension_stiffness\": 3e5, "
+        "\"suspension_damping\": " BILIN ", \"tyre_stiffness\": 1.6e6},\n\"rear\": "
+        "{\"axle_mass\": 900, \"suspension_stiffness\": {\"law\": \"bump_stop\", \"base\": "
+        "3.5e5, \"gap\": 0.04, \"stiffness\": 3e6}, \"suspension_damping\": 1.2e4, "
+        "\"tyre_stiffness\": 1.8e6}}]\n}\n");
+    mlpv_vehicle *v = &s->plant->veh[0];
+    assert_int_equal(v->nelem, 2);
+    mlpv_element *f = mlpv_vehicle_element(v, "front.suspension");
+    mlpv_element *r = mlpv_vehicle_element(v, "rear.suspension");
+    assert_non_null(f);
+    assert_non_null(r);
+    assert_true(f->c0 == 2e3 && r->k0 == 3.5e5);
+    mlpv_axle ax[2] = {{700, 3e5, 2e3, 1.6e6, 0}, {900, 3.5e5, 1.2e4, 1.8e6, 0}};
+    mlpv_vehicle ref;
+    mlpv_error e;
+    assert_int_equal(mlpv_vehicle_half_car(&ref, 1.2e4, 5e4, 4.5, 1.8, &ax[0], &ax[1], &e), 0);
+    assert_memory_equal(v->A, ref.A, 64 * sizeof(double));
+    mlpv_vehicle_clear(&ref);
+    mlpv_scenario_free(s);
+}
+
 /* Numbers are the linear model as before: no element at all. */
 static void test_numbers_stay_linear(void **state)
 {
@@ -159,6 +187,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_laws_reach_the_model),
+        cmocka_unit_test(test_half_car_laws),
         cmocka_unit_test(test_numbers_stay_linear),
         cmocka_unit_test(test_bad_laws),
     };
