@@ -166,3 +166,47 @@ mlpv_status mlpv_scn_get_axle_laws(mlpv_scn_ctx *c, const cJSON *obj, const char
         mlpv_scn_clear_laws(l, 4);
     return st;
 }
+
+/* analyze.linearize_at: [{"vehicle": i, "element": name, "deflection": d, "rate": v}, ...];
+ * "vehicle" (0-based, counted after a platoon is expanded) may be left out: every vehicle
+ * with that element. */
+mlpv_status mlpv_scn_linearize_at(mlpv_scn_ctx *c, const cJSON *node, const char *path,
+                                  mlpv_plant *p)
+{
+    static const char *const KEYS[] = {"vehicle", "element", "deflection", "rate", NULL};
+    mlpv_status st;
+    if ((st = mlpv_scn_check_array(c, node, path))) return st;
+    int i = 0;
+    for (const cJSON *e = node->child; e; e = e->next, i++) {
+        char pe[160];
+        mlpv_scn_path_index(pe, sizeof pe, path, i);
+        const char *name;
+        long veh = -1;
+        double d, v;
+        if ((st = mlpv_scn_check_object(c, e, pe)) ||
+            (st = mlpv_scn_check_keys(c, e, pe, KEYS, NULL, "a linearisation point")) ||
+            (st = mlpv_scn_get_int(c, e, pe, "vehicle", 0, 0, p->nveh - 1, -1, &veh)) ||
+            (st = mlpv_scn_get_string(c, e, pe, "element", MLPV_SCN_REQUIRED, NULL, NULL, NULL,
+                                      &name)) ||
+            (st = mlpv_scn_get_number(c, e, pe, "deflection", MLPV_SCN_REQUIRED, 0, &d, NULL)) ||
+            (st = mlpv_scn_get_number(c, e, pe, "rate", MLPV_SCN_REQUIRED, 0, &v, NULL)))
+            return st;
+        int found = 0;
+        for (int k = 0; k < p->nveh; k++) {
+            if (veh >= 0 && k != veh) continue;
+            mlpv_element *el = mlpv_vehicle_element(&p->veh[k], name);
+            if (!el) continue;
+            el->lin_set = 1, el->lin_delta = d, el->lin_rate = v;
+            found++;
+        }
+        if (!found) {
+            char pk[160];
+            mlpv_scn_path(pk, sizeof pk, pe, "element");
+            return mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(e, "element"), pk,
+                                 "no vehicle%s has a nonlinear element \"%s\" (only elements "
+                                 "with a law object can be linearised elsewhere)",
+                                 veh >= 0 ? " of that index" : "", name);
+        }
+    }
+    return MLPV_OK;
+}

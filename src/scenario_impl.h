@@ -106,6 +106,11 @@ extern const char *const MLPV_SCN_AXLE_LAW_KEYS[];
 /* Whether any of keys (NULL-terminated) is an object in obj (a law, not a number). */
 int mlpv_scn_any_law(const cJSON *obj, const char *const *keys);
 void mlpv_scn_clear_laws(mlpv_law *laws, int n);
+/* analyze.linearize_at (node: its array): set the elements' frozen linearisation points
+ * (mlpv_element lin_*): [{"vehicle": i (optional: all), "element": name, "deflection": m,
+ * "rate": m/s}, ...]. For the analyze section's parser to call on the built plant. */
+mlpv_status mlpv_scn_linearize_at(mlpv_scn_ctx *c, const cJSON *node, const char *path,
+                                  mlpv_plant *p);
 
 /* scenario_road.c: the road section (absent: smooth, patch 0.24) for these vehicles. */
 /* The bridge section (scenario_bridge.c) and one vehicle (scenario_vehicle.c). */

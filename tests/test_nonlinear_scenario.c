@@ -14,6 +14,7 @@
 
 #include "mlpv/element.h"
 #include "mlpv/scenario.h"
+#include "scenario_impl.h"
 
 static mlpv_scenario *parse_ok(const char *text)
 {
@@ -105,6 +106,45 @@ static void test_half_car_laws(void **state)
     mlpv_scenario_free(s);
 }
 
+/* analyze.linearize_at, for the analyze section's parser: the stated points reach every
+ * platoon vehicle's element, the frozen matrices change (a bilinear damper linearised
+ * in rebound has rate 3e3, not the mean 2e3) and the plant says which linearisation it
+ * used; an element no vehicle has is refused at its path. */
+static void test_linearize_at(void **state)
+{
+    mlpv_scenario *s = parse_ok(QC("\"suspension_stiffness\": 4e5, \"suspension_damping\": " BILIN,
+                                   TYRE_LIN, ", \"platoon\": {\"count\": 2, \"spacing\": 10}"));
+    mlpv_plant *p = s->plant;
+    double zeta[2] = {5, -5}, zd[2] = {20, 20};
+    mlpv_mat A0, A1;
+    mlpv_error e;
+    assert_int_equal(mlpv_plant_frozen(p, zeta, zd, &A0, NULL, NULL, &e), 0);
+    assert_string_equal(mlpv_plant_linearization(p), "static_equilibrium");
+    mlpv_scn_ctx c;
+    memset(&c, 0, sizeof c);
+    c.err = &e;
+    cJSON *node = cJSON_Parse("[{\"element\": \"suspension\", \"deflection\": 0.01, "
+                              "\"rate\": -0.2}]");
+    assert_non_null(node);
+    assert_int_equal(mlpv_scn_linearize_at(&c, node, "analyze.linearize_at", p), 0);
+    cJSON_Delete(node);
+    for (int v = 0; v < 2; v++)
+        assert_true(p->veh[v].elem[0].lin_set && p->veh[v].elem[0].lin_rate == -0.2);
+    assert_int_equal(mlpv_plant_frozen(p, zeta, zd, &A1, NULL, NULL, &e), 0);
+    assert_string_equal(mlpv_plant_linearization(p), "linearize_at");
+    int ns = p->ns, vb = ns + 2, va = ns + 3; /* v_b' gets -c (v_b - v_a) / m_b */
+    assert_true(fabs(MLPV_AT(&A0, vb, vb) + 2e3 / 400) < 1e-12);
+    assert_true(fabs(MLPV_AT(&A1, vb, vb) + 3e3 / 400) < 1e-12);
+    assert_true(fabs(MLPV_AT(&A1, vb, va) - 3e3 / 400) < 1e-12);
+    mlpv_mat_free(&A0), mlpv_mat_free(&A1);
+    node = cJSON_Parse("[{\"vehicle\": 1, \"element\": \"tyre\", \"deflection\": 0, \"rate\": 0}]");
+    assert_int_equal(mlpv_scn_linearize_at(&c, node, "analyze.linearize_at", p), MLPV_ESCENARIO);
+    assert_string_equal(e.path, "analyze.linearize_at[0].element");
+    cJSON_Delete(node);
+    mlpv_scn_ctx_free(&c);
+    mlpv_scenario_free(s);
+}
+
 /* Numbers are the linear model as before: no element at all. */
 static void test_numbers_stay_linear(void **state)
 {
@@ -188,6 +228,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_laws_reach_the_model),
         cmocka_unit_test(test_half_car_laws),
+        cmocka_unit_test(test_linearize_at),
         cmocka_unit_test(test_numbers_stay_linear),
         cmocka_unit_test(test_bad_laws),
     };
