@@ -51,6 +51,9 @@ target_link_libraries(mlpv PUBLIC PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::C
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense m pthread)
 target_include_directories(mlpv PRIVATE ${CSDP_INCLUDE_DIR})
 target_link_libraries(mlpv PUBLIC ${CSDP_LIBRARY})
+# .mat export of the gridded LPV plant (lpv/lpv_export_mat.c)
+mlpv_require_pc(MATIO matio libmatio-dev)
+target_link_libraries(mlpv PUBLIC PkgConfig::MATIO)
 
 file(GLOB MLPV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 if(MLPV_CLI_SOURCES)
