@@ -1,4 +1,5 @@
 /* Scenario files: the document, top-level keys, simulate, analyze and tune sections. */
+#include "scenario_control.h"
 #include "scenario_impl.h"
 
 #include <errno.h>
@@ -9,7 +10,7 @@
 
 static const char *const TOP_KEYS[] = {"name",    "gravity", "bridge",  "vehicles",
                                        "platoon", "road",    "contact", "simulate",
-                                       "analyze", "tune",    NULL};
+                                       "analyze", "tune",    "controller", NULL};
 
 /* ---- simulate ---------------------------------------------------------------------- */
 
@@ -360,14 +361,14 @@ static mlpv_status parse_top(mlpv_scn_ctx *c, cJSON *root, const char *origin, m
     if ((st = mlpv_scn_get_number(c, root, "", "gravity", MLPV_SCN_NONNEG, 9.81, &s->gravity,
                                   NULL)) ||
         (st = mlpv_scn_build_plant(c, root, s->gravity, &s->plant)) ||
+        (st = mlpv_scn_apply_controller(c, root, &s->plant)) || /* synthesis: the closed loop */
         (st = parse_simulate(c, root, s)) || (st = parse_analyze(c, root, s)))
         return st;
-    /* tune: only checked to be an object and kept in s->json; the synthesis issue
-     * defines and validates its contents. */
+    /* tune: kept raw in s->json, its contents checked by scenario_control.c */
     const cJSON *tu = cJSON_GetObjectItemCaseSensitive(root, "tune");
     if (tu && (st = mlpv_scn_check_object(c, tu, "tune"))) return st;
     s->tune = (void *)tu;
-    return MLPV_OK;
+    return mlpv_scn_check_tune(c, root, s); /* scenario_control.c */
 }
 
 mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char *const *sets,

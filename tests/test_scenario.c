@@ -60,7 +60,8 @@ static const char FULL[] =
     "\"W\"],\n"
     "              \"compute\": [\"eig\", \"pdlf\"], \"modes\": 2, \"stream\": {\"spacing\": 15},\n"
     "              \"knots\": 4, \"rate\": [-1, 1]},\n"
-    "  \"tune\": {\"algorithm\": \"LN_COBYLA\"}\n"
+    "  \"tune\": {\"suspension\": {\"law\": \"skyhook\", \"bounds\": {\"c_sky\": [0, 1e5]}},\n"
+    "           \"algorithm\": \"LN_COBYLA\"}\n"
     "}\n";
 
 static void test_full(void **state)
@@ -277,7 +278,8 @@ static void test_comments_in_scenario(void **state)
         "  \"bridge\": {\"length\": 20, \"mass_per_length\": 1e4, /* EI */ \"EI\": 2.5938e9,\n"
         "             \"modes\": 3},\n"
         "  \"vehicles\": [{\"model\": \"force\", \"mass\": 1e4, \"position\": 0, \"speed\": 20}],\n"
-        "  \"tune\": {\"note\": \"a\\\\\"} // ends in a backslash\n"
+        "  \"tune\": {\"note\": \"a\\\\\", \"structure\": {\"law\": \"velocity_feedback\", \"sensor\": 10,\n"
+        "           \"bounds\": {\"gain\": [0, 1]}}} // the note ends in a backslash\n"
         "}\n";
     mlpv_scenario *s = NULL;
     mlpv_error err;
@@ -299,7 +301,7 @@ static void test_lines(void **state)
     const char *text =
         "\xEF\xBB\xBF{\r\n"
         "  \"name\": \"a } ] { [ \\\" , : weird\",\r\n"
-        "  \"tune\": {\"x\": [\"]\", {\"y\": \"}\"}, [[], {}]]},\r\n"
+        "  \"tune\": {\"note\": \"] }\", \"structure\": {\"law\": \"velocity_feedback\", \"sensor\": 1, \"bounds\": {\"gain\": [0, 1]}}},\r\n"
         "  \"bridge\": {\"length\": 20, \"mass_per_length\": 1e4, \"EI\": 2.5938e9,\r\n"
         "             \"modes\": 3},\r\n"
         "  \"vehicles\": [{\"model\": \"force\", \"mass\": 1e4, \"position\": 0,\r\n"

@@ -1,6 +1,7 @@
 /* mlpv: the command line. Dispatches to one file per command (cli_*.c). */
 #include "cli.h"
 #include "cli_analyze.h"
+#include "cli_tune.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -21,7 +22,8 @@ static void usage(FILE *f)
           "  simulate SCENARIO [-o DIR]    time simulation: simulate.csv, simulate.json, plots\n"
           "  analyze  SCENARIO [-o DIR]    frozen eigenvalues, H2/H-infinity norms and the frozen\n"
           "                                Lyapunov test over a position (x speed) grid\n"
-          "  tune     SCENARIO [-o DIR]    (coming) controller synthesis, verified by simulation\n"
+          "  tune     SCENARIO [-o DIR]    controller synthesis (NLopt), verified by simulation\n"
+          "  export   TUNED --schedule FILE  a tuned gain schedule (.csv, .json or a C header .h)\n"
           "  export   SCENARIO --lpv FILE  (coming) the gridded LPV plant (.json or .mat)\n"
           "\n"
           "common flags:\n"
@@ -52,6 +54,8 @@ int main(int argc, char **argv)
             if (!strcmp(argv[2], "simulate")) return cli_simulate(2, sub);
             if (!strcmp(argv[2], "demo")) return cli_demo(2, sub);
             if (!strcmp(argv[2], "analyze")) return cli_analyze(2, sub);
+            if (!strcmp(argv[2], "tune")) return cli_tune(2, sub);
+            if (!strcmp(argv[2], "export")) return cli_export(2, sub);
         }
         usage(stdout);
         return CLI_OK;
@@ -63,8 +67,8 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "simulate")) return cli_simulate(argc - 1, argv + 1);
     if (!strcmp(cmd, "demo")) return cli_demo(argc - 1, argv + 1);
     if (!strcmp(cmd, "analyze")) return cli_analyze(argc - 1, argv + 1);
-    if (!strcmp(cmd, "tune") || !strcmp(cmd, "export"))
-        return cli_placeholder(cmd, argc - 1, argv + 1);
+    if (!strcmp(cmd, "tune")) return cli_tune(argc - 1, argv + 1);
+    if (!strcmp(cmd, "export")) return cli_export(argc - 1, argv + 1);
     if (cmd[0] == '-')
         cli_error("unknown flag '%s' (see mlpv --help)", cmd);
     else

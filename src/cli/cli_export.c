@@ -1,0 +1,99 @@
+/* mlpv export TUNED --schedule FILE (and, from the analysis issue, SCENARIO --lpv FILE). */
+#include "cli.h"
+#include "cli_tune.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void usage(FILE *f)
+{
+    fputs("usage: mlpv export TUNED --schedule FILE [-q]\n"
+          "       mlpv export SCENARIO --lpv FILE          (coming: the gridded LPV plant)\n"
+          "\n"
+          "Writes the gain schedule of a tuning: TUNED is its tune.json or tuned.json. FILE's\n"
+          "extension picks the format:\n"
+          "  .csv    position, then one column per gain, one row per knot\n"
+          "  .json   {\"knots\": [..], \"names\": [..], \"values\": [[..] per knot]}\n"
+          "  .h      a C11 header defining void mlpv_schedule_eval(double position, double *gains)\n"
+          "          (linear between the knots, constant outside; gains in tune.json's order)\n"
+          "A controller without a schedule exports one row (constant gains).\n"
+          "\n"
+          "flags:\n"
+          "  --schedule FILE   the schedule file to write (atomically)\n"
+          "  -q, --quiet       print nothing but errors\n"
+          "  -h, --help        this help\n"
+          "\n"
+          "exit status: 0 success, 1 writing failed, 2 bad usage or a bad TUNED file\n",
+          f);
+}
+
+static char *read_text(const char *file)
+{
+    FILE *f = fopen(file, "rb");
+    if (!f) return NULL;
+    size_t n = 0, cap = 65536;
+    char *b = malloc(cap);
+    while (b) {
+        size_t r = fread(b + n, 1, cap - n - 1, f);
+        n += r;
+        if (r == 0) break;
+        if (cap - n < 4096) {
+            char *nb = realloc(b, cap * 2);
+            if (!nb) free(b);
+            b = nb, cap *= 2;
+        }
+    }
+    if (b) b[n] = '\0';
+    fclose(f);
+    return b;
+}
+
+int cli_export(int argc, char **argv)
+{
+    const char *sched = NULL, *lpv = NULL;
+    cli_extra_flag extra[] = {{"--schedule", 1, &sched}, {"--lpv", 1, &lpv}};
+    cli_args a;
+    int rc = cli_parse("export", argc, argv, extra, 2, &a);
+    if (rc) return rc;
+    if (a.help) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (lpv) {
+        cli_error("export --lpv: not implemented yet (see the analysis issue)");
+        return CLI_FAILED;
+    }
+    if (!sched || a.npos != 1) {
+        cli_error("export: %s (see mlpv export --help)",
+                  a.npos != 1 ? "expected one TUNED file" : "missing --schedule FILE");
+        return CLI_USAGE;
+    }
+    const char *file = a.pos[0];
+    char *text = read_text(file);
+    if (!text) {
+        cli_error("%s: cannot read: %s", file, strerror(errno));
+        return CLI_USAGE;
+    }
+    mlpv_schedule *s = malloc(sizeof *s);
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    rc = CLI_OK;
+    if (!s) {
+        cli_error("export: out of memory");
+        rc = CLI_FAILED;
+    } else if (mlpv_schedule_parse(text, file, s, &err)) {
+        cli_report_error(file, &err);
+        rc = CLI_USAGE;
+    } else if (mlpv_schedule_write(s, sched, &err)) {
+        cli_report_error(NULL, &err);
+        rc = CLI_FAILED;
+    } else if (!a.quiet) {
+        printf("%s: wrote %s (%d knot%s, %d gain%s)\n", file, sched, s->nknots, s->nknots == 1 ? "" : "s",
+               s->ngain, s->ngain == 1 ? "" : "s");
+    }
+    free(s);
+    free(text);
+    return rc;
+}

@@ -1,0 +1,188 @@
+/* mlpv tune SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
+#include "cli.h"
+#include "cli_tune.h"
+
+#include "mlpv/synth.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEFAULT_THREADS 2
+
+/* see cli_analyze.c: OpenBLAS threads on top of ours oversubscribe the cores */
+#if defined(__GNUC__)
+extern void openblas_set_num_threads(int n) __attribute__((weak));
+#endif
+
+static void usage(FILE *f)
+{
+    fputs("usage: mlpv tune SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q]\n"
+          "\n"
+          "Tunes the controller of the scenario's tune section (suspension laws [K_L], structure\n"
+          "laws [K_c], gain schedules; see docs/controller.md) with NLopt, then verifies it by\n"
+          "simulating the crossing with the passive and the tuned system. Writes into DIR:\n"
+          "  tune.json     parameters, schedule, objective passive/tuned, constraints, algorithm,\n"
+          "                evaluations, NLopt result\n"
+          "  tuned.json    the scenario with the tuned controller (a `controller` section), which\n"
+          "                `mlpv simulate` and `mlpv analyze` run unchanged\n"
+          "  verify.csv    t, w@X:passive, w@X:tuned, W<i>:passive, W<i>:tuned, u<i>:tuned\n"
+          "  verify.json   peaks and reductions;  verify.png (verify.gp) passive vs tuned\n"
+          "\n"
+          "flags:\n"
+          "  -o, --output DIR      output folder (default out/<scenario name>)\n"
+          "  --set PATH=VALUE      override a scenario key (repeatable), e.g.\n"
+          "                        --set tune.max_evals=100\n"
+          "  --threads N           analysis threads (default tune.threads, else 2)\n"
+          "  -q, --quiet           print nothing but errors\n"
+          "  -h, --help            this help\n"
+          "\n"
+          "exit status: 0 success, 1 the tuning or writing failed, 2 bad usage or scenario\n",
+          f);
+}
+
+typedef struct {
+    cli_progress *p;
+    char label[96];
+} tune_progress;
+
+static void progress_cb(void *ctx, int evals, int max_evals, double best)
+{
+    tune_progress *t = ctx;
+    if (!t->p) return;
+    snprintf(t->label, sizeof t->label, "tuning (%d evaluations, best %.6g)", evals, best);
+    cli_progress_set(t->p, max_evals > 0 ? fmin(1, (double)evals / max_evals) : -1, t->label);
+}
+
+static double pct(double passive, double tuned)
+{
+    return passive > 0 && isfinite(passive) && isfinite(tuned) ? 100 * (1 - tuned / passive) : NAN;
+}
+
+static void print_summary(const mlpv_scenario *sc, const mlpv_tune_spec *spec, const mlpv_tune_result *r,
+                          const mlpv_tune_verification *v, const char *dir, int plotted)
+{
+    const mlpv_controller *k = &r->k;
+    printf("%s: tuned %d parameter%s (%s%s%s) with %s, %d evaluations in %.2f s (best after %.2f s)\n",
+           sc->name, k->np, k->np == 1 ? "" : "s", k->susp ? mlpv_susp_law_name(k->susp) : "",
+           k->susp && k->structure ? " + " : "", k->structure ? mlpv_struct_law_name(k->structure) : "",
+           r->algorithm, r->evals, r->seconds, r->seconds_to_best);
+    printf("  %s: passive %.6g, tuned %.6g (%.1f%% lower)%s\n", mlpv_objective_name(spec->objective),
+           r->passive.objective, r->tuned.objective, pct(r->passive.objective, r->tuned.objective),
+           r->tuned.feasible ? "" : "  [constraints NOT met]");
+    int show = k->np < 8 ? k->np : 8;
+    for (int i = 0; i < show; i++) printf("  %-24s %.6g\n", k->name[i], k->value[i]);
+    if (show < k->np) printf("  ... (%d more in tune.json)\n", k->np - show);
+    const mlpv_sim_result *a = &v->passive, *b = &v->tuned;
+    for (int i = 0; i < a->npoints; i++) {
+        double pa = 0, pb = 0;
+        for (int t = 0; t < a->nt; t++)
+            pa = fmax(pa, fabs(a->w[(size_t)t * a->npoints + i])), pb = fmax(pb, fabs(b->w[(size_t)t * b->npoints + i]));
+        printf("  crossing: peak w@%g %.4g mm -> %.4g mm (%.1f%% lower)\n", a->points[i], 1e3 * pa, 1e3 * pb,
+               pct(pa, pb));
+    }
+    if (r->note[0]) printf("  note: %s\n", r->note);
+    printf("  wrote %s/tune.json, tuned.json, verify.csv, verify.json%s\n", dir,
+           plotted ? ", verify.png (and verify.gp)" : "");
+    if (!plotted) printf("  note: gnuplot not found, plot not drawn; run gnuplot on %s/verify.gp\n", dir);
+}
+
+int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int threads, mlpv_tune_result *out)
+{
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_tune_spec *spec = malloc(sizeof *spec);
+    mlpv_tune_result *r = malloc(sizeof *r);
+    mlpv_tune_verification v;
+    memset(&v, 0, sizeof v);
+    int rc = CLI_FAILED;
+    mlpv_status s;
+    if (!spec || !r) {
+        cli_error("%s: out of memory", sc->name);
+        goto done;
+    }
+    if ((s = mlpv_scenario_tune_spec(sc, spec, &err))) {
+        cli_report_error(sc->name, &err);
+        rc = CLI_USAGE;
+        goto done;
+    }
+    if (threads > 0) spec->threads = threads;
+    else if (spec->threads <= 0) spec->threads = DEFAULT_THREADS;
+#if defined(__GNUC__)
+    if (openblas_set_num_threads) openblas_set_num_threads(1);
+#endif
+    tune_progress tp = {cli_progress_start("tuning", quiet), ""};
+    mlpv_tune_opts o = {progress_cb, &tp};
+    s = mlpv_tune(sc->plant, spec, &o, r, &err);
+    if (!s) {
+        cli_progress_set(tp.p, -1, "verifying (simulating passive and tuned)");
+        s = mlpv_tune_verify(sc->plant, &r->k, &spec->sim, &v, &err);
+    }
+    cli_progress_done(tp.p);
+    if (s) {
+        cli_error("%s: tuning failed: %s", sc->name, err.message[0] ? err.message : mlpv_status_string(s));
+        goto done;
+    }
+    int plotted = cli_gnuplot();
+    if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_tune_write_json(dir, sc->name, spec, r, &err)) ||
+        (s = mlpv_tune_write_scenario(dir, sc, &r->k, &err)) || (s = mlpv_tune_write_verify(dir, &v, &err)) ||
+        (s = mlpv_tune_plot_verify(dir, sc->name, &v, plotted, &err))) {
+        cli_report_error(NULL, &err);
+        goto done;
+    }
+    if (!quiet) print_summary(sc, spec, r, &v, dir, plotted);
+    if (out) *out = *r;
+    rc = CLI_OK;
+done:
+    mlpv_tune_verification_free(&v);
+    free(spec), free(r);
+    return rc;
+}
+
+int cli_tune(int argc, char **argv)
+{
+    const char *threads_s = NULL;
+    cli_extra_flag extra[] = {{"--threads", 1, &threads_s}};
+    cli_args a;
+    int rc = cli_parse("tune", argc, argv, extra, 1, &a);
+    if (rc) return rc;
+    if (a.help) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (a.npos != 1) {
+        cli_error("tune: %s (see mlpv tune --help)", a.npos ? "expected one scenario file" : "missing the SCENARIO file");
+        return CLI_USAGE;
+    }
+    int threads = 0;
+    if (threads_s) {
+        char *end;
+        long t = strtol(threads_s, &end, 10);
+        if (*end || t < 1 || t > 256) {
+            cli_error("tune: --threads must be 1..256 (got '%s')", threads_s);
+            return CLI_USAGE;
+        }
+        threads = (int)t;
+    }
+    const char *file = a.pos[0];
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_scenario *sc = NULL;
+    mlpv_status s = mlpv_scenario_load(file, a.sets, a.nsets, &sc, &err);
+    if (s) {
+        cli_report_error(file, &err);
+        return cli_load_status(s);
+    }
+    if (!sc->tune) {
+        cli_error("%s: tune: the scenario has no tune section (see docs/controller.md)", file);
+        mlpv_scenario_free(sc);
+        return CLI_USAGE;
+    }
+    char dir[1024];
+    if (a.outdir) snprintf(dir, sizeof dir, "%s", a.outdir);
+    else cli_default_outdir(dir, sizeof dir, sc->name);
+    rc = cli_run_tune(sc, dir, a.quiet, threads, NULL);
+    mlpv_scenario_free(sc);
+    return rc;
+}

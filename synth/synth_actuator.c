@@ -1,0 +1,58 @@
+/* Actuator forces along a simulated crossing of a closed loop, recomputed from the states:
+ * the plant's own right-hand side gives the contact velocities u' the laws feed back. */
+#include "synth_impl.h"
+
+#include "plant_impl.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_controller *k,
+                                       const mlpv_plant *closed, const mlpv_sim_result *res,
+                                       double **force, int *nact, mlpv_error *err)
+{
+    if (!open || !k || !closed || !res || !force || !nact)
+        return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    *force = NULL, *nact = 0;
+    if (res->nx != closed->nx || res->ncontacts != closed->ncontacts)
+        return MLPV_FAIL(err, MLPV_EINVAL, "the simulation is not of this closed loop");
+    int na = 0, active = mlpv_synth_is_active(k);
+    for (int v = 0; v < open->nveh; v++) na += active && mlpv_controller_vehicle_set(k, open, v, NULL);
+    int jc = k->structure != MLPV_STRUCT_NONE ? closed->ncontacts - 1 : -1;
+    na += jc >= 0;
+    if (na == 0) return MLPV_OK;
+    int m = closed->ncontacts, nx = closed->nx;
+    double *f = calloc((size_t)res->nt * na, sizeof *f), *xdot = malloc((size_t)nx * sizeof *xdot);
+    mlpv_plant_work *w = NULL;
+    mlpv_status s = MLPV_OK;
+    if (!f || !xdot) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "actuator forces");
+        goto done;
+    }
+    if (active && (s = mlpv_plant_work_create(closed, &w, err))) goto done;
+    for (int i = 0; i < res->nt; i++) {
+        const double *x = res->x + (size_t)i * nx;
+        double t = res->t[i];
+        int a = 0;
+        if (active) mlpv_plant_rhs(closed, w, t, x, res->contact + (size_t)i * m, xdot, NULL);
+        for (int v = 0, j = 0; v < open->nveh; j += open->veh[v].nc, v++) {
+            int set;
+            if (!active || !mlpv_controller_vehicle_set(k, open, v, &set)) continue;
+            const mlpv_vehicle *veh = &open->veh[v];
+            double pos, g[MLPV_SYNTH_MAX_GAINS], K[8], cu, y = 0;
+            mlpv_vehicle_motion(veh, t, &pos, NULL);
+            mlpv_controller_gains_at(k, set, pos, g);
+            mlpv_synth_active_terms(k, veh, g, K, &cu);
+            const double *xv = x + closed->veh_offset[v];
+            for (int q = 0; q < veh->ns; q++) y += K[q] * xv[q];
+            f[(size_t)i * na + a++] = -(y + cu * w->u[j]);
+        }
+        if (jc >= 0) f[(size_t)i * na + a] = res->W[(size_t)i * m + jc]; /* weightless: W = y */
+    }
+    *force = f, *nact = na;
+    f = NULL;
+done:
+    free(f), free(xdot);
+    mlpv_plant_work_free(w);
+    return s;
+}

@@ -1,0 +1,192 @@
+/* Closing a controller around a plant: suspension laws modify copies of the vehicles,
+ * a structural controller is one more (parked, weightless) vehicle; the result is a plant. */
+#include "synth_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define AT(M, ld, i, j) (M)[(i) + (j) * (ld)]
+
+int mlpv_synth_is_active(const mlpv_controller *k)
+{
+    return k->susp != MLPV_SUSP_NONE && k->susp != MLPV_SUSP_PASSIVE;
+}
+
+/* Actuator feedback f = -(K x + cu u') of a law's gains (see synth.h). */
+void mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double *g,
+                             double *K, double *cu)
+{
+    int body = !strcmp(v->model, "sprung_mass") ? 1 : 2;
+    memset(K, 0, (size_t)v->ns * sizeof *K);
+    *cu = 0;
+    for (int i = 0; i < k->ngain; i++) {
+        const char *n = k->gain[i];
+        if (!strcmp(n, "c_sky")) K[body] += g[i];
+        else if (!strcmp(n, "c_gnd")) K[3] -= g[i]; /* the axle feels -c_gnd v_a */
+        else if (!strcmp(n, "c_u")) *cu += g[i];
+        else if (!strncmp(n, "k_", 2))
+            for (int s = 0; s < v->ns; s++)
+                if (!strcmp(n + 2, v->state_name[s])) K[s] += g[i];
+    }
+}
+
+static mlpv_status passive_vehicle(const mlpv_controller *k, const mlpv_vehicle *base,
+                                   const double *g, mlpv_vehicle *out, mlpv_error *err)
+{
+    mlpv_status s;
+    if (!strcmp(base->model, "sprung_mass")) {
+        double m = base->mass, kk = base->C[0], c = base->C[1];
+        double f = sqrt(kk / m) / (2 * M_PI), z = c / (2 * sqrt(kk * m));
+        int byfreq = 0;
+        for (int i = 0; i < k->ngain; i++) {
+            const char *n = k->gain[i];
+            if (!strcmp(n, "stiffness")) kk = g[i];
+            else if (!strcmp(n, "damping")) c = g[i];
+            else if (!strcmp(n, "frequency")) f = g[i], byfreq = 1;
+            else if (!strcmp(n, "damping_ratio")) z = g[i], byfreq = 1;
+        }
+        s = byfreq ? mlpv_vehicle_sprung_mass_freq(out, m, f, z, err)
+                   : mlpv_vehicle_sprung_mass(out, m, kk, c, err);
+    } else {
+        double ma = -1 / base->F[3], mb = base->mass - ma;
+        double ks = -AT(base->A, 4, 2, 1) * mb, cs = -AT(base->A, 4, 2, 2) * mb;
+        double kt = base->C[0], ct = base->C[3];
+        for (int i = 0; i < k->ngain; i++) {
+            if (!strcmp(k->gain[i], "suspension_stiffness")) ks = g[i];
+            else if (!strcmp(k->gain[i], "suspension_damping")) cs = g[i];
+        }
+        s = mlpv_vehicle_quarter_car(out, mb, ma, ks, cs, kt, ct, err);
+    }
+    if (s) return s;
+    out->position = base->position, out->speed = base->speed, out->acceleration = base->acceleration;
+    memcpy(out->sense_offset, base->sense_offset, sizeof out->sense_offset);
+    return MLPV_OK;
+}
+
+/* The vehicle under the suspension law at gains g (one set, one knot). */
+static mlpv_status law_vehicle(const mlpv_controller *k, const mlpv_vehicle *base, const double *g,
+                               mlpv_vehicle *out, mlpv_error *err)
+{
+    if (k->susp == MLPV_SUSP_PASSIVE) return passive_vehicle(k, base, g, out, err);
+    mlpv_status s = mlpv_vehicle_copy(out, base, err);
+    if (s) return s;
+    int ns = base->ns, body = !strcmp(base->model, "sprung_mass") ? 1 : 2;
+    double K[8], cu, mb, ma = 0;
+    mlpv_synth_active_terms(k, base, g, K, &cu);
+    if (body == 1) {
+        mb = base->mass; /* the reaction acts on the contact: W -= f */
+        for (int j = 0; j < ns; j++) AT(out->A, ns, 1, j) -= K[j] / mb, out->C[j] += K[j];
+        out->B[1] -= cu / mb, out->D[0] += cu;
+    } else {
+        ma = -1 / base->F[3], mb = base->mass - ma; /* the reaction acts on the axle */
+        for (int j = 0; j < ns; j++) {
+            AT(out->A, ns, 2, j) -= K[j] / mb;
+            AT(out->A, ns, 3, j) += K[j] / ma;
+        }
+        out->B[2] -= cu / mb, out->B[3] += cu / ma;
+    }
+    return MLPV_OK;
+}
+
+static void pack(const mlpv_vehicle *v, double *m)
+{
+    int ns = v->ns, nc = v->nc;
+    memcpy(m, v->A, sizeof(double) * (size_t)(ns * ns));
+    memcpy(m + ns * ns, v->B, sizeof(double) * (size_t)(ns * nc));
+    memcpy(m + ns * ns + ns * nc, v->C, sizeof(double) * (size_t)(nc * ns));
+    memcpy(m + ns * ns + 2 * ns * nc, v->D, sizeof(double) * (size_t)(nc * nc));
+}
+
+/* The suspended vehicle of set `set`, scheduled when the controller has knots. */
+static mlpv_status suspended_vehicle(const mlpv_controller *k, const mlpv_vehicle *base, int set,
+                                     mlpv_vehicle *out, mlpv_error *err)
+{
+    int n = k->ngain, nk = k->nknots;
+    const double *v = k->value + (size_t)set * (nk ? nk : 1) * n;
+    mlpv_status s = law_vehicle(k, base, v, out, err);
+    if (s || nk == 0) return s;
+    int sz = mlpv_vehicle_mats_size(out);
+    double *mats = malloc((size_t)nk * sz * sizeof *mats);
+    if (!mats) {
+        mlpv_vehicle_clear(out);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "schedule");
+    }
+    for (int j = 0; j < nk && !s; j++) {
+        mlpv_vehicle at;
+        if (!(s = law_vehicle(k, base, v + (size_t)j * n, &at, err))) pack(&at, mats + (size_t)j * sz);
+        mlpv_vehicle_clear(&at);
+    }
+    if (!s) s = mlpv_vehicle_set_schedule(out, nk, k->knots, mats, err);
+    free(mats);
+    if (s) mlpv_vehicle_clear(out);
+    return s;
+}
+
+static mlpv_status structure_vehicle(const mlpv_controller *k, mlpv_vehicle *out, mlpv_error *err)
+{
+    const double *p = k->value + k->nsusp;
+    if (k->structure == MLPV_STRUCT_VELOCITY_FEEDBACK)
+        return mlpv_vehicle_controller(out, 0, NULL, NULL, NULL, -p[0], k->actuator, k->sensor, err);
+    int n = k->order;
+    double A[16], B[4], C[4];
+    for (int r = 0; r < n; r++)
+        for (int c = 0; c < n; c++) A[r + c * n] = p[r * n + c]; /* named row-major */
+    for (int r = 0; r < n; r++) B[r] = p[n * n + r], C[r] = p[n * n + n + r];
+    return mlpv_vehicle_controller(out, n, A, B, C, p[n * n + 2 * n], k->actuator, k->sensor, err);
+}
+
+static mlpv_status close_parts(const mlpv_plant *open, const mlpv_controller *k, mlpv_continuum *cont,
+                               mlpv_road *road, mlpv_plant **closed, mlpv_error *err)
+{
+    if (!open || !k || !closed) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    *closed = NULL;
+    int n = open->nveh + (k->structure != MLPV_STRUCT_NONE);
+    mlpv_vehicle *veh = calloc((size_t)(n ? n : 1), sizeof *veh);
+    if (!veh) return MLPV_FAIL(err, MLPV_ENOMEM, "closed loop");
+    mlpv_status s = MLPV_OK;
+    int made = 0;
+    for (int v = 0; v < open->nveh && !s; v++, made++) {
+        int set;
+        if (mlpv_controller_vehicle_set(k, open, v, &set))
+            s = suspended_vehicle(k, &open->veh[v], set, &veh[v], err);
+        else
+            s = mlpv_vehicle_copy(&veh[v], &open->veh[v], err);
+        if (s) made--;
+    }
+    if (!s && k->structure != MLPV_STRUCT_NONE) {
+        if (!(s = structure_vehicle(k, &veh[n - 1], err))) made++;
+    }
+    if (!s) s = mlpv_plant_create(cont, veh, n, road, open->gravity, open->contact, closed, err);
+    if (s) {
+        for (int v = 0; v < made; v++) mlpv_vehicle_clear(&veh[v]);
+        free(veh);
+    }
+    return s;
+}
+
+mlpv_status mlpv_synth_close(const mlpv_plant *open, const mlpv_controller *k, mlpv_plant **closed,
+                             mlpv_error *err)
+{
+    if (!open) return MLPV_FAIL(err, MLPV_EINVAL, "plant is NULL");
+    return close_parts(open, k, open->cont, open->road, closed, err);
+}
+
+void mlpv_synth_closed_free(mlpv_plant *closed)
+{
+    if (!closed) return;
+    closed->cont = NULL, closed->road = NULL; /* borrowed from the open plant */
+    mlpv_plant_free(closed);
+}
+
+mlpv_status mlpv_synth_close_owned(mlpv_plant **plant, const mlpv_controller *k, mlpv_error *err)
+{
+    if (!plant || !*plant) return MLPV_FAIL(err, MLPV_EINVAL, "plant is NULL");
+    mlpv_plant *open = *plant, *closed = NULL;
+    mlpv_status s = close_parts(open, k, open->cont, open->road, &closed, err);
+    if (s) return s;
+    open->cont = NULL, open->road = NULL; /* handed over to the closed loop */
+    mlpv_plant_free(open);
+    *plant = closed;
+    return MLPV_OK;
+}

@@ -1,0 +1,245 @@
+/* Gain schedules: the knot table of a controller, its evaluation, and its export as CSV,
+ * JSON or a self-contained C header (what an actuator's firmware would run). */
+#include "synth_impl.h"
+
+#include "mlpv/report.h"
+#include "mlpv/scenario.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void mlpv_schedule_from_controller(const mlpv_controller *k, mlpv_schedule *s)
+{
+    memset(s, 0, sizeof *s);
+    int nk = k->nknots ? k->nknots : 1, n = k->ngain;
+    s->nknots = nk;
+    for (int j = 0; j < nk; j++) s->knots[j] = k->nknots ? k->knots[j] : 0;
+    for (int set = 0; set < (k->susp ? k->nsets : 0); set++)
+        for (int g = 0; g < n; g++) {
+            char *nm = s->gain[s->ngain];
+            snprintf(nm, MLPV_SYNTH_NAME, "%s", k->name[(set * nk) * n + g]);
+            nm[strcspn(nm, "@")] = '\0';
+            for (int j = 0; j < nk; j++)
+                s->values[(size_t)j * MLPV_SYNTH_MAX_PARAMS + s->ngain] = k->value[(set * nk + j) * n + g];
+            s->ngain++;
+        }
+    for (int i = k->nsusp; i < k->np; i++) { /* the structure's gains: constant */
+        snprintf(s->gain[s->ngain], MLPV_SYNTH_NAME, "%s", k->name[i]);
+        for (int j = 0; j < nk; j++) s->values[(size_t)j * MLPV_SYNTH_MAX_PARAMS + s->ngain] = k->value[i];
+        s->ngain++;
+    }
+    /* pack rows to ngain entries */
+    for (int j = 0; j < nk; j++)
+        memmove(s->values + (size_t)j * s->ngain, s->values + (size_t)j * MLPV_SYNTH_MAX_PARAMS,
+                (size_t)s->ngain * sizeof(double));
+}
+
+void mlpv_schedule_eval(const mlpv_schedule *s, double x, double *gains)
+{
+    int n = s->nknots, g = s->ngain, j = 0;
+    double f = 0;
+    if (!(x > s->knots[0])) j = 0; /* clamped, NaN too */
+    else if (x >= s->knots[n - 1]) j = n - 1;
+    else {
+        while (x >= s->knots[j + 1]) j++;
+        f = (x - s->knots[j]) / (s->knots[j + 1] - s->knots[j]);
+    }
+    for (int i = 0; i < g; i++) {
+        double a = s->values[(size_t)j * g + i], b = f > 0 ? s->values[(size_t)(j + 1) * g + i] : a;
+        gains[i] = a + f * (b - a);
+    }
+}
+
+static const char *ext(const char *file)
+{
+    const char *dot = strrchr(file, '.'), *sl = strrchr(file, '/');
+    return dot && (!sl || dot > sl) ? dot + 1 : "";
+}
+
+static void write_csv(FILE *f, const mlpv_schedule *s)
+{
+    fprintf(f, "position");
+    for (int g = 0; g < s->ngain; g++) fprintf(f, ",%s", s->gain[g]);
+    fprintf(f, "\n");
+    for (int j = 0; j < s->nknots; j++) {
+        fprintf(f, "%.17g", s->knots[j]);
+        for (int g = 0; g < s->ngain; g++) fprintf(f, ",%.17g", s->values[(size_t)j * s->ngain + g]);
+        fprintf(f, "\n");
+    }
+}
+
+static void write_json(FILE *f, const mlpv_schedule *s)
+{
+    fprintf(f, "{\n  \"knots\": [");
+    for (int j = 0; j < s->nknots; j++) fprintf(f, "%s%.17g", j ? ", " : "", s->knots[j]);
+    fprintf(f, "],\n  \"names\": [");
+    for (int g = 0; g < s->ngain; g++) fprintf(f, "%s\"%s\"", g ? ", " : "", s->gain[g]);
+    fprintf(f, "],\n  \"values\": [");
+    for (int j = 0; j < s->nknots; j++) {
+        fprintf(f, "%s\n    [", j ? "," : "");
+        for (int g = 0; g < s->ngain; g++) fprintf(f, "%s%.17g", g ? ", " : "", s->values[(size_t)j * s->ngain + g]);
+        fprintf(f, "]");
+    }
+    fprintf(f, "\n  ]\n}\n");
+}
+
+/* A header with the table and the interpolation: include it in exactly one C file. */
+static void write_header(FILE *f, const mlpv_schedule *s)
+{
+    fprintf(f, "/* Gain schedule exported by mlpv: gains at the vehicle's front-contact position\n"
+               " * (m), linear between the knots, constant outside. Gains, in order:\n");
+    for (int g = 0; g < s->ngain; g++) fprintf(f, " *   gains[%d]  %s\n", g, s->gain[g]);
+    fprintf(f, " * Define the function in one translation unit: include this header once. */\n"
+               "#ifndef MLPV_SCHEDULE_H\n#define MLPV_SCHEDULE_H\n\n"
+               "#define MLPV_SCHEDULE_NKNOTS %d\n#define MLPV_SCHEDULE_NGAINS %d\n\n",
+            s->nknots, s->ngain);
+    fprintf(f, "static const double mlpv_schedule_knots[MLPV_SCHEDULE_NKNOTS] = {");
+    for (int j = 0; j < s->nknots; j++) fprintf(f, "%s%.17g", j ? ", " : "", s->knots[j]);
+    fprintf(f, "};\n\nstatic const double mlpv_schedule_values[MLPV_SCHEDULE_NKNOTS][MLPV_SCHEDULE_NGAINS] = {");
+    for (int j = 0; j < s->nknots; j++) {
+        fprintf(f, "%s\n    {", j ? "," : "");
+        for (int g = 0; g < s->ngain; g++) fprintf(f, "%s%.17g", g ? ", " : "", s->values[(size_t)j * s->ngain + g]);
+        fprintf(f, "}");
+    }
+    fprintf(f, "\n};\n\n"
+               "void mlpv_schedule_eval(double position, double *gains);\n\n"
+               "void mlpv_schedule_eval(double position, double *gains)\n{\n"
+               "    int j = 0, n = MLPV_SCHEDULE_NKNOTS;\n"
+               "    double f = 0;\n"
+               "    if (!(position > mlpv_schedule_knots[0])) {\n"
+               "        j = 0; /* before the first knot (and NaN): the first row */\n"
+               "    } else if (position >= mlpv_schedule_knots[n - 1]) {\n"
+               "        j = n - 1;\n"
+               "    } else {\n"
+               "        while (position >= mlpv_schedule_knots[j + 1]) j++;\n"
+               "        f = (position - mlpv_schedule_knots[j]) /\n"
+               "            (mlpv_schedule_knots[j + 1] - mlpv_schedule_knots[j]);\n"
+               "    }\n"
+               "    for (int g = 0; g < MLPV_SCHEDULE_NGAINS; g++) {\n"
+               "        double a = mlpv_schedule_values[j][g];\n"
+               "        double b = f > 0 ? mlpv_schedule_values[j + 1][g] : a;\n"
+               "        gains[g] = a + f * (b - a);\n"
+               "    }\n"
+               "}\n\n#endif\n");
+}
+
+mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_error *err)
+{
+    if (!s || !file || s->nknots < 1) return MLPV_FAIL(err, MLPV_EINVAL, "no schedule or file");
+    const char *e = ext(file);
+    int kind = !strcmp(e, "csv") ? 0 : !strcmp(e, "json") ? 1 : !strcmp(e, "h") ? 2 : -1;
+    if (kind < 0)
+        return MLPV_FAIL(err, MLPV_EINVAL, "'%s': the schedule file must end in .csv, .json or .h", file);
+    char dir[1024], name[256];
+    const char *sl = strrchr(file, '/');
+    if (sl) snprintf(dir, sizeof dir, "%.*s", (int)(sl - file) ? (int)(sl - file) : 1, file);
+    else snprintf(dir, sizeof dir, ".");
+    snprintf(name, sizeof name, "%s", sl ? sl + 1 : file);
+    mlpv_status st;
+    if ((st = mlpv_report_mkdir(dir, err))) return st;
+    mlpv_afile f;
+    if ((st = mlpv_afile_open(&f, dir, name, err))) return st;
+    if (kind == 0) write_csv(f.f, s);
+    else if (kind == 1) write_json(f.f, s);
+    else write_header(f.f, s);
+    return mlpv_afile_commit(&f, err);
+}
+
+/* "c_sky@10" -> base "c_sky" and knot 10 (has = 1). */
+static int split_knot(const char *name, char *base, double *knot)
+{
+    snprintf(base, MLPV_SYNTH_NAME, "%s", name);
+    char *at = strchr(base, '@');
+    if (!at) return 0;
+    *at = '\0';
+    char *end;
+    *knot = strtod(at + 1, &end);
+    return *end == '\0' && isfinite(*knot);
+}
+
+static int find_name(const mlpv_schedule *s, const char *n)
+{
+    for (int g = 0; g < s->ngain; g++)
+        if (!strcmp(s->gain[g], n)) return g;
+    return -1;
+}
+
+/* A "parameters" object: names with "@X" are the rows of knot X, others constant. */
+static mlpv_status from_parameters(const cJSON *pa, mlpv_schedule *s, mlpv_error *err)
+{
+    int nk = 0;
+    for (const cJSON *e = pa->child; e; e = e->next) { /* knots and names first */
+        char base[MLPV_SYNTH_NAME];
+        double x;
+        if (!cJSON_IsNumber(e)) return MLPV_FAIL(err, MLPV_EINVAL, "parameters.%s: must be a number", e->string);
+        int has = split_knot(e->string, base, &x);
+        if (!has && strchr(e->string, '@'))
+            return MLPV_FAIL(err, MLPV_EINVAL, "parameters.%s: '@' must be followed by a knot", e->string);
+        if (has) {
+            int j = 0;
+            while (j < nk && s->knots[j] != x) j++;
+            if (j == nk) {
+                if (nk == MLPV_SYNTH_MAX_KNOTS) return MLPV_FAIL(err, MLPV_EINVAL, "too many knots");
+                s->knots[nk++] = x;
+            }
+        }
+        if (find_name(s, base) < 0) {
+            if (s->ngain == MLPV_SYNTH_MAX_PARAMS) return MLPV_FAIL(err, MLPV_EINVAL, "too many gains");
+            snprintf(s->gain[s->ngain++], MLPV_SYNTH_NAME, "%s", base);
+        }
+    }
+    if (s->ngain == 0) return MLPV_FAIL(err, MLPV_EINVAL, "no parameters");
+    for (int j = 1; j < nk; j++)
+        if (!(s->knots[j] > s->knots[j - 1])) return MLPV_FAIL(err, MLPV_EINVAL, "knots are not ascending");
+    s->nknots = nk ? nk : 1;
+    if (!nk) s->knots[0] = 0;
+    double *tmp = s->values; /* filled in place, NAN marks a missing value */
+    for (size_t i = 0; i < (size_t)s->nknots * s->ngain; i++) tmp[i] = NAN;
+    for (const cJSON *e = pa->child; e; e = e->next) {
+        char base[MLPV_SYNTH_NAME];
+        double x = 0;
+        int has = split_knot(e->string, base, &x), g = find_name(s, base);
+        if (has) {
+            int j = 0;
+            while (s->knots[j] != x) j++;
+            tmp[(size_t)j * s->ngain + g] = e->valuedouble;
+        } else {
+            for (int j = 0; j < s->nknots; j++) tmp[(size_t)j * s->ngain + g] = e->valuedouble;
+        }
+    }
+    for (size_t i = 0; i < (size_t)s->nknots * s->ngain; i++)
+        if (isnan(tmp[i]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "parameter %s has no value at knot %g",
+                             s->gain[i % s->ngain], s->knots[i / s->ngain]);
+    return MLPV_OK;
+}
+
+mlpv_status mlpv_schedule_parse(const char *text, const char *origin, mlpv_schedule *s, mlpv_error *err)
+{
+    if (!text || !s) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    memset(s, 0, sizeof *s);
+    size_t len = strlen(text);
+    char *buf = malloc(len + 1);
+    if (!buf) return MLPV_FAIL(err, MLPV_ENOMEM, "schedule");
+    memcpy(buf, text, len + 1);
+    mlpv_status st = mlpv_json_strip_comments(buf, err);
+    cJSON *root = st ? NULL : cJSON_Parse(buf);
+    free(buf);
+    if (st) return st;
+    if (!cJSON_IsObject(root)) {
+        cJSON_Delete(root);
+        return MLPV_FAIL(err, MLPV_EINVAL, "%s: not a JSON object", origin ? origin : "schedule");
+    }
+    const cJSON *ctl = cJSON_GetObjectItemCaseSensitive(root, "controller");
+    const cJSON *pa = cJSON_GetObjectItemCaseSensitive(ctl ? ctl : root, "parameters");
+    if (!cJSON_IsObject(pa))
+        st = MLPV_FAIL(err, MLPV_EINVAL, "%s: neither a tune.json (\"parameters\") nor a tuned scenario "
+                                         "(\"controller\")", origin ? origin : "schedule");
+    else
+        st = from_parameters(pa, s, err);
+    cJSON_Delete(root);
+    return st;
+}
