@@ -14,6 +14,7 @@
 
 #include "mlpv/element.h"
 #include "sim_linsol.h"
+#include "sim_nvector.h"
 
 void mlpv_sim_options_default(mlpv_sim_options *o)
 {
@@ -392,6 +393,7 @@ mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
         s = MLPV_FAIL(err, MLPV_ENOMEM, "CVODE memory");
         goto done;
     }
+    mlpv_nvector_fast_ops(y), mlpv_nvector_fast_ops(av), mlpv_nvector_fast_ops(yk); /* clones too */
     N_VConst(0.0, y);
     set_atol(p, rtol, o->atol, lmm == CV_ADAMS, N_VGetArrayPointer(av));
     if ((s = mlpv_woodbury_create(p, &wb, err))) goto done;
