@@ -134,6 +134,22 @@ table_check paper/eig.csv "position,re,im,branch" $((201 * 30))
 awk -F, 'NR > 1 && ($3 >= 0 || $8 != 1) { bad = 1 } END { exit bad }' paper/analyze.csv ||
     fail "paper_hard: expected frozen-stable and certified everywhere"
 
+# --- analyze.stream: stream.csv with SPEC's columns, one row per speed ---
+"$MLPV" analyze "$SRC/examples/stream_resonance.json" -o stream -q \
+    --set 'analyze.speeds=[25,30]' --set analyze.grid.count=5 || fail "analyze stream_resonance.json"
+head -1 stream/stream.csv | grep -q '^speed,period,max_multiplier,peak_w@' ||
+    fail "stream.csv header: $(head -1 stream/stream.csv)"
+[ "$(($(wc -l <stream/stream.csv) - 1))" -eq 2 ] || fail "stream.csv: expected 2 speeds"
+awk -F, 'NR > 1 && ($3 <= 0 || $3 >= 1) { bad = 1 } END { exit bad }' stream/stream.csv ||
+    fail "stream: multipliers should lie in (0, 1) for this stable stream"
+
+# --- certificates: certificate.json with a verified pdlf for one hard vehicle, 3 modes ---
+"$MLPV" analyze "$SRC/examples/paper_hard.json" -o cert -q --set platoon.count=1 \
+    --set 'analyze.compute=["eig","pdlf"]' --set analyze.modes=3 --set analyze.grid.count=21 ||
+    fail "analyze with pdlf"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["pdlf"]["status"] in ("certified","not_certified"), d["pdlf"]; print("pdlf", d["pdlf"]["status"])' \
+    cert/certificate.json || fail "certificate.json"
+
 if [ $fails -ne 0 ]; then
     echo "$fails failure(s)"
     exit 1

@@ -21,5 +21,11 @@
 #include "mlpv/lpv.h"      /* the LPV form: channels, Gamma blocks */
 #include "mlpv/analyze.h"  /* frozen-parameter sweeps over position x speed */
 #include "mlpv/report_analyze.h" /* analyze.csv, eig.csv, analyze.json, their plots */
+#include "mlpv/stream.h"   /* periodic traffic streams: Floquet multipliers, steady state */
+#include "mlpv/lpv_export.h" /* the gridded LPV plant as .json / .mat */
+#include "mlpv/lmi.h"      /* LMIs solved with CSDP */
+#include "mlpv/cert.h"     /* Lyapunov and induced-L2 certificates */
+#include "mlpv/element.h"  /* nonlinear suspension and tyre elements */
+#include "mlpv/synth.h"    /* controller laws, objectives, NLopt tuning, gain schedules */
 
 #endif

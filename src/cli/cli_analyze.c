@@ -2,6 +2,7 @@
 #include "cli_analyze.h"
 #include "cli.h"
 #include "cli_certify.h"
+#include "cli_stream.h"
 
 #include "mlpv/report_analyze.h"
 
@@ -108,9 +109,6 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
         printf("  note: gnuplot not found, plots not drawn; run gnuplot on the .gp scripts in %s "
                "once it is installed\n",
                dir);
-    if (a->stream_spacing > 0)
-        printf("  note: the periodic-stream analysis (analyze.stream) is not computed by this "
-               "command yet\n");
 }
 
 int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
@@ -181,6 +179,7 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
     fill_summary(&r, &su);
     su.certified = -1;
     if (!quiet) print_report(sc, &r, &ch, &su, threads, dir, plotted);
+    if (a->stream_spacing > 0 && (rc = cli_write_stream(sc, dir, quiet)) != CLI_OK) goto done;
     if (a->cqlf || a->pdlf || a->l2gain) {
         cli_cert_summary cs;
         if ((rc = cli_run_certify(sc, &ch, pos, a->count, dir, quiet, &cs))) goto done;
