@@ -1,5 +1,6 @@
-/* mlpv export TUNED --schedule FILE (and, from the analysis issue, SCENARIO --lpv FILE). */
+/* mlpv export TUNED --schedule FILE, and SCENARIO --lpv FILE (cli_export_lpv.c). */
 #include "cli.h"
+#include "cli_export_lpv.h"
 #include "cli_tune.h"
 
 #include <errno.h>
@@ -10,7 +11,7 @@
 static void usage(FILE *f)
 {
     fputs("usage: mlpv export TUNED --schedule FILE [-q]\n"
-          "       mlpv export SCENARIO --lpv FILE          (coming: the gridded LPV plant)\n"
+          "       mlpv export SCENARIO --lpv FILE [--set PATH=VALUE]... [-q]\n"
           "\n"
           "Writes the gain schedule of a tuning: TUNED is its tune.json or tuned.json. FILE's\n"
           "extension picks the format:\n"
@@ -25,8 +26,9 @@ static void usage(FILE *f)
           "  -q, --quiet       print nothing but errors\n"
           "  -h, --help        this help\n"
           "\n"
-          "exit status: 0 success, 1 writing failed, 2 bad usage or a bad TUNED file\n",
+          "exit status: 0 success, 1 writing failed, 2 bad usage or a bad TUNED file\n\n",
           f);
+    cli_export_lpv_usage(f);
 }
 
 static char *read_text(const char *file)
@@ -61,9 +63,16 @@ int cli_export(int argc, char **argv)
         usage(stdout);
         return CLI_OK;
     }
+    if (lpv && sched) {
+        cli_error("export: give --lpv or --schedule, not both");
+        return CLI_USAGE;
+    }
     if (lpv) {
-        cli_error("export --lpv: not implemented yet (see the analysis issue)");
-        return CLI_FAILED;
+        if (a.npos != 1) {
+            cli_error("export: expected one SCENARIO file (see mlpv export --help)");
+            return CLI_USAGE;
+        }
+        return cli_export_lpv(a.pos[0], lpv, a.sets, a.nsets, a.quiet);
     }
     if (!sched || a.npos != 1) {
         cli_error("export: %s (see mlpv export --help)",
