@@ -189,6 +189,8 @@ mlpv_status mlpv_report_analyze_json(const char *dir, const mlpv_analysis *r,
          cJSON_AddNumberToObject(root, "threads", in->threads) &&
          add_num(root, "seconds", r->seconds);
     ok = ok && cJSON_AddStringToObject(root, "realization", REALIZATION);
+    if (ok && in->linearization)
+        ok = cJSON_AddStringToObject(root, "linearization", in->linearization) != 0;
     text = ok ? cJSON_Print(root) : NULL;
     if (!text) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "analyze.json");

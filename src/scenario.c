@@ -228,8 +228,8 @@ static mlpv_status parse_pair(mlpv_scn_ctx *c, const cJSON *a, const char *P, in
 /* analyze: every key is checked now; absent keys get the defaults of the header. */
 static mlpv_status parse_analyze(mlpv_scn_ctx *c, const cJSON *root, mlpv_scenario *s)
 {
-    static const char *const KEYS[] = {"grid",  "speeds", "inputs", "outputs", "compute",
-                                       "modes", "stream", "knots",  "rate",    NULL};
+    static const char *const KEYS[] = {"grid",  "speeds", "inputs", "outputs",      "compute",
+                                       "modes", "stream", "knots",  "rate", "linearize_at", NULL};
     static const char *const GRID_KEYS[] = {"from", "to", "count", NULL};
     static const char *const STREAM_KEYS[] = {"spacing", NULL};
     const char *P = "analyze";
@@ -303,6 +303,9 @@ static mlpv_status parse_analyze(mlpv_scn_ctx *c, const cJSON *root, mlpv_scenar
         if ((st = parse_pair(c, rt, "analyze.rate", 0, a->rate))) return st;
         a->rate_given = 1;
     }
+    /* nonlinear elements: where the frozen analysis linearises them (default: at rest) */
+    const cJSON *la = cJSON_GetObjectItemCaseSensitive(sec, "linearize_at");
+    if (la && (st = mlpv_scn_linearize_at(c, la, "analyze.linearize_at", s->plant))) return st;
     return MLPV_OK;
 }
 

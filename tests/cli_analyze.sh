@@ -150,6 +150,16 @@ awk -F, 'NR > 1 && ($3 <= 0 || $3 >= 1) { bad = 1 } END { exit bad }' stream/str
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["pdlf"]["status"] in ("certified","not_certified"), d["pdlf"]; print("pdlf", d["pdlf"]["status"])' \
     cert/certificate.json || fail "certificate.json"
 
+# --- nonlinear elements: linearised at rest by default, or where analyze.linearize_at says ---
+"$MLPV" analyze "$SRC/examples/truck_bilinear_damper_pothole.json" -o lin0 -q --set analyze.grid.count=5 ||
+    fail "analyze truck (at rest)"
+"$MLPV" analyze "$SRC/examples/truck_bilinear_damper_pothole.json" -o lin1 -q --set analyze.grid.count=5 \
+    --set 'analyze.linearize_at=[{"element":"suspension","deflection":0.01,"rate":0.2}]' ||
+    fail "analyze truck (linearize_at)"
+grep -q '"linearization":.*"static_equilibrium"' lin0/analyze.json || fail "analyze.json: static_equilibrium"
+grep -q '"linearization":.*"linearize_at"' lin1/analyze.json || fail "analyze.json: linearize_at"
+cmp -s lin0/analyze.csv lin1/analyze.csv && fail "linearize_at did not change the frozen system"
+
 if [ $fails -ne 0 ]; then
     echo "$fails failure(s)"
     exit 1

@@ -30,6 +30,8 @@ typedef struct {
     int noutputs;
     int threads;
     double hinf_tol;
+    const char *linearization; /* nonlinear elements: "static_equilibrium" or "linearize_at"
+                                * (mlpv_plant_linearization); NULL: not reported */
 } mlpv_analyze_info;
 
 /* DIR/analyze.json: name, grid (from, to, count, speeds), channels, worst abscissa and where,

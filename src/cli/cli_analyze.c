@@ -4,6 +4,7 @@
 #include "cli_certify.h"
 #include "cli_stream.h"
 
+#include "mlpv/element.h"
 #include "mlpv/report_analyze.h"
 
 #include <math.h>
@@ -163,7 +164,9 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
                   err.message[0] ? err.message : mlpv_status_string(s));
         goto done;
     }
-    mlpv_analyze_info info = {sc->name, &ch, in, a->ninputs, out, a->noutputs, threads, 1e-7};
+    mlpv_analyze_info info = {sc->name, &ch,    in,   a->ninputs,
+                              out,      a->noutputs, threads, 1e-7,
+                              mlpv_plant_linearization(p)};
     if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_report_analyze_csv(dir, &r, &err)) ||
         (a->eig && (s = mlpv_report_eig_csv(dir, &r, &err))) ||
         (s = mlpv_report_analyze_json(dir, &r, &info, &err))) {
