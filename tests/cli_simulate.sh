@@ -167,7 +167,8 @@ done
 
 # help and version
 "$MLPV" --help | grep -q "simulate SCENARIO" || fail "mlpv --help"
-"$MLPV" --help | grep -q "(coming)" || fail "mlpv --help: placeholders not labelled (coming)"
+"$MLPV" --help | grep -q "(coming)" && fail "mlpv --help: a command is still labelled (coming)"
+"$MLPV" simulate --version | grep -q '^mlpv ' || fail "mlpv simulate --version (a common flag)"
 "$MLPV" simulate --help | grep -q -- "--set PATH=VALUE" || fail "mlpv simulate --help"
 "$MLPV" --version | grep -Eq '^mlpv [0-9]+\.[0-9]+' || fail "mlpv --version"
 

@@ -70,6 +70,5 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
 
 int cli_simulate(int argc, char **argv);
 int cli_demo(int argc, char **argv);
-int cli_placeholder(const char *cmd, int argc, char **argv);
 
 #endif

@@ -24,7 +24,7 @@ static void usage(FILE *f)
           "                                Lyapunov test over a position (x speed) grid\n"
           "  tune     SCENARIO [-o DIR]    controller synthesis (NLopt), verified by simulation\n"
           "  export   TUNED --schedule FILE  a tuned gain schedule (.csv, .json or a C header .h)\n"
-          "  export   SCENARIO --lpv FILE  (coming) the gridded LPV plant (.json or .mat)\n"
+          "  export   SCENARIO --lpv FILE  the gridded LPV plant (.json or .mat)\n"
           "\n"
           "common flags:\n"
           "  -o, --output DIR      output folder (default out/<scenario name>)\n"
@@ -36,7 +36,7 @@ static void usage(FILE *f)
           "\n"
           "exit status: 0 success, 1 the work failed (a message says why),\n"
           "             2 bad usage or a bad scenario\n"
-          "Scenario files: JSON with comments, see examples/ and the SPEC.\n",
+          "Scenario files: JSON with comments; see examples/ and docs/guide.md.\n",
           f);
 }
 
@@ -60,10 +60,11 @@ int main(int argc, char **argv)
         usage(stdout);
         return CLI_OK;
     }
-    if (!strcmp(cmd, "--version") || !strcmp(cmd, "-V")) {
-        printf("mlpv %s\n", MLPV_VERSION);
-        return CLI_OK;
-    }
+    for (int i = 1; i < argc && strcmp(argv[i], "--"); i++) /* --version: a common flag */
+        if (!strcmp(argv[i], "--version") || !strcmp(argv[i], "-V")) {
+            printf("mlpv %s\n", MLPV_VERSION);
+            return CLI_OK;
+        }
     if (!strcmp(cmd, "simulate")) return cli_simulate(argc - 1, argv + 1);
     if (!strcmp(cmd, "demo")) return cli_demo(argc - 1, argv + 1);
     if (!strcmp(cmd, "analyze")) return cli_analyze(argc - 1, argv + 1);
