@@ -127,5 +127,14 @@ check export_ext 1 'must end in .csv, .json or .h' "$MLPV" export S/tune.json --
 check export_bad 2 'neither a tune.json' "$MLPV" export "$T" --schedule x.csv
 check export_usage 2 'missing --schedule' "$MLPV" export S/tune.json
 
+# the closed loop's certificate when analyze.compute asks for one
+if "$MLPV" tune "$SRC/examples/tune_skyhook_schedule.json" -o C -q --set tune.max_evals=20 \
+    --set 'analyze.compute=["eig","pdlf"]' --set analyze.modes=3 --set analyze.grid.count=11; then
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["pdlf"]["status"] in ("certified", "not_certified")' \
+        C/certificate.json || { echo "FAIL: closed-loop certificate.json"; fails=$((fails + 1)); }
+else
+    echo "FAIL: tune with a closed-loop certificate"; fails=$((fails + 1))
+fi
+
 [ $fails -eq 0 ] && echo "cli_tune: all checks passed"
 exit $((fails > 0))

@@ -1,5 +1,6 @@
 /* mlpv tune SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
 #include "cli.h"
+#include "cli_certify.h"
 #include "cli_tune.h"
 
 #include "mlpv/synth.h"
@@ -88,6 +89,44 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_tune_spec *spec, c
     if (!plotted) printf("  note: gnuplot not found, plot not drawn; run gnuplot on %s/verify.gp\n", dir);
 }
 
+/* The closed loop's certificates, when the scenario's analyze.compute asks for them
+ * (cqlf, pdlf, l2gain): on the analysis grid, into DIR/certificate.json. */
+static int certify_closed_loop(const mlpv_scenario *sc, const mlpv_controller *k, const char *dir,
+                               int quiet)
+{
+    const mlpv_analyze_options *a = &sc->analyze;
+    if (!(a->cqlf || a->pdlf || a->l2gain)) return CLI_OK;
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_plant *closed = NULL;
+    mlpv_lpv_channels ch;
+    memset(&ch, 0, sizeof ch);
+    int rc = CLI_FAILED, n = a->count > 0 ? a->count : 1;
+    double *pos = malloc((size_t)n * sizeof *pos);
+    const char *in[MLPV_MAX_CHANNELS], *outc[MLPV_MAX_CHANNELS];
+    for (int i = 0; i < a->ninputs; i++) in[i] = a->inputs[i];
+    for (int i = 0; i < a->noutputs; i++) outc[i] = a->outputs[i];
+    if (!pos) {
+        cli_error("%s: out of memory", sc->name);
+        goto done;
+    }
+    for (int i = 0; i < n; i++) pos[i] = n == 1 ? a->from : a->from + (a->to - a->from) * i / (n - 1.0);
+    if (mlpv_synth_close(sc->plant, k, &closed, &err) ||
+        (a->l2gain && mlpv_lpv_channels_parse(closed, in, a->ninputs, outc, a->noutputs, &ch, &err))) {
+        cli_report_error(sc->name, &err);
+        goto done;
+    }
+    mlpv_scenario csc = *sc; /* read-only copy on the closed loop */
+    csc.plant = closed;
+    if (!quiet) printf("closed loop:\n");
+    rc = cli_run_certify(&csc, &ch, pos, n, dir, quiet, NULL);
+done:
+    mlpv_lpv_channels_free(&ch);
+    mlpv_synth_closed_free(closed);
+    free(pos);
+    return rc;
+}
+
 int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int threads, mlpv_tune_result *out)
 {
     mlpv_error err;
@@ -132,6 +171,7 @@ int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int thread
         goto done;
     }
     if (!quiet) print_summary(sc, spec, r, &v, dir, plotted);
+    if ((rc = certify_closed_loop(sc, &r->k, dir, quiet)) != CLI_OK) goto done;
     if (out) *out = *r;
     rc = CLI_OK;
 done:
