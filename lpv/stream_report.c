@@ -4,6 +4,8 @@
 #include "mlpv/plot.h"
 #include "mlpv/report.h"
 
+#include "gpbuf.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -57,54 +59,6 @@ mlpv_status mlpv_stream_write_csv(const char *dir, const mlpv_stream_result *r,
     return mlpv_afile_commit(&a, err);
 }
 
-/* A growing string; on allocation failure `bad` is set and appends are ignored. */
-typedef struct {
-    char *s;
-    size_t n, cap;
-    int bad;
-} gbuf;
-
-#if defined(__GNUC__)
-__attribute__((format(printf, 2, 3)))
-#endif
-static void
-gp(gbuf *b, const char *fmt, ...)
-{
-    if (b->bad) return;
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    if (k < 0) {
-        b->bad = 1;
-        return;
-    }
-    if (b->n + (size_t)k + 1 > b->cap) {
-        size_t cap = 2 * (b->n + (size_t)k + 1024);
-        char *t = realloc(b->s, cap);
-        if (!t) {
-            b->bad = 1;
-            return;
-        }
-        b->s = t, b->cap = cap;
-    }
-    va_start(ap, fmt);
-    vsnprintf(b->s + b->n, (size_t)k + 1, fmt, ap);
-    va_end(ap);
-    b->n += (size_t)k;
-}
-
-/* Text safe inside gnuplot double quotes. */
-static void gp_quoted(gbuf *b, const char *t)
-{
-    gp(b, "\"");
-    for (const char *c = t ? t : ""; *c; c++)
-        if (*c == '"' || *c == '\\')
-            gp(b, "\\%c", *c);
-        else
-            gp(b, "%c", *c == '\n' ? ' ' : *c);
-    gp(b, "\"");
-}
 
 mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stream_result *r,
                              const char *const *labels, int run, mlpv_error *err)
@@ -116,17 +70,17 @@ mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stre
     if (!(hi > lo)) lo *= 0.9, hi *= 1.1; /* one speed: a window around it */
     char pre[1024], t[300];
     mlpv_plot_preamble(pre, sizeof pre, "stream.png", 1000, 650);
-    gbuf b = {0};
-    gp(&b,
+    mlpv_gpbuf b = {0};
+    mlpv_gp(&b,
        "# Drawn by mlpv: the periodic stream's resonance curve (peak deflection of the periodic\n"
        "# steady state against speed) and its largest Floquet multiplier. Reads stream.csv;\n"
        "# restyle and rerun inside this folder with: gnuplot stream.gp\n%s",
        pre);
     snprintf(t, sizeof t, "%s%sstream every %g m: K = %d vehicles on the span at once",
              title ? title : "", title && title[0] ? ": " : "", r->spacing, r->nveh);
-    gp(&b, "set title ");
-    gp_quoted(&b, t);
-    gp(&b,
+    mlpv_gp(&b, "set title ");
+    mlpv_gp_quoted(&b, t);
+    mlpv_gp(&b,
        "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 30\n"
        "set xrange [%.10g:%.10g]\nset xlabel \"speed v (m/s)\"\n"
        "set x2range [%.10g:%.10g]\nset x2tics\nset x2label \"passing frequency v / spacing (Hz)\"\n"
@@ -137,23 +91,23 @@ mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stre
     for (int j = 1, a = 1; j <= 3; j++) {
         double v = r->spacing * r->f1 / j;
         if (!(v >= lo && v <= hi)) continue;
-        gp(&b,
+        mlpv_gp(&b,
            "set arrow %d from first %.10g, graph 0 to first %.10g, graph 1 nohead dt 2 lc rgb "
            "\"gray40\"\nset label %d \"v/s = f1%s\" at first %.10g, graph 0.96 left offset "
            "0.5,0 tc rgb \"gray40\"\n",
            a, v, v, a, j == 1 ? "" : (j == 2 ? "/2" : "/3"), v);
         a++;
     }
-    gp(&b, "plot ");
+    mlpv_gp(&b, "plot ");
     for (int k = 0; k < r->npoints; k++) {
         char lab[64];
         label(lab, sizeof lab, r, labels, k);
-        gp(&b,
+        mlpv_gp(&b,
            "\"stream.csv\" skip 1 using 1:($%d*1000) axes x1y1 with linespoints pt 7 ps 0.6 lw 2 "
            "title \"peak %s\", \\\n     ",
            4 + k, lab);
     }
-    gp(&b, "\"stream.csv\" skip 1 using 1:3 axes x1y2 with lines dt 3 lw 2 lc rgb \"black\" title "
+    mlpv_gp(&b, "\"stream.csv\" skip 1 using 1:3 axes x1y2 with lines dt 3 lw 2 lc rgb \"black\" title "
            "\"max |multiplier|\"\n");
     mlpv_status s = b.bad ? MLPV_FAIL(err, MLPV_ENOMEM, "stream.gp")
                           : mlpv_plot_script(dir, "stream.gp", b.s, "stream.png", run, err);

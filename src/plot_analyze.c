@@ -4,60 +4,14 @@
 
 #include "mlpv/plot.h"
 
+#include "gpbuf.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* A growing string; on allocation failure `bad` is set and appends are ignored. */
-typedef struct {
-    char *s;
-    size_t n, cap;
-    int bad;
-} gbuf;
-
-#if defined(__GNUC__)
-__attribute__((format(printf, 2, 3)))
-#endif
-static void
-gp(gbuf *b, const char *fmt, ...)
-{
-    if (b->bad) return;
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    if (k < 0) {
-        b->bad = 1;
-        return;
-    }
-    if (b->n + (size_t)k + 1 > b->cap) {
-        size_t cap = 2 * (b->n + (size_t)k + 1024);
-        char *t = realloc(b->s, cap);
-        if (!t) {
-            b->bad = 1;
-            return;
-        }
-        b->s = t, b->cap = cap;
-    }
-    va_start(ap, fmt);
-    vsnprintf(b->s + b->n, (size_t)k + 1, fmt, ap);
-    va_end(ap);
-    b->n += (size_t)k;
-}
-
-/* Title text safe inside gnuplot double quotes. */
-static void gp_title(gbuf *b, const char *t)
-{
-    gp(b, "\"");
-    for (const char *c = t ? t : ""; *c; c++)
-        if (*c == '"' || *c == '\\')
-            gp(b, "\\%c", *c);
-        else
-            gp(b, "%c", *c == '\n' ? ' ' : *c);
-    gp(b, "\"");
-}
 
 static int any_positive(const mlpv_analysis *r, const double *v)
 {
@@ -67,23 +21,23 @@ static int any_positive(const mlpv_analysis *r, const double *v)
 }
 
 /* One line per speed of column col of analyze.csv against position. */
-static void per_speed(gbuf *b, const mlpv_analysis *r, int col, const char *label)
+static void per_speed(mlpv_gpbuf *b, const mlpv_analysis *r, int col, const char *label)
 {
     int nsp = r->nspeeds > 0 ? r->nspeeds : 1;
-    gp(b, "plot ");
+    mlpv_gp(b, "plot ");
     for (int s = 0; s < nsp; s++) {
-        gp(b,
+        mlpv_gp(b,
            "%s\"analyze.csv\" skip 1 every %d::%d using 1:%d with linespoints pt 7 ps 0.4 lw 1.5 ",
            s ? ", \\\n     " : "", nsp, s, col);
         if (r->nspeeds > 0)
-            gp(b, "title \"%g m/s\"", r->speed[s]);
+            mlpv_gp(b, "title \"%g m/s\"", r->speed[s]);
         else
-            gp(b, "title \"%s\"", label);
+            mlpv_gp(b, "title \"%s\"", label);
     }
-    gp(b, "\n");
+    mlpv_gp(b, "\n");
 }
 
-static mlpv_status finish(const char *dir, gbuf *b, const char *gpname, const char *png, int run,
+static mlpv_status finish(const char *dir, mlpv_gpbuf *b, const char *gpname, const char *png, int run,
                           mlpv_error *err)
 {
     mlpv_status s = b->bad ? MLPV_FAIL(err, MLPV_ENOMEM, "%s", gpname)
@@ -93,13 +47,13 @@ static mlpv_status finish(const char *dir, gbuf *b, const char *gpname, const ch
     return s;
 }
 
-static void head(gbuf *b, const char *png, int w, int h, const char *what)
+static void head(mlpv_gpbuf *b, const char *png, int w, int h, const char *what)
 {
     char pre[1024];
     mlpv_plot_preamble(pre, sizeof pre, png, w, h);
-    gp(b, "# Drawn by mlpv analyze: %s. Restyle and rerun inside this folder with gnuplot.\n%s",
+    mlpv_gp(b, "# Drawn by mlpv analyze: %s. Restyle and rerun inside this folder with gnuplot.\n%s",
        what, pre);
-    gp(b, "set grid\nset key outside right top\nset lmargin 12\nset rmargin 22\n");
+    mlpv_gp(b, "set grid\nset key outside right top\nset lmargin 12\nset rmargin 22\n");
 }
 
 mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_analysis *r,
@@ -108,39 +62,39 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
     if (!dir || !r || r->npoints < 1) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     int o = r->nspeeds > 0 ? 1 : 0; /* the speed column shifts the rest */
     int c_abs = 3 + o, c_damp = 4 + o, c_h2 = 5 + o, c_hinf = 6 + o;
-    gbuf b = {0};
+    mlpv_gpbuf b = {0};
     mlpv_status s;
 
     head(&b, "stability.png", 1000, 800, "frozen spectral abscissa and minimum damping");
-    gp(&b, "set multiplot layout 2,1 title ");
-    gp_title(&b, title);
-    gp(&b, "\nset xlabel \"\"\nset format x \"\"\nset ylabel \"spectral abscissa (1/s)\"\n"
+    mlpv_gp(&b, "set multiplot layout 2,1 title ");
+    mlpv_gp_quoted(&b, title);
+    mlpv_gp(&b, "\nset xlabel \"\"\nset format x \"\"\nset ylabel \"spectral abscissa (1/s)\"\n"
            "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead dt 2 lc rgb \"red\"\n");
     per_speed(&b, r, c_abs, "abscissa");
-    gp(&b, "unset arrow 1\nset format x \"%%g\"\nset xlabel \"position of vehicle 1's front "
+    mlpv_gp(&b, "unset arrow 1\nset format x \"%%g\"\nset xlabel \"position of vehicle 1's front "
            "contact (m)\"\nset ylabel \"minimum damping ratio\"\n");
     per_speed(&b, r, c_damp, "min damping");
-    gp(&b, "unset multiplot\n");
+    mlpv_gp(&b, "unset multiplot\n");
     if ((s = finish(dir, &b, "stability.gp", "stability.png", run, err))) return s;
 
     head(&b, "norms.png", 1000, 800, "frozen H2 and H-infinity norms");
-    gp(&b, "set multiplot layout 2,1 title ");
-    gp_title(&b, title);
-    gp(&b, "\nset logscale y\nset format x \"\"\nset ylabel \"H2 norm\"\n");
+    mlpv_gp(&b, "set multiplot layout 2,1 title ");
+    mlpv_gp_quoted(&b, title);
+    mlpv_gp(&b, "\nset logscale y\nset format x \"\"\nset ylabel \"H2 norm\"\n");
     if (any_positive(r, r->h2))
         per_speed(&b, r, c_h2, "H2");
     else /* D != 0 or unstable everywhere: nothing finite to draw */
-        gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H2 norm infinite (or not "
+        mlpv_gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H2 norm infinite (or not "
                "computed) at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n"
                "unset label 1\nset yrange [*:*]\nset logscale y\n");
-    gp(&b, "set format x \"%%g\"\nset xlabel \"position of vehicle 1's front contact (m)\"\n"
+    mlpv_gp(&b, "set format x \"%%g\"\nset xlabel \"position of vehicle 1's front contact (m)\"\n"
            "set ylabel \"H-infinity norm\"\n");
     if (any_positive(r, r->hinf))
         per_speed(&b, r, c_hinf, "H-infinity");
     else
-        gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H-infinity norm infinite, zero "
+        mlpv_gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H-infinity norm infinite, zero "
                "or not computed at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n");
-    gp(&b, "unset multiplot\n");
+    mlpv_gp(&b, "unset multiplot\n");
     if ((s = finish(dir, &b, "norms.gp", "norms.png", run, err))) return s;
 
     if (r->nspeeds > 0) {
@@ -150,9 +104,9 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
             dy = fmin(dy, fabs(r->speed[i + 1] - r->speed[i]));
         if (!(dy > 0 && isfinite(dy))) dy = 1;
         head(&b, "heatmap.png", 1000, 700, "frozen spectral abscissa over position and speed");
-        gp(&b, "set title ");
-        gp_title(&b, title);
-        gp(&b,
+        mlpv_gp(&b, "set title ");
+        mlpv_gp_quoted(&b, title);
+        mlpv_gp(&b,
            "\nset xlabel \"position of vehicle 1's front contact (m)\"\nset ylabel \"speed "
            "(m/s)\"\nset cblabel \"spectral abscissa (1/s)\"\nset palette defined (0 "
            "\"#2c7bb6\", 0.5 \"#ffffbf\", 1 \"#d7191c\")\nunset key\n"
@@ -167,20 +121,20 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
     for (size_t k = 0; k < (size_t)r->npoints * nx; k++)
         upper |= r->eig_im[k] > 0;
     head(&b, "rootloci.png", 1000, 800, "root loci of the frozen eigenvalues over position");
-    gp(&b, "set title ");
+    mlpv_gp(&b, "set title ");
     if (r->nspeeds > 0) {
         char t[300];
         snprintf(t, sizeof t, "%s: root loci at %g m/s", title ? title : "", r->speed[0]);
-        gp_title(&b, t);
+        mlpv_gp_quoted(&b, t);
     } else {
-        gp_title(&b, title);
+        mlpv_gp_quoted(&b, title);
     }
     char yexpr[96];
     if (upper)
         snprintf(yexpr, sizeof yexpr, "column(%d) > 0 ? column(%d) : NaN", c_im, c_im);
     else
         snprintf(yexpr, sizeof yexpr, "column(%d)", c_im);
-    gp(&b,
+    mlpv_gp(&b,
        "\nset xlabel \"Re (1/s)\"\nset ylabel \"Im (rad/s)%s\"\nset cblabel \"position of "
        "vehicle 1 (m)\"\nunset key\n%s"
        "plot for [b=0:%d] \"eig.csv\" skip 1 every %d::b using %d:(%s):1 with lines lw 1.5 "
