@@ -54,6 +54,12 @@ int cli_gnuplot(void);
 /* Default output folder: out/<name>, the name made safe as a folder name. */
 void cli_default_outdir(char *buf, size_t size, const char *name);
 
+/* The commands' common start: load a->pos[0] with a's --set overrides (reporting errors)
+ * and choose the output folder (-o, else out/<name>) into dir. Returns an exit status. */
+int cli_open_scenario(const cli_args *a, mlpv_scenario **sc, char *dir, size_t size);
+/* Parse --threads VALUE (1..256) for cmd into *threads; CLI_USAGE with a message if bad. */
+int cli_threads_flag(const char *cmd, const char *value, int *threads);
+
 /* Progress on stderr, only when it is a terminal, not quiet, and the work has taken more
  * than a second: a line "label: 42%" (or the elapsed time when the fraction is unknown,
  * frac < 0), refreshed by a helper thread while the caller works. */

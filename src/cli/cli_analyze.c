@@ -214,29 +214,10 @@ int cli_analyze(int argc, char **argv)
         return CLI_USAGE;
     }
     int threads = DEFAULT_THREADS;
-    if (threads_s) {
-        char *e;
-        long t = strtol(threads_s, &e, 10);
-        if (*e || e == threads_s || t < 1 || t > 256) {
-            cli_error("analyze: --threads: expected an integer in 1..256 (got '%s')", threads_s);
-            return CLI_USAGE;
-        }
-        threads = (int)t;
-    }
-    const char *file = a.pos[0];
-    mlpv_error err;
-    mlpv_error_clear(&err);
+    if (threads_s && (rc = cli_threads_flag("analyze", threads_s, &threads))) return rc;
     mlpv_scenario *sc = NULL;
-    mlpv_status s = mlpv_scenario_load(file, a.sets, a.nsets, &sc, &err);
-    if (s) {
-        cli_report_error(file, &err);
-        return cli_load_status(s);
-    }
     char dir[1024];
-    if (a.outdir)
-        snprintf(dir, sizeof dir, "%s", a.outdir);
-    else
-        cli_default_outdir(dir, sizeof dir, sc->name);
+    if ((rc = cli_open_scenario(&a, &sc, dir, sizeof dir))) return rc;
     rc = cli_run_analyze(sc, dir, a.quiet, threads, "analyzing", NULL);
     mlpv_scenario_free(sc);
     return rc;

@@ -126,20 +126,9 @@ int cli_simulate(int argc, char **argv)
                   a.npos ? "expected one scenario file" : "missing the SCENARIO file");
         return CLI_USAGE;
     }
-    const char *file = a.pos[0];
-    mlpv_error err;
-    mlpv_error_clear(&err);
     mlpv_scenario *sc = NULL;
-    mlpv_status s = mlpv_scenario_load(file, a.sets, a.nsets, &sc, &err);
-    if (s) {
-        cli_report_error(file, &err);
-        return cli_load_status(s);
-    }
     char dir[1024];
-    if (a.outdir)
-        snprintf(dir, sizeof dir, "%s", a.outdir);
-    else
-        cli_default_outdir(dir, sizeof dir, sc->name);
+    if ((rc = cli_open_scenario(&a, &sc, dir, sizeof dir))) return rc;
     rc = cli_run_simulate(sc, dir, a.quiet, "simulating", NULL);
     mlpv_scenario_free(sc);
     return rc;

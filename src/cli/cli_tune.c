@@ -196,32 +196,15 @@ int cli_tune(int argc, char **argv)
         return CLI_USAGE;
     }
     int threads = 0;
-    if (threads_s) {
-        char *end;
-        long t = strtol(threads_s, &end, 10);
-        if (*end || t < 1 || t > 256) {
-            cli_error("tune: --threads must be 1..256 (got '%s')", threads_s);
-            return CLI_USAGE;
-        }
-        threads = (int)t;
-    }
-    const char *file = a.pos[0];
-    mlpv_error err;
-    mlpv_error_clear(&err);
+    if (threads_s && (rc = cli_threads_flag("tune", threads_s, &threads))) return rc;
     mlpv_scenario *sc = NULL;
-    mlpv_status s = mlpv_scenario_load(file, a.sets, a.nsets, &sc, &err);
-    if (s) {
-        cli_report_error(file, &err);
-        return cli_load_status(s);
-    }
+    char dir[1024];
+    if ((rc = cli_open_scenario(&a, &sc, dir, sizeof dir))) return rc;
     if (!sc->tune) {
-        cli_error("%s: tune: the scenario has no tune section (see docs/controller.md)", file);
+        cli_error("%s: tune: the scenario has no tune section (see docs/controller.md)", a.pos[0]);
         mlpv_scenario_free(sc);
         return CLI_USAGE;
     }
-    char dir[1024];
-    if (a.outdir) snprintf(dir, sizeof dir, "%s", a.outdir);
-    else cli_default_outdir(dir, sizeof dir, sc->name);
     rc = cli_run_tune(sc, dir, a.quiet, threads, NULL);
     mlpv_scenario_free(sc);
     return rc;

@@ -226,3 +226,30 @@ void cli_progress_done(cli_progress *p)
     pthread_mutex_destroy(&p->mu), pthread_cond_destroy(&p->cv);
     free(p);
 }
+
+int cli_open_scenario(const cli_args *a, mlpv_scenario **sc, char *dir, size_t size)
+{
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    *sc = NULL;
+    mlpv_status s = mlpv_scenario_load(a->pos[0], a->sets, a->nsets, sc, &err);
+    if (s) {
+        cli_report_error(a->pos[0], &err);
+        return cli_load_status(s);
+    }
+    if (a->outdir) snprintf(dir, size, "%s", a->outdir);
+    else cli_default_outdir(dir, size, (*sc)->name);
+    return CLI_OK;
+}
+
+int cli_threads_flag(const char *cmd, const char *value, int *threads)
+{
+    char *e;
+    long t = strtol(value, &e, 10);
+    if (*e || e == value || t < 1 || t > 256) {
+        cli_error("%s: --threads: expected an integer in 1..256 (got '%s')", cmd, value);
+        return CLI_USAGE;
+    }
+    *threads = (int)t;
+    return CLI_OK;
+}
