@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "bad_scenario.h"
 #include "mlpv/scenario.h"
 
 static int near(double a, double b)
@@ -591,27 +592,7 @@ static void test_bad_scenarios(void **state)
     int failures = 0;
     for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
         const bad_case *b = &BAD[i];
-        mlpv_scenario *s = NULL;
-        mlpv_error err;
-        const char *sets[1] = {b->set};
-        mlpv_status st = mlpv_scenario_parse(b->text, "<bad>", sets, b->set ? 1 : 0, &s, &err);
-        char buf[800];
-        mlpv_error_format(&err, buf, sizeof buf);
-        int ok = st == MLPV_ESCENARIO && !s && !strcmp(err.path, b->path) && err.line == b->line &&
-                 strstr(err.message, b->msg);
-        if (!ok) {
-            print_error("case %zu \"%s\": status %d, path \"%s\", line %d, message \"%s\" "
-                        "(want path \"%s\", line %d, \"%s\")\n",
-                        i, b->what, (int)st, err.path, err.line, err.message, b->path, b->line,
-                        b->msg);
-            failures++;
-        }
-        mlpv_scenario_free(s);
-        /* the same without an error record: same status, nothing written */
-        s = NULL;
-        assert_int_equal(mlpv_scenario_parse(b->text, "<bad>", sets, b->set ? 1 : 0, &s, NULL),
-                         MLPV_ESCENARIO);
-        assert_null(s);
+        failures += expect_bad_scenario(i, b->what, b->text, "<bad>", b->set, b->path, b->line, b->msg);
     }
     assert_int_equal(failures, 0);
 }

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "mlpv/dampers.h"
+#include "bad_scenario.h"
 #include "mlpv/scenario.h"
 
 static char dir[64], origin[128];
@@ -298,23 +299,7 @@ static void test_bad(void **state)
     int failures = 0;
     for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
         const bad_case *b = &BAD[i];
-        mlpv_scenario *s = NULL;
-        mlpv_error err;
-        mlpv_error_clear(&err);
-        mlpv_status st = mlpv_scenario_parse(b->text, origin, NULL, 0, &s, &err);
-        int ok = st == MLPV_ESCENARIO && !s && !strcmp(err.path, b->path) && err.line == b->line &&
-                 strstr(err.message, b->msg);
-        if (!ok) {
-            print_error("case %zu \"%s\": status %d, path \"%s\", line %d, message \"%s\" "
-                        "(want path \"%s\", line %d, \"%s\")\n",
-                        i, b->what, (int)st, err.path, err.line, err.message, b->path, b->line,
-                        b->msg);
-            failures++;
-        }
-        mlpv_scenario_free(s);
-        s = NULL;
-        assert_int_equal(mlpv_scenario_parse(b->text, origin, NULL, 0, &s, NULL), MLPV_ESCENARIO);
-        assert_null(s);
+        failures += expect_bad_scenario(i, b->what, b->text, origin, NULL, b->path, b->line, b->msg);
     }
     assert_int_equal(failures, 0);
 }
