@@ -107,16 +107,22 @@ static mlpv_status structure(mlpv_scn_ctx *c, const cJSON *sec, const char *P, c
     return st ? mlpv_scn_wrap(c, sec, P, st) : MLPV_OK;
 }
 
-/* Bounds of parameter i from a bounds object: the exact name, else its gain (the name up
- * to '.' or '@'), else for dynamic entries the matrix letter ("A" for "A12"). */
+/* Bounds of parameter i from a bounds object: the exact name, else its gain (the name
+ * without "@X" and without ".V", V a vehicle number), else for dynamic entries the matrix
+ * letter ("A" for "A12"). */
 static const cJSON *bound_for(const cJSON *b, const char *name, int structural)
 {
     const cJSON *e = cJSON_GetObjectItemCaseSensitive(b, name);
     if (e) return e;
     char base[MLPV_SYNTH_NAME];
     snprintf(base, sizeof base, "%s", name);
-    base[strcspn(base, ".@")] = '\0';
+    base[strcspn(base, "@")] = '\0';
     if ((e = cJSON_GetObjectItemCaseSensitive(b, base))) return e;
+    char *dot = strrchr(base, '.');
+    if (dot && dot[1] && strspn(dot + 1, "0123456789") == strlen(dot + 1)) {
+        *dot = '\0';
+        if ((e = cJSON_GetObjectItemCaseSensitive(b, base))) return e;
+    }
     if (structural && strlen(base) > 1 && strchr("ABCD", base[0])) {
         char letter[2] = {base[0], 0};
         return cJSON_GetObjectItemCaseSensitive(b, letter);
@@ -204,6 +210,43 @@ static mlpv_status objective(mlpv_scn_ctx *c, const cJSON *tu, const mlpv_plant 
     return st ? mlpv_scn_wrap(c, o, P, st) : MLPV_OK;
 }
 
+/* Each parameter at its lower and at its upper bound (the others at their start), then all
+ * at their lower and all at their upper bounds, must give a controller that closes: e.g. a
+ * damping_ratio bound of 1 or a negative rebound rate is refused here, at its line, not in
+ * the middle of the tuning. */
+static mlpv_status bounds_buildable(mlpv_scn_ctx *c, const cJSON *tu, const mlpv_plant *p,
+                                    const mlpv_tune_spec *s)
+{
+    mlpv_controller *k = malloc(sizeof *k);
+    if (!k) return MLPV_FAIL(c->err, MLPV_ENOMEM, "tune bounds");
+    mlpv_status st = MLPV_OK;
+    for (int t = 0; t <= s->k.np && !st; t++)
+        for (int side = 0, i = t < s->k.np ? t : -1; side < 2 && !st; side++) {
+            *k = s->k;
+            for (int j = 0; j < k->np; j++)
+                if (i < 0 || j == i) k->value[j] = side ? s->hi[j] : s->lo[j];
+            mlpv_plant *closed = NULL;
+            mlpv_error e;
+            if (!mlpv_synth_close(p, k, &closed, &e)) {
+                mlpv_synth_closed_free(closed);
+                continue;
+            }
+            int structural = i >= s->k.nsusp || (i < 0 && s->k.nsusp == 0);
+            const char *where = structural ? "tune.structure.bounds" : "tune.suspension.bounds";
+            const cJSON *b = cJSON_GetObjectItemCaseSensitive(
+                cJSON_GetObjectItemCaseSensitive(tu, structural ? "structure" : "suspension"), "bounds");
+            const cJSON *node = i >= 0 ? bound_for(b, s->k.name[i], structural) : NULL;
+            char path[200];
+            mlpv_scn_path(path, sizeof path, where, node ? node->string : "");
+            st = mlpv_scn_fail(c, node ? node : b, node ? path : where,
+                               "%s at %s %s bound%s gives no valid controller: %s",
+                               i >= 0 ? s->k.name[i] : "every parameter", i >= 0 ? "its" : "their",
+                               side ? "upper" : "lower", i >= 0 ? "" : "s", e.message);
+        }
+    free(k);
+    return st;
+}
+
 static mlpv_status tune_section(mlpv_scn_ctx *c, const cJSON *tu, const mlpv_plant *p, mlpv_tune_spec *s)
 {
     static const char *const KEYS[] = {"suspension", "structure", "objective", "grid", "constraints",
@@ -237,7 +280,7 @@ static mlpv_status tune_section(mlpv_scn_ctx *c, const cJSON *tu, const mlpv_pla
             (st = structure(c, sr, TP, p, &s->k)) || (st = bounds(c, sr, TP, from, s->k.np, 1, s)))
             return st;
     }
-    if ((st = objective(c, tu, p, s))) return st;
+    if ((st = bounds_buildable(c, tu, p, s)) || (st = objective(c, tu, p, s))) return st;
     const cJSON *g = cJSON_GetObjectItemCaseSensitive(tu, "grid");
     if (g) {
         const char *GP = "tune.grid";

@@ -17,7 +17,10 @@ mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_contro
     if (res->nx != closed->nx || res->ncontacts != closed->ncontacts)
         return MLPV_FAIL(err, MLPV_EINVAL, "the simulation is not of this closed loop");
     int na = 0, active = mlpv_synth_is_active(k);
-    for (int v = 0; v < open->nveh; v++) na += active && mlpv_controller_vehicle_set(k, open, v, NULL);
+    double G[2][8], h[2][MLPV_MAX_CONTACTS], arm[2];
+    for (int v = 0; v < open->nveh; v++)
+        if (active && mlpv_controller_vehicle_set(k, open, v, NULL))
+            na += mlpv_synth_actuators(&open->veh[v], G, h, arm);
     int jc = k->structure != MLPV_STRUCT_NONE ? closed->ncontacts - 1 : -1;
     na += jc >= 0;
     if (na == 0) return MLPV_OK;
@@ -39,13 +42,17 @@ mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_contro
             int set;
             if (!active || !mlpv_controller_vehicle_set(k, open, v, &set)) continue;
             const mlpv_vehicle *veh = &open->veh[v];
-            double pos, g[MLPV_SYNTH_MAX_GAINS], K[8], cu, y = 0;
+            double pos, g[MLPV_SYNTH_MAX_GAINS], K[2][8], cu[2][MLPV_MAX_CONTACTS];
             mlpv_vehicle_motion(veh, t, &pos, NULL);
             mlpv_controller_gains_at(k, set, pos, g);
-            mlpv_synth_active_terms(k, veh, g, K, &cu);
+            int nva = mlpv_synth_active_terms(k, veh, g, K, cu);
             const double *xv = x + closed->veh_offset[v];
-            for (int q = 0; q < veh->ns; q++) y += K[q] * xv[q];
-            f[(size_t)i * na + a++] = -(y + cu * w->u[j]);
+            for (int b = 0; b < nva; b++) {
+                double y = 0;
+                for (int q = 0; q < veh->ns; q++) y += K[b][q] * xv[q];
+                for (int c = 0; c < veh->nc; c++) y += cu[b][c] * w->u[j + c];
+                f[(size_t)i * na + a++] = -y;
+            }
         }
         if (jc >= 0) f[(size_t)i * na + a] = res->W[(size_t)i * m + jc]; /* weightless: W = y */
     }

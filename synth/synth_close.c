@@ -13,78 +13,61 @@ int mlpv_synth_is_active(const mlpv_controller *k)
     return k->susp != MLPV_SUSP_NONE && k->susp != MLPV_SUSP_PASSIVE;
 }
 
-/* Actuator feedback f = -(K x + cu u') of a law's gains (see synth.h). */
-void mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double *g,
-                             double *K, double *cu)
+/* Actuator feedback f_a = -(K[a] x + cu[a] u') of a law's gains (see synth.h). */
+int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double *g,
+                            double K[2][8], double cu[2][MLPV_MAX_CONTACTS])
 {
-    int body = !strcmp(v->model, "sprung_mass") ? 1 : 2;
-    memset(K, 0, (size_t)v->ns * sizeof *K);
-    *cu = 0;
+    double G[2][8], h[2][MLPV_MAX_CONTACTS], arm[2];
+    int na = mlpv_synth_actuators(v, G, h, arm), half = mlpv_synth_vehicle_kind(v) == MLPV_SYNTH_HALF;
+    int body = mlpv_synth_vehicle_kind(v) == MLPV_SYNTH_SPRUNG ? 1 : half ? 4 : 2;
+    memset(K, 0, 2 * sizeof K[0]);
+    memset(cu, 0, 2 * sizeof cu[0]);
     for (int i = 0; i < k->ngain; i++) {
         const char *n = k->gain[i];
-        if (!strcmp(n, "c_sky")) K[body] += g[i];
-        else if (!strcmp(n, "c_gnd")) K[3] -= g[i]; /* the axle feels -c_gnd v_a */
-        else if (!strcmp(n, "c_u")) *cu += g[i];
-        else if (!strncmp(n, "k_", 2))
-            for (int s = 0; s < v->ns; s++)
-                if (!strcmp(n + 2, v->state_name[s])) K[s] += g[i];
+        for (int a = 0; a < na; a++) {
+            int axle = half ? 6 + a : 3; /* v_f, v_r; v_a */
+            if (!strcmp(n, "c_sky")) {
+                K[a][body] += g[i];
+                if (half) K[a][5] += g[i] * arm[a]; /* body velocity above the axle */
+            } else if (!strcmp(n, "c_gnd")) {
+                K[a][axle] -= g[i]; /* the axle feels -c_gnd v_a */
+            } else if (!strcmp(n, "c_u")) {
+                cu[a][half ? a : 0] += g[i];
+            } else {
+                const char *s = n;
+                if (half && !strncmp(s, a ? "rear." : "front.", a ? 5 : 6)) s += a ? 5 : 6;
+                else if (half) continue;
+                if (strncmp(s, "k_", 2)) continue;
+                for (int q = 0; q < v->ns; q++)
+                    if (!strcmp(s + 2, v->state_name[q])) K[a][q] += g[i];
+            }
+        }
     }
+    return na;
 }
 
-static mlpv_status passive_vehicle(const mlpv_controller *k, const mlpv_vehicle *base,
-                                   const double *g, mlpv_vehicle *out, mlpv_error *err)
-{
-    mlpv_status s;
-    if (!strcmp(base->model, "sprung_mass")) {
-        double m = base->mass, kk = base->C[0], c = base->C[1];
-        double f = sqrt(kk / m) / (2 * M_PI), z = c / (2 * sqrt(kk * m));
-        int byfreq = 0;
-        for (int i = 0; i < k->ngain; i++) {
-            const char *n = k->gain[i];
-            if (!strcmp(n, "stiffness")) kk = g[i];
-            else if (!strcmp(n, "damping")) c = g[i];
-            else if (!strcmp(n, "frequency")) f = g[i], byfreq = 1;
-            else if (!strcmp(n, "damping_ratio")) z = g[i], byfreq = 1;
-        }
-        s = byfreq ? mlpv_vehicle_sprung_mass_freq(out, m, f, z, err)
-                   : mlpv_vehicle_sprung_mass(out, m, kk, c, err);
-    } else {
-        double ma = -1 / base->F[3], mb = base->mass - ma;
-        double ks = -AT(base->A, 4, 2, 1) * mb, cs = -AT(base->A, 4, 2, 2) * mb;
-        double kt = base->C[0], ct = base->C[3];
-        for (int i = 0; i < k->ngain; i++) {
-            if (!strcmp(k->gain[i], "suspension_stiffness")) ks = g[i];
-            else if (!strcmp(k->gain[i], "suspension_damping")) cs = g[i];
-        }
-        s = mlpv_vehicle_quarter_car(out, mb, ma, ks, cs, kt, ct, err);
-    }
-    if (s) return s;
-    out->position = base->position, out->speed = base->speed, out->acceleration = base->acceleration;
-    memcpy(out->sense_offset, base->sense_offset, sizeof out->sense_offset);
-    return MLPV_OK;
-}
-
-/* The vehicle under the suspension law at gains g (one set, one knot). */
+/* The vehicle under the suspension law at gains g (one set, one knot): passive rebuilds
+ * it, an active law closes f_a = -(K_a x + cu_a u') through the actuators' G_a and h_a. */
 static mlpv_status law_vehicle(const mlpv_controller *k, const mlpv_vehicle *base, const double *g,
                                mlpv_vehicle *out, mlpv_error *err)
 {
-    if (k->susp == MLPV_SUSP_PASSIVE) return passive_vehicle(k, base, g, out, err);
+    if (k->susp == MLPV_SUSP_PASSIVE)
+        return mlpv_synth_passive_vehicle(base, k, g, out, err);
     mlpv_status s = mlpv_vehicle_copy(out, base, err);
     if (s) return s;
-    int ns = base->ns, body = !strcmp(base->model, "sprung_mass") ? 1 : 2;
-    double K[8], cu, mb, ma = 0;
-    mlpv_synth_active_terms(k, base, g, K, &cu);
-    if (body == 1) {
-        mb = base->mass; /* the reaction acts on the contact: W -= f */
-        for (int j = 0; j < ns; j++) AT(out->A, ns, 1, j) -= K[j] / mb, out->C[j] += K[j];
-        out->B[1] -= cu / mb, out->D[0] += cu;
-    } else {
-        ma = -1 / base->F[3], mb = base->mass - ma; /* the reaction acts on the axle */
-        for (int j = 0; j < ns; j++) {
-            AT(out->A, ns, 2, j) -= K[j] / mb;
-            AT(out->A, ns, 3, j) += K[j] / ma;
+    int ns = base->ns, nc = base->nc;
+    double K[2][8], cu[2][MLPV_MAX_CONTACTS], G[2][8], h[2][MLPV_MAX_CONTACTS], arm[2];
+    int na = mlpv_synth_active_terms(k, base, g, K, cu);
+    mlpv_synth_actuators(base, G, h, arm);
+    for (int a = 0; a < na; a++) {
+        for (int i = 0; i < ns; i++) {
+            for (int j = 0; j < ns; j++) AT(out->A, ns, i, j) -= G[a][i] * K[a][j];
+            for (int c = 0; c < nc; c++) AT(out->B, ns, i, c) -= G[a][i] * cu[a][c];
         }
-        out->B[2] -= cu / mb, out->B[3] += cu / ma;
+        for (int c = 0; c < nc; c++) {
+            for (int j = 0; j < ns; j++) AT(out->C, nc, c, j) -= h[a][c] * K[a][j];
+            for (int d = 0; d < nc; d++) AT(out->D, nc, c, d) -= h[a][c] * cu[a][d];
+        }
     }
     return MLPV_OK;
 }

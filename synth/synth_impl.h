@@ -4,10 +4,26 @@
 
 #include "mlpv/synth.h"
 
-/* The actuator feedback f = -(K x_v + cu u') of suspension gains g (one set, one knot) on
- * vehicle v: K has v->ns entries. */
-void mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double *g,
-                             double *K, double *cu);
+/* Suspended vehicle models (synth_vehicle.c): 0 for any other vehicle. */
+enum { MLPV_SYNTH_SPRUNG = 1, MLPV_SYNTH_QUARTER, MLPV_SYNTH_HALF };
+int mlpv_synth_vehicle_kind(const mlpv_vehicle *v);
+/* The passive law's keys on vehicle v (at most max names); its value of one (NAN if none). */
+int mlpv_synth_passive_keys(const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME], int max);
+double mlpv_synth_passive_value(const mlpv_vehicle *v, const char *name);
+/* base rebuilt with the passive law's keys (ctl->gain) set to g (its elements' laws, masses
+ * and motion kept). */
+mlpv_status mlpv_synth_passive_vehicle(const mlpv_vehicle *base, const mlpv_controller *ctl,
+                                       const double *g, mlpv_vehicle *out, mlpv_error *err);
+/* The actuators of an active law on vehicle v (returns 1, or 2 for a half car; 0 if none):
+ * actuator a's force f_a (on the body, downward positive; the reaction on its axle, or for
+ * sprung_mass on the contact) enters x_v' through column G[a] and the contact forces y
+ * through h[a]; arm[a] is the body point's distance ahead of the centre of gravity. */
+int mlpv_synth_actuators(const mlpv_vehicle *v, double G[2][8], double h[2][MLPV_MAX_CONTACTS],
+                         double arm[2]);
+/* The actuator feedback f_a = -(K[a] x_v + cu[a] u') of suspension gains g (one set, one
+ * knot) on vehicle v, for each of its actuators; returns their number. */
+int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double *g,
+                            double K[2][8], double cu[2][MLPV_MAX_CONTACTS]);
 /* 1 if the suspension law puts an actuator on the vehicles (any law but passive). */
 int mlpv_synth_is_active(const mlpv_controller *k);
 

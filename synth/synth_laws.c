@@ -1,6 +1,6 @@
 /* Controller laws: names, the gains each law offers on a vehicle, and the controller's
  * parameter layout (suspension sets x knots x gains, then the structure's entries). */
-#include "mlpv/synth.h"
+#include "synth_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -36,54 +36,48 @@ int mlpv_struct_law_parse(const char *name)
 
 static int is_suspended(const mlpv_vehicle *v)
 {
-    return !strcmp(v->model, "sprung_mass") || !strcmp(v->model, "quarter_car");
+    return mlpv_synth_vehicle_kind(v) != 0;
 }
 
-static int add_name(char (*names)[32], int n, int max, const char *s)
+static int add_name(char (*names)[MLPV_SYNTH_NAME], int n, int max, const char *s)
 {
-    if (n < max) snprintf(names[n], 32, "%.31s", s);
+    if (n < max) snprintf(names[n], MLPV_SYNTH_NAME, "%s", s);
     return n + 1;
 }
 
-int mlpv_susp_law_gains(mlpv_susp_law law, const mlpv_vehicle *v, char (*names)[32], int max,
-                        mlpv_error *err)
+int mlpv_susp_law_gains(mlpv_susp_law law, const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME],
+                        int max, mlpv_error *err)
 {
-    int sm = !strcmp(v->model, "sprung_mass"), qc = !strcmp(v->model, "quarter_car"), n = 0;
-    if (!sm && !qc) {
-        MLPV_FAIL(err, MLPV_EINVAL, "suspension laws apply to sprung_mass and quarter_car vehicles "
-                                    "(got %s)", v->model);
+    int kind = mlpv_synth_vehicle_kind(v), n = 0;
+    if (!kind) {
+        MLPV_FAIL(err, MLPV_EINVAL, "suspension laws apply to sprung_mass, quarter_car and half_car "
+                                    "vehicles (got %s)", v->model);
         return 0;
     }
     switch (law) {
-    case MLPV_SUSP_PASSIVE:
-        if (sm) {
-            n = add_name(names, n, max, "frequency");
-            n = add_name(names, n, max, "damping_ratio");
-            n = add_name(names, n, max, "stiffness");
-            n = add_name(names, n, max, "damping");
-        } else {
-            n = add_name(names, n, max, "suspension_stiffness");
-            n = add_name(names, n, max, "suspension_damping");
-        }
-        break;
+    case MLPV_SUSP_PASSIVE: n = mlpv_synth_passive_keys(v, names, max); break;
     case MLPV_SUSP_SKYHOOK: n = add_name(names, n, max, "c_sky"); break;
     case MLPV_SUSP_GROUNDHOOK:
-        if (!qc) {
-            MLPV_FAIL(err, MLPV_EINVAL, "groundhook needs an axle: quarter_car only (got %s)", v->model);
+        if (kind == MLPV_SYNTH_SPRUNG) {
+            MLPV_FAIL(err, MLPV_EINVAL, "groundhook needs an axle: quarter_car or half_car (got %s)",
+                      v->model);
             return 0;
         }
         n = add_name(names, n, max, "c_gnd");
         break;
     case MLPV_SUSP_STATE_FEEDBACK:
-        for (int i = 0; i < v->ns; i++) {
-            char s[40];
-            snprintf(s, sizeof s, "k_%.28s", v->state_name[i]);
-            n = add_name(names, n, max, s);
-        }
+        for (int a = 0; a < (kind == MLPV_SYNTH_HALF ? 2 : 1); a++)
+            for (int i = 0; i < v->ns; i++) {
+                char s[MLPV_SYNTH_NAME];
+                snprintf(s, sizeof s, "%sk_%.31s", kind != MLPV_SYNTH_HALF ? "" : a ? "rear." : "front.",
+                         v->state_name[i]);
+                n = add_name(names, n, max, s);
+            }
         break;
     case MLPV_SUSP_BRIDGE_FEEDBACK: n = add_name(names, n, max, "c_u"); break;
     default: MLPV_FAIL(err, MLPV_EINVAL, "unknown suspension law %d", (int)law); return 0;
     }
+    if (n == 0) MLPV_FAIL(err, MLPV_EINVAL, "%s offers no gain on a %s", mlpv_susp_law_name(law), v->model);
     return n < max ? n : max;
 }
 
@@ -110,23 +104,6 @@ int mlpv_controller_vehicle_set(const mlpv_controller *k, const mlpv_plant *open
     return 1;
 }
 
-/* The vehicle's own value of a passive key. */
-static double own_value(const mlpv_vehicle *v, const char *key)
-{
-    if (!strcmp(v->model, "sprung_mass")) {
-        double m = v->mass, kk = v->C[0], c = v->C[1];
-        if (!strcmp(key, "stiffness")) return kk;
-        if (!strcmp(key, "damping")) return c;
-        if (!strcmp(key, "frequency")) return sqrt(kk / m) / (2 * M_PI);
-        if (!strcmp(key, "damping_ratio")) return c / (2 * sqrt(kk * m));
-    } else if (!strcmp(v->model, "quarter_car")) {
-        double ma = -1 / v->F[3], mb = v->mass - ma;
-        if (!strcmp(key, "suspension_stiffness")) return -v->A[2 + 1 * 4] * mb;
-        if (!strcmp(key, "suspension_damping")) return -v->A[2 + 2 * 4] * mb;
-    }
-    return 0;
-}
-
 mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant *open,
                                            mlpv_susp_law law, int shared, int ngain,
                                            const char *const *gains, int nknots,
@@ -142,7 +119,7 @@ mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant 
     for (int i = 0; i < nknots; i++)
         if (!isfinite(knots[i]) || (i > 0 && !(knots[i] > knots[i - 1])))
             return MLPV_FAIL(err, MLPV_EINVAL, "schedule knots must be finite and ascending (knot %d)", i + 1);
-    char avail[MLPV_SYNTH_MAX_GAINS][32];
+    char avail[MLPV_SYNTH_MAX_GAINS][MLPV_SYNTH_NAME];
     int nsusp = 0, first = -1;
     for (int v = 0; v < open->nveh; v++) {
         if (!is_suspended(&open->veh[v])) continue;
@@ -161,13 +138,13 @@ mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant 
         nsusp++;
     }
     if (nsusp == 0)
-        return MLPV_FAIL(err, MLPV_EINVAL, "no vehicle has a suspension (sprung_mass or quarter_car)");
+        return MLPV_FAIL(err, MLPV_EINVAL, "no vehicle has a suspension (sprung_mass, quarter_car or half_car)");
     /* law order, so that parameter names do not depend on the order of the bounds */
     int na = mlpv_susp_law_gains(law, &open->veh[first], avail, MLPV_SYNTH_MAX_GAINS, err), n = 0;
     for (int a = 0; a < na; a++)
         for (int g = 0; g < ngain; g++)
             if (!strcmp(avail[a], gains[g])) {
-                memcpy(k->gain[n++], avail[a], 32);
+                memcpy(k->gain[n++], avail[a], MLPV_SYNTH_NAME);
                 break;
             }
     if (n != ngain) return MLPV_FAIL(err, MLPV_EINVAL, "a tuned gain is listed twice");
@@ -180,6 +157,18 @@ mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant 
         if (fz && kc)
             return MLPV_FAIL(err, MLPV_EINVAL, "passive: tune frequency and damping_ratio, or "
                                                "stiffness and damping, not both pairs");
+        for (int g = 0; g < n; g++) {
+            const char *own = k->gain[g];
+            if (!strncmp(own, "front.", 6)) own += 6;
+            else if (!strncmp(own, "rear.", 5)) own += 5;
+            for (int h = 0; h < n && own != k->gain[g]; h++)
+                if (!strcmp(k->gain[h], own))
+                    return MLPV_FAIL(err, MLPV_EINVAL, "passive: \"%s\" (both axles) and \"%s\" set the "
+                                                       "same element", own, k->gain[g]);
+            if (nknots > 0 && strchr(own, '.'))
+                return MLPV_FAIL(err, MLPV_EINVAL, "passive: \"%s\" is a nonlinear law's parameter, "
+                                                   "which cannot be scheduled", k->gain[g]);
+        }
     }
     int nsets = shared ? 1 : nsusp, nk = nknots ? nknots : 1;
     if ((long)nsets * nk * n > MLPV_SYNTH_MAX_PARAMS)
@@ -193,11 +182,11 @@ mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant 
         for (int j = 0; j < nk; j++)
             for (int g = 0; g < n; g++) {
                 int i = (s * nk + j) * n + g;
-                char vs[16] = "", ks[32] = "";
+                char vs[16] = "", ks[24] = "";
                 if (!shared) snprintf(vs, sizeof vs, ".%d", v + 1);
                 if (nknots) snprintf(ks, sizeof ks, "@%g", knots[j]);
-                snprintf(k->name[i], MLPV_SYNTH_NAME, "%.20s%.8s%.18s", k->gain[g], vs, ks);
-                k->value[i] = law == MLPV_SUSP_PASSIVE ? own_value(&open->veh[v], k->gain[g]) : 0;
+                snprintf(k->name[i], MLPV_SYNTH_NAME, "%.40s%.8s%.15s", k->gain[g], vs, ks);
+                k->value[i] = law == MLPV_SUSP_PASSIVE ? mlpv_synth_passive_value(&open->veh[v], k->gain[g]) : 0;
             }
         s++;
     }

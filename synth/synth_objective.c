@@ -87,12 +87,16 @@ static mlpv_status frozen_terms(const mlpv_plant *closed, const mlpv_tune_spec *
     return s;
 }
 
-static int susp_state(const mlpv_vehicle *v)
+/* Suspension stroke states of a suspended vehicle (2 for a half car); returns how many. */
+static int susp_states(const mlpv_vehicle *v, int q[2])
 {
-    const char *want = !strcmp(v->model, "sprung_mass") ? "e" : "e_s";
-    for (int i = 0; i < v->ns; i++)
-        if (!strcmp(v->state_name[i], want)) return i;
-    return -1;
+    int n = 0;
+    for (int i = 0; i < v->ns && n < 2; i++) {
+        const char *s = v->state_name[i];
+        if (!strcmp(s, "e") ? !strcmp(v->model, "sprung_mass") : !strcmp(s, "e_s") || !strcmp(s, "e_sf") || !strcmp(s, "e_sr"))
+            q[n++] = i;
+    }
+    return mlpv_synth_vehicle_kind(v) ? n : 0;
 }
 
 /* Time-domain terms of the crossing: peak or RMS of the outputs (the largest over the
@@ -119,9 +123,11 @@ static mlpv_status crossing_terms(const mlpv_plant *open, const mlpv_plant *clos
     double fmx = 0, smx = 0, best = 0;
     for (size_t i = 0; i < (size_t)res.nt * na; i++) fmx = fmax(fmx, fabs(f[i]));
     for (int v = 0; v < open->nveh; v++) {
-        int q = susp_state(&open->veh[v]);
-        if (q < 0 || !mlpv_controller_vehicle_set(k ? k : &spec->k, open, v, NULL)) continue;
-        for (int i = 0; i < res.nt; i++) smx = fmax(smx, fabs(res.x[(size_t)i * res.nx + closed->veh_offset[v] + q]));
+        int q[2], nq = susp_states(&open->veh[v], q);
+        if (!mlpv_controller_vehicle_set(k ? k : &spec->k, open, v, NULL)) continue;
+        for (int j = 0; j < nq; j++)
+            for (int i = 0; i < res.nt; i++)
+                smx = fmax(smx, fabs(res.x[(size_t)i * res.nx + closed->veh_offset[v] + q[j]]));
     }
     int rms = spec->objective == MLPV_OBJ_RMS, ip = 0;
     for (int r = 0; r < ch->ny; r++) {

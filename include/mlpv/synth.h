@@ -3,13 +3,16 @@
  * (the closed loop is again a plant), objectives and constraints, and the NLopt tuning.
  *
  * Suspension laws act on every vehicle whose model has a suspension (sprung_mass,
- * quarter_car; other vehicles are left as they are). An active law puts an actuator force
- * f (on the body, downward positive; the reaction acts on the axle, or for sprung_mass on
- * the contact) between body and axle:
+ * quarter_car, half_car; other vehicles are left as they are). An active law puts an
+ * actuator force f (on the body, downward positive; the reaction acts on the axle, or for
+ * sprung_mass on the contact) between body and axle; a half car has one per axle, between
+ * the axle and the body point above it:
  *     f = -(K x_v + c_u u')       x_v the vehicle's states, u' its contact velocity
- * skyhook:   K = c_sky on the body velocity (vz, v_b)
- * groundhook (quarter_car): K = -c_gnd on the axle velocity v_a (the axle sees -c_gnd v_a)
- * state_feedback: K_i = k_<state name> (k_e, k_vz; k_e_t, k_e_s, k_v_b, k_v_a)
+ * skyhook:   K = c_sky on the body velocity (vz, v_b; half car: v_b + arm x omega)
+ * groundhook (quarter_car, half_car): K = -c_gnd on the axle velocity (the axle sees
+ *     -c_gnd v_a)
+ * state_feedback: K_i = k_<state name> (k_e, k_vz; k_e_t, k_e_s, k_v_b, k_v_a; half car:
+ *     front.k_<state>, rear.k_<state> for the two actuators)
  * bridge_feedback: c_u on u' = bridge velocity under the contact + convection
  *     (speed x bridge slope) + road rate (-speed x dh/dx): what the tyre feels.
  * For sprung_mass the reaction acts on the contact, so the contact force becomes
@@ -18,7 +21,12 @@
  * outside) is the vehicle's matrices interpolated (mlpv_vehicle_set_schedule).
  * passive: the vehicle's own keys are tuned and the vehicle rebuilt (sprung_mass:
  * frequency, damping_ratio or stiffness, damping; quarter_car: suspension_stiffness,
- * suspension_damping); with a schedule the matrices interpolate between knots.
+ * suspension_damping; half_car: those two on both axles, or front.suspension_stiffness,
+ * rear.suspension_damping, ... on one); a key whose element has a nonlinear law
+ * (mlpv/element.h) is tuned through the law's parameters instead, "<key>.<param>":
+ * bilinear bump, rebound; bump_stop base, gap, stiffness; coulomb force, smoothing (e.g.
+ * "suspension_damping.rebound"). With a schedule the matrices interpolate between knots
+ * (linear vehicles only: a law's parameters cannot be scheduled).
  * Structure laws add a parked weightless controller vehicle (mlpv_vehicle_controller):
  * velocity_feedback (force -gain x bridge velocity at the sensor) and dynamic (an order
  * 1..4 state space from the sensor velocity to the actuator force, entries A11.., B1..,
@@ -40,7 +48,7 @@ extern "C" {
 #define MLPV_SYNTH_MAX_GAINS 24
 #define MLPV_SYNTH_MAX_KNOTS 64
 #define MLPV_SYNTH_MAX_PARAMS 256
-#define MLPV_SYNTH_NAME 48
+#define MLPV_SYNTH_NAME 64
 
 typedef enum {
     MLPV_SUSP_NONE = 0,
@@ -58,7 +66,7 @@ typedef struct {
     mlpv_susp_law susp;
     int shared;                                   /* 1: one gain set for every vehicle */
     int ngain;                                    /* tuned gains per set */
-    char gain[MLPV_SYNTH_MAX_GAINS][32];          /* their names (law order) */
+    char gain[MLPV_SYNTH_MAX_GAINS][MLPV_SYNTH_NAME]; /* their names (law order) */
     int nsets;                                    /* 1 if shared, else suspended vehicles */
     int nknots;                                   /* 0: no schedule */
     double knots[MLPV_SYNTH_MAX_KNOTS];
@@ -78,7 +86,7 @@ const char *mlpv_struct_law_name(mlpv_struct_law l);
 int mlpv_struct_law_parse(const char *name);
 /* The gains a law offers on vehicle v (names into `names`, at most max); 0 and an error
  * when the law does not apply to the vehicle's model. */
-int mlpv_susp_law_gains(mlpv_susp_law law, const mlpv_vehicle *v, char (*names)[32], int max,
+int mlpv_susp_law_gains(mlpv_susp_law law, const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME], int max,
                         mlpv_error *err);
 
 void mlpv_controller_init(mlpv_controller *k);
