@@ -17,13 +17,18 @@ void mlpv_lpv_channels_free(mlpv_lpv_channels *ch)
 }
 
 /* The suspension-stroke state of vehicle v within x, or -1 (a force, or no such spring). */
-static int susp_state(const mlpv_plant *p, int v)
+/* Suspension deflection states of vehicle v (plant indices): e (sprung_mass), e_s
+ * (quarter_car), e_sf and e_sr (half_car); returns how many (0..2). */
+static int susp_states(const mlpv_plant *p, int v, int st[2])
 {
     const mlpv_vehicle *veh = &p->veh[v];
-    const char *want = !strcmp(veh->model, "sprung_mass") ? "e" : "e_s";
-    for (int i = 0; i < veh->ns; i++)
-        if (!strcmp(veh->state_name[i], want)) return p->veh_offset[v] + i;
-    return -1;
+    int sm = !strcmp(veh->model, "sprung_mass"), n = 0;
+    for (int i = 0; i < veh->ns && n < 2; i++) {
+        const char *s = veh->state_name[i];
+        if (sm ? !strcmp(s, "e") : !strcmp(s, "e_s") || !strcmp(s, "e_sf") || !strcmp(s, "e_sr"))
+            st[n++] = p->veh_offset[v] + i;
+    }
+    return n;
 }
 
 /* Contact number K of "dK" (1-based), 0 if s is not of that form. */
@@ -85,8 +90,10 @@ static mlpv_status count_outputs(const mlpv_plant *p, const char *const *out, in
 {
     double L = p->cont->length;
     int nsusp = 0;
-    for (int v = 0; v < p->nveh; v++)
-        nsusp += susp_state(p, v) >= 0;
+    for (int v = 0; v < p->nveh; v++) {
+        int st[2];
+        nsusp += susp_states(p, v, st);
+    }
     *ny = 0;
     for (int i = 0; i < n; i++) {
         const char *s = out[i];
@@ -143,11 +150,11 @@ static void fill_outputs(const mlpv_plant *p, const char *const *out, int n, mlp
             }
         } else if (k == MLPV_OUT_SUSP) {
             for (int v = 0; v < p->nveh; v++) {
-                int st = susp_state(p, v);
-                if (st < 0) continue;
-                ch->out_kind[r] = k, ch->out_index[r] = st, ch->out_x[r] = NAN;
-                snprintf(ch->yname[r], MLPV_NAME_LEN, "susp%d", v + 1);
-                r++;
+                int st[2], ns = susp_states(p, v, st);
+                for (int q = 0; q < ns; q++, r++) { /* a half car: susp<v>f, susp<v>r */
+                    ch->out_kind[r] = k, ch->out_index[r] = st[q], ch->out_x[r] = NAN;
+                    snprintf(ch->yname[r], MLPV_NAME_LEN, "susp%d%s", v + 1, ns == 2 ? (q ? "r" : "f") : "");
+                }
             }
         } else {
             ch->out_kind[r] = k, ch->out_index[r] = -1, ch->out_x[r] = x;

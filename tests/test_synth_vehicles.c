@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "mlpv/element.h"
+#include "mlpv/lpv.h"
 #include "mlpv/scenario.h"
 #include "mlpv/synth.h"
 
@@ -120,6 +121,15 @@ static void test_half_car_zero_gains(void **state)
     assert_true(d < 1e-14);
     assert_true(fabs(cl->veh[0].static_share[0] - v0->static_share[0]) < 1e-14);
     mlpv_synth_closed_free(cl);
+    /* the suspension strokes of a half car are two output channels */
+    mlpv_lpv_channels ch;
+    const char *in[] = {"road"}, *out[] = {"susp"};
+    assert_int_equal(mlpv_lpv_channels_parse(open, in, 1, out, 1, &ch, &e), 0);
+    assert_int_equal(ch.ny, 2);
+    assert_string_equal(ch.yname[0], "susp1f");
+    assert_string_equal(ch.yname[1], "susp1r");
+    assert_int_equal(ch.out_index[1], open->veh_offset[0] + SR);
+    mlpv_lpv_channels_free(&ch);
     /* both axles at once, and the two forms together are refused */
     const char *both[] = {"suspension_damping", "front.suspension_damping"};
     mlpv_controller_init(&k);
