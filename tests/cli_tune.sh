@@ -45,6 +45,30 @@ s = s["w@10"] if isinstance(s, dict) else s[1]
 assert abs(v - s) <= 1e-9 * abs(v), (v, s)
 EOF
 
+# --- a half car (front and rear damping) and a bilinear damper's bump and rebound rates:
+# the tuned.json of each reproduces verify.json's tuned peak (1e-9 relative, as above) ---
+"$MLPV" tune "$SRC/examples/tune_half_car.json" -o H -q --set tune.max_evals=20 \
+    >h.out 2>h.err || fail "tune half car: exit $? ($(cat h.err))"
+"$MLPV" tune "$SRC/examples/tune_bilinear_damper.json" -o B -q --set tune.max_evals=12 \
+    --set bridge.modes=8 >b.out 2>b.err || fail "tune bilinear damper: exit $? ($(cat b.err))"
+"$MLPV" simulate H/tuned.json -o HS -q || fail "simulate H/tuned.json: exit $?"
+"$MLPV" simulate B/tuned.json -o BS -q || fail "simulate B/tuned.json: exit $?"
+python3 - H HS B BS <<'EOF' || fail "half car / bilinear tuning: see above"
+import json, sys
+want = {"H": {"front.suspension_damping", "rear.suspension_damping"},
+        "B": {"suspension_damping.bump", "suspension_damping.rebound"}}
+for d, s in ((sys.argv[1], sys.argv[2]), (sys.argv[3], sys.argv[4])):
+    t = json.load(open(d + "/tune.json"))
+    assert set(t["parameters"]) == want[d], t["parameters"]
+    assert t["objective"]["tuned"] <= t["objective"]["passive"] * (1 + 1e-12), t["objective"]
+    c = json.load(open(d + "/tuned.json"))["controller"]
+    assert set(c["parameters"]) == want[d], c
+    v = json.load(open(d + "/verify.json"))["peak_w"]["w@10"]["tuned"]
+    m = json.load(open(s + "/simulate.json"))["max_w"]
+    m = m["w@10"] if isinstance(m, dict) else m[1]
+    assert abs(v - m) <= 1e-9 * abs(v), (d, v, m)
+EOF
+
 # --- scheduled skyhook + velocity feedback under constraints ---
 "$MLPV" tune "$SRC/examples/tune_skyhook_schedule.json" -o S -q --set tune.max_evals=40 \
     >s.out 2>s.err || fail "tune skyhook: exit $? ($(cat s.err))"
@@ -119,6 +143,13 @@ check bad_gain 2 'tune.suspension.bounds.*has no gain "c_gnd"' "$MLPV" tune "$T"
 check bad_bounds 2 'tune.suspension.bounds.frequency.*lo <= hi' "$MLPV" tune "$T" -q \
     --set 'tune.suspension.bounds.frequency=[3,1]'
 check bad_algorithm 2 'unknown NLopt algorithm' "$MLPV" tune "$T" -q --set tune.algorithm=LN_NOPE
+check bad_law_bound 2 'tune.suspension.bounds.suspension_damping.rebound.*its lower bound.*rebound must be >= 0' \
+    "$MLPV" tune "$SRC/examples/tune_bilinear_damper.json" -q \
+    --set 'tune.suspension.bounds={"suspension_damping.bump":[2e3,4e4],"suspension_damping.rebound":[-1,5]}'
+check bad_ratio_bound 2 'tune.suspension.bounds.damping_ratio.*upper bound.*damping_ratio must be in' \
+    "$MLPV" tune "$T" -q --set 'tune.suspension.bounds.damping_ratio=[0.1,1.5]'
+check no_plain_damping 2 'has no gain "suspension_damping"' "$MLPV" tune "$SRC/examples/tune_bilinear_damper.json" -q \
+    --set 'tune.suspension.bounds={"suspension_damping":[1,2]}'
 check bad_channel 2 'tune.objective' "$MLPV" tune "$T" -q --set 'tune.objective.outputs=["w@99"]'
 check retune 2 'already tuned' "$MLPV" tune P/tuned.json -q --set 'tune={}'
 check bad_param 2 'controller.parameters.freq' "$MLPV" simulate P/tuned.json -q \

@@ -69,8 +69,9 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_tune_spec *spec, c
            sc->name, k->np, k->np == 1 ? "" : "s", k->susp ? mlpv_susp_law_name(k->susp) : "",
            k->susp && k->structure ? " + " : "", k->structure ? mlpv_struct_law_name(k->structure) : "",
            r->algorithm, r->evals, r->seconds, r->seconds_to_best);
-    printf("  %s: passive %.6g, tuned %.6g (%.1f%% lower)%s\n", mlpv_objective_name(spec->objective),
-           r->passive.objective, r->tuned.objective, pct(r->passive.objective, r->tuned.objective),
+    double po = pct(r->passive.objective, r->tuned.objective);
+    printf("  %s: passive %.6g, tuned %.6g (%.1f%% %s)%s\n", mlpv_objective_name(spec->objective),
+           r->passive.objective, r->tuned.objective, fabs(po), po >= 0 ? "lower" : "higher",
            r->tuned.feasible ? "" : "  [constraints NOT met]");
     int show = k->np < 8 ? k->np : 8;
     for (int i = 0; i < show; i++) printf("  %-24s %.6g\n", k->name[i], k->value[i]);
@@ -80,8 +81,9 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_tune_spec *spec, c
         double pa = 0, pb = 0;
         for (int t = 0; t < a->nt; t++)
             pa = fmax(pa, fabs(a->w[(size_t)t * a->npoints + i])), pb = fmax(pb, fabs(b->w[(size_t)t * b->npoints + i]));
-        printf("  crossing: peak w@%g %.4g mm -> %.4g mm (%.1f%% lower)\n", a->points[i], 1e3 * pa, 1e3 * pb,
-               pct(pa, pb));
+        double pw = pct(pa, pb);
+        printf("  crossing: peak w@%g %.4g mm -> %.4g mm (%.1f%% %s)\n", a->points[i], 1e3 * pa, 1e3 * pb,
+               fabs(pw), pw >= 0 ? "lower" : "higher");
     }
     if (r->note[0]) printf("  note: %s\n", r->note);
     printf("  wrote %s/tune.json, tuned.json, verify.csv, verify.json%s\n", dir,
