@@ -65,8 +65,8 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
 }
 
 /* Not-a-knot spline slopes for all N columns at once (de Boor; the tridiagonal form of
- * MATLAB's spline.m): one dgtsv. */
-static int spline_slopes(int n, int N, const double *x, const double *y, double *s)
+ * MATLAB's spline.m): one dgtsv. Shared with complex_modes (modes_table.h). */
+int mlpv_spline_slopes(int n, int N, const double *x, const double *y, double *s)
 {
     double *dl = malloc(sizeof(double) * (size_t)(n - 1)), *d = malloc(sizeof(double) * (size_t)n);
     double *du = malloc(sizeof(double) * (size_t)(n - 1));
@@ -192,7 +192,7 @@ mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi
     c->eval = eval;
     c->impl = t;
     c->free_impl = mt_free;
-    int info = spline_slopes(n, N, t->x, t->y, t->s);
+    int info = mlpv_spline_slopes(n, N, t->x, t->y, t->s);
     if (info == -100) goto nomem;
     if (info != 0) {
         st = MLPV_FAIL(err, MLPV_ENUMERIC, "spline system is singular (dgtsv info %d)", info);

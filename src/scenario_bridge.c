@@ -1,5 +1,7 @@
 /* Scenario: the bridge section -> a continuum model (simply_supported, continuous,
- * modes_table; dampers on the first two turn it into the complex-mode form). */
+ * modes_table, complex_modes; dampers on the first two turn it into the complex-mode
+ * form). */
+#include "complex_modes.h"
 #include "mlpv/dampers.h"
 #include "modes_table.h"
 #include "scenario_impl.h"
@@ -13,8 +15,8 @@
 #define MAX_SPANS 200
 #define MAX_DAMPERS 1000
 
-static const char *const BRIDGE_MODELS[] = {"simply_supported", "continuous", "modes_table", NULL};
-static const char *const BRIDGE_LATER[] = {"complex_modes", NULL};
+static const char *const BRIDGE_MODELS[] = {"simply_supported", "continuous", "modes_table",
+                                            "complex_modes", NULL};
 static const char *const SS_KEYS[] = {"model", "length",          "mass_per_length",
                                       "EI",    "first_frequency", "damping_ratio",
                                       "modes", "dampers",         NULL};
@@ -22,6 +24,7 @@ static const char *const CONT_KEYS[] = {"model",         "spans", "EI",      "ma
                                         "damping_ratio", "modes", "dampers", NULL};
 static const char *const MT_KEYS[] = {"model",           "file",  "frequencies", "damping_ratio",
                                       "mass_per_length", "modes", NULL};
+static const char *const CM_KEYS[] = {"model", "file", "modes", NULL};
 static const char *const DAMPER_KEYS[] = {"x", "c", NULL};
 
 /* The base real-mode beam, rebuilt by mlpv_continuum_with_dampers at growing sizes. */
@@ -246,6 +249,15 @@ done:
     return st;
 }
 
+/* A file name relative to the scenario's folder (absolute names as they are). */
+static void full_path(const mlpv_scn_ctx *c, const char *file, char *full, size_t size)
+{
+    if (file[0] == '/' || !c->dir[0])
+        snprintf(full, size, "%s", file);
+    else
+        snprintf(full, size, "%s/%s", c->dir, file);
+}
+
 /* modes_table: file (relative to the scenario's folder), frequencies (Hz, one per mode
  * column), damping_ratio (one or one per column), mass_per_length, modes (default: every
  * column; fewer keeps the first ones). */
@@ -271,10 +283,7 @@ static mlpv_status build_table(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum *
     const cJSON *fn = cJSON_GetObjectItemCaseSensitive(b, "file");
     if (!file[0]) return mlpv_scn_fail(c, fn, "bridge.file", "must not be empty");
     char full[2048];
-    if (file[0] == '/' || !c->dir[0])
-        snprintf(full, sizeof full, "%s", file);
-    else
-        snprintf(full, sizeof full, "%s/%s", c->dir, file);
+    full_path(c, file, full, sizeof full);
     if ((st = mlpv_scn_wrap(c, fn, "bridge.file", mlpv_modes_table_read_csv(full, &t, c->err))))
         return st;
     const cJSON *fv = cJSON_GetObjectItemCaseSensitive(b, "frequencies");
@@ -309,6 +318,44 @@ done:
     return st;
 }
 
+/* complex_modes: file (relative to the scenario's folder: eigenvalues, then the right and
+ * left eigenfunctions, complex_modes.h), modes (default: every mode of the file; fewer
+ * keeps the first ones). The damping is in the eigenvalues: no damping_ratio, no dampers. */
+static mlpv_status build_complex(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum **out)
+{
+    const char *P = "bridge";
+    mlpv_status st;
+    const char *file;
+    long modes;
+    mlpv_complex_modes_csv t = {0};
+    if (cJSON_GetObjectItemCaseSensitive(b, "dampers"))
+        return mlpv_scn_fail_key(c, cJSON_GetObjectItemCaseSensitive(b, "dampers"),
+                                 "bridge.dampers",
+                                 "needs a simply_supported or continuous bridge (a complex_modes "
+                                 "bridge has its damping in its eigenvalues)");
+    if ((st = mlpv_scn_check_keys(c, b, P, CM_KEYS, NULL, "a complex_modes bridge")) ||
+        (st = mlpv_scn_get_string(c, b, P, "file", MLPV_SCN_REQUIRED, NULL, NULL, NULL, &file)))
+        return st;
+    const cJSON *fn = cJSON_GetObjectItemCaseSensitive(b, "file");
+    if (!file[0]) return mlpv_scn_fail(c, fn, "bridge.file", "must not be empty");
+    char full[2048];
+    full_path(c, file, full, sizeof full);
+    if ((st = mlpv_scn_wrap(c, fn, "bridge.file", mlpv_complex_modes_read_csv(full, &t, c->err))))
+        return st;
+    if ((st = mlpv_scn_get_int(c, b, P, "modes", 0, 1, t.N, t.N, &modes))) goto done;
+    /* column-major tables: the first `modes` columns are the first modes */
+    st = mlpv_continuum_complex_modes(t.n, t.x, (int)modes, t.lre, t.lim, t.phi_re, t.phi_im,
+                                      t.psi_re, t.psi_im, out, c->err);
+    if (st && st != MLPV_ENOMEM) {
+        char msg[512];
+        snprintf(msg, sizeof msg, "%s", c->err ? c->err->message : "invalid complex modes");
+        st = mlpv_scn_fail(c, fn, "bridge.file", "%s: %s", full, msg);
+    }
+done:
+    mlpv_complex_modes_csv_free(&t);
+    return st;
+}
+
 /* bridge: model (default simply_supported) and that model's keys; damping_ratio defaults
  * to 0 (undamped). */
 mlpv_status mlpv_scn_build_bridge(mlpv_scn_ctx *c, const cJSON *root, mlpv_continuum **out)
@@ -319,9 +366,10 @@ mlpv_status mlpv_scn_build_bridge(mlpv_scn_ctx *c, const cJSON *root, mlpv_conti
     if (!b) return mlpv_scn_fail(c, root, P, "is required");
     if ((st = mlpv_scn_check_object(c, b, P))) return st;
     const char *model;
-    if ((st = mlpv_scn_get_string(c, b, P, "model", 0, "simply_supported", BRIDGE_MODELS,
-                                  BRIDGE_LATER, &model)))
+    if ((st = mlpv_scn_get_string(c, b, P, "model", 0, "simply_supported", BRIDGE_MODELS, NULL,
+                                  &model)))
         return st;
     if (!strcmp(model, "modes_table")) return build_table(c, b, out);
+    if (!strcmp(model, "complex_modes")) return build_complex(c, b, out);
     return build_beam(c, b, !strcmp(model, "continuous"), out);
 }

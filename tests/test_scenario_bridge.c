@@ -1,5 +1,5 @@
-/* Scenario bridge section: continuous, modes_table and dampers, good and bad inputs (every
- * error with its JSON path and line). */
+/* Scenario bridge section: continuous, modes_table, complex_modes and dampers, good and bad
+ * inputs (every error with its JSON path and line). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,8 +13,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "mlpv/dampers.h"
 #include "bad_scenario.h"
+#include "complex_modes_file.h"
+#include "mlpv/dampers.h"
 #include "mlpv/scenario.h"
 
 static char dir[64], origin[128];
@@ -39,6 +40,38 @@ static void write_csv(const char *name, double scale, int swap)
     fclose(f);
 }
 
+/* complex_modes files: cmodes.csv is the simply supported beam's first 3 modes (2 %
+ * damping) written as complex modes at 101 rows; the one-mode files (5 rows) have a
+ * growing eigenvalue (cmbad.csv), a shape that does not vanish at x = L (cmends.csv), and
+ * psi = phi (cmself.csv: biorthogonality broken, a velocity feed-through of
+ * 1e-4 * 0.5 / 144.25 = 3.5e-7 m/s per N at midspan). */
+static void write_complex_files(void)
+{
+    char p[160];
+    snprintf(p, sizeof p, "%s/cmodes.csv", dir);
+    double z = 0.02, x[101];
+    mlpv_continuum *c = NULL;
+    mlpv_error e;
+    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 2.5938e9, 0, &z, 1, 3, &c, &e), 0);
+    for (int i = 0; i <= 100; i++)
+        x[i] = 0.2 * i;
+    assert_int_equal(write_complex_modes(c, 101, x, p, NULL, 17), 0);
+    mlpv_continuum_free(c);
+    const char *names[3] = {"cmbad.csv", "cmends.csv", "cmself.csv"};
+    const char *eig[3] = {"1,0.5,12", "1,-0.5,12", "1,-0.5,12"};
+    const char *last[3] = {"20,0,0,0,0", "20,0.005,0,0.005,0", "20,0,0,0,0"};
+    const char *psi[3] = {"0.005,-0.001", "0.005,-0.001", "0.01,0"};
+    for (int k = 0; k < 3; k++) {
+        snprintf(p, sizeof p, "%s/%s", dir, names[k]);
+        FILE *f = fopen(p, "w");
+        assert_non_null(f);
+        fprintf(f, "mode,lambda_re,lambda_im\n%s\nx,phi1_re,phi1_im,psi1_re,psi1_im\n", eig[k]);
+        fprintf(f, "0,0,0,0,0\n5,0.007,0,0.007,0\n10,0.01,0,%s\n15,0.007,0,0.007,0\n%s\n", psi[k],
+                last[k]);
+        fclose(f);
+    }
+}
+
 static int setup(void **state)
 {
     snprintf(dir, sizeof dir, "/tmp/mlpv_scnbr_XXXXXX");
@@ -47,13 +80,15 @@ static int setup(void **state)
     write_csv("modes.csv", 1, 0);
     write_csv("unit.csv", 1 / sqrt(2 / (1e4 * 20)), 0);
     write_csv("sorted.csv", 1, 1);
+    write_complex_files();
     return 0;
 }
 
 static int teardown(void **state)
 {
-    const char *names[] = {"modes.csv", "unit.csv", "sorted.csv"};
-    for (int i = 0; i < 3; i++) {
+    const char *names[] = {"modes.csv", "unit.csv",   "sorted.csv", "cmodes.csv",
+                           "cmbad.csv", "cmends.csv", "cmself.csv"};
+    for (int i = 0; i < 7; i++) {
         char p[160];
         snprintf(p, sizeof p, "%s/%s", dir, names[i]);
         unlink(p);
@@ -152,6 +187,35 @@ static void test_modes_table(void **state)
     mlpv_scenario_free(s2);
 }
 
+/* complex_modes: the file relative to the scenario's folder, every mode by default, modes
+ * keeps the first ones. The eigenvalues are the beam's own (17 digits round-trip, so
+ * equal to 1e-14 relative: the 2x2 block's eigenvalues are recomputed from its entries). */
+static void test_complex_modes(void **state)
+{
+    mlpv_scenario *s =
+        parse_ok(BRIDGE("\"model\": \"complex_modes\", \"file\": \"cmodes.csv\""), NULL, 0);
+    const mlpv_continuum *c = s->plant->cont;
+    assert_string_equal(c->model, "complex_modes");
+    assert_int_equal(c->nmodes, 3);
+    assert_true(c->length == 20);
+    double re[6], im[6], z = 0.02;
+    mlpv_error e;
+    assert_int_equal(mlpv_continuum_eigenvalues(c, re, im, &e), 0);
+    mlpv_continuum *r = NULL;
+    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 2.5938e9, 0, &z, 1, 3, &r, &e), 0);
+    for (int n = 0; n < 3; n++) {
+        double w = omega(r, n);
+        assert_true(fabs(re[n] + z * w) < 1e-14 * w);
+        assert_true(fabs(im[n] - w * sqrt(1 - z * z)) < 1e-14 * w);
+    }
+    mlpv_continuum_free(r);
+    mlpv_scenario_free(s);
+    s = parse_ok(BRIDGE("\"model\": \"complex_modes\", \"file\": \"cmodes.csv\", \"modes\": 2"),
+                 NULL, 0);
+    assert_int_equal(s->plant->cont->nmodes, 2);
+    mlpv_scenario_free(s);
+}
+
 /* Dampers: the complex-mode model from the same base beam the library builds; an empty
  * list leaves the real-mode beam. */
 static void test_dampers(void **state)
@@ -227,8 +291,43 @@ static const bad_case BAD[] = {
     {"damping per mode wrong length (continuous)",
      BRIDGE(TWO_SPAN "\"mass_per_length\": 1e4, \"modes\": 3, \"damping_ratio\": [0.1, 0.1]"),
      "bridge.damping_ratio", 4, "one entry per mode (3), got 2"},
-    {"complex_modes later", BRIDGE("\"model\": \"complex_modes\""), "bridge.model", 3,
-     "not supported yet"},
+    /* complex_modes */
+    {"complex_modes file missing", BRIDGE("\"model\": \"complex_modes\""), "bridge.file", 2,
+     "is required"},
+    {"complex_modes file empty", BRIDGE("\"model\": \"complex_modes\", \"file\": \"\""),
+     "bridge.file", 3, "must not be empty"},
+    {"complex_modes file not found",
+     BRIDGE("\"model\": \"complex_modes\",\n\"file\": \"nope.csv\""), "bridge.file", 4,
+     "nope.csv': No such file"},
+    {"complex_modes damping_ratio",
+     BRIDGE("\"model\": \"complex_modes\", \"file\": \"cmodes.csv\",\n\"damping_ratio\": 0.02"),
+     "bridge.damping_ratio", 4,
+     "unknown key (allowed in a complex_modes bridge: model, file, modes)"},
+    {"complex_modes frequencies",
+     BRIDGE("\"model\": \"complex_modes\", \"file\": \"cmodes.csv\",\n\"frequencies\": [2]"),
+     "bridge.frequencies", 4, "unknown key (allowed in a complex_modes bridge"},
+    {"complex_modes eigenvalues key",
+     BRIDGE("\"model\": \"complex_modes\", \"file\": \"cmodes.csv\",\n\"eigenvalues\": []"),
+     "bridge.eigenvalues", 4, "unknown key (allowed in a complex_modes bridge"},
+    {"complex_modes with dampers",
+     BRIDGE("\"model\": \"complex_modes\", \"file\": \"cmodes.csv\",\n\"dampers\": []"),
+     "bridge.dampers", 4, "has its damping in its eigenvalues"},
+    {"complex_modes modes more than the file",
+     BRIDGE("\"model\": \"complex_modes\", \"file\": \"cmodes.csv\",\n\"modes\": 4"),
+     "bridge.modes", 4, "must be <= 3"},
+    {"complex_modes growing mode", BRIDGE("\"model\": \"complex_modes\",\n\"file\": \"cmbad.csv\""),
+     "bridge.file", 4, "cmbad.csv:2:3: mode 1: lambda_re must be < 0 (got 0.5)"},
+    {"complex_modes not vanishing at the support",
+     BRIDGE("\"model\": \"complex_modes\",\n\"file\": \"cmends.csv\""), "bridge.file", 4,
+     "cmends.csv: mode 1: phi does not vanish at the supports"},
+    {"complex_modes wrong file type",
+     BRIDGE("\"model\": \"complex_modes\", \"file\": \"modes.csv\""), "bridge.file", 3,
+     "modes.csv:1:1: column 1 is 'x', expected 'mode'"},
+    {"complex_modes feed-through",
+     "{\n\"bridge\": {\"model\": \"complex_modes\", \"file\": \"cmself.csv\"},\n"
+     "\"vehicles\": [{\"model\": \"sprung_mass\", \"mass\": 3e4, \"frequency\": 15,\n"
+     "\"damping_ratio\": 0.1, \"position\": 0, \"speed\": 30}]\n}\n",
+     "", 0, "algebraic loop: the complex_modes continuum's velocity has a feed-through"},
     /* modes_table */
     {"file missing", BRIDGE(TABLE "\"frequencies\": [1]"), "bridge.file", 2, "is required"},
     {"file not found", BRIDGE(TABLE "\"file\": \"nope.csv\", \"frequencies\": [1]"), "bridge.file",
@@ -307,9 +406,8 @@ static void test_bad(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_continuous),
-        cmocka_unit_test(test_modes_table),
-        cmocka_unit_test(test_dampers),
+        cmocka_unit_test(test_continuous),    cmocka_unit_test(test_modes_table),
+        cmocka_unit_test(test_complex_modes), cmocka_unit_test(test_dampers),
         cmocka_unit_test(test_bad),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

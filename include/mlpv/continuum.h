@@ -64,6 +64,27 @@ mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi
                                        int ndamping, double mass_per_length,
                                        mlpv_continuum **out, mlpv_error *err);
 
+/* The general (non-self-adjoint) complex-mode form of seed paper Eqs. (3)-(8) from tables:
+ * N modes, each one complex-conjugate pair given once by lambda_n = lambda_re[n] +
+ * i lambda_im[n] (lambda_re < 0: the free continuum decays; lambda_im > 0), its right
+ * eigenfunction phi_n and its left one psi_n, tabulated at n rows x[i] (from 0, strictly
+ * increasing; length = x[n-1]); phi_re, phi_im, psi_re, psi_im are n x N, column-major.
+ * Normalised so that Eqs. (3)-(5) hold as written:
+ *     q_n' = lambda_n q_n + conj(psi_n(zeta)) W / lambda_n,     w(x) = sum_n Re(phi_n(x) q_n),
+ * i.e. int conj(psi_m) ((lambda_m + lambda_n) L_M + L_D) phi_n dx = 2 lambda_n delta_mn over
+ * the modes and their conjugates (L_M, L_D the mass and damping operators). The state is s = [q^R;
+ * q^I] with blocks [alpha -eta; eta alpha], bw = [Re; Im](conj(psi)/lambda), cw = [Re; -Im](phi),
+ * cv = [Re; -Im](lambda phi) and cx = [Re; -Im](phi'). The functions are not-a-knot cubic
+ * splines (O(h^4); slopes O(h^3)). Checked: n >= 4, finite values, lambda as above, every
+ * phi_n and psi_n nonzero and within 1e-3 of its max |.| of 0 at both ends (supports).
+ * Biorthogonality cannot be checked without the operators; a psi that breaks it usually
+ * shows as a velocity feed-through, which mlpv_plant_create refuses (algebraic loop). */
+mlpv_status mlpv_continuum_complex_modes(int n, const double *x, int N, const double *lambda_re,
+                                         const double *lambda_im, const double *phi_re,
+                                         const double *phi_im, const double *psi_re,
+                                         const double *psi_im, mlpv_continuum **out,
+                                         mlpv_error *err);
+
 void mlpv_continuum_free(mlpv_continuum *c);
 
 /* Eigenvalues of the free continuum, 2N of them (re, im each of length 2N). */

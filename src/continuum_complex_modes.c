@@ -1,0 +1,495 @@
+/* The general complex-mode continuum from tables (SPEC "complex_modes"; seed paper Eqs.
+ * 3-8): eigenvalues lambda_n and tabulated right and left eigenfunctions phi_n, psi_n,
+ * normalised so that Eqs. (3)-(5) hold as written:
+ *     q_n' = lambda_n q_n + conj(psi_n(zeta)) W / lambda_n,     w(x) = sum_n Re(phi_n(x) q_n).
+ * With q_n = q^R_n + i q^I_n this is the real block [alpha -eta; eta alpha] of continuum.h
+ * (the same real form mlpv_continuum_with_dampers builds), with
+ *     bw = [Re g; Im g], g = conj(psi)/lambda      cw = [Re phi; -Im phi]
+ *     cv = [Re(lambda phi); -Im(lambda phi)]      cx = [Re phi'; -Im phi'].
+ * cv is the velocity without the feed-through Re(phi conj(psi)/lambda) W of the paper's
+ * Sec. 3: mlpv_plant_create measures that term (cw . bw) and refuses a plant it would
+ * matter in. The four real functions of each mode are not-a-knot cubic splines
+ * (mlpv_spline_slopes, shared with modes_table.c): values O(h^4), slopes O(h^3). The CSV
+ * reader, with file:line:column errors, is here too (complex_modes.h). */
+#include "complex_modes.h"
+#include "modes_table.h"
+
+#include "mlpv/continuum.h"
+
+#include <complex.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define END_TOL 1e-3   /* |phi|, |psi| at the ends (supports), relative to their max */
+#define MAX_MODES 1000 /* in a file */
+
+typedef struct {
+    int n;
+    double *x;         /* n knots */
+    double *y, *s;     /* n x 4N values and spline slopes, column-major; column 4m + k holds
+                          Re phi_m, Im phi_m, Re psi_m, Im psi_m for k = 0..3 */
+    double *lre, *lim; /* N */
+} cm_table;
+
+static void cm_free(void *p)
+{
+    cm_table *t = p;
+    if (!t) return;
+    free(t->x);
+    free(t->y);
+    free(t->s);
+    free(t->lre);
+    free(t->lim);
+    free(t);
+}
+
+static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, double *cv, double *cx)
+{
+    const cm_table *t = c->impl;
+    int N = c->nmodes, n = t->n;
+    if (!(x >= 0 && x <= c->length)) { /* the extended domain: zero off the structure */
+        for (int i = 0; i < 2 * N; i++) {
+            if (bw) bw[i] = 0;
+            if (cw) cw[i] = 0;
+            if (cv) cv[i] = 0;
+            if (cx) cx[i] = 0;
+        }
+        return;
+    }
+    int lo = 0, hi = n - 1; /* interval [x_lo, x_lo+1] */
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (x >= t->x[mid])
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double h = t->x[lo + 1] - t->x[lo], u = (x - t->x[lo]) / h, u2 = u * u, u3 = u2 * u;
+    /* cubic Hermite basis and its derivative (times h) */
+    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+    double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d11 = 3 * u2 - 2 * u;
+    for (int m = 0; m < N; m++) {
+        double v[4], d[2];
+        for (int k = 0; k < 4; k++) {
+            const double *y = &t->y[(size_t)(4 * m + k) * n], *s = &t->s[(size_t)(4 * m + k) * n];
+            v[k] = h00 * y[lo] + h10 * h * s[lo] + h01 * y[lo + 1] + h11 * h * s[lo + 1];
+            if (k < 2) d[k] = (d00 * (y[lo] - y[lo + 1])) / h + d10 * s[lo] + d11 * s[lo + 1];
+        }
+        double complex lam = t->lre[m] + I * t->lim[m];
+        if (bw) {
+            double complex g = conj(v[2] + I * v[3]) / lam;
+            bw[m] = creal(g), bw[N + m] = cimag(g);
+        }
+        if (cw) cw[m] = v[0], cw[N + m] = -v[1];
+        if (cv) {
+            double complex lp = lam * (v[0] + I * v[1]);
+            cv[m] = creal(lp), cv[N + m] = -cimag(lp);
+        }
+        if (cx) cx[m] = d[0], cx[N + m] = -d[1];
+    }
+}
+
+/* |re + i im| of mode m's function (n x N column-major arrays) at its ends and largest. */
+static void end_values(int n, int m, const double *re, const double *im, double *a0, double *a1,
+                       double *amax)
+{
+    const double *r = &re[(size_t)m * n], *i = &im[(size_t)m * n];
+    *amax = 0;
+    for (int k = 0; k < n; k++)
+        *amax = fmax(*amax, hypot(r[k], i[k]));
+    *a0 = hypot(r[0], i[0]), *a1 = hypot(r[n - 1], i[n - 1]);
+}
+
+mlpv_status mlpv_continuum_complex_modes(int n, const double *x, int N, const double *lambda_re,
+                                         const double *lambda_im, const double *phi_re,
+                                         const double *phi_im, const double *psi_re,
+                                         const double *psi_im, mlpv_continuum **out,
+                                         mlpv_error *err)
+{
+    if (!out) return MLPV_FAIL(err, MLPV_EINVAL, "output pointer is NULL");
+    *out = NULL;
+    if (!x || !lambda_re || !lambda_im || !phi_re || !phi_im || !psi_re || !psi_im)
+        return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    if (n < 4)
+        return MLPV_FAIL(err, MLPV_EINVAL, "complex modes need a table of at least 4 rows (got %d)",
+                         n);
+    if (N < 1 || N > MAX_MODES)
+        return MLPV_FAIL(err, MLPV_EINVAL, "complex modes need 1 to %d modes (got %d)", MAX_MODES,
+                         N);
+    if (x[0] != 0)
+        return MLPV_FAIL(err, MLPV_EINVAL, "x must start at 0 (the left support), got %g", x[0]);
+    for (int i = 1; i < n; i++)
+        if (!isfinite(x[i]) || !(x[i] > x[i - 1]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "x must increase: x[%d] = %g after %g", i, x[i],
+                             x[i - 1]);
+    for (int m = 0; m < N; m++) {
+        if (!isfinite(lambda_re[m]) || !isfinite(lambda_im[m]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "mode %d: lambda is not finite", m + 1);
+        if (!(lambda_re[m] < 0))
+            return MLPV_FAIL(err, MLPV_EINVAL,
+                             "mode %d: Re lambda must be < 0 (got %g): every mode of the free "
+                             "bridge must decay",
+                             m + 1, lambda_re[m]);
+        if (!(lambda_im[m] > 0))
+            return MLPV_FAIL(err, MLPV_EINVAL,
+                             "mode %d: Im lambda must be > 0 (got %g): each complex-conjugate "
+                             "pair is given once, with Im > 0 (real eigenvalues are not supported)",
+                             m + 1, lambda_im[m]);
+    }
+    const double *arr[4] = {phi_re, phi_im, psi_re, psi_im};
+    static const char *const part[4] = {"Re phi", "Im phi", "Re psi", "Im psi"};
+    size_t nN = (size_t)n * (size_t)N;
+    for (int k = 0; k < 4; k++)
+        for (size_t i = 0; i < nN; i++)
+            if (!isfinite(arr[k][i]))
+                return MLPV_FAIL(err, MLPV_EINVAL, "mode %d: %s at row %zu is not finite",
+                                 (int)(i / (size_t)n) + 1, part[k], i % (size_t)n + 1);
+    /* the ends are supports: a function that does not vanish there is a wrong column or
+     * file, and a vehicle would meet a step where it enters */
+    for (int m = 0; m < N; m++)
+        for (int f = 0; f < 2; f++) {
+            const char *nm = f ? "psi" : "phi";
+            double a0, a1, amax;
+            end_values(n, m, arr[2 * f], arr[2 * f + 1], &a0, &a1, &amax);
+            if (amax == 0)
+                return MLPV_FAIL(err, MLPV_EINVAL, "mode %d: %s is zero everywhere", m + 1, nm);
+            if (a0 > END_TOL * amax || a1 > END_TOL * amax)
+                return MLPV_FAIL(err, MLPV_EINVAL,
+                                 "mode %d: %s does not vanish at the supports: |%s(0)| = %g, "
+                                 "|%s(%g)| = %g (must be within %g of max |%s| = %g)",
+                                 m + 1, nm, nm, a0, nm, x[n - 1], a1, END_TOL, nm, amax);
+        }
+
+    mlpv_status st = MLPV_OK;
+    mlpv_continuum *c = calloc(1, sizeof *c);
+    cm_table *t = calloc(1, sizeof *t);
+    if (!c || !t) goto nomem;
+    t->n = n;
+    t->x = malloc(sizeof(double) * (size_t)n);
+    t->y = malloc(sizeof(double) * 4 * nN);
+    t->s = malloc(sizeof(double) * 4 * nN);
+    t->lre = malloc(sizeof(double) * (size_t)N);
+    t->lim = malloc(sizeof(double) * (size_t)N);
+    c->a11 = malloc(sizeof(double) * (size_t)N);
+    c->a12 = malloc(sizeof(double) * (size_t)N);
+    c->a21 = malloc(sizeof(double) * (size_t)N);
+    c->a22 = malloc(sizeof(double) * (size_t)N);
+    if (!t->x || !t->y || !t->s || !t->lre || !t->lim || !c->a11 || !c->a12 || !c->a21 || !c->a22)
+        goto nomem;
+    memcpy(t->x, x, sizeof(double) * (size_t)n);
+    memcpy(t->lre, lambda_re, sizeof(double) * (size_t)N);
+    memcpy(t->lim, lambda_im, sizeof(double) * (size_t)N);
+    for (int m = 0; m < N; m++) {
+        for (int k = 0; k < 4; k++)
+            memcpy(&t->y[(size_t)(4 * m + k) * n], &arr[k][(size_t)m * n], sizeof(double) * n);
+        c->a11[m] = lambda_re[m], c->a12[m] = -lambda_im[m];
+        c->a21[m] = lambda_im[m], c->a22[m] = lambda_re[m];
+    }
+    strcpy(c->model, "complex_modes");
+    c->nmodes = N;
+    c->length = x[n - 1];
+    c->eval = eval;
+    c->impl = t;
+    c->free_impl = cm_free;
+    int info = mlpv_spline_slopes(n, 4 * N, t->x, t->y, t->s);
+    if (info == -100) goto nomem;
+    if (info != 0) {
+        st = MLPV_FAIL(err, MLPV_ENUMERIC, "spline system is singular (dgtsv info %d)", info);
+        goto done;
+    }
+    *out = c;
+    return MLPV_OK;
+nomem:
+    st = MLPV_FAIL(err, MLPV_ENOMEM, "cannot allocate complex modes of %d x %d", n, N);
+done:
+    if (c && !c->free_impl) cm_free(t);
+    mlpv_continuum_free(c);
+    return st;
+}
+
+/* ---- the CSV file -------------------------------------------------------------------- */
+
+void mlpv_complex_modes_csv_free(mlpv_complex_modes_csv *t)
+{
+    if (!t) return;
+    free(t->lre), free(t->lim), free(t->x);
+    free(t->phi_re), free(t->phi_im), free(t->psi_re), free(t->psi_im);
+    memset(t, 0, sizeof *t);
+}
+
+static int is_blank(int ch)
+{
+    return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n';
+}
+
+/* Split line at its commas, in place: field k's trimmed text in (*f)[k], its 1-based
+ * column in (*col)[k]; *endcol is the column just past the text. Returns the number of
+ * fields, -1 when out of memory. */
+static int split(char *line, char ***f, int **col, int *cap, int *endcol)
+{
+    size_t len = strcspn(line, "\r\n");
+    line[len] = 0;
+    *endcol = (int)len + 1;
+    int nf = 1;
+    for (const char *p = line; *p; p++)
+        nf += *p == ',';
+    if (nf > *cap) {
+        char **nfp = realloc(*f, sizeof **f * (size_t)nf);
+        if (nfp) *f = nfp;
+        int *nc = nfp ? realloc(*col, sizeof **col * (size_t)nf) : NULL;
+        if (nc) *col = nc;
+        if (!nfp || !nc) return -1;
+        *cap = nf;
+    }
+    char *p = line;
+    for (int k = 0; k < nf; k++) {
+        char *end = strchr(p, ',');
+        if (end) *end = 0;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        size_t l = strlen(p);
+        while (l && is_blank(p[l - 1]))
+            p[--l] = 0;
+        (*f)[k] = p, (*col)[k] = (int)(p - line) + 1;
+        if (end) p = end + 1;
+    }
+    return nf;
+}
+
+/* The whole field is one number. */
+static int number(const char *s, double *v)
+{
+    char *e;
+    *v = strtod(s, &e);
+    return e != s && !*e;
+}
+
+/* Column k's name: the eigenvalue table (N = 0) or the function table of N modes. */
+static void col_name(int N, int k, char *buf, size_t size)
+{
+    static const char *const EIG[3] = {"mode", "lambda_re", "lambda_im"};
+    if (N == 0)
+        snprintf(buf, size, "%s", k < 3 ? EIG[k] : "column");
+    else if (k == 0)
+        snprintf(buf, size, "x");
+    else if (k <= 4 * N)
+        snprintf(buf, size, "%s%d_%s", k <= 2 * N ? "phi" : "psi", ((k - 1) % (2 * N)) / 2 + 1,
+                 (k - 1) % 2 ? "im" : "re");
+    else
+        snprintf(buf, size, "column");
+}
+
+/* A header: exactly the names col_name gives for ncol columns. */
+static mlpv_status check_header(const char *path, int lineno, char **f, const int *col, int nf,
+                                int endcol, int N, int ncol, mlpv_error *err)
+{
+    char want[32];
+    const char *what = N ? "the eigenfunction header is x, phi1_re, phi1_im, .., phiN_re, "
+                           "phiN_im, psi1_re, psi1_im, .., psiN_re, psiN_im"
+                         : "the first header is mode, lambda_re, lambda_im";
+    for (int k = 0; k < ncol && k < nf; k++) {
+        col_name(N, k, want, sizeof want);
+        if (strcmp(f[k], want))
+            return MLPV_FAIL(err, MLPV_EINVAL,
+                             "%s:%d:%d: column %d is '%.40s', expected '%s' (%s%s)", path, lineno,
+                             col[k], k + 1, f[k], want, what,
+                             N ? ", N the number of eigenvalue rows above" : "");
+    }
+    if (nf != ncol) {
+        if (N)
+            return MLPV_FAIL(err, MLPV_EINVAL,
+                             "%s:%d:%d: the eigenfunction header has %d columns, expected %d (x, "
+                             "then Re and Im of phi and of psi for each of the %d eigenvalues "
+                             "above)",
+                             path, lineno, nf > ncol ? col[ncol] : endcol, nf, ncol, N);
+        return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: %s (got %d columns)", path, lineno,
+                         nf > ncol ? col[ncol] : endcol, what, nf);
+    }
+    return MLPV_OK;
+}
+
+/* A row of ncol finite numbers into row. */
+static mlpv_status parse_row(const char *path, int lineno, char **f, const int *col, int nf,
+                             int endcol, int N, int ncol, double *row, mlpv_error *err)
+{
+    char nm[32];
+    if (nf > ncol)
+        return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: more than the %d columns of the header", path,
+                         lineno, col[ncol], ncol);
+    for (int k = 0; k < nf; k++) {
+        col_name(N, k, nm, sizeof nm);
+        if (!number(f[k], &row[k]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number ('%.20s')",
+                             path, lineno, col[k], k + 1, nm, f[k]);
+        if (!isfinite(row[k]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) must be finite (got %g)",
+                             path, lineno, col[k], k + 1, nm, row[k]);
+    }
+    if (nf < ncol) {
+        col_name(N, nf, nm, sizeof nm);
+        return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: %d columns, the header has %d (%s missing)",
+                         path, lineno, endcol, nf, ncol, nm);
+    }
+    return MLPV_OK;
+}
+
+mlpv_status mlpv_complex_modes_read_csv(const char *path, mlpv_complex_modes_csv *out,
+                                        mlpv_error *err)
+{
+    if (!path || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    memset(out, 0, sizeof *out);
+    FILE *fp = fopen(path, "r");
+    if (!fp) return MLPV_FAIL(err, MLPV_EIO, "cannot open '%s': %s", path, strerror(errno));
+    enum { EIG_HEADER, EIG_ROWS, FUN_ROWS } stage = EIG_HEADER;
+    mlpv_status st = MLPV_OK;
+    char *line = NULL, **f = NULL;
+    size_t cap = 0, n = 0, alloc = 0;
+    int *col = NULL, fcap = 0, lineno = 0, N = 0, ncol = 3, endcol;
+    double *lre = NULL, *lim = NULL, *x = NULL, *rows = NULL, *row = NULL, eig[3];
+    while (getline(&line, &cap, fp) != -1) {
+        lineno++;
+        const char *q = line;
+        while (*q == ' ' || *q == '\t')
+            q++;
+        if (!*q || *q == '\n' || *q == '\r' || *q == '#') continue;
+        int nf = split(line, &f, &col, &fcap, &endcol);
+        if (nf < 0) goto nomem;
+        double v;
+        int numeric = number(f[0], &v);
+        if (stage == EIG_HEADER) {
+            if (numeric) {
+                st = MLPV_FAIL(err, MLPV_EINVAL,
+                               "%s:%d:%d: expected the header mode,lambda_re,lambda_im before "
+                               "the eigenvalues",
+                               path, lineno, col[0]);
+                goto done;
+            }
+            if ((st = check_header(path, lineno, f, col, nf, endcol, 0, 3, err))) goto done;
+            stage = EIG_ROWS;
+            continue;
+        }
+        if (stage == EIG_ROWS && numeric) { /* mode k: k, Re lambda, Im lambda */
+            if ((st = parse_row(path, lineno, f, col, nf, endcol, 0, 3, eig, err))) goto done;
+            if (eig[0] != N + 1) {
+                st = MLPV_FAIL(err, MLPV_EINVAL,
+                               "%s:%d:%d: mode must be %d (the eigenvalue rows number the modes "
+                               "1, 2, ... in order), got %g",
+                               path, lineno, col[0], N + 1, eig[0]);
+                goto done;
+            }
+            if (!(eig[1] < 0)) {
+                st = MLPV_FAIL(err, MLPV_EINVAL,
+                               "%s:%d:%d: mode %d: lambda_re must be < 0 (got %g): every mode of "
+                               "the free bridge must decay",
+                               path, lineno, col[1], N + 1, eig[1]);
+                goto done;
+            }
+            if (!(eig[2] > 0)) {
+                st = MLPV_FAIL(err, MLPV_EINVAL,
+                               "%s:%d:%d: mode %d: lambda_im must be > 0 (got %g): give each "
+                               "complex-conjugate pair once, with Im > 0 (real eigenvalues are "
+                               "not supported)",
+                               path, lineno, col[2], N + 1, eig[2]);
+                goto done;
+            }
+            if (N == MAX_MODES) {
+                st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: at most %d modes", path, lineno, col[0],
+                               MAX_MODES);
+                goto done;
+            }
+            double *a = realloc(lre, sizeof *a * (size_t)(N + 1));
+            if (a) lre = a;
+            double *b = a ? realloc(lim, sizeof *b * (size_t)(N + 1)) : NULL;
+            if (b) lim = b;
+            if (!a || !b) goto nomem;
+            lre[N] = eig[1], lim[N] = eig[2], N++;
+            continue;
+        }
+        if (stage == EIG_ROWS) { /* the eigenfunction header */
+            if (!N) {
+                st = MLPV_FAIL(err, MLPV_EINVAL,
+                               "%s:%d:%d: expected the eigenvalue rows (mode, lambda_re, "
+                               "lambda_im) after the first header",
+                               path, lineno, col[0]);
+                goto done;
+            }
+            ncol = 1 + 4 * N;
+            if ((st = check_header(path, lineno, f, col, nf, endcol, N, ncol, err))) goto done;
+            if (!(row = malloc(sizeof(double) * (size_t)ncol))) goto nomem;
+            stage = FUN_ROWS;
+            continue;
+        }
+        if ((st = parse_row(path, lineno, f, col, nf, endcol, N, ncol, row, err))) goto done;
+        if (n == 0 && row[0] != 0) {
+            st = MLPV_FAIL(err, MLPV_EINVAL,
+                           "%s:%d:%d: the first x must be 0 (the left support), got %g", path,
+                           lineno, col[0], row[0]);
+            goto done;
+        }
+        if (n && !(row[0] > x[n - 1])) {
+            st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: x must increase (got %g after %g)", path,
+                           lineno, col[0], row[0], x[n - 1]);
+            goto done;
+        }
+        if (n == alloc) {
+            size_t na = alloc ? 2 * alloc : 256;
+            double *nx = realloc(x, na * sizeof *nx);
+            if (nx) x = nx;
+            double *nr = nx ? realloc(rows, na * (size_t)ncol * sizeof *nr) : NULL;
+            if (nr) rows = nr;
+            if (!nx || !nr) goto nomem;
+            alloc = na;
+        }
+        x[n] = row[0];
+        memcpy(&rows[n * (size_t)ncol], row, sizeof(double) * (size_t)ncol);
+        n++;
+    }
+    if (stage == EIG_HEADER) {
+        st = MLPV_FAIL(err, MLPV_EINVAL,
+                       "%s: empty (expected the eigenvalues, header mode,lambda_re,lambda_im, "
+                       "then the eigenfunctions, header x,phi1_re,...)",
+                       path);
+        goto done;
+    }
+    if (stage == EIG_ROWS) {
+        st = MLPV_FAIL(err, MLPV_EINVAL,
+                       "%s: no eigenfunction table after the %d eigenvalues (expected a header "
+                       "x,phi1_re,phi1_im,...)",
+                       path, N);
+        goto done;
+    }
+    if (n < 4 || n > (size_t)1 << 28) {
+        st = MLPV_FAIL(err, MLPV_EINVAL,
+                       "%s: the eigenfunction table needs at least 4 rows after its header (got "
+                       "%zu)",
+                       path, n);
+        goto done;
+    }
+    size_t nN = n * (size_t)N;
+    out->phi_re = malloc(sizeof(double) * nN);
+    out->phi_im = malloc(sizeof(double) * nN);
+    out->psi_re = malloc(sizeof(double) * nN);
+    out->psi_im = malloc(sizeof(double) * nN);
+    if (!out->phi_re || !out->phi_im || !out->psi_re || !out->psi_im) goto nomem;
+    double *dst[4] = {out->phi_re, out->phi_im, out->psi_re, out->psi_im};
+    for (size_t i = 0; i < n; i++)
+        for (int m = 0; m < N; m++)
+            for (int k = 0; k < 4; k++) /* phi columns 1 + 2m (+1), psi 1 + 2N + 2m (+1) */
+                dst[k][(size_t)m * n + i] =
+                    rows[i * (size_t)ncol + 1 + (k / 2) * 2 * (size_t)N + 2 * (size_t)m + k % 2];
+    out->n = (int)n, out->N = N;
+    out->lre = lre, out->lim = lim, out->x = x;
+    lre = lim = x = NULL;
+    goto done;
+nomem:
+    st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
+done:
+    if (st) mlpv_complex_modes_csv_free(out);
+    fclose(fp);
+    free(line), free(f), free(col);
+    free(lre), free(lim), free(x), free(rows), free(row);
+    return st;
+}
