@@ -7,8 +7,9 @@
  * Choices the SPEC leaves open:
  * - bridge.model defaults to simply_supported, bridge.damping_ratio to 0 (undamped);
  *   length, mass_per_length, modes and one of EI / first_frequency are required.
- *   Models: simply_supported, continuous (spans), modes_table (file), each optionally with
- *   dampers (the complex-mode continuum); complex_modes: "not supported yet".
+ *   Models: simply_supported, continuous (spans), each optionally with dampers (the
+ *   complex-mode continuum); modes_table (file: real modes); complex_modes (file:
+ *   eigenvalues, right and left eigenfunctions, format in docs/guide.md; keys file, modes).
  * - vehicles[i].model, position and speed are required; a vehicle must move (speed != 0
  *   or acceleration != 0). Models: force, sprung_mass, quarter_car, half_car, state_space.
  * - platoon needs exactly one entry in vehicles; copy k starts k * spacing behind it.
