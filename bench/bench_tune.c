@@ -109,6 +109,36 @@ int main(int argc, char **argv)
     if (!reached)
         printf("  no grid up to 33x33 gets within 1%%: ratio grid / tune > %.1fx in evaluations, > %.1fx in time "
                "(lower bounds)\n", (double)NG * NG / e1, NG * NG * per / t1);
+    /* Gradient-based minimax (LD_MMA on t with f_k <= t): analytic gradients (the singular
+     * vectors at each point's peak) against forward differences of full evaluations, from
+     * 2.5 Hz / 0.25, the same budget; time to within 1 % of the optimum above. */
+    double tg[2] = {NAN, NAN}, fg[2];
+    int eg[2] = {0, 0}, ng[2] = {0, 0}, evg[2] = {0, 0};
+    for (int fd = 0; fd < 2; fd++) {
+        mlpv_tune_spec_default(s, p);
+        snprintf(s->outputs[0], 32, "w@10");
+        s->npos = 33, s->from = 0, s->to = 80, s->threads = threads, s->max_evals = max_evals;
+        if (mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_PASSIVE, 1, 2, g, 0, NULL, &e)) return 1;
+        s->lo[0] = 1, s->hi[0] = 20, s->lo[1] = 0.05, s->hi[1] = 0.6;
+        s->k.value[0] = 2.5, s->k.value[1] = 0.25; /* a local method needs the basin: 15 Hz is flat */
+        snprintf(s->algorithm, sizeof s->algorithm, "LD_MMA");
+        s->gradient = fd ? MLPV_GRADIENT_FD : MLPV_GRADIENT_ANALYTIC;
+        tr.n = 0, tr.t0 = now();
+        if (mlpv_tune(p, s, &o, r, &e)) {
+            fprintf(stderr, "tune LD_MMA failed: %s\n", e.message);
+            return 1;
+        }
+        fg[fd] = r->tuned.objective, ng[fd] = r->gradients, evg[fd] = r->evals;
+        for (int i = 0; i < tr.n && isnan(tg[fd]); i++)
+            if (tr.best[i] <= target) tg[fd] = tr.t[i], eg[fd] = i + 1;
+        printf("  LD_MMA minimax, %s gradients: %d evaluations (%d analytic gradients), objective %.6g "
+               "(%+.2f%% against the default's); within 1%% of the default's after %d evaluations, %.2f s\n",
+               fd ? "finite-difference" : "analytic", evg[fd], ng[fd], fg[fd], 100 * (fg[fd] / target * 1.01 - 1),
+               eg[fd], tg[fd]);
+    }
+    if (!isnan(tg[0]) && !isnan(tg[1]))
+        printf("  ratio finite differences / analytic to 1%%: %.1fx in evaluations, %.1fx in time\n",
+               (double)eg[1] / eg[0], tg[1] / tg[0]);
     free(s), free(r);
     mlpv_plant_free(p);
     return 0;

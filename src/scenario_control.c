@@ -250,7 +250,7 @@ static mlpv_status bounds_buildable(mlpv_scn_ctx *c, const cJSON *tu, const mlpv
 static mlpv_status tune_section(mlpv_scn_ctx *c, const cJSON *tu, const mlpv_plant *p, mlpv_tune_spec *s)
 {
     static const char *const KEYS[] = {"suspension", "structure", "objective", "grid", "constraints",
-                                       "algorithm", "max_evals", "max_time", "seed", "threads", "note", NULL};
+                                       "algorithm", "gradient", "max_evals", "max_time", "seed", "threads", "note", NULL};
     static const char *const SK[] = {"law", "shared", "bounds", "schedule", NULL};
     static const char *const TK[] = {"law", "sensor", "actuator", "order", "bounds", NULL};
     static const char *const GK[] = {"from", "to", "count", NULL};
@@ -309,6 +309,10 @@ static mlpv_status tune_section(mlpv_scn_ctx *c, const cJSON *tu, const mlpv_pla
                              "unknown NLopt algorithm \"%.60s\" (e.g. GN_DIRECT_L, LN_BOBYQA, LN_COBYLA, "
                              "LD_SLSQP, G_MLSL_LDS)", alg);
     snprintf(s->algorithm, sizeof s->algorithm, "%s", alg);
+    static const char *const GRADS[] = {"analytic", "finite_differences", NULL};
+    const char *gr;
+    if ((st = mlpv_scn_get_string(c, tu, P, "gradient", 0, "analytic", GRADS, NULL, &gr))) return st;
+    s->gradient = strcmp(gr, "analytic") ? MLPV_GRADIENT_FD : MLPV_GRADIENT_ANALYTIC;
     if ((st = mlpv_scn_get_int(c, tu, P, "max_evals", 0, 1, 10000000, 300, &v))) return st;
     s->max_evals = (int)v;
     if ((st = mlpv_scn_get_number(c, tu, P, "max_time", MLPV_SCN_POSITIVE, 0, &s->max_time, NULL)) ||

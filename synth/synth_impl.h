@@ -28,9 +28,20 @@ int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, con
 int mlpv_synth_is_active(const mlpv_controller *k);
 
 /* mlpv_tune_evaluate, with the frozen norm of every grid point in fk (npos, may be NULL;
- * +INFINITY where the point is unstable). */
+ * +INFINITY where the point is unstable) and for hinf_max its peak frequency in wk (rad/s,
+ * may be NULL). */
 mlpv_status mlpv_synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_spec *spec,
                                        const double *x, mlpv_tune_value *val, double *fk,
-                                       mlpv_error *err);
+                                       double *wk, mlpv_error *err);
+/* Grid position i of the spec (vehicle 1's front contact), and the spec's channels. */
+double mlpv_synth_grid_position(const mlpv_tune_spec *spec, int i);
+mlpv_status mlpv_synth_channels(const mlpv_plant *open, const mlpv_tune_spec *spec,
+                                mlpv_lpv_channels *ch, mlpv_error *err);
+/* d fk[p] / d z_j for the hinf_max points at parameters x (synth_gradient.c): fk and wk
+ * from the evaluation at x, z_j = (x[idx[j]] - lo) / (hi - lo) the scaled free parameters;
+ * grad is npos x n row-major, 0 where a point has no finite norm. */
+mlpv_status mlpv_synth_hinf_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
+                                     const double *fk, const double *wk, int n, const int *idx,
+                                     double *grad, mlpv_error *err);
 
 #endif

@@ -38,8 +38,14 @@ void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open)
     mlpv_sim_options_default(&s->sim);
 }
 
-static mlpv_status channels(const mlpv_plant *open, const mlpv_tune_spec *spec,
-                            mlpv_lpv_channels *ch, mlpv_error *err)
+double mlpv_synth_grid_position(const mlpv_tune_spec *spec, int i)
+{
+    int n = spec->npos;
+    return n > 1 ? spec->from + (spec->to - spec->from) * i / (n - 1) : spec->from;
+}
+
+mlpv_status mlpv_synth_channels(const mlpv_plant *open, const mlpv_tune_spec *spec,
+                                mlpv_lpv_channels *ch, mlpv_error *err)
 {
     const char *in[32], *out[32];
     for (int i = 0; i < spec->ninputs; i++) in[i] = spec->inputs[i];
@@ -51,12 +57,12 @@ static mlpv_status channels(const mlpv_plant *open, const mlpv_tune_spec *spec,
  * the closed loop keeps its contacts and states at the same indices). */
 static mlpv_status frozen_terms(const mlpv_plant *closed, const mlpv_tune_spec *spec,
                                 const mlpv_lpv_channels *ch, mlpv_tune_value *val, double *fk,
-                                mlpv_error *err)
+                                double *wk, mlpv_error *err)
 {
     int n = spec->npos;
     double *pos = malloc((size_t)n * sizeof *pos);
     if (!pos) return MLPV_FAIL(err, MLPV_ENOMEM, "grid");
-    for (int i = 0; i < n; i++) pos[i] = n > 1 ? spec->from + (spec->to - spec->from) * i / (n - 1) : spec->from;
+    for (int i = 0; i < n; i++) pos[i] = mlpv_synth_grid_position(spec, i);
     mlpv_analyze_opts o;
     mlpv_analyze_opts_default(&o);
     o.npos = n, o.position = pos;
@@ -75,6 +81,7 @@ static mlpv_status frozen_terms(const mlpv_plant *closed, const mlpv_tune_spec *
             if (o.h2) h2 += isnan(r.h2[k]) ? INFINITY : r.h2[k] * r.h2[k];
             if (fk) fk[k] = o.hinf ? r.hinf[k] : o.h2 ? r.h2[k] : NAN;
             if (fk && (isnan(fk[k]) || !(r.abscissa[k] < 0))) fk[k] = INFINITY;
+            if (wk) wk[k] = o.hinf ? r.hinf_freq[k] : NAN;
         }
         val->abscissa = ab;
         if (o.hinf) val->objective = hi;
@@ -161,12 +168,12 @@ done:
 mlpv_status mlpv_tune_evaluate(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
                                mlpv_tune_value *val, mlpv_error *err)
 {
-    return mlpv_synth_evaluate_points(open, spec, x, val, NULL, err);
+    return mlpv_synth_evaluate_points(open, spec, x, val, NULL, NULL, err);
 }
 
 mlpv_status mlpv_synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_spec *spec,
                                        const double *x, mlpv_tune_value *val, double *fk,
-                                       mlpv_error *err)
+                                       double *wk, mlpv_error *err)
 {
     if (!open || !spec || !val) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(val, 0, sizeof *val);
@@ -184,10 +191,10 @@ mlpv_status mlpv_synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_s
         if ((s = mlpv_synth_close(open, k, &closed, err))) goto done;
     }
     const mlpv_plant *p = closed ? closed : open;
-    if ((s = channels(open, spec, &ch, err))) goto done;
+    if ((s = mlpv_synth_channels(open, spec, &ch, err))) goto done;
     int frozen = spec->objective <= MLPV_OBJ_H2_MEAN || spec->has_abscissa;
     int crossing = spec->objective >= MLPV_OBJ_PEAK || spec->has_force || spec->has_stroke;
-    if (frozen && (s = frozen_terms(p, spec, &ch, val, fk, err))) goto done;
+    if (frozen && (s = frozen_terms(p, spec, &ch, val, fk, wk, err))) goto done;
     if (crossing && (s = crossing_terms(open, p, k, spec, &ch, val, err))) goto done;
     if (!x) val->force = crossing ? 0 : NAN; /* no actuator */
     val->feasible = isfinite(val->objective);

@@ -1,6 +1,6 @@
 /* Tuning with NLopt: the free parameters scaled to [0, 1] inside their bounds; by default a
- * bounded global stage (GN_DIRECT_L) then a local polish (LN_BOBYQA, or LN_COBYLA under
- * constraints). NLopt 2.7.1 pitfalls guarded against: COBYLA returns its last point, not
+ * bounded global stage (GN_DIRECT_L) then a local polish (hinf_max: LD_MMA in minimax form
+ * with analytic gradients; else LN_BOBYQA, or LN_COBYLA under constraints). NLopt 2.7.1 pitfalls guarded against: COBYLA returns its last point, not
  * its best; SLSQP and COBYLA can report success from an infeasible point; ROUNDOFF_LIMITED
  * near nonsmooth optima. So every evaluation passes through one callback that keeps the
  * best feasible point, and that point is re-evaluated from scratch at the end. */
@@ -26,6 +26,9 @@ typedef struct {
     double best, best_merit, best_x[MLPV_SYNTH_MAX_PARAMS], t_best;
     int have_feasible;
     double *fk;       /* npos per-point norms of the last evaluation (minimax) */
+    double *wk;       /* npos their peak frequencies (hinf_max) */
+    double *gk;       /* npos x n analytic gradient rows (hinf_max) */
+    int ngrad;        /* analytic gradients computed */
     double last_z[NMAX];
     int have_last;
     mlpv_tune_value last;
@@ -81,7 +84,7 @@ static const mlpv_tune_value *eval_z(tctx *c, const double *z)
     if (c->status) return NULL;
     double x[MLPV_SYNTH_MAX_PARAMS];
     to_params(c, z, x);
-    mlpv_status s = mlpv_synth_evaluate_points(c->open, c->spec, x, &c->last, c->fk, c->err);
+    mlpv_status s = mlpv_synth_evaluate_points(c->open, c->spec, x, &c->last, c->fk, c->wk, c->err);
     if (s) {
         c->status = s;
         if (c->cur) nlopt_force_stop(c->cur);
@@ -132,11 +135,36 @@ static void fd_grad(tctx *c, const double *z, double f0, double *grad, int which
     eval_z(c, z); /* restore the cache at z */
 }
 
+/* Analytic d(fk / scale) / dz of the hinf_max points at z into c->gk (synth_gradient.c);
+ * 0 when the objective is another or the computation fails (then finite differences). */
+static int hinf_rows(tctx *c, const double *z)
+{
+    if (c->spec->objective != MLPV_OBJ_HINF_MAX || c->spec->gradient != MLPV_GRADIENT_ANALYTIC) return 0;
+    if (!eval_z(c, z)) return 0;
+    double x[MLPV_SYNTH_MAX_PARAMS];
+    to_params(c, z, x);
+    mlpv_error e;
+    if (mlpv_synth_hinf_gradient(c->open, c->spec, x, c->fk, c->wk, c->n, c->idx, c->gk, &e)) return 0;
+    for (int k = 0; k < c->spec->npos; k++)
+        for (int j = 0; j < c->n; j++) /* points capped at 1e3 (unstable) are flat */
+            c->gk[(size_t)k * c->n + j] = c->fk[k] / c->scale < 1e3 ? c->gk[(size_t)k * c->n + j] / c->scale : 0;
+    c->ngrad++;
+    return 1;
+}
+
 static double obj_cb(unsigned n, const double *z, double *grad, void *data)
 {
     tctx *c = data;
     double f = f_merit(c, z, -1);
-    if (grad) fd_grad(c, z, f, grad, -1);
+    if (!grad) return f;
+    if (!c->penalty && hinf_rows(c, z)) { /* the gradient of the max: its largest point's */
+        int kmax = 0;
+        for (int k = 1; k < c->spec->npos; k++)
+            if (c->fk[k] > c->fk[kmax]) kmax = k;
+        memcpy(grad, c->gk + (size_t)kmax * c->n, n * sizeof *grad);
+        return f;
+    }
+    fd_grad(c, z, f, grad, -1);
     return f;
 }
 
@@ -174,13 +202,17 @@ static void minimax_cb(unsigned m, double *res, unsigned n, const double *zt, do
     memset(grad, 0, (size_t)m * n * sizeof *grad);
     double zz[NMAX + 1];
     memcpy(zz, zt, n * sizeof *zt);
-    for (int j = 0; j < c->n; j++) { /* one evaluation per direction gives every row */
+    int analytic = hinf_rows(c, zt);
+    if (analytic)
+        for (int k = 0; k < np; k++) memcpy(grad + (size_t)k * n, c->gk + (size_t)k * c->n, (size_t)c->n * sizeof *grad);
+    for (int j = 0; j < c->n && (!analytic || m > (unsigned)np); j++) {
+        /* one evaluation per direction gives every row (only the constraints' if analytic) */
         double h = zz[j] > 0.5 ? -1e-6 : 1e-6;
         zz[j] = zt[j] + h;
         const double *fk = eval_z(c, zz) ? c->fk : NULL;
         double gg[3] = {1e3, 1e3, 1e3};
         if (fk) constraints(c, &c->last, gg);
-        for (int k = 0; k < np; k++)
+        for (int k = 0; k < np && !analytic; k++)
             grad[(size_t)k * n + j] = ((fk ? fmin(fk[k] / c->scale, 1e3) : 1e3) - (f0[k] + zt[n - 1])) / h;
         for (unsigned i = (unsigned)np; i < m; i++) grad[(size_t)i * n + j] = (gg[i - np] - f0[i]) / h;
         zz[j] = zt[j];
@@ -289,8 +321,10 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     c->max_time = spec->max_time;
     c->ncons = spec->has_abscissa + spec->has_force + spec->has_stroke;
     c->best = c->best_merit = HUGE_VAL;
-    c->fk = calloc((size_t)(spec->npos > 0 ? spec->npos : 1), sizeof *c->fk);
-    if (!c->fk) {
+    size_t npos = (size_t)(spec->npos > 0 ? spec->npos : 1);
+    c->fk = calloc(npos, sizeof *c->fk), c->wk = calloc(npos, sizeof *c->wk);
+    c->gk = calloc(npos * (size_t)(k->np > 0 ? k->np : 1), sizeof *c->gk);
+    if (!c->fk || !c->wk || !c->gk) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "tuning");
         goto done;
     }
@@ -319,7 +353,9 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
         s = stage(c, spec->algorithm, c->max_evals - c->evals, 0, z, &rc, err);
         snprintf(res->algorithm, sizeof res->algorithm, "%s", spec->algorithm);
     } else {
-        const char *local = c->ncons ? "LN_COBYLA" : c->n >= 2 ? "LN_BOBYQA" : "LN_COBYLA";
+        /* hinf_max has analytic gradients: polish in the minimax form with them */
+        int mm = spec->objective == MLPV_OBJ_HINF_MAX && spec->gradient == MLPV_GRADIENT_ANALYTIC && !c->ncons;
+        const char *local = mm ? "LD_MMA" : c->ncons ? "LN_COBYLA" : c->n >= 2 ? "LN_BOBYQA" : "LN_COBYLA";
         eval_z(c, z);
         int global = (int)(0.6 * c->max_evals);
         s = stage(c, "GN_DIRECT_L", global - c->evals, 0, z, &rc, err);
@@ -351,8 +387,9 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     memcpy(res->k.value, c->best_x, (size_t)k->np * sizeof *xr);
     if ((s = mlpv_tune_evaluate(open, spec, res->k.value, &res->tuned, err))) goto done;
     res->seconds = now() - c->t0;
+    res->gradients = c->ngrad;
 done:
-    free(c->fk);
+    free(c->fk), free(c->wk), free(c->gk);
     free(c);
     return s;
 }

@@ -140,6 +140,7 @@ mlpv_status mlpv_tune_write_json(const char *dir, const char *name, const mlpv_t
     cJSON_AddItemToObject(root, "abscissa", pair(r->passive.abscissa, r->tuned.abscissa, NAN));
     cJSON_AddStringToObject(root, "algorithm", r->algorithm);
     cJSON_AddNumberToObject(root, "evaluations", r->evals);
+    cJSON_AddNumberToObject(root, "analytic_gradients", r->gradients);
     cJSON_AddNumberToObject(root, "nlopt_result", r->nlopt_result);
     cJSON_AddStringToObject(root, "nlopt_result_name", nlopt_result_to_string((nlopt_result)r->nlopt_result));
     add_num(root, "seconds", r->seconds);

@@ -143,6 +143,7 @@ check bad_gain 2 'tune.suspension.bounds.*has no gain "c_gnd"' "$MLPV" tune "$T"
 check bad_bounds 2 'tune.suspension.bounds.frequency.*lo <= hi' "$MLPV" tune "$T" -q \
     --set 'tune.suspension.bounds.frequency=[3,1]'
 check bad_algorithm 2 'unknown NLopt algorithm' "$MLPV" tune "$T" -q --set tune.algorithm=LN_NOPE
+check bad_gradient 2 'tune.gradient: must be one of analytic, finite_differences' "$MLPV" tune "$T" -q --set tune.gradient=fd
 check bad_law_bound 2 'tune.suspension.bounds.suspension_damping.rebound.*its lower bound.*rebound must be >= 0' \
     "$MLPV" tune "$SRC/examples/tune_bilinear_damper.json" -q \
     --set 'tune.suspension.bounds={"suspension_damping.bump":[2e3,4e4],"suspension_damping.rebound":[-1,5]}'

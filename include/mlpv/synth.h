@@ -154,9 +154,15 @@ typedef struct {
     double max_time;                    /* s, <= 0: none */
     unsigned long seed;
     int threads;                        /* analysis threads, <= 0: 1 */
+    /* Gradients for gradient-based (LD_*) algorithms: hinf_max has analytic ones (the
+     * singular vectors at each point's peak frequency, synth_gradient.c); every other
+     * term, or MLPV_GRADIENT_FD, uses forward differences of full evaluations. */
+    int gradient;                       /* MLPV_GRADIENT_ANALYTIC (0, default) or _FD */
     mlpv_sim_options sim;               /* the verification crossing (time-domain terms) */
     char note[256];                     /* free text, copied to tune.json */
 } mlpv_tune_spec;
+
+enum { MLPV_GRADIENT_ANALYTIC = 0, MLPV_GRADIENT_FD = 1 };
 
 /* Defaults: no laws, hinf_max from "d" to "w@L/2", 33 positions from 0 to L. */
 void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open);
@@ -186,6 +192,7 @@ typedef struct {
     mlpv_controller k;       /* the tuned values in k.value */
     mlpv_tune_value passive, tuned; /* tuned: a fresh evaluation at k.value */
     int evals;
+    int gradients;           /* analytic hinf_max gradients computed (LD_* algorithms) */
     double seconds, seconds_to_best;
     int nlopt_result;        /* the last stage's nlopt_result code */
     char algorithm[128];     /* "GN_DIRECT_L+LN_BOBYQA" */
