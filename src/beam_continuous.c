@@ -288,6 +288,8 @@ mlpv_status mlpv_continuum_continuous(int nspans, const double *spans, const dou
         p.m[j] = mass_per_length[nmass == 1 ? 0 : j];
     }
     c->length = b->xs[ns];
+    for (int j = 0, longest = 0; j < ns; j++) /* the first of the longest spans */
+        if (j == 0 || spans[j] > spans[longest]) longest = j, c->midspan = 0.5 * (b->xs[j] + b->xs[j + 1]);
     dgesvd_("N", "A", &n4, &n4, M, &n4, sv, NULL, &n4, VT, &n4, &wq, &lwork, &info);
     lwork = (int)wq;
     if (!(work = malloc(sizeof(double) * (size_t)(lwork > 1 ? lwork : 1)))) goto nomem;

@@ -4,6 +4,11 @@
 #include <math.h>
 #include <stdlib.h>
 
+double mlpv_continuum_midspan(const mlpv_continuum *c)
+{
+    return c->midspan > 0 ? c->midspan : 0.5 * c->length;
+}
+
 void mlpv_continuum_free(mlpv_continuum *c)
 {
     if (!c) return;

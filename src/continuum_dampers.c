@@ -280,7 +280,7 @@ mlpv_status mlpv_continuum_with_dampers(mlpv_continuum_factory make_base, void *
     }
     snprintf(res->model, sizeof res->model, "%.20s+dampers", base->model);
     res->nmodes = nkeep;
-    res->length = base->length;
+    res->length = base->length, res->midspan = base->midspan;
     res->eval = eval;
     d->base = base;
     base = NULL;

@@ -149,7 +149,7 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
         sum->static_force[j] = p->d[j];
     }
     double L = p->cont->length;
-    sum->mid = 0.5 * L;
+    sum->mid = mlpv_continuum_midspan(p->cont); /* the longest span's middle */
     int imid = -1; /* is midspan an output point? */
     for (int i = 0; i < np; i++)
         if (fabs(res->points[i] - sum->mid) <= 1e-12 * L) imid = i;

@@ -244,7 +244,7 @@ static mlpv_status parse_analyze(mlpv_scn_ctx *c, const cJSON *root, mlpv_scenar
     a->ninputs = 1;
     snprintf(a->inputs[0], sizeof a->inputs[0], "d");
     a->noutputs = 1;
-    snprintf(a->outputs[0], sizeof a->outputs[0], "w@%g", p->cont->length / 2);
+    snprintf(a->outputs[0], sizeof a->outputs[0], "w@%g", mlpv_continuum_midspan(p->cont));
     const cJSON *sec = cJSON_GetObjectItemCaseSensitive(root, P);
     if (!sec) return MLPV_OK;
     a->present = 1;

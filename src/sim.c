@@ -181,7 +181,7 @@ static void set_atol(const mlpv_plant *p, double rtol, double atol_user, int acc
     double *bw = calloc((size_t)ns, sizeof *bw);
     double S1 = 0, S2 = 0, w1 = sqrt(fabs(p->cont->a11[0] * p->cont->a22[0] - p->cont->a12[0] * p->cont->a21[0]));
     if (bw) {
-        p->cont->eval(p->cont, 0.5 * p->cont->length, bw, NULL, NULL, NULL);
+        p->cont->eval(p->cont, mlpv_continuum_midspan(p->cont), bw, NULL, NULL, NULL);
         for (int n = 0; n < N; n++) {
             const mlpv_continuum *c = p->cont;
             double det = c->a11[n] * c->a22[n] - c->a12[n] * c->a21[n];

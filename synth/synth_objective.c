@@ -30,7 +30,7 @@ void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open)
     s->objective = MLPV_OBJ_HINF_MAX;
     s->ninputs = s->noutputs = 1;
     snprintf(s->inputs[0], sizeof s->inputs[0], "d");
-    snprintf(s->outputs[0], sizeof s->outputs[0], "w@%g", L / 2);
+    snprintf(s->outputs[0], sizeof s->outputs[0], "w@%g", open ? mlpv_continuum_midspan(open->cont) : 0);
     s->npos = 33, s->from = 0, s->to = L;
     s->max_evals = 300;
     s->seed = 1;

@@ -10,6 +10,8 @@
 #include <stdlib.h>
 
 #include "mlpv/continuum.h"
+#include "mlpv/report.h"
+#include "mlpv/sim.h"
 
 static const double EI0 = 2.5938e9, MU = 1e4, ZETA = 0.02;
 
@@ -339,13 +341,51 @@ static void test_bad_input(void **state)
     assert_null(c);
 }
 
+/* The DAF is measured in the middle of the longest span (the first on ties), not at L/2,
+ * which on two equal spans is the pier. A 10 t force crawling at 0.5 m/s over spans of 15
+ * and 25 m: the peak deflection at 27.5 m is the static one to the crawl's dynamic
+ * excess, DAF within 1 % of 1 (measured below); the free vibration after the crossing
+ * (1 s) stays below it. */
+static void test_daf_point(void **state)
+{
+    const double two[] = {20, 20}, uneq[] = {15, 25};
+    mlpv_continuum *c = make(2, two, &EI0, 1, &MU, 1, 4);
+    assert_true(mlpv_continuum_midspan(c) == 10);
+    mlpv_continuum_free(c);
+    c = make(3, L3, EI3, 3, M3, 3, 4);
+    assert_true(mlpv_continuum_midspan(c) == 15 + 12.5);
+    mlpv_continuum_free(c);
+    c = make(2, uneq, &EI0, 1, &MU, 1, 6);
+    mlpv_error e;
+    mlpv_vehicle *v = calloc(1, sizeof *v);
+    assert_int_equal(mlpv_vehicle_force(v, 1e4, &e), 0);
+    assert_int_equal(mlpv_vehicle_set_motion(v, 0, 0.5, 0, &e), 0);
+    mlpv_plant *p = NULL;
+    assert_int_equal(mlpv_plant_create(c, v, 1, NULL, 9.81, 0, &p, &e), 0);
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    double pts[1] = {27.5};
+    o.points = pts, o.npoints = 1, o.output_step = 0.05;
+    mlpv_sim_result r;
+    mlpv_sim_summary sum;
+    assert_int_equal(mlpv_simulate(p, &o, &r, &e), 0);
+    assert_int_equal(mlpv_sim_summarize(p, &r, &sum, &e), 0);
+    print_message("spans 15 + 25 m: DAF at %.2f m = %.5f (peak %.4g mm, static %.4g mm)\n", sum.mid, sum.DAF,
+                  1e3 * sum.max_w_mid, 1e3 * sum.max_w_static_mid);
+    assert_true(sum.mid == 27.5);
+    assert_true(sum.max_w_static_mid > 0 && fabs(sum.DAF - 1) < 0.01);
+    mlpv_sim_summary_free(&sum);
+    mlpv_sim_result_free(&r);
+    mlpv_plant_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_two_equal_spans), cmocka_unit_test(test_one_span_is_simply_supported),
         cmocka_unit_test(test_orthonormal),     cmocka_unit_test(test_support_conditions),
         cmocka_unit_test(test_no_root_skipped), cmocka_unit_test(test_high_modes),
-        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_bad_input),       cmocka_unit_test(test_daf_point),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -27,6 +27,9 @@ struct mlpv_continuum {
     char model[32];
     int nmodes;    /* N; the state has 2N entries */
     double length; /* m */
+    /* m: the middle of the longest span, where the DAF is measured (multi-span beams);
+     * 0 means length / 2 (one span, or spans the model does not know: tables) */
+    double midspan;
     double *a11, *a12, *a21, *a22; /* N each */
     /* Evaluate the vectors at x; any output pointer may be NULL. */
     void (*eval)(const mlpv_continuum *c, double x, double *bw, double *cw, double *cv, double *cx);
@@ -86,6 +89,9 @@ mlpv_status mlpv_continuum_complex_modes(int n, const double *x, int N, const do
                                          mlpv_error *err);
 
 void mlpv_continuum_free(mlpv_continuum *c);
+
+/* Where the DAF and the default outputs are measured: c->midspan, or length / 2. */
+double mlpv_continuum_midspan(const mlpv_continuum *c);
 
 /* Eigenvalues of the free continuum, 2N of them (re, im each of length 2N). */
 mlpv_status mlpv_continuum_eigenvalues(const mlpv_continuum *c, double *re, double *im,

@@ -44,7 +44,7 @@ typedef struct {
     double *max_W, *min_W;         /* ncontacts: extreme total contact force (N) */
     double *max_dynamic_force;     /* ncontacts: max |W_j - d_j| (N) */
     double *static_force;          /* ncontacts: d_j (N) */
-    double mid;                    /* L/2 */
+    double mid;                    /* the DAF point: the middle of the longest span (L/2) */
     double max_w_mid, t_max_w_mid; /* peak midspan deflection and when */
     double max_w_static_mid, t_max_static; /* peak of the same loads applied statically */
     double DAF;                   /* max_w_mid / max_w_static_mid (NAN if no static load) */
