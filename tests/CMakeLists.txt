@@ -21,3 +21,7 @@ foreach(script ${MLPV_CLI_TESTS})
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:mlpv_cli> ${CMAKE_SOURCE_DIR}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+# test_alloc_failure fails the library's allocations one by one through linker wraps.
+if(TARGET test_alloc_failure)
+  target_link_options(test_alloc_failure PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+endif()
