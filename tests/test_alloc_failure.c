@@ -72,7 +72,10 @@ static mlpv_status pipeline(mlpv_error *err)
     mlpv_lpv_channels ch;
     memset(&res, 0, sizeof res), memset(&sum, 0, sizeof sum), memset(&an, 0, sizeof an);
     memset(&ch, 0, sizeof ch);
-    int have_res = 0, have_sum = 0;
+    int have_res = 0, have_sum = 0, have_ver = 0;
+    mlpv_tune_result *tr = NULL;
+    mlpv_tune_verification ver;
+    memset(&ver, 0, sizeof ver);
     mlpv_status s = mlpv_scenario_parse(SCENARIO, "<test>", NULL, 0, &sc, err);
     if (s) goto done;
     if ((s = mlpv_simulate(sc->plant, &sc->sim, &res, err))) goto done;
@@ -99,11 +102,20 @@ static mlpv_status pipeline(mlpv_error *err)
     }
     if ((s = mlpv_scenario_tune_spec(sc, spec, err))) goto done;
     spec->threads = 1;
-    double x[1] = {1e4};
-    mlpv_tune_value v;
-    s = mlpv_tune_evaluate(sc->plant, spec, x, &v, err);
+    spec->max_evals = 3;
+    if (!(tr = malloc(sizeof *tr))) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "result");
+        goto done;
+    }
+    if ((s = mlpv_tune(sc->plant, spec, NULL, tr, err))) goto done;
+    if ((s = mlpv_tune_verify(sc->plant, &tr->k, &sc->sim, &ver, err))) goto done;
+    have_ver = 1;
+    if ((s = mlpv_tune_write_json(dir, sc->name, spec, tr, err)) ||
+        (s = mlpv_tune_write_scenario(dir, sc, &tr->k, err)))
+        goto done;
 done:
-    free(spec);
+    if (have_ver) mlpv_tune_verification_free(&ver);
+    free(spec), free(tr);
     mlpv_analysis_free(&an);
     mlpv_lpv_channels_free(&ch);
     if (have_sum) mlpv_sim_summary_free(&sum);
@@ -116,7 +128,7 @@ done:
 static int only_reports(void)
 {
     static const char *const OK[] = {".", "..", "simulate.csv", "simulate.json", "analyze.csv",
-                                     "eig.csv", "analyze.json", NULL};
+                                     "eig.csv", "analyze.json", "tune.json", "tuned.json", NULL};
     DIR *d = opendir(dir);
     int ok = d != NULL;
     for (struct dirent *e; d && (e = readdir(d));) {
@@ -155,7 +167,7 @@ static void test_every_allocation(void **state)
     print_message("%ld allocations in the chain; failing each in turn: %d runs reported an error, "
                   "%d recovered (a fallback)\n", total, failed, survived);
     static const char *const FILES[] = {"simulate.csv", "simulate.json", "analyze.csv", "eig.csv",
-                                        "analyze.json"};
+                                        "analyze.json", "tune.json", "tuned.json"};
     for (size_t i = 0; i < sizeof FILES / sizeof FILES[0]; i++) {
         char f[128];
         snprintf(f, sizeof f, "%s/%s", dir, FILES[i]);
