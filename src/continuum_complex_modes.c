@@ -8,13 +8,12 @@
  *     cv = [Re(lambda phi); -Im(lambda phi)]      cx = [Re phi'; -Im phi'].
  * cv is the velocity without the feed-through Re(phi conj(psi)/lambda) W of the paper's
  * Sec. 3: mlpv_plant_create measures that term (cw . bw) and refuses a plant it would
- * matter in. The four real functions of each mode are not-a-knot cubic splines
- * (mlpv_spline_slopes, shared with modes_table.c): values O(h^4), slopes O(h^3). The CSV
- * reader, with file:line:column errors, is here too (complex_modes.h). */
+ * matter in. The four real functions of each mode are not-a-knot cubic splines (spline.h).
+ * The CSV reader, with file:line:column errors, is here too (complex_modes.h). */
 #include "complex_modes.h"
-#include "modes_table.h"
 
 #include "mlpv/continuum.h"
+#include "spline.h"
 
 #include <complex.h>
 #include <errno.h>
@@ -59,24 +58,13 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
         }
         return;
     }
-    int lo = 0, hi = n - 1; /* interval [x_lo, x_lo+1] */
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (x >= t->x[mid])
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double h = t->x[lo + 1] - t->x[lo], u = (x - t->x[lo]) / h, u2 = u * u, u3 = u2 * u;
-    /* cubic Hermite basis and its derivative (times h) */
-    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-    double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d11 = 3 * u2 - 2 * u;
+    mlpv_spline_at a = mlpv_spline_locate(n, t->x, x);
     for (int m = 0; m < N; m++) {
         double v[4], d[2];
         for (int k = 0; k < 4; k++) {
             const double *y = &t->y[(size_t)(4 * m + k) * n], *s = &t->s[(size_t)(4 * m + k) * n];
-            v[k] = h00 * y[lo] + h10 * h * s[lo] + h01 * y[lo + 1] + h11 * h * s[lo + 1];
-            if (k < 2) d[k] = (d00 * (y[lo] - y[lo + 1])) / h + d10 * s[lo] + d11 * s[lo + 1];
+            v[k] = mlpv_spline_value(&a, y, s);
+            if (k < 2) d[k] = mlpv_spline_deriv(&a, y, s);
         }
         double complex lam = t->lre[m] + I * t->lim[m];
         if (bw) {

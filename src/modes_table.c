@@ -1,11 +1,10 @@
 /* Real modes from a table (x, phi_1..phi_N, as exported by finite-element programs),
- * interpolated by not-a-knot cubic splines: O(h^4) for the shapes and O(h^3) for the slopes
- * whatever the end conditions (a natural spline would force phi'' = 0 at the ends, wrong
- * for a clamped end). The CSV reader, with file:line:column errors, is here too. */
+ * interpolated by not-a-knot cubic splines (spline.h). The CSV reader, with file:line:column
+ * errors, is here too. */
 #include "modes_table.h"
 
-#include "lapack_models.h"
 #include "mlpv/continuum.h"
+#include "spline.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -38,64 +37,19 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
     const mt_table *t = c->impl;
     int N = c->nmodes, n = t->n;
     int inside = (x >= 0 && x <= c->length);
-    int lo = 0, hi = n - 1; /* interval [x_lo, x_lo+1] */
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (x >= t->x[mid])
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double h = t->x[lo + 1] - t->x[lo], u = (x - t->x[lo]) / h, u2 = u * u, u3 = u2 * u;
-    /* cubic Hermite basis and its derivative (times h) */
-    double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-    double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d11 = 3 * u2 - 2 * u;
+    mlpv_spline_at a = mlpv_spline_locate(n, t->x, x);
     for (int m = 0; m < N; m++) {
         double phi = 0, dphi = 0;
         if (inside) {
             const double *y = &t->y[(size_t)m * n], *s = &t->s[(size_t)m * n];
-            phi = h00 * y[lo] + h10 * h * s[lo] + h01 * y[lo + 1] + h11 * h * s[lo + 1];
-            dphi = (d00 * (y[lo] - y[lo + 1])) / h + d10 * s[lo] + d11 * s[lo + 1];
+            phi = mlpv_spline_value(&a, y, s);
+            dphi = mlpv_spline_deriv(&a, y, s);
         }
         if (bw) bw[m] = 0, bw[N + m] = phi;
         if (cw) cw[m] = phi, cw[N + m] = 0;
         if (cv) cv[m] = 0, cv[N + m] = phi;
         if (cx) cx[m] = dphi, cx[N + m] = 0;
     }
-}
-
-/* Not-a-knot spline slopes for all N columns at once (de Boor; the tridiagonal form of
- * MATLAB's spline.m): one dgtsv. Shared with complex_modes (modes_table.h). */
-int mlpv_spline_slopes(int n, int N, const double *x, const double *y, double *s)
-{
-    double *dl = malloc(sizeof(double) * (size_t)(n - 1)), *d = malloc(sizeof(double) * (size_t)n);
-    double *du = malloc(sizeof(double) * (size_t)(n - 1));
-    int info = -100;
-    if (!dl || !d || !du) goto done;
-    double x31 = x[2] - x[0], xn = x[n - 1] - x[n - 3];
-    d[0] = x[2] - x[1], du[0] = x31;
-    for (int i = 1; i < n - 1; i++)
-        dl[i - 1] = x[i + 1] - x[i], d[i] = 2 * (x[i + 1] - x[i - 1]), du[i] = x[i] - x[i - 1];
-    dl[n - 2] = xn, d[n - 1] = x[n - 2] - x[n - 3];
-    for (int m = 0; m < N; m++) {
-        const double *ym = &y[(size_t)m * n];
-        double *b = &s[(size_t)m * n];
-#define DX(i) (x[(i) + 1] - x[(i)])
-#define DD(i) ((ym[(i) + 1] - ym[(i)]) / DX(i))
-        b[0] = ((DX(0) + 2 * x31) * DX(1) * DD(0) + DX(0) * DX(0) * DD(1)) / x31;
-        for (int i = 1; i < n - 1; i++)
-            b[i] = 3 * (DX(i) * DD(i - 1) + DX(i - 1) * DD(i));
-        b[n - 1] =
-            (DX(n - 2) * DX(n - 2) * DD(n - 3) + (2 * xn + DX(n - 2)) * DX(n - 3) * DD(n - 2)) / xn;
-#undef DX
-#undef DD
-    }
-    dgtsv_(&n, &N, dl, d, du, s, &n, &info);
-done:
-    free(dl);
-    free(d);
-    free(du);
-    return info;
 }
 
 /* int_0^L phi_m^2 of the spline: 4-point Gauss-Legendre per interval, exact for the

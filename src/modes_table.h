@@ -19,9 +19,4 @@ typedef struct {
 mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlpv_error *err);
 void mlpv_modes_csv_free(mlpv_modes_csv *t);
 
-/* Not-a-knot cubic spline slopes s (n x N, column-major) of the N columns of y (n x N,
- * column-major) on the n >= 4 strictly increasing knots x. Returns dgtsv's info (0 on
- * success), or -100 when out of memory. Also used by the complex_modes continuum. */
-int mlpv_spline_slopes(int n, int N, const double *x, const double *y, double *s);
-
 #endif
