@@ -294,6 +294,14 @@ static void test_exported_header(void **state)
     mlpv_schedule_eval(s, 5, mid);
     assert_true(fabs(mid[0] - 1.5e4) < 1e-9 && fabs(mid[1] - (-1.625)) < 1e-15);
     free(s);
+    /* leave nothing behind (the test may be run from any directory) */
+    const char *files[] = {"schedule.h", "main.c", "eval", "cc.err", "out.txt"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        char path[64];
+        snprintf(path, sizeof path, "synth_sched/%s", files[i]);
+        remove(path);
+    }
+    remove("synth_sched");
 }
 
 int main(void)
