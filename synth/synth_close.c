@@ -96,8 +96,10 @@ static mlpv_status suspended_vehicle(const mlpv_controller *k, const mlpv_vehicl
         return MLPV_FAIL(err, MLPV_ENOMEM, "schedule");
     }
     for (int j = 0; j < nk && !s; j++) {
-        mlpv_vehicle at;
-        if (!(s = law_vehicle(k, base, v + (size_t)j * n, &at, err))) pack(&at, mats + (size_t)j * sz);
+        mlpv_vehicle at = {0};
+        mlpv_error why;
+        if (!(s = law_vehicle(k, base, v + (size_t)j * n, &at, &why))) pack(&at, mats + (size_t)j * sz);
+        else MLPV_FAIL(err, s, "at the schedule's knot %g: %s", k->knots[j], why.message);
         mlpv_vehicle_clear(&at);
     }
     if (!s) s = mlpv_vehicle_set_schedule(out, nk, k->knots, mats, err);

@@ -29,6 +29,8 @@ typedef struct {
     double *wk;       /* npos their peak frequencies (hinf_max) */
     double *gk;       /* npos x n analytic gradient rows (hinf_max) */
     int ngrad;        /* analytic gradients computed */
+    double *rows;     /* npos + 3: the minimax rows' values at the point (differences) */
+    double *tol;      /* npos + 3: their tolerances */
     double last_z[NMAX];
     int have_last;
     mlpv_tune_value last;
@@ -108,6 +110,13 @@ static const mlpv_tune_value *eval_z(tctx *c, const double *z)
     return &c->last;
 }
 
+/* A grid point's value in the minimax form: its norm over the scale; an unstable point
+ * (+INFINITY) counts as 1e3, i.e. 1000 times the passive worst case. */
+static double point_value(const tctx *c, const double *fk, int k)
+{
+    return fk && isfinite(fk[k]) ? fk[k] / c->scale : 1e3;
+}
+
 /* Forward differences in the scaled variables (step 1e-6 of the box) of fn(z). */
 typedef double (*zfun)(tctx *c, const double *z, int which);
 
@@ -146,8 +155,8 @@ static int hinf_rows(tctx *c, const double *z)
     mlpv_error e;
     if (mlpv_synth_hinf_gradient(c->open, c->spec, x, c->fk, c->wk, c->n, c->idx, c->gk, &e)) return 0;
     for (int k = 0; k < c->spec->npos; k++)
-        for (int j = 0; j < c->n; j++) /* points capped at 1e3 (unstable) are flat */
-            c->gk[(size_t)k * c->n + j] = c->fk[k] / c->scale < 1e3 ? c->gk[(size_t)k * c->n + j] / c->scale : 0;
+        for (int j = 0; j < c->n; j++) /* unstable points (a constant 1e3) are flat */
+            c->gk[(size_t)k * c->n + j] = isfinite(c->fk[k]) ? c->gk[(size_t)k * c->n + j] / c->scale : 0;
     c->ngrad++;
     return 1;
 }
@@ -194,10 +203,10 @@ static void minimax_cb(unsigned m, double *res, unsigned n, const double *zt, do
     const mlpv_tune_value *v = eval_z(c, zt);
     double g[3] = {1e3, 1e3, 1e3};
     if (v) constraints(c, v, g);
-    for (int k = 0; k < np; k++) res[k] = (v ? fmin(c->fk[k] / c->scale, 1e3) : 1e3) - zt[n - 1];
+    for (int k = 0; k < np; k++) res[k] = point_value(c, v ? c->fk : NULL, k) - zt[n - 1];
     for (unsigned i = (unsigned)np; i < m; i++) res[i] = g[i - np];
     if (!grad) return;
-    double f0[NMAX + 3];
+    double *f0 = c->rows; /* npos + 3 */
     memcpy(f0, res, m * sizeof *res);
     memset(grad, 0, (size_t)m * n * sizeof *grad);
     double zz[NMAX + 1];
@@ -213,7 +222,7 @@ static void minimax_cb(unsigned m, double *res, unsigned n, const double *zt, do
         double gg[3] = {1e3, 1e3, 1e3};
         if (fk) constraints(c, &c->last, gg);
         for (int k = 0; k < np && !analytic; k++)
-            grad[(size_t)k * n + j] = ((fk ? fmin(fk[k] / c->scale, 1e3) : 1e3) - (f0[k] + zt[n - 1])) / h;
+            grad[(size_t)k * n + j] = (point_value(c, fk, k) - (f0[k] + zt[n - 1])) / h;
         for (unsigned i = (unsigned)np; i < m; i++) grad[(size_t)i * n + j] = (gg[i - np] - f0[i]) / h;
         zz[j] = zt[j];
     }
@@ -249,14 +258,14 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
     nlopt_opt opt = nlopt_create(alg, n), loc = NULL;
     mlpv_status st = MLPV_OK;
     if (!opt) return MLPV_FAIL(err, MLPV_ESOLVER, "NLopt cannot create %s for %u variables", name, n);
-    double lo[NMAX + 1], hi[NMAX + 1], zt[NMAX + 1], tol[NMAX + 3];
+    double lo[NMAX + 1], hi[NMAX + 1], zt[NMAX + 1], *tol = c->tol; /* npos + 3 */
     for (int j = 0; j < c->n; j++) lo[j] = 0, hi[j] = 1, zt[j] = z[j];
-    for (unsigned i = 0; i < NMAX + 3; i++) tol[i] = 1e-9;
+    for (int i = 0; i < s->npos + 3; i++) tol[i] = 1e-9;
     c->penalty = !takes_constraints(name) && c->ncons > 0;
     if (minimax) {
         const mlpv_tune_value *v = eval_z(c, z);
         double t0 = 0;
-        for (int k = 0; v && k < s->npos; k++) t0 = fmax(t0, fmin(c->fk[k] / c->scale, 1e3));
+        for (int k = 0; v && k < s->npos; k++) t0 = fmax(t0, point_value(c, c->fk, k));
         lo[n - 1] = 0, hi[n - 1] = HUGE_VAL, zt[n - 1] = t0;
     }
     nlopt_set_lower_bounds(opt, lo);
@@ -324,7 +333,8 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     size_t npos = (size_t)(spec->npos > 0 ? spec->npos : 1);
     c->fk = calloc(npos, sizeof *c->fk), c->wk = calloc(npos, sizeof *c->wk);
     c->gk = calloc(npos * (size_t)(k->np > 0 ? k->np : 1), sizeof *c->gk);
-    if (!c->fk || !c->wk || !c->gk) {
+    c->rows = calloc(npos + 3, sizeof *c->rows), c->tol = calloc(npos + 3, sizeof *c->tol);
+    if (!c->fk || !c->wk || !c->gk || !c->rows || !c->tol) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "tuning");
         goto done;
     }
@@ -389,7 +399,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     res->seconds = now() - c->t0;
     res->gradients = c->ngrad;
 done:
-    free(c->fk), free(c->wk), free(c->gk);
+    free(c->fk), free(c->wk), free(c->gk), free(c->rows), free(c->tol);
     free(c);
     return s;
 }

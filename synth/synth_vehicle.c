@@ -143,18 +143,26 @@ static int parse_key(const parts *p, const char *name, key *k)
 static int key_applies(const parts *p, const key *k, int i)
 {
     const mlpv_law *l = &p->law[i][k->slot];
-    if (k->fz) return p->law[0][KS].kind == MLPV_LAW_LINEAR && p->law[0][CS].kind == MLPV_LAW_LINEAR;
+    if (k->fz) /* linear, and underdamped: frequency alone keeps the damping ratio */
+        return p->law[0][KS].kind == MLPV_LAW_LINEAR && p->law[0][CS].kind == MLPV_LAW_LINEAR &&
+               p->law[0][CS].rate < 2 * sqrt(p->law[0][KS].rate * p->m);
     if (!k->param[0]) return l->kind == MLPV_LAW_LINEAR;
     mlpv_law copy = *l;
     return law_field(&copy, k->param) != NULL;
 }
 
+static double key_value(const parts *p, const key *k, int i);
+
+/* A key on every axle needs the same law and value on each (so that the vehicle's own
+ * value is one number, and the rebuild at it gives the vehicle back). */
 static int key_valid(const parts *p, const key *k)
 {
     if (k->axle >= 0) return key_applies(p, k, k->axle);
     mlpv_law_kind kind0 = p->law[0][k->slot].kind;
     for (int i = 0; i < p->naxle; i++)
-        if (p->law[i][k->slot].kind != kind0 || !key_applies(p, k, i)) return 0;
+        if (p->law[i][k->slot].kind != kind0 || !key_applies(p, k, i) ||
+            key_value(p, k, i) != key_value(p, k, 0))
+            return 0;
     return 1;
 }
 
@@ -170,8 +178,8 @@ int mlpv_synth_passive_keys(const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME
     parts_of(v, &p);
     if (!p.kind) return 0;
     int n = 0;
-    if (p.kind == MLPV_SYNTH_SPRUNG && p.law[0][KS].kind == MLPV_LAW_LINEAR &&
-        p.law[0][CS].kind == MLPV_LAW_LINEAR) {
+    key fz;
+    if (parse_key(&p, "frequency", &fz) && key_valid(&p, &fz)) {
         n = add(names, n, max, "frequency");
         n = add(names, n, max, "damping_ratio");
     }
@@ -193,22 +201,27 @@ int mlpv_synth_passive_keys(const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME
     return n < max ? n : max;
 }
 
-/* Value of a key on the vehicle (the first axle's for a key on every axle). */
+/* The key's value on axle i. */
+static double key_value(const parts *p, const key *k, int i)
+{
+    mlpv_law l = p->law[i][k->slot];
+    if (k->fz) {
+        double kk = p->law[0][KS].rate, c = p->law[0][CS].rate;
+        return k->fz == 1 ? sqrt(kk / p->m) / (2 * M_PI) : c / (2 * sqrt(kk * p->m));
+    }
+    if (!k->param[0]) return l.kind == MLPV_LAW_LINEAR ? l.rate : NAN;
+    double *f = law_field(&l, k->param);
+    return f ? *f : NAN;
+}
+
+/* Value of a key on the vehicle (on every axle: they are equal, see key_valid). */
 double mlpv_synth_passive_value(const mlpv_vehicle *v, const char *name)
 {
     parts p;
     key k;
     parts_of(v, &p);
     if (!p.kind || !parse_key(&p, name, &k)) return NAN;
-    int i = k.axle < 0 ? 0 : k.axle;
-    mlpv_law *l = &p.law[i][k.slot];
-    if (k.fz) {
-        double kk = p.law[0][KS].rate, c = p.law[0][CS].rate;
-        return k.fz == 1 ? sqrt(kk / p.m) / (2 * M_PI) : c / (2 * sqrt(kk * p.m));
-    }
-    if (!k.param[0]) return l->kind == MLPV_LAW_LINEAR ? l->rate : NAN;
-    double *f = law_field(l, k.param);
-    return f ? *f : NAN;
+    return key_value(&p, &k, k.axle < 0 ? 0 : k.axle);
 }
 
 /* Re-make a law after one of its fields changed, through its checked constructor. */

@@ -163,12 +163,35 @@ static void test_minimax_den_hartog(void **state)
     mlpv_plant_free(p);
 }
 
+/* A fine grid (300 positions: more minimax rows than parameters) through the default
+ * DIRECT + LD_MMA: it runs (the rows once overflowed fixed-size buffers) and improves. */
+static void test_fine_grid(void **state)
+{
+    mlpv_plant *p = quarter_cars();
+    mlpv_error e;
+    mlpv_tune_spec *s = malloc(sizeof *s);
+    mlpv_tune_result *r = malloc(sizeof *r);
+    mlpv_tune_spec_default(s, p);
+    const char *g[] = {"c_sky"};
+    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_SKYHOOK, 1, 1, g, 0, NULL, &e), 0);
+    snprintf(s->inputs[0], 32, "road");
+    s->npos = 300, s->from = 0, s->to = 30, s->max_evals = 8;
+    s->lo[0] = 0, s->hi[0] = 4e4;
+    assert_int_equal(mlpv_tune(p, s, NULL, r, &e), 0);
+    print_message("300 positions: %s, %d evaluations, %d analytic gradients, %.6g -> %.6g\n", r->algorithm,
+                  r->evals, r->gradients, r->passive.objective, r->tuned.objective);
+    assert_true(r->tuned.objective < r->passive.objective);
+    free(s), free(r);
+    mlpv_plant_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_active_laws),
         cmocka_unit_test(test_passive_keys),
         cmocka_unit_test(test_minimax_den_hartog),
+        cmocka_unit_test(test_fine_grid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -130,12 +130,32 @@ static void test_half_car_zero_gains(void **state)
     assert_string_equal(ch.yname[1], "susp1r");
     assert_int_equal(ch.out_index[1], open->veh_offset[0] + SR);
     mlpv_lpv_channels_free(&ch);
-    /* both axles at once, and the two forms together are refused */
+    /* a key on both axles exists only when they are equal (its own value is then one
+     * number): not on this car; on a symmetric one it does, and the two forms together are
+     * refused */
+    char names[40][MLPV_SYNTH_NAME];
+    int nn = mlpv_susp_law_gains(MLPV_SUSP_PASSIVE, v0, names, 40, &e);
+    for (int i = 0; i < nn; i++) assert_true(strncmp(names[i], "suspension_", 11) != 0);
+    assert_int_equal(nn, 4);
+    mlpv_vehicle *sym = calloc(1, sizeof *sym);
+    half_car(sym, 1.0e4, 1.0e4);
+    mlpv_plant *sp = plant_of(sym, 1);
+    nn = mlpv_susp_law_gains(MLPV_SUSP_PASSIVE, &sp->veh[0], names, 40, &e);
+    assert_int_equal(nn, 5);
+    assert_string_equal(names[0], "suspension_damping");
     const char *both[] = {"suspension_damping", "front.suspension_damping"};
     mlpv_controller_init(&k);
-    assert_int_equal(mlpv_controller_set_suspension(&k, open, MLPV_SUSP_PASSIVE, 1, 2, both, 0, NULL, &e),
+    assert_int_equal(mlpv_controller_set_suspension(&k, sp, MLPV_SUSP_PASSIVE, 1, 2, both, 0, NULL, &e),
                      MLPV_EINVAL);
     assert_non_null(strstr(e.message, "same element"));
+    mlpv_plant_free(sp);
+    /* an overdamped sprung mass (zeta 1.25) offers stiffness and damping, not frequency */
+    mlpv_vehicle od;
+    assert_int_equal(mlpv_vehicle_sprung_mass(&od, 1e3, 1e5, 2.5e4, &e), 0);
+    nn = mlpv_susp_law_gains(MLPV_SUSP_PASSIVE, &od, names, 40, &e);
+    assert_int_equal(nn, 2);
+    assert_string_equal(names[0], "stiffness");
+    mlpv_vehicle_clear(&od);
     mlpv_plant_free(open);
 }
 
