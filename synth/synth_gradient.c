@@ -1,5 +1,5 @@
-/* Gradients of the frozen H-infinity norms, for the minimax form of hinf_max under
- * gradient algorithms. At grid point k the norm is sigma_max(G_k(j w_k)), w_k its peak
+/* Gradients of the frozen norms for gradient algorithms: H-infinity (the minimax form of
+ * hinf_max) and H2 (h2_mean). At grid point k the norm is sigma_max(G_k(j w_k)), w_k its peak
  * frequency; the peak is stationary in w, so (Danskin) with the singular vectors u, v of
  * that singular value
  *     d sigma / d p = Re(u^H dG v),   dG = dC R B + C R dA R B + C R dB + dD,
@@ -8,10 +8,15 @@
  * complex LU per point. The matrices' derivatives are central differences of the closed
  * loop's frozen matrices, which cost no norm: exact to rounding for the active laws (affine
  * in their gains), O(h^2) for passive keys. This replaces n + 1 full evaluations (every
- * norm recomputed) per gradient by one. */
+ * norm recomputed) per gradient by one.
+ * H2: J^2 = tr(C P C') with A P + P A' + B B' = 0 and the observability Gramian Q
+ * (A' Q + Q A + C' C = 0) give
+ *     d J^2 = 2 tr(dC P C') + 2 tr(Q dA P) + 2 tr(Q dB B'),   dJ = d J^2 / (2 J)
+ * (D = 0 where J is finite): two Lyapunov solves per point. */
 #include "synth_impl.h"
 
 #include "mlpv/analyze.h"
+#include "mlpv/lyap.h"
 
 #include <complex.h>
 #include <math.h>
@@ -29,8 +34,54 @@ typedef double _Complex cplx;
 /* Per point: the singular vectors and the two solves. */
 typedef struct {
     int ok;
-    cplx *u, *v, *y, *z; /* ny, nu, nx, nx */
+    cplx *u, *v, *y, *z; /* H-infinity: ny, nu, nx, nx */
+    double J;            /* H2: the norm, and P C' (nx x ny), P Q (nx x nx), Q B (nx x nu) */
+    mlpv_mat PC, PQ, QB;
 } point;
+
+/* H2 of point p: the Gramians' products (ok = 0 where J is not finite and positive). */
+static mlpv_status h2_prep(const mlpv_ss *s, double J, point *pt, mlpv_error *err)
+{
+    int n = s->nx;
+    mlpv_mat BB = {0}, CC = {0}, P = {0}, Q = {0};
+    mlpv_status st = MLPV_OK;
+    pt->ok = 0, pt->J = J;
+    if (!(isfinite(J) && J > 0) || n == 0) return MLPV_OK;
+    mlpv_error e;
+    if ((st = mlpv_mat_alloc(&BB, n, n, err)) || (st = mlpv_mat_alloc(&CC, n, n, err)) ||
+        (st = mlpv_mat_gemm('N', 'T', 1.0, &s->B, &s->B, 0.0, &BB, err)) ||
+        (st = mlpv_mat_gemm('T', 'N', 1.0, &s->C, &s->C, 0.0, &CC, err)))
+        goto done;
+    if (mlpv_lyap_solve('N', &s->A, &BB, &P, &e) || mlpv_lyap_solve('T', &s->A, &CC, &Q, &e))
+        goto done; /* (nearly) singular: no gradient at this point */
+    if ((st = mlpv_mat_alloc(&pt->PC, n, s->ny, err)) || (st = mlpv_mat_alloc(&pt->PQ, n, n, err)) ||
+        (st = mlpv_mat_alloc(&pt->QB, n, s->nu, err)) ||
+        (st = mlpv_mat_gemm('N', 'T', 1.0, &P, &s->C, 0.0, &pt->PC, err)) ||
+        (st = mlpv_mat_gemm('N', 'N', 1.0, &P, &Q, 0.0, &pt->PQ, err)) ||
+        (st = mlpv_mat_gemm('N', 'N', 1.0, &Q, &s->B, 0.0, &pt->QB, err)))
+        goto done;
+    pt->ok = 1;
+done:
+    mlpv_mat_free(&BB), mlpv_mat_free(&CC), mlpv_mat_free(&P), mlpv_mat_free(&Q);
+    return st;
+}
+
+/* dJ from the differenced matrices (dM = (Mp - Mm) / h). */
+static double dj(const point *pt, const mlpv_ss *p, const mlpv_ss *m, double h)
+{
+    int nx = p->nx, nu = p->nu, ny = p->ny;
+    double acc = 0;
+    for (int q = 0; q < nx; q++)
+        for (int i = 0; i < ny; i++) /* tr(dC P C') */
+            acc += (MLPV_AT(&p->C, i, q) - MLPV_AT(&m->C, i, q)) * MLPV_AT(&pt->PC, q, i);
+    for (int j = 0; j < nx; j++)
+        for (int i = 0; i < nx; i++) /* tr(Q dA P) = tr(dA P Q) */
+            acc += (MLPV_AT(&p->A, i, j) - MLPV_AT(&m->A, i, j)) * MLPV_AT(&pt->PQ, j, i);
+    for (int j = 0; j < nu; j++)
+        for (int i = 0; i < nx; i++) /* tr(Q dB B') = tr(B' Q dB) */
+            acc += (MLPV_AT(&p->B, i, j) - MLPV_AT(&m->B, i, j)) * MLPV_AT(&pt->QB, i, j);
+    return 2 * acc / h / (2 * pt->J);
+}
 
 static mlpv_status frozen_at(const mlpv_plant *closed, const mlpv_lpv_channels *ch, const double *zeta,
                              const double *zd, mlpv_ss *sys, mlpv_error *err)
@@ -54,7 +105,7 @@ static mlpv_status vectors(const mlpv_ss *s, double w, point *pt, mlpv_error *er
     ipiv = calloc((size_t)nx + 1, sizeof *ipiv), sv = calloc((size_t)mn + 1, sizeof *sv);
     rwork = calloc(5 * (size_t)mn + 1, sizeof *rwork);
     if (!M || !X || !G || !U || !VT || !work || !ipiv || !sv || !rwork) {
-        st = MLPV_FAIL(err, MLPV_ENOMEM, "H-infinity gradient");
+        st = MLPV_FAIL(err, MLPV_ENOMEM, "norm gradient");
         goto done;
     }
     int fin = isfinite(w) && nx > 0;
@@ -133,7 +184,7 @@ static mlpv_status close_at(const mlpv_plant *open, const mlpv_tune_spec *spec, 
     return mlpv_synth_close(open, k, closed, err);
 }
 
-mlpv_status mlpv_synth_hinf_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
+mlpv_status mlpv_synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
                                      const double *fk, const double *wk, int n, const int *idx,
                                      double *grad, mlpv_error *err)
 {
@@ -148,7 +199,7 @@ mlpv_status mlpv_synth_hinf_gradient(const mlpv_plant *open, const mlpv_tune_spe
     memset(&ch, 0, sizeof ch);
     mlpv_status s = MLPV_OK;
     if (!k || !pts || !sys || !xx) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "H-infinity gradient");
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "norm gradient");
         goto done;
     }
     memset(grad, 0, (size_t)np * n * sizeof *grad);
@@ -157,7 +208,7 @@ mlpv_status mlpv_synth_hinf_gradient(const mlpv_plant *open, const mlpv_tune_spe
     int m = closed->ncontacts;
     zeta = calloc((size_t)np * m + 1, sizeof *zeta), zd = calloc((size_t)np * m + 1, sizeof *zd);
     if (!zeta || !zd) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "H-infinity gradient");
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "norm gradient");
         goto done;
     }
     for (int p = 0; p < np && !s; p++) {
@@ -169,12 +220,17 @@ mlpv_status mlpv_synth_hinf_gradient(const mlpv_plant *open, const mlpv_tune_spe
     if (s) goto done;
     int nx = sys[0].nx, nu = sys[0].nu, ny = sys[0].ny, per = ny + nu + 2 * nx;
     if (!(store = calloc((size_t)np * per + 1, sizeof *store))) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "H-infinity gradient");
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "norm gradient");
         goto done;
     }
+    int h2 = spec->objective == MLPV_OBJ_H2_MEAN;
     for (int p = 0; p < np && !s; p++) {
         cplx *b = store + (size_t)p * per;
         pts[p].u = b, pts[p].v = b + ny, pts[p].y = b + ny + nu, pts[p].z = b + ny + nu + nx;
+        if (h2) {
+            s = h2_prep(&sys[p], fk[p], &pts[p], err);
+            continue;
+        }
         if (!isfinite(fk[p]) || isnan(wk[p])) continue;
         /* the norm's peak frequency is as accurate as its tolerance allows (~ its square
          * root); the formula wants the stationary point, so refine it (3e-6 relative) */
@@ -205,13 +261,15 @@ mlpv_status mlpv_synth_hinf_gradient(const mlpv_plant *open, const mlpv_tune_spe
             const double *zt = zeta + (size_t)p * m, *zv = zd + (size_t)p * m;
             if ((s = frozen_at(cp, &ch, zt, zv, &sp, err))) break;
             if (!(s = frozen_at(cm, &ch, zt, zv, &sm, err)))
-                grad[(size_t)p * n + j] = dsigma(&pts[p], &sp, &sm, b - a) * (hi - lo); /* d/dz */
+                grad[(size_t)p * n + j] = (h2 ? dj(&pts[p], &sp, &sm, b - a) : dsigma(&pts[p], &sp, &sm, b - a)) *
+                                          (hi - lo); /* d/dz */
             mlpv_ss_free(&sp), mlpv_ss_free(&sm);
         }
         mlpv_synth_closed_free(cp), mlpv_synth_closed_free(cm);
     }
 done:
     for (int p = 0; sys && p < np; p++) mlpv_ss_free(&sys[p]);
+    for (int p = 0; pts && p < np; p++) mlpv_mat_free(&pts[p].PC), mlpv_mat_free(&pts[p].PQ), mlpv_mat_free(&pts[p].QB);
     mlpv_synth_closed_free(closed);
     mlpv_lpv_channels_free(&ch);
     free(k), free(pts), free(sys), free(zeta), free(zd), free(xx), free(store);

@@ -37,10 +37,10 @@ mlpv_status mlpv_synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_s
 double mlpv_synth_grid_position(const mlpv_tune_spec *spec, int i);
 mlpv_status mlpv_synth_channels(const mlpv_plant *open, const mlpv_tune_spec *spec,
                                 mlpv_lpv_channels *ch, mlpv_error *err);
-/* d fk[p] / d z_j for the hinf_max points at parameters x (synth_gradient.c): fk and wk
- * from the evaluation at x, z_j = (x[idx[j]] - lo) / (hi - lo) the scaled free parameters;
- * grad is npos x n row-major, 0 where a point has no finite norm. */
-mlpv_status mlpv_synth_hinf_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
+/* d fk[p] / d z_j for the hinf_max or h2_mean points at parameters x (synth_gradient.c):
+ * fk and wk from the evaluation at x, z_j = (x[idx[j]] - lo) / (hi - lo) the scaled free
+ * parameters; grad is npos x n row-major, 0 where a point has no finite norm. */
+mlpv_status mlpv_synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
                                      const double *fk, const double *wk, int n, const int *idx,
                                      double *grad, mlpv_error *err);
 

@@ -1,6 +1,7 @@
 /* Tuning with NLopt: the free parameters scaled to [0, 1] inside their bounds; by default a
  * bounded global stage (GN_DIRECT_L) then a local polish (hinf_max: LD_MMA in minimax form
- * with analytic gradients; else LN_BOBYQA, or LN_COBYLA under constraints). NLopt 2.7.1 pitfalls guarded against: COBYLA returns its last point, not
+ * with analytic gradients; h2_mean: LD_LBFGS with them; else LN_BOBYQA, or LN_COBYLA under
+ * constraints). NLopt 2.7.1 pitfalls guarded against: COBYLA returns its last point, not
  * its best; SLSQP and COBYLA can report success from an infeasible point; ROUNDOFF_LIMITED
  * near nonsmooth optima. So every evaluation passes through one callback that keeps the
  * best feasible point, and that point is re-evaluated from scratch at the end. */
@@ -144,16 +145,19 @@ static void fd_grad(tctx *c, const double *z, double f0, double *grad, int which
     eval_z(c, z); /* restore the cache at z */
 }
 
-/* Analytic d(fk / scale) / dz of the hinf_max points at z into c->gk (synth_gradient.c);
- * 0 when the objective is another or the computation fails (then finite differences). */
-static int hinf_rows(tctx *c, const double *z)
+/* Analytic d(fk / scale) / dz of the hinf_max or h2_mean points at z into c->gk
+ * (synth_gradient.c); 0 when the objective is another or the computation fails (then
+ * finite differences). */
+static int norm_rows(tctx *c, const double *z)
 {
-    if (c->spec->objective != MLPV_OBJ_HINF_MAX || c->spec->gradient != MLPV_GRADIENT_ANALYTIC) return 0;
+    mlpv_objective ob = c->spec->objective;
+    if ((ob != MLPV_OBJ_HINF_MAX && ob != MLPV_OBJ_H2_MEAN) || c->spec->gradient != MLPV_GRADIENT_ANALYTIC)
+        return 0;
     if (!eval_z(c, z)) return 0;
     double x[MLPV_SYNTH_MAX_PARAMS];
     to_params(c, z, x);
     mlpv_error e;
-    if (mlpv_synth_hinf_gradient(c->open, c->spec, x, c->fk, c->wk, c->n, c->idx, c->gk, &e)) return 0;
+    if (mlpv_synth_norm_gradient(c->open, c->spec, x, c->fk, c->wk, c->n, c->idx, c->gk, &e)) return 0;
     for (int k = 0; k < c->spec->npos; k++)
         for (int j = 0; j < c->n; j++) /* unstable points (a constant 1e3) are flat */
             c->gk[(size_t)k * c->n + j] = isfinite(c->fk[k]) ? c->gk[(size_t)k * c->n + j] / c->scale : 0;
@@ -166,11 +170,21 @@ static double obj_cb(unsigned n, const double *z, double *grad, void *data)
     tctx *c = data;
     double f = f_merit(c, z, -1);
     if (!grad) return f;
-    if (!c->penalty && hinf_rows(c, z)) { /* the gradient of the max: its largest point's */
-        int kmax = 0;
-        for (int k = 1; k < c->spec->npos; k++)
-            if (c->fk[k] > c->fk[kmax]) kmax = k;
-        memcpy(grad, c->gk + (size_t)kmax * c->n, n * sizeof *grad);
+    if (!c->penalty && isfinite(c->last.objective) && norm_rows(c, z)) {
+        int np = c->spec->npos;
+        if (c->spec->objective == MLPV_OBJ_HINF_MAX) { /* the max: its largest point's */
+            int kmax = 0;
+            for (int k = 1; k < np; k++)
+                if (c->fk[k] > c->fk[kmax]) kmax = k;
+            memcpy(grad, c->gk + (size_t)kmax * c->n, n * sizeof *grad);
+        } else { /* sqrt(mean fk^2): sum fk dfk / (np F) */
+            double F = c->last.objective;
+            for (unsigned j = 0; j < n; j++) {
+                double acc = 0;
+                for (int k = 0; k < np; k++) acc += c->fk[k] * c->gk[(size_t)k * c->n + j];
+                grad[j] = F > 0 ? acc / (np * F) : 0;
+            }
+        }
         return f;
     }
     fd_grad(c, z, f, grad, -1);
@@ -211,7 +225,7 @@ static void minimax_cb(unsigned m, double *res, unsigned n, const double *zt, do
     memset(grad, 0, (size_t)m * n * sizeof *grad);
     double zz[NMAX + 1];
     memcpy(zz, zt, n * sizeof *zt);
-    int analytic = hinf_rows(c, zt);
+    int analytic = norm_rows(c, zt);
     if (analytic)
         for (int k = 0; k < np; k++) memcpy(grad + (size_t)k * n, c->gk + (size_t)k * c->n, (size_t)c->n * sizeof *grad);
     for (int j = 0; j < c->n && (!analytic || m > (unsigned)np); j++) {
@@ -363,9 +377,14 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
         s = stage(c, spec->algorithm, c->max_evals - c->evals, 0, z, &rc, err);
         snprintf(res->algorithm, sizeof res->algorithm, "%s", spec->algorithm);
     } else {
-        /* hinf_max has analytic gradients: polish in the minimax form with them */
-        int mm = spec->objective == MLPV_OBJ_HINF_MAX && spec->gradient == MLPV_GRADIENT_ANALYTIC && !c->ncons;
-        const char *local = mm ? "LD_MMA" : c->ncons ? "LN_COBYLA" : c->n >= 2 ? "LN_BOBYQA" : "LN_COBYLA";
+        /* the frozen norms have analytic gradients: polish with them (hinf_max in the
+         * minimax form, h2_mean, which is smooth, by L-BFGS) */
+        int an = spec->gradient == MLPV_GRADIENT_ANALYTIC && !c->ncons;
+        const char *local = an && spec->objective == MLPV_OBJ_HINF_MAX  ? "LD_MMA"
+                            : an && spec->objective == MLPV_OBJ_H2_MEAN ? "LD_LBFGS"
+                            : c->ncons                                  ? "LN_COBYLA"
+                            : c->n >= 2                                 ? "LN_BOBYQA"
+                                                                        : "LN_COBYLA";
         eval_z(c, z);
         int global = (int)(0.6 * c->max_evals);
         s = stage(c, "GN_DIRECT_L", global - c->evals, 0, z, &rc, err);

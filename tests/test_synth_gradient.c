@@ -52,7 +52,7 @@ static void check_gradient(const mlpv_plant *p, const mlpv_tune_spec *s, const d
     mlpv_tune_value v;
     mlpv_error e;
     assert_int_equal(mlpv_synth_evaluate_points(p, s, x, &v, fk, wk, &e), 0);
-    assert_int_equal(mlpv_synth_hinf_gradient(p, s, x, fk, wk, n, idx, g, &e), 0);
+    assert_int_equal(mlpv_synth_norm_gradient(p, s, x, fk, wk, n, idx, g, &e), 0);
     double worst = 0, big = 0, fmax = 0;
     for (int k = 0; k < np; k++) fmax = fmax > fk[k] ? fmax : fk[k];
     for (int j = 0; j < n; j++) {
@@ -163,6 +163,66 @@ static void test_minimax_den_hartog(void **state)
     mlpv_plant_free(p);
 }
 
+/* H2 (h2_mean): the adjoint form with both Gramians, same check, both law kinds. For
+ * h2 the input "d" (contact forces: no feed-through to w). */
+static void test_h2(void **state)
+{
+    mlpv_plant *p = quarter_cars();
+    mlpv_error e;
+    mlpv_tune_spec *s = malloc(sizeof *s);
+    mlpv_tune_spec_default(s, p);
+    s->objective = MLPV_OBJ_H2_MEAN;
+    const char *g[] = {"c_sky"};
+    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_SKYHOOK, 0, 1, g, 0, NULL, &e), 0);
+    assert_int_equal(mlpv_controller_set_structure(&s->k, p, MLPV_STRUCT_VELOCITY_FEEDBACK, 0, 7, 7, &e), 0);
+    s->npos = 5, s->from = 0, s->to = 24;
+    s->lo[0] = s->lo[1] = s->lo[2] = 0, s->hi[0] = s->hi[1] = 4e4, s->hi[2] = 1e6;
+    double x[3] = {1.2e4, 2.5e4, 3e5};
+    check_gradient(p, s, x, "h2: skyhook + velocity feedback");
+    mlpv_tune_spec_default(s, p);
+    s->objective = MLPV_OBJ_H2_MEAN;
+    const char *q[] = {"suspension_stiffness", "suspension_damping"};
+    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_PASSIVE, 1, 2, q, 0, NULL, &e), 0);
+    s->npos = 4, s->from = 2, s->to = 30;
+    s->lo[0] = 1e5, s->hi[0] = 1e6, s->lo[1] = 2e3, s->hi[1] = 4e4;
+    double y[2] = {3e5, 1e4};
+    check_gradient(p, s, y, "h2: passive stiffness + damping");
+    free(s);
+    mlpv_plant_free(p);
+}
+
+/* h2_mean tuned by LD_LBFGS alone on the analytic gradient (sqrt of the mean of J_k^2,
+ * chained through the points' gradients) against the derivative-free DIRECT + LN_BOBYQA
+ * with 120 evaluations: no worse than it by more than 1e-4, with gradients. */
+static void test_h2_lbfgs(void **state)
+{
+    mlpv_plant *p = quarter_cars();
+    mlpv_error e;
+    mlpv_tune_spec *s = malloc(sizeof *s);
+    mlpv_tune_result *r = malloc(sizeof *r);
+    double best[2];
+    int ng[2], ev[2];
+    for (int run = 0; run < 2; run++) {
+        mlpv_tune_spec_default(s, p);
+        s->objective = MLPV_OBJ_H2_MEAN;
+        const char *g[] = {"c_sky"};
+        assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_SKYHOOK, 0, 1, g, 0, NULL, &e), 0);
+        s->npos = 5, s->from = 0, s->to = 24;
+        s->lo[0] = s->lo[1] = 0, s->hi[0] = s->hi[1] = 2e5;
+        s->max_evals = run ? 40 : 120;
+        if (run) snprintf(s->algorithm, sizeof s->algorithm, "LD_LBFGS");
+        else s->gradient = MLPV_GRADIENT_FD; /* the reference: DIRECT + LN_BOBYQA, no gradient */
+        assert_int_equal(mlpv_tune(p, s, NULL, r, &e), 0);
+        best[run] = r->tuned.objective, ng[run] = r->gradients, ev[run] = r->evals;
+    }
+    print_message("h2_mean: DIRECT + BOBYQA %.8g (%d evaluations), LD_LBFGS %.8g (%d evaluations, %d analytic "
+                  "gradients)\n", best[0], ev[0], best[1], ev[1], ng[1]);
+    assert_true(ng[1] > 0 && ng[0] == 0);
+    assert_true(best[1] <= best[0] * (1 + 1e-4));
+    free(s), free(r);
+    mlpv_plant_free(p);
+}
+
 /* A fine grid (300 positions: more minimax rows than parameters) through the default
  * DIRECT + LD_MMA: it runs (the rows once overflowed fixed-size buffers) and improves. */
 static void test_fine_grid(void **state)
@@ -192,6 +252,8 @@ int main(void)
         cmocka_unit_test(test_passive_keys),
         cmocka_unit_test(test_minimax_den_hartog),
         cmocka_unit_test(test_fine_grid),
+        cmocka_unit_test(test_h2),
+        cmocka_unit_test(test_h2_lbfgs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

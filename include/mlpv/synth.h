@@ -154,9 +154,10 @@ typedef struct {
     double max_time;                    /* s, <= 0: none */
     unsigned long seed;
     int threads;                        /* analysis threads, <= 0: 1 */
-    /* Gradients for gradient-based (LD_*) algorithms: hinf_max has analytic ones (the
-     * singular vectors at each point's peak frequency, synth_gradient.c); every other
-     * term, or MLPV_GRADIENT_FD, uses forward differences of full evaluations. */
+    /* Gradients for gradient-based (LD_*) algorithms: hinf_max and h2_mean have analytic
+     * ones (singular vectors at each point's peak; the two Gramians: synth_gradient.c);
+     * the time-domain terms, or MLPV_GRADIENT_FD, use forward differences of full
+     * evaluations. */
     int gradient;                       /* MLPV_GRADIENT_ANALYTIC (0, default) or _FD */
     mlpv_sim_options sim;               /* the verification crossing (time-domain terms) */
     char note[256];                     /* free text, copied to tune.json */
@@ -192,7 +193,7 @@ typedef struct {
     mlpv_controller k;       /* the tuned values in k.value */
     mlpv_tune_value passive, tuned; /* tuned: a fresh evaluation at k.value */
     int evals;
-    int gradients;           /* analytic hinf_max gradients computed (LD_* algorithms) */
+    int gradients;           /* analytic norm gradients computed (LD_* algorithms) */
     double seconds, seconds_to_best;
     int nlopt_result;        /* the last stage's nlopt_result code */
     char algorithm[128];     /* "GN_DIRECT_L+LN_BOBYQA" */
