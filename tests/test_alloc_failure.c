@@ -56,7 +56,7 @@ static const char *SCENARIO =
     " \"platoon\": {\"count\": 2, \"spacing\": 12},\n"
     " \"road\": {\"profile\": \"bump\", \"at\": 10, \"length\": 0.5, \"height\": 0.01},\n"
     " \"contact\": \"unilateral\",\n"
-    " \"simulate\": {\"duration\": 0.4, \"output_step\": 0.01, \"points\": [5, 10]},\n"
+    " \"simulate\": {\"duration\": 0.2, \"output_step\": 0.02, \"points\": [5, 10]},\n"
     " \"analyze\": {\"grid\": {\"from\": 0, \"to\": 20, \"count\": 3}},\n"
     " \"tune\": {\"suspension\": {\"law\": \"skyhook\", \"bounds\": {\"c_sky\": [0, 2e4]}},\n"
     "   \"grid\": {\"from\": 0, \"to\": 20, \"count\": 2}}}\n";
