@@ -11,28 +11,7 @@
 #include <string.h>
 
 #include "mlpv/synth.h"
-
-static mlpv_continuum *beam(int modes, double zeta)
-{
-    mlpv_error e;
-    mlpv_continuum *c = NULL;
-    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 0, 2, &zeta, 1, modes, &c, &e), 0);
-    return c;
-}
-
-/* Two quarter cars 12 m apart at 20 m/s on a 6-mode beam. */
-static mlpv_plant *quarter_cars(void)
-{
-    mlpv_error e;
-    mlpv_vehicle *v = calloc(2, sizeof *v);
-    for (int i = 0; i < 2; i++) {
-        assert_int_equal(mlpv_vehicle_quarter_car(&v[i], 4000, 500, 3e5, 1.0e4, 2e6, 0, &e), 0);
-        assert_int_equal(mlpv_vehicle_set_motion(&v[i], -12.0 * i, 20, 0, &e), 0);
-    }
-    mlpv_plant *p = NULL;
-    assert_int_equal(mlpv_plant_create(beam(6, 0.02), v, 2, NULL, 9.81, 0, &p, &e), 0);
-    return p;
-}
+#include "synth_plants.h"
 
 static void frozen(const mlpv_plant *p, double t, mlpv_mat *A)
 {
@@ -48,7 +27,7 @@ static void frozen(const mlpv_plant *p, double t, mlpv_mat *A)
  * the simulated histories (the same floating-point operations in the same order). */
 static void test_zero_gains_are_open_loop(void **state)
 {
-    mlpv_plant *open = quarter_cars();
+    mlpv_plant *open = synth_test_quarter_cars();
     mlpv_error e;
     mlpv_controller k;
     mlpv_controller_init(&k);
@@ -96,7 +75,7 @@ static mlpv_plant *den_hartog_plant(void)
     assert_int_equal(mlpv_vehicle_sprung_mass_freq(v, m, 2.0 / (1 + MU), 0.1, &e), 0);
     assert_int_equal(mlpv_vehicle_set_motion(v, 10, 0, 0, &e), 0);
     mlpv_plant *p = NULL;
-    assert_int_equal(mlpv_plant_create(beam(1, 0), v, 1, NULL, 9.81, 0, &p, &e), 0);
+    assert_int_equal(mlpv_plant_create(synth_test_beam(1, 0), v, 1, NULL, 9.81, 0, &p, &e), 0);
     return p;
 }
 
@@ -179,7 +158,7 @@ static void test_den_hartog_damping_only(void **state)
  * test_control.c). */
 static void test_skyhook_and_schedule(void **state)
 {
-    mlpv_plant *open = quarter_cars();
+    mlpv_plant *open = synth_test_quarter_cars();
     mlpv_error e;
     const char *g[] = {"c_sky"};
     mlpv_controller k, ks;
@@ -222,7 +201,7 @@ static void test_skyhook_and_schedule(void **state)
  * constraints hold there. */
 static void test_reported_values_and_constraints(void **state)
 {
-    mlpv_plant *open = quarter_cars();
+    mlpv_plant *open = synth_test_quarter_cars();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_result *r = malloc(sizeof *r);

@@ -12,28 +12,7 @@
 #include <string.h>
 
 #include "../synth/synth_impl.h"
-
-static mlpv_continuum *beam(int modes, double zeta)
-{
-    mlpv_error e;
-    mlpv_continuum *c = NULL;
-    assert_int_equal(mlpv_continuum_simply_supported(20, 1e4, 0, 2, &zeta, 1, modes, &c, &e), 0);
-    return c;
-}
-
-/* Two quarter cars on a 6-mode beam, skyhook per vehicle + velocity feedback at 7 m. */
-static mlpv_plant *quarter_cars(void)
-{
-    mlpv_error e;
-    mlpv_vehicle *v = calloc(2, sizeof *v);
-    for (int i = 0; i < 2; i++) {
-        assert_int_equal(mlpv_vehicle_quarter_car(&v[i], 4000, 500, 3e5, 1.0e4, 2e6, 0, &e), 0);
-        assert_int_equal(mlpv_vehicle_set_motion(&v[i], -12.0 * i, 20, 0, &e), 0);
-    }
-    mlpv_plant *p = NULL;
-    assert_int_equal(mlpv_plant_create(beam(6, 0.02), v, 2, NULL, 9.81, 0, &p, &e), 0);
-    return p;
-}
+#include "synth_plants.h"
 
 /* The check: at x, analytic rows against Richardson-extrapolated central differences of
  * every point's norm, (4 D(h/2) - D(h)) / 3 with h = 1e-3 of the box (O(h^4): plain central
@@ -86,7 +65,7 @@ static void check_gradient(const mlpv_plant *p, const mlpv_tune_spec *s, const d
 /* Affine laws (skyhook per vehicle, velocity feedback): matrices' derivatives are exact. */
 static void test_active_laws(void **state)
 {
-    mlpv_plant *p = quarter_cars();
+    mlpv_plant *p = synth_test_quarter_cars();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_spec_default(s, p);
@@ -113,7 +92,7 @@ static void test_passive_keys(void **state)
         assert_int_equal(mlpv_vehicle_set_motion(&v[i], -15.0 * i, 30, 0, &e), 0);
     }
     mlpv_plant *p = NULL;
-    assert_int_equal(mlpv_plant_create(beam(6, 0.05), v, 2, NULL, 9.81, 0, &p, &e), 0);
+    assert_int_equal(mlpv_plant_create(synth_test_beam(6, 0.05), v, 2, NULL, 9.81, 0, &p, &e), 0);
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_spec_default(s, p);
     const char *g[] = {"frequency", "damping_ratio"};
@@ -138,7 +117,7 @@ static void test_minimax_den_hartog(void **state)
     assert_int_equal(mlpv_vehicle_sprung_mass_freq(v, m, 2.0 / (1 + MU), 0.1, &e), 0);
     assert_int_equal(mlpv_vehicle_set_motion(v, 10, 0, 0, &e), 0);
     mlpv_plant *p = NULL;
-    assert_int_equal(mlpv_plant_create(beam(1, 0), v, 1, NULL, 9.81, 0, &p, &e), 0);
+    assert_int_equal(mlpv_plant_create(synth_test_beam(1, 0), v, 1, NULL, 9.81, 0, &p, &e), 0);
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_result *r = malloc(sizeof *r);
     mlpv_tune_spec_default(s, p);
@@ -167,7 +146,7 @@ static void test_minimax_den_hartog(void **state)
  * h2 the input "d" (contact forces: no feed-through to w). */
 static void test_h2(void **state)
 {
-    mlpv_plant *p = quarter_cars();
+    mlpv_plant *p = synth_test_quarter_cars();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_spec_default(s, p);
@@ -196,7 +175,7 @@ static void test_h2(void **state)
  * with 120 evaluations: no worse than it by more than 1e-4, with gradients. */
 static void test_h2_lbfgs(void **state)
 {
-    mlpv_plant *p = quarter_cars();
+    mlpv_plant *p = synth_test_quarter_cars();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_result *r = malloc(sizeof *r);
@@ -227,7 +206,7 @@ static void test_h2_lbfgs(void **state)
  * DIRECT + LD_MMA: it runs (the rows once overflowed fixed-size buffers) and improves. */
 static void test_fine_grid(void **state)
 {
-    mlpv_plant *p = quarter_cars();
+    mlpv_plant *p = synth_test_quarter_cars();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_result *r = malloc(sizeof *r);
