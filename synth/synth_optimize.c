@@ -162,6 +162,7 @@ static int norm_rows(tctx *c, const double *z)
         for (int j = 0; j < c->n; j++) /* unstable points (a constant 1e3) are flat */
             c->gk[(size_t)k * c->n + j] = isfinite(c->fk[k]) ? c->gk[(size_t)k * c->n + j] / c->scale : 0;
     c->ngrad++;
+    if (c->cur && c->max_time > 0 && now() - c->t0 > c->max_time) nlopt_force_stop(c->cur); /* max_time counts gradients too */
     return 1;
 }
 
