@@ -53,6 +53,24 @@ compare sim/simulate.csv ref/simulate.csv 1e-4 || fail "simulate: complex_modes 
 "$MLPV" analyze "$REF" -o anref -q || fail "analyze $REF"
 compare an/analyze.csv anref/analyze.csv 1e-5 || fail "analyze: complex_modes file vs dampers"
 
+# --- synthesis on the complex-mode bridge: a velocity feedback at 5 m, tuned for the worst
+# frozen H-infinity norm d -> w@10 (measured: 1.254e-6 -> 6.418e-8 at gain 4.97e6, inside
+# the bounds); the same tuning on damped_bridge.json (the same continuum built from
+# dampers) gives the same objective to 1e-4 and gain to 1e-3 (the optimum is flat)
+TUNE='tune={"structure":{"law":"velocity_feedback","sensor":5,"bounds":{"gain":[0,5e6]}},"objective":{"type":"hinf_max","inputs":["d"],"outputs":["w@10"]},"grid":{"from":0,"to":20,"count":9},"max_evals":25}'
+"$MLPV" tune "$EX" -o tu -q --set "$TUNE" || fail "tune $EX"
+"$MLPV" tune "$REF" -o turef -q --set "$TUNE" || fail "tune $REF"
+python3 - tu turef <<'PY' || fail "tune: complex_modes file vs dampers"
+import json, sys
+a, b = (json.load(open(d + "/tune.json")) for d in sys.argv[1:3])
+assert a["objective"]["tuned"] < 0.5 * a["objective"]["passive"], a["objective"]
+for k in ("passive", "tuned"):
+    x, y = a["objective"][k], b["objective"][k]
+    assert abs(x - y) <= 1e-4 * abs(y), (k, x, y)
+g, h = a["parameters"]["gain"], b["parameters"]["gain"]
+assert abs(g - h) <= 1e-3 * abs(h), (g, h)
+PY
+
 # --- a bad file: exit 2, the message names the scenario key, the file, line and column
 cp "$SRC/examples/damped_bridge_complex_modes.json" bad.json
 sed 's/^2,-\([0-9.]*\),/2,\1,/' "$SRC/examples/damped_bridge_complex_modes.csv" \
