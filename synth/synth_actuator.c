@@ -17,13 +17,17 @@ mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_contro
     if (res->nx != closed->nx || res->ncontacts != closed->ncontacts)
         return MLPV_FAIL(err, MLPV_EINVAL, "the simulation is not of this closed loop");
     int na = 0, active = mlpv_synth_is_active(k);
-    double G[2][8], h[2][MLPV_MAX_CONTACTS], arm[2];
-    for (int v = 0; v < open->nveh; v++)
+    double G[2][8], h[2][MLPV_MAX_CONTACTS], (*arm)[2] = calloc((size_t)open->nveh + 1, sizeof *arm);
+    if (!arm) return MLPV_FAIL(err, MLPV_ENOMEM, "actuator forces");
+    for (int v = 0; v < open->nveh; v++) /* the geometry once per vehicle, not per sample */
         if (active && mlpv_controller_vehicle_set(k, open, v, NULL))
-            na += mlpv_synth_actuators(&open->veh[v], G, h, arm);
+            na += mlpv_synth_actuators(&open->veh[v], G, h, arm[v]);
     int jc = k->structure != MLPV_STRUCT_NONE ? closed->ncontacts - 1 : -1;
     na += jc >= 0;
-    if (na == 0) return MLPV_OK;
+    if (na == 0) {
+        free(arm);
+        return MLPV_OK;
+    }
     int m = closed->ncontacts, nx = closed->nx;
     double *f = calloc((size_t)res->nt * na, sizeof *f), *xdot = malloc((size_t)nx * sizeof *xdot);
     mlpv_plant_work *w = NULL;
@@ -45,7 +49,7 @@ mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_contro
             double pos, g[MLPV_SYNTH_MAX_GAINS], K[2][8], cu[2][MLPV_MAX_CONTACTS];
             mlpv_vehicle_motion(veh, t, &pos, NULL);
             mlpv_controller_gains_at(k, set, pos, g);
-            int nva = mlpv_synth_active_terms(k, veh, g, K, cu);
+            int nva = mlpv_synth_active_terms(k, veh, arm[v], g, K, cu);
             const double *xv = x + closed->veh_offset[v];
             for (int b = 0; b < nva; b++) {
                 double y = 0;
@@ -59,7 +63,7 @@ mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_contro
     *force = f, *nact = na;
     f = NULL;
 done:
-    free(f), free(xdot);
+    free(f), free(xdot), free(arm);
     mlpv_plant_work_free(w);
     return s;
 }

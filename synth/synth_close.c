@@ -14,12 +14,11 @@ int mlpv_synth_is_active(const mlpv_controller *k)
 }
 
 /* Actuator feedback f_a = -(K[a] x + cu[a] u') of a law's gains (see synth.h). */
-int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double *g,
-                            double K[2][8], double cu[2][MLPV_MAX_CONTACTS])
+int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double arm[2],
+                            const double *g, double K[2][8], double cu[2][MLPV_MAX_CONTACTS])
 {
-    double G[2][8], h[2][MLPV_MAX_CONTACTS], arm[2];
-    int na = mlpv_synth_actuators(v, G, h, arm), half = mlpv_synth_vehicle_kind(v) == MLPV_SYNTH_HALF;
-    int body = mlpv_synth_vehicle_kind(v) == MLPV_SYNTH_SPRUNG ? 1 : half ? 4 : 2;
+    int kind = mlpv_synth_vehicle_kind(v), half = kind == MLPV_SYNTH_HALF, na = half ? 2 : kind ? 1 : 0;
+    int body = kind == MLPV_SYNTH_SPRUNG ? 1 : half ? 4 : 2; /* vz; v_b */
     memset(K, 0, 2 * sizeof K[0]);
     memset(cu, 0, 2 * sizeof cu[0]);
     for (int i = 0; i < k->ngain; i++) {
@@ -57,8 +56,8 @@ static mlpv_status law_vehicle(const mlpv_controller *k, const mlpv_vehicle *bas
     if (s) return s;
     int ns = base->ns, nc = base->nc;
     double K[2][8], cu[2][MLPV_MAX_CONTACTS], G[2][8], h[2][MLPV_MAX_CONTACTS], arm[2];
-    int na = mlpv_synth_active_terms(k, base, g, K, cu);
     mlpv_synth_actuators(base, G, h, arm);
+    int na = mlpv_synth_active_terms(k, base, arm, g, K, cu);
     for (int a = 0; a < na; a++) {
         for (int i = 0; i < ns; i++) {
             for (int j = 0; j < ns; j++) AT(out->A, ns, i, j) -= G[a][i] * K[a][j];

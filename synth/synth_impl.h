@@ -21,9 +21,10 @@ mlpv_status mlpv_synth_passive_vehicle(const mlpv_vehicle *base, const mlpv_cont
 int mlpv_synth_actuators(const mlpv_vehicle *v, double G[2][8], double h[2][MLPV_MAX_CONTACTS],
                          double arm[2]);
 /* The actuator feedback f_a = -(K[a] x_v + cu[a] u') of suspension gains g (one set, one
- * knot) on vehicle v, for each of its actuators; returns their number. */
-int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double *g,
-                            double K[2][8], double cu[2][MLPV_MAX_CONTACTS]);
+ * knot) on vehicle v, for each of its actuators, with arm as mlpv_synth_actuators gives it
+ * (callers compute it once per vehicle); returns the number of actuators. */
+int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double arm[2],
+                            const double *g, double K[2][8], double cu[2][MLPV_MAX_CONTACTS]);
 /* 1 if the suspension law puts an actuator on the vehicles (any law but passive). */
 int mlpv_synth_is_active(const mlpv_controller *k);
 

@@ -64,47 +64,18 @@ static void test_zero_gains_are_open_loop(void **state)
     mlpv_plant_free(open);
 }
 
-/* Den Hartog: one undamped mode, a sprung mass parked at midspan with mass ratio
- * mu = m phi(L/2)^2, the H-infinity norm from the force at midspan to w@10. */
-#define MU 0.05
-static mlpv_plant *den_hartog_plant(void)
-{
-    mlpv_error e;
-    double phi2 = 2.0 / (1e4 * 20), m = MU / phi2;
-    mlpv_vehicle *v = calloc(1, sizeof *v);
-    assert_int_equal(mlpv_vehicle_sprung_mass_freq(v, m, 2.0 / (1 + MU), 0.1, &e), 0);
-    assert_int_equal(mlpv_vehicle_set_motion(v, 10, 0, 0, &e), 0);
-    mlpv_plant *p = NULL;
-    assert_int_equal(mlpv_plant_create(synth_test_beam(1, 0), v, 1, NULL, 9.81, 0, &p, &e), 0);
-    return p;
-}
-
-static void den_hartog_spec(mlpv_tune_spec *s, const mlpv_plant *p, int ngain, const char *const *g)
-{
-    mlpv_error e;
-    mlpv_tune_spec_default(s, p);
-    snprintf(s->inputs[0], 32, "d1");
-    snprintf(s->outputs[0], 32, "w@10");
-    s->npos = 1, s->from = s->to = 10;
-    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_PASSIVE, 1, ngain, g, 0, NULL, &e), 0);
-    for (int i = 0; i < s->k.np; i++) {
-        int f = !strcmp(s->k.gain[i], "frequency");
-        s->lo[i] = f ? 1.5 : 0.02;
-        s->hi[i] = f ? 2.2 : 0.5;
-    }
-    s->max_evals = 200;
-}
-
+/* Den Hartog (tests/support/synth_plants.c): the fixed-point bound and his tuning. */
+#define MU SYNTH_TEST_MU
 static void test_den_hartog(void **state)
 {
-    mlpv_plant *p = den_hartog_plant();
+    mlpv_plant *p = synth_test_den_hartog_plant();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_result *r = malloc(sizeof *r);
     const char *g[] = {"frequency", "damping_ratio"};
-    den_hartog_spec(s, p, 2, g);
+    synth_test_den_hartog_spec(s, p, 2, g);
     assert_int_equal(mlpv_tune(p, s, NULL, r, &e), 0);
-    double w1 = 2 * M_PI * 2, flex = 2.0 / (1e4 * 20) / (w1 * w1), bound = sqrt(1 + 2 / MU) * flex;
+    double bound = synth_test_den_hartog_bound();
     double f = r->k.value[0] / 2.0, z = r->k.value[1];
     double fdh = 1 / (1 + MU), zdh = sqrt(3 * MU / (8 * pow(1 + MU, 3)));
     print_message("Den Hartog mu=%.2f: Hinf %.6g = %.6f x fixed-point height; f %.5f (DH %.5f), "
@@ -127,14 +98,14 @@ static void test_den_hartog(void **state)
  * sqrt(3 mu / (8 (1 + mu))) = 0.134 is the textbook refinement, ~5 % above). */
 static void test_den_hartog_damping_only(void **state)
 {
-    mlpv_plant *p = den_hartog_plant();
+    mlpv_plant *p = synth_test_den_hartog_plant();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_result *r = malloc(sizeof *r);
     const char *g[] = {"damping_ratio"};
-    den_hartog_spec(s, p, 1, g);
+    synth_test_den_hartog_spec(s, p, 1, g);
     assert_int_equal(mlpv_tune(p, s, NULL, r, &e), 0);
-    double w1 = 2 * M_PI * 2, bound = sqrt(1 + 2 / MU) * 2.0 / (1e4 * 20) / (w1 * w1);
+    double bound = synth_test_den_hartog_bound();
     double z = r->k.value[0], zdh = sqrt(3 * MU / (8 * pow(1 + MU, 3)));
     print_message("damping only at f = 1/(1+mu): Hinf %.6f x fixed-point height, zeta %.5f (DH %.5f)\n",
                   r->tuned.objective / bound, z, zdh);

@@ -62,21 +62,29 @@ static void check_gradient(const mlpv_plant *p, const mlpv_tune_spec *s, const d
     free(fk), free(wk), free(fp), free(fm), free(g);
 }
 
+/* Skyhook per vehicle and a velocity feedback at 7 m on the two quarter cars, 5 positions
+ * from 0 to 24 m, objective ob (default channels: d -> w@10); checked at x_active. */
+static const double x_active[3] = {1.2e4, 2.5e4, 3e5};
+static void active_spec(mlpv_tune_spec *s, const mlpv_plant *p, mlpv_objective ob)
+{
+    mlpv_error e;
+    mlpv_tune_spec_default(s, p);
+    s->objective = ob;
+    const char *g[] = {"c_sky"};
+    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_SKYHOOK, 0, 1, g, 0, NULL, &e), 0);
+    assert_int_equal(mlpv_controller_set_structure(&s->k, p, MLPV_STRUCT_VELOCITY_FEEDBACK, 0, 7, 7, &e), 0);
+    s->npos = 5, s->from = 0, s->to = 24;
+    s->lo[0] = s->lo[1] = s->lo[2] = 0, s->hi[0] = s->hi[1] = 4e4, s->hi[2] = 1e6;
+}
+
 /* Affine laws (skyhook per vehicle, velocity feedback): matrices' derivatives are exact. */
 static void test_active_laws(void **state)
 {
     mlpv_plant *p = synth_test_quarter_cars();
-    mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
-    mlpv_tune_spec_default(s, p);
-    const char *g[] = {"c_sky"};
-    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_SKYHOOK, 0, 1, g, 0, NULL, &e), 0);
-    assert_int_equal(mlpv_controller_set_structure(&s->k, p, MLPV_STRUCT_VELOCITY_FEEDBACK, 0, 7, 7, &e), 0);
+    active_spec(s, p, MLPV_OBJ_HINF_MAX);
     snprintf(s->inputs[0], 32, "road");
-    s->npos = 5, s->from = 0, s->to = 24;
-    s->lo[0] = s->lo[1] = s->lo[2] = 0, s->hi[0] = s->hi[1] = 4e4, s->hi[2] = 1e6;
-    double x[3] = {1.2e4, 2.5e4, 3e5};
-    check_gradient(p, s, x, "skyhook + velocity feedback");
+    check_gradient(p, s, x_active, "skyhook + velocity feedback");
     free(s);
     mlpv_plant_free(p);
 }
@@ -108,30 +116,19 @@ static void test_passive_keys(void **state)
 /* Den Hartog through the minimax form with analytic gradients (LD_MMA: t and the
  * constraints f_k <= t): the fixed-point bound sqrt(1 + 2/mu) x static is reached to 1 %
  * (as the derivative-free default in test_synth.c) and never undercut. */
-#define MU 0.05
 static void test_minimax_den_hartog(void **state)
 {
     mlpv_error e;
-    double phi2 = 2.0 / (1e4 * 20), m = MU / phi2;
-    mlpv_vehicle *v = calloc(1, sizeof *v);
-    assert_int_equal(mlpv_vehicle_sprung_mass_freq(v, m, 2.0 / (1 + MU), 0.1, &e), 0);
-    assert_int_equal(mlpv_vehicle_set_motion(v, 10, 0, 0, &e), 0);
-    mlpv_plant *p = NULL;
-    assert_int_equal(mlpv_plant_create(synth_test_beam(1, 0), v, 1, NULL, 9.81, 0, &p, &e), 0);
+    mlpv_plant *p = synth_test_den_hartog_plant();
     mlpv_tune_spec *s = malloc(sizeof *s);
     mlpv_tune_result *r = malloc(sizeof *r);
-    mlpv_tune_spec_default(s, p);
-    snprintf(s->inputs[0], 32, "d1");
-    snprintf(s->outputs[0], 32, "w@10");
-    s->npos = 1, s->from = s->to = 10;
     const char *g[] = {"frequency", "damping_ratio"};
-    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_PASSIVE, 1, 2, g, 0, NULL, &e), 0);
-    s->lo[0] = 1.5, s->hi[0] = 2.2, s->lo[1] = 0.02, s->hi[1] = 0.5;
+    synth_test_den_hartog_spec(s, p, 2, g);
     s->k.value[0] = 1.8, s->k.value[1] = 0.3;
     snprintf(s->algorithm, sizeof s->algorithm, "LD_MMA");
     s->max_evals = 80;
     assert_int_equal(mlpv_tune(p, s, NULL, r, &e), 0);
-    double w1 = 2 * M_PI * 2, bound = sqrt(1 + 2 / MU) * phi2 / (w1 * w1);
+    double bound = synth_test_den_hartog_bound();
     print_message("LD_MMA minimax: Hinf %.6f x fixed-point height after %d evaluations, %d analytic "
                   "gradients (f %.5f Hz, zeta %.5f)\n",
                   r->tuned.objective / bound, r->evals, r->gradients, r->k.value[0], r->k.value[1]);
@@ -149,15 +146,8 @@ static void test_h2(void **state)
     mlpv_plant *p = synth_test_quarter_cars();
     mlpv_error e;
     mlpv_tune_spec *s = malloc(sizeof *s);
-    mlpv_tune_spec_default(s, p);
-    s->objective = MLPV_OBJ_H2_MEAN;
-    const char *g[] = {"c_sky"};
-    assert_int_equal(mlpv_controller_set_suspension(&s->k, p, MLPV_SUSP_SKYHOOK, 0, 1, g, 0, NULL, &e), 0);
-    assert_int_equal(mlpv_controller_set_structure(&s->k, p, MLPV_STRUCT_VELOCITY_FEEDBACK, 0, 7, 7, &e), 0);
-    s->npos = 5, s->from = 0, s->to = 24;
-    s->lo[0] = s->lo[1] = s->lo[2] = 0, s->hi[0] = s->hi[1] = 4e4, s->hi[2] = 1e6;
-    double x[3] = {1.2e4, 2.5e4, 3e5};
-    check_gradient(p, s, x, "h2: skyhook + velocity feedback");
+    active_spec(s, p, MLPV_OBJ_H2_MEAN);
+    check_gradient(p, s, x_active, "h2: skyhook + velocity feedback");
     mlpv_tune_spec_default(s, p);
     s->objective = MLPV_OBJ_H2_MEAN;
     const char *q[] = {"suspension_stiffness", "suspension_damping"};
