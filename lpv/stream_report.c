@@ -68,18 +68,17 @@ mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stre
     for (int i = 0; i < r->nspeeds; i++)
         lo = fmin(lo, r->speed[i]), hi = fmax(hi, r->speed[i]);
     if (!(hi > lo)) lo *= 0.9, hi *= 1.1; /* one speed: a window around it */
-    char pre[1024], t[300];
-    mlpv_plot_preamble(pre, sizeof pre, "stream.png", 1000, 650);
+    char t[160];
     mlpv_gpbuf b = {0};
     mlpv_gp(&b,
        "# Drawn by mlpv: the periodic stream's resonance curve (peak deflection of the periodic\n"
        "# steady state against speed) and its largest Floquet multiplier. Reads stream.csv;\n"
-       "# restyle and rerun inside this folder with: gnuplot stream.gp\n%s",
-       pre);
-    snprintf(t, sizeof t, "%s%sstream every %g m: K = %d vehicles on the span at once",
-             title ? title : "", title && title[0] ? ": " : "", r->spacing, r->nveh);
+       "# restyle and rerun inside this folder with: gnuplot stream.gp\n");
+    mlpv_gp_preamble(&b, "stream.png", 1000, 650);
+    snprintf(t, sizeof t, "%sstream every %g m: K = %d vehicles on the span at once",
+             title && title[0] ? ": " : "", r->spacing, r->nveh);
     mlpv_gp(&b, "set title ");
-    mlpv_gp_quoted(&b, t);
+    mlpv_gp_string2(&b, title, t);
     mlpv_gp(&b,
        "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 30\n"
        "set xrange [%.10g:%.10g]\nset xlabel \"speed v (m/s)\"\n"
@@ -104,8 +103,12 @@ mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stre
         label(lab, sizeof lab, r, labels, k);
         mlpv_gp(&b,
            "\"stream.csv\" skip 1 using 1:($%d*1000) axes x1y1 with linespoints pt 7 ps 0.6 lw 2 "
-           "title \"peak %s\", \\\n     ",
-           4 + k, lab);
+           "title ",
+           4 + k);
+        char peak[80];
+        snprintf(peak, sizeof peak, "peak %s", lab);
+        mlpv_gp_string(&b, peak);
+        mlpv_gp(&b, ", \\\n     ");
     }
     mlpv_gp(&b, "\"stream.csv\" skip 1 using 1:3 axes x1y2 with lines dt 3 lw 2 lc rgb \"black\" title "
            "\"max |multiplier|\"\n");

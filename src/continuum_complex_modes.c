@@ -11,6 +11,7 @@
  * matter in. The four real functions of each mode are not-a-knot cubic splines (spline.h).
  * The CSV reader, with file:line:column errors, is here too (complex_modes.h). */
 #include "complex_modes.h"
+#include "input_file.h"
 
 #include "mlpv/continuum.h"
 #include "spline.h"
@@ -329,8 +330,9 @@ mlpv_status mlpv_complex_modes_read_csv(const char *path, mlpv_complex_modes_csv
 {
     if (!path || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(out, 0, sizeof *out);
-    FILE *fp = fopen(path, "r");
-    if (!fp) return MLPV_FAIL(err, MLPV_EIO, "cannot open '%s': %s", path, strerror(errno));
+    FILE *fp;
+    mlpv_status ost = mlpv__input_open(path, "complex modes table", &fp, err);
+    if (ost) return ost;
     enum { EIG_HEADER, EIG_ROWS, FUN_ROWS } stage = EIG_HEADER;
     mlpv_status st = MLPV_OK;
     char *line = NULL, **f = NULL;

@@ -31,13 +31,41 @@ void mlpv_gp(mlpv_gpbuf *b, const char *fmt, ...)
     b->n += (size_t)k;
 }
 
-void mlpv_gp_quoted(mlpv_gpbuf *b, const char *t)
+static void body(mlpv_gpbuf *b, const char *t)
 {
-    mlpv_gp(b, "\"");
-    for (const char *c = t ? t : ""; *c; c++)
-        if (*c == '"' || *c == '\\')
-            mlpv_gp(b, "\\%c", *c);
+    for (const unsigned char *c = (const unsigned char *)(t ? t : ""); *c; c++)
+        if (*c == '\'')
+            mlpv_gp(b, "''");
         else
-            mlpv_gp(b, "%c", *c == '\n' ? ' ' : *c);
-    mlpv_gp(b, "\"");
+            mlpv_gp(b, "%c", *c < 0x20 || *c == 0x7f ? ' ' : (char)*c);
+}
+
+void mlpv_gp_string(mlpv_gpbuf *b, const char *t)
+{
+    mlpv_gp(b, "'");
+    body(b, t);
+    mlpv_gp(b, "'");
+}
+
+void mlpv_gp_string2(mlpv_gpbuf *b, const char *t, const char *suffix)
+{
+    mlpv_gp(b, "'");
+    body(b, t);
+    body(b, suffix);
+    mlpv_gp(b, "'");
+}
+
+void mlpv_gp_preamble(mlpv_gpbuf *b, const char *png, int width, int height)
+{
+    mlpv_gp(b, "if (!exists(\"outfile\")) outfile = ");
+    mlpv_gp_string(b, png);
+    mlpv_gp(b,
+            "\nif (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
+            "    set terminal pngcairo size %d,%d noenhanced font \",10\"\n"
+            "} else {\n"
+            "    set terminal png size %d,%d noenhanced\n"
+            "}\n"
+            "set output outfile\n"
+            "set datafile separator \",\"\n",
+            width, height, width, height);
 }

@@ -2,6 +2,7 @@
  * interpolated by not-a-knot cubic splines (spline.h). The CSV reader, with file:line:column
  * errors, is here too. */
 #include "modes_table.h"
+#include "input_file.h"
 
 #include "mlpv/continuum.h"
 #include "spline.h"
@@ -196,8 +197,9 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
 {
     if (!path || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(out, 0, sizeof *out);
-    FILE *f = fopen(path, "r");
-    if (!f) return MLPV_FAIL(err, MLPV_EIO, "cannot open '%s': %s", path, strerror(errno));
+    FILE *f;
+    mlpv_status ost = mlpv__input_open(path, "modes table", &f, err);
+    if (ost) return ost;
     mlpv_status st = MLPV_OK;
     char *line = NULL, names[64][24];
     size_t cap = 0, n = 0, alloc = 0;

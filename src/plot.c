@@ -3,8 +3,11 @@
 
 #include "mlpv/report.h"
 
+#include "gpbuf.h"
+
 #include <errno.h>
-#include <stdarg.h>
+#include <fcntl.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -16,97 +19,75 @@ int mlpv_plot_gnuplot_available(void)
     return system("command -v gnuplot >/dev/null 2>&1") == 0;
 }
 
-/* A growing string; on allocation failure `bad` is set and appends are ignored. */
-typedef struct {
-    char *s;
-    size_t n, cap;
-    int bad;
-} sbuf;
-
-static void sb_printf(sbuf *b, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
-
-static void sb_printf(sbuf *b, const char *fmt, ...)
+/* A PNG that gnuplot finished: the signature and, last, an IEND chunk. gnuplot exits 0
+ * when its write fails (a full disk), so a truncated file must not become a result. */
+static int png_complete(const char *path)
 {
-    if (b->bad) return;
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int k = vsnprintf(b->s ? b->s + b->n : NULL, b->s ? b->cap - b->n : 0, fmt, ap);
-        va_end(ap);
+    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    unsigned char head[8], tail[12];
+    int ok = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f) return 0;
+    if (fread(head, 1, 8, f) == 8 && !memcmp(head, sig, 8) && fseek(f, -12, SEEK_END) == 0 &&
+        fread(tail, 1, 12, f) == 12 && !memcmp(tail, iend, 12))
+        ok = 1;
+    fclose(f);
+    return ok;
+}
+
+/* Run gnuplot -e "outfile='BASE'" SCRIPT inside dir, no shell in between (dir and the
+ * names never meet a command line), its messages captured into out. Returns the wait
+ * status, or -1 with errno when it could not be started. */
+static int spawn_gnuplot(const char *dir, const char *outfile_arg, const char *script, char *out,
+                         size_t outsize)
+{
+    int fds[2];
+    if (pipe(fds) != 0) return -1;
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        int e = errno;
+        close(fds[0]), close(fds[1]);
+        errno = e;
+        return -1;
+    }
+    if (pid == 0) { /* the child: only async-signal-safe calls until exec */
+        int nul = open("/dev/null", O_RDONLY);
+        if (nul >= 0) dup2(nul, 0);
+        dup2(fds[1], 1), dup2(fds[1], 2);
+        close(fds[0]);
+        if (chdir(dir) != 0) _exit(126);
+        char *argv[] = {"gnuplot", "-e", (char *)outfile_arg, (char *)script, NULL};
+        execvp("gnuplot", argv);
+        _exit(127);
+    }
+    close(fds[1]);
+    size_t used = 0;
+    char buf[256];
+    ssize_t k;
+    while ((k = read(fds[0], buf, sizeof buf)) != 0) { /* keep the first messages */
         if (k < 0) {
-            b->bad = 1;
-            return;
+            if (errno == EINTR) continue;
+            break;
         }
-        if (b->s && b->n + (size_t)k < b->cap) {
-            b->n += (size_t)k;
-            return;
-        }
-        size_t cap = b->cap ? b->cap : 4096;
-        while (cap <= b->n + (size_t)k)
-            cap *= 2;
-        char *t = realloc(b->s, cap);
-        if (!t) {
-            b->bad = 1;
-            return;
-        }
-        b->s = t, b->cap = cap;
+        size_t take = used + (size_t)k < outsize ? (size_t)k : outsize - 1 - used;
+        memcpy(out + used, buf, take), used += take;
     }
+    out[used] = '\0';
+    close(fds[0]);
+    int rc;
+    while (waitpid(pid, &rc, 0) < 0)
+        if (errno != EINTR) return -1;
+    return rc;
 }
 
-/* A gnuplot double-quoted string body: escape \ and ". */
-static void sb_gpstring(sbuf *b, const char *text)
-{
-    sb_printf(b, "\"");
-    for (const char *c = text ? text : ""; *c; c++) {
-        if (*c == '"' || *c == '\\')
-            sb_printf(b, "\\%c", *c);
-        else if (*c == '\n')
-            sb_printf(b, " ");
-        else
-            sb_printf(b, "%c", *c);
-    }
-    sb_printf(b, "\"");
-}
-
-void mlpv_plot_preamble(char *buf, size_t size, const char *png_name, int width, int height)
-{
-    snprintf(buf, size,
-             "if (!exists(\"outfile\")) outfile = \"%s\"\n"
-             "if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
-             "    set terminal pngcairo size %d,%d noenhanced font \",10\"\n"
-             "} else {\n"
-             "    set terminal png size %d,%d noenhanced\n"
-             "}\n"
-             "set output outfile\n"
-             "set datafile separator \",\"\n",
-             png_name, width, height, width, height);
-}
-
-/* Single-quote a word for /bin/sh. */
-static void sb_shquote(sbuf *b, const char *w)
-{
-    sb_printf(b, "'");
-    for (const char *c = w; *c; c++) {
-        if (*c == '\'')
-            sb_printf(b, "'\\''");
-        else
-            sb_printf(b, "%c", *c);
-    }
-    sb_printf(b, "'");
-}
-
-/* Run `gnuplot -e "outfile='TMP'" script` in dir; rename TMP onto png on success. */
+/* Run script in dir with outfile a temporary file, renamed onto png once complete. */
 static mlpv_status run_gnuplot(const char *dir, const char *script, const char *png,
                                mlpv_error *err)
 {
     mlpv_status s = MLPV_OK;
-    char tmp[1200], final[1200], out[400] = "";
-    sbuf cmd = {0};
-    FILE *pipe = NULL;
+    char tmp[1200], final[1200], arg[300], out[400] = "";
     int n1 = snprintf(tmp, sizeof tmp, "%s/.%s.tmp.XXXXXX", dir, png);
     int n2 = snprintf(final, sizeof final, "%s/%s", dir, png);
     if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof tmp || (size_t)n2 >= sizeof final)
@@ -115,37 +96,25 @@ static mlpv_status run_gnuplot(const char *dir, const char *script, const char *
     if (fd < 0) return MLPV_FAIL(err, MLPV_EIO, "cannot create %s: %s", final, strerror(errno));
     (void)fchmod(fd, 0644);
     close(fd);
-    const char *base = strrchr(tmp, '/') + 1; /* mkstemp letters: safe inside quotes */
-    sb_printf(&cmd, "cd ");
-    sb_shquote(&cmd, dir);
-    sb_printf(&cmd, " && gnuplot -e \"outfile='%s'\" ", base);
-    sb_shquote(&cmd, script);
-    sb_printf(&cmd, " 2>&1");
-    if (cmd.bad) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "gnuplot command");
-        goto done;
-    }
-    fflush(NULL);
-    pipe = popen(cmd.s, "r");
-    if (!pipe) {
+    const char *base = strrchr(tmp, '/') + 1; /* ".NAME.png.tmp.XXXXXX": no quote inside */
+    snprintf(arg, sizeof arg, "outfile='%s'", base);
+    int rc = spawn_gnuplot(dir, arg, script, out, sizeof out);
+    if (rc == -1) {
         s = MLPV_FAIL(err, MLPV_EIO, "cannot run gnuplot: %s", strerror(errno));
         goto done;
     }
-    size_t used = 0;
-    char line[256];
-    while (fgets(line, sizeof line, pipe)) { /* keep the first messages for the error */
-        size_t k = strlen(line);
-        if (used + k < sizeof out) memcpy(out + used, line, k + 1), used += k;
-    }
-    int rc = pclose(pipe);
-    pipe = NULL;
     if (rc != 0) {
+        size_t used = strlen(out);
         while (used > 0 && (out[used - 1] == '\n' || out[used - 1] == ' '))
             out[--used] = '\0';
         for (char *c = out; *c; c++)
-            if (*c == '\n') *c = ' ';
+            if ((unsigned char)*c < 0x20 || *c == 0x7f) *c = ' ';
         s = MLPV_FAIL(err, MLPV_EIO, "gnuplot %s failed (status %d)%s%s", script,
                       WIFEXITED(rc) ? WEXITSTATUS(rc) : rc, out[0] ? ": " : "", out);
+        goto done;
+    }
+    if (!png_complete(tmp)) {
+        s = MLPV_FAIL(err, MLPV_EIO, "gnuplot %s wrote an incomplete %s (disk full?)", script, png);
         goto done;
     }
     if (rename(tmp, final) != 0) {
@@ -155,7 +124,6 @@ static mlpv_status run_gnuplot(const char *dir, const char *script, const char *
     tmp[0] = '\0';
 done:
     if (tmp[0]) unlink(tmp);
-    free(cmd.s);
     return s;
 }
 
@@ -189,40 +157,37 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
     if (!dir || !p || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     int np = res->npoints, m = res->ncontacts;
     double T = res->t[res->nt - 1], L = p->cont->length;
-    char pre[1024];
-    sbuf b = {0};
+    mlpv_gpbuf b = {0};
     mlpv_status s = MLPV_OK;
 
-    mlpv_plot_preamble(pre, sizeof pre, "simulate.png", 1000, 800);
-    sb_printf(
-        &b,
-        "# Drawn by mlpv: bridge deflection above, contact forces below.\n"
-        "# Reads simulate.csv in this directory; restyle and rerun with: gnuplot simulate.gp\n%s",
-        pre);
-    sb_printf(&b, "set multiplot layout 2,1 title ");
-    sb_gpstring(&b, title);
-    sb_printf(&b,
+    mlpv_gp(&b, "# Drawn by mlpv: bridge deflection above, contact forces below.\n"
+                "# Reads simulate.csv in this directory; restyle and rerun with: gnuplot "
+                "simulate.gp\n");
+    mlpv_gp_preamble(&b, "simulate.png", 1000, 800);
+    mlpv_gp(&b, "set multiplot layout 2,1 title ");
+    mlpv_gp_string(&b, title);
+    mlpv_gp(&b,
               "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 16\n"
               "set xrange [0:%.10g]\n",
               T);
-    sb_printf(&b, "set ylabel \"deflection w (mm, down +)\"\nset format x \"\"\n");
+    mlpv_gp(&b, "set ylabel \"deflection w (mm, down +)\"\nset format x \"\"\n");
     if (np > 0)
-        sb_printf(&b,
+        mlpv_gp(&b,
                   "plot for [i=%d:%d] \"simulate.csv\" using 1:(1000*column(i)) with lines lw 1.5 "
                   "title columnhead(i)\n",
                   col_w(0), col_w(np - 1));
     else
-        sb_printf(&b, "plot 0 notitle\n");
-    sb_printf(&b,
+        mlpv_gp(&b, "plot 0 notitle\n");
+    mlpv_gp(&b,
               "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
     if (m > 0)
-        sb_printf(&b,
+        mlpv_gp(&b,
                   "plot for [i=%d:%d] \"simulate.csv\" using 1:(column(i)/1000) with lines lw 1.2 "
                   "title columnhead(i)\n",
                   col_W(np, 0), col_W(np, m - 1));
     else
-        sb_printf(&b, "plot 0 notitle\n");
-    sb_printf(&b, "unset multiplot\n");
+        mlpv_gp(&b, "plot 0 notitle\n");
+    mlpv_gp(&b, "unset multiplot\n");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");
         goto done;
@@ -230,15 +195,13 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
     if ((s = mlpv_plot_script(dir, "simulate.gp", b.s, "simulate.png", run, err))) goto done;
 
     b.n = 0;
-    mlpv_plot_preamble(pre, sizeof pre, "positions.png", 900, 600);
-    sb_printf(
-        &b,
-        "# Drawn by mlpv: contact positions against time; the span 0..L is shaded,\n"
-        "# the output points are dashed. Reads simulate.csv; rerun with: gnuplot positions.gp\n%s",
-        pre);
-    sb_printf(&b, "set title ");
-    sb_gpstring(&b, title);
-    sb_printf(&b,
+    mlpv_gp(&b, "# Drawn by mlpv: contact positions against time; the span 0..L is shaded,\n"
+                "# the output points are dashed. Reads simulate.csv; rerun with: gnuplot "
+                "positions.gp\n");
+    mlpv_gp_preamble(&b, "positions.png", 900, 600);
+    mlpv_gp(&b, "set title ");
+    mlpv_gp_string(&b, title);
+    mlpv_gp(&b,
               "\nset grid\nset key outside right top\nset xlabel \"t (s)\"\n"
               "set ylabel \"contact position x (m)\"\nset xrange [0:%.10g]\n"
               "set object 1 rectangle from graph 0, first 0 to graph 1, first %.10g "
@@ -246,17 +209,17 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
               "set label 1 \"span 0..%g m\" at graph 0.02, first %.10g offset 0,-1\n",
               T, L, L, L);
     for (int i = 0; i < np; i++)
-        sb_printf(&b,
+        mlpv_gp(&b,
                   "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead dashtype 2 "
                   "lc rgb \"#808080\"\n",
                   res->points[i], res->points[i]);
     if (m > 0)
-        sb_printf(
+        mlpv_gp(
             &b,
             "plot for [i=%d:%d] \"simulate.csv\" using 1:i with lines lw 1.5 title columnhead(i)\n",
             col_pos(np, m, 0), col_pos(np, m, m - 1));
     else
-        sb_printf(&b, "plot 0 notitle\n");
+        mlpv_gp(&b, "plot 0 notitle\n");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");
         goto done;

@@ -32,7 +32,7 @@ static void per_speed(mlpv_gpbuf *b, const mlpv_analysis *r, int col, const char
         if (r->nspeeds > 0)
             mlpv_gp(b, "title \"%g m/s\"", r->speed[s]);
         else
-            mlpv_gp(b, "title \"%s\"", label);
+            mlpv_gp(b, "title "), mlpv_gp_string(b, label);
     }
     mlpv_gp(b, "\n");
 }
@@ -49,10 +49,9 @@ static mlpv_status finish(const char *dir, mlpv_gpbuf *b, const char *gpname, co
 
 static void head(mlpv_gpbuf *b, const char *png, int w, int h, const char *what)
 {
-    char pre[1024];
-    mlpv_plot_preamble(pre, sizeof pre, png, w, h);
-    mlpv_gp(b, "# Drawn by mlpv analyze: %s. Restyle and rerun inside this folder with gnuplot.\n%s",
-       what, pre);
+    mlpv_gp(b, "# Drawn by mlpv analyze: %s. Restyle and rerun inside this folder with gnuplot.\n",
+            what); /* what: a constant */
+    mlpv_gp_preamble(b, png, w, h);
     mlpv_gp(b, "set grid\nset key outside right top\nset lmargin 12\nset rmargin 22\n");
 }
 
@@ -67,7 +66,7 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
 
     head(&b, "stability.png", 1000, 800, "frozen spectral abscissa and minimum damping");
     mlpv_gp(&b, "set multiplot layout 2,1 title ");
-    mlpv_gp_quoted(&b, title);
+    mlpv_gp_string(&b, title);
     mlpv_gp(&b, "\nset xlabel \"\"\nset format x \"\"\nset ylabel \"spectral abscissa (1/s)\"\n"
            "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead dt 2 lc rgb \"red\"\n");
     per_speed(&b, r, c_abs, "abscissa");
@@ -79,7 +78,7 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
 
     head(&b, "norms.png", 1000, 800, "frozen H2 and H-infinity norms");
     mlpv_gp(&b, "set multiplot layout 2,1 title ");
-    mlpv_gp_quoted(&b, title);
+    mlpv_gp_string(&b, title);
     mlpv_gp(&b, "\nset logscale y\nset format x \"\"\nset ylabel \"H2 norm\"\n");
     if (any_positive(r, r->h2))
         per_speed(&b, r, c_h2, "H2");
@@ -105,7 +104,7 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
         if (!(dy > 0 && isfinite(dy))) dy = 1;
         head(&b, "heatmap.png", 1000, 700, "frozen spectral abscissa over position and speed");
         mlpv_gp(&b, "set title ");
-        mlpv_gp_quoted(&b, title);
+        mlpv_gp_string(&b, title);
         mlpv_gp(&b,
            "\nset xlabel \"position of vehicle 1's front contact (m)\"\nset ylabel \"speed "
            "(m/s)\"\nset cblabel \"spectral abscissa (1/s)\"\nset palette defined (0 "
@@ -123,11 +122,11 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
     head(&b, "rootloci.png", 1000, 800, "root loci of the frozen eigenvalues over position");
     mlpv_gp(&b, "set title ");
     if (r->nspeeds > 0) {
-        char t[300];
-        snprintf(t, sizeof t, "%s: root loci at %g m/s", title ? title : "", r->speed[0]);
-        mlpv_gp_quoted(&b, t);
+        char t[64];
+        snprintf(t, sizeof t, ": root loci at %g m/s", r->speed[0]);
+        mlpv_gp_string2(&b, title, t);
     } else {
-        mlpv_gp_quoted(&b, title);
+        mlpv_gp_string(&b, title);
     }
     char yexpr[96];
     if (upper)

@@ -1,6 +1,7 @@
 /* Scenario files: the document, top-level keys, simulate, analyze and tune sections. */
 #include "scenario_control.h"
 #include "scenario_impl.h"
+#include "input_file.h"
 
 #include <errno.h>
 #include <math.h>
@@ -355,8 +356,15 @@ static mlpv_status parse_top(mlpv_scn_ctx *c, cJSON *root, const char *origin, m
         if (strlen(name) >= sizeof s->name)
             return mlpv_scn_fail(c, nn, "name", "is too long (at most %d characters)",
                                  (int)sizeof s->name - 1);
-        if (strchr(name, '/')) /* it names the default output directory out/<name> */
-            return mlpv_scn_fail(c, nn, "name", "must not contain '/'");
+        /* it names the default output folder out/<name> and titles every plot */
+        if (strchr(name, '/') || strchr(name, '\\'))
+            return mlpv_scn_fail(c, nn, "name", "must not contain '/' or '\\'");
+        if (name[0] == '.')
+            return mlpv_scn_fail(c, nn, "name", "must not start with '.' (a hidden or odd folder)");
+        for (const unsigned char *q = (const unsigned char *)name; *q; q++)
+            if (*q < 0x20 || *q == 0x7f)
+                return mlpv_scn_fail(c, nn, "name", "must not contain control characters "
+                                                    "(byte %d is 0x%02x)", (int)(q - (const unsigned char *)name) + 1, *q);
         snprintf(s->name, sizeof s->name, "%s", name);
     } else {
         default_name(origin, s->name, sizeof s->name);
@@ -390,6 +398,9 @@ mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char
     if (!text) return MLPV_FAIL(err, MLPV_EINVAL, "text is NULL");
     if (nsets < 0 || (nsets > 0 && !sets))
         return MLPV_FAIL(err, MLPV_EINVAL, "bad --set list (%d entries)", nsets);
+    if (origin && origin[0] != '<' && strlen(origin) >= sizeof c.dir)
+        return MLPV_FAIL(err, MLPV_EINVAL, "the scenario's file name is too long (%zu bytes, at most %zu)",
+                         strlen(origin), sizeof c.dir - 1);
     origin_dir(origin, c.dir, sizeof c.dir);
     size_t len = strlen(text);
     buf = malloc(len + 1);
@@ -428,40 +439,11 @@ done:
 mlpv_status mlpv_scenario_load(const char *file, const char *const *sets, int nsets,
                                mlpv_scenario **out, mlpv_error *err)
 {
-    mlpv_status st;
     char *buf = NULL;
-    size_t n = 0, cap = 0;
     if (out) *out = NULL;
     if (!file) return MLPV_FAIL(err, MLPV_EINVAL, "file is NULL");
-    FILE *f = fopen(file, "rb");
-    if (!f) return MLPV_FAIL(err, MLPV_EIO, "cannot open '%s': %s", file, strerror(errno));
-    for (;;) {
-        if (cap - n < 4096) {
-            size_t nc = cap ? 2 * cap : 16384;
-            char *nb = realloc(buf, nc);
-            if (!nb) {
-                st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", file);
-                goto done;
-            }
-            buf = nb;
-            cap = nc;
-        }
-        size_t r = fread(buf + n, 1, cap - n - 1, f);
-        n += r;
-        if (r == 0) break;
-    }
-    if (ferror(f)) {
-        st = MLPV_FAIL(err, MLPV_EIO, "cannot read '%s'", file);
-        goto done;
-    }
-    buf[n] = '\0';
-    if (strlen(buf) != n) {
-        st = MLPV_FAIL(err, MLPV_ESCENARIO, "'%s' contains a NUL byte (not a text file)", file);
-        goto done;
-    }
-    st = mlpv_scenario_parse(buf, file, sets, nsets, out, err);
-done:
-    fclose(f);
+    mlpv_status st = mlpv__input_read(file, "scenario", &buf, NULL, err);
+    if (!st) st = mlpv_scenario_parse(buf, file, sets, nsets, out, err);
     free(buf);
     return st;
 }

@@ -249,13 +249,17 @@ done:
     return st;
 }
 
-/* A file name relative to the scenario's folder (absolute names as they are). */
-static void full_path(const mlpv_scn_ctx *c, const char *file, char *full, size_t size)
+/* A file name relative to the scenario's folder (absolute names as they are); an error at
+ * node when it does not fit (a truncated name would open another file). */
+mlpv_status mlpv_scn_full_path(mlpv_scn_ctx *c, const cJSON *node, const char *path,
+                               const char *file, char *full, size_t size)
 {
-    if (file[0] == '/' || !c->dir[0])
-        snprintf(full, size, "%s", file);
-    else
-        snprintf(full, size, "%s/%s", c->dir, file);
+    int n = (file[0] == '/' || !c->dir[0]) ? snprintf(full, size, "%s", file)
+                                          : snprintf(full, size, "%s/%s", c->dir, file);
+    if (n < 0 || (size_t)n >= size)
+        return mlpv_scn_fail(c, node, path, "file name is too long (at most %zu bytes with the "
+                             "scenario's folder)", size - 1);
+    return MLPV_OK;
 }
 
 /* modes_table: file (relative to the scenario's folder), frequencies (Hz, one per mode
@@ -283,7 +287,7 @@ static mlpv_status build_table(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum *
     const cJSON *fn = cJSON_GetObjectItemCaseSensitive(b, "file");
     if (!file[0]) return mlpv_scn_fail(c, fn, "bridge.file", "must not be empty");
     char full[2048];
-    full_path(c, file, full, sizeof full);
+    if ((st = mlpv_scn_full_path(c, fn, "bridge.file", file, full, sizeof full))) return st;
     if ((st = mlpv_scn_wrap(c, fn, "bridge.file", mlpv_modes_table_read_csv(full, &t, c->err))))
         return st;
     const cJSON *fv = cJSON_GetObjectItemCaseSensitive(b, "frequencies");
@@ -339,7 +343,7 @@ static mlpv_status build_complex(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum
     const cJSON *fn = cJSON_GetObjectItemCaseSensitive(b, "file");
     if (!file[0]) return mlpv_scn_fail(c, fn, "bridge.file", "must not be empty");
     char full[2048];
-    full_path(c, file, full, sizeof full);
+    if ((st = mlpv_scn_full_path(c, fn, "bridge.file", file, full, sizeof full))) return st;
     if ((st = mlpv_scn_wrap(c, fn, "bridge.file", mlpv_complex_modes_read_csv(full, &t, c->err))))
         return st;
     if ((st = mlpv_scn_get_int(c, b, P, "modes", 0, 1, t.N, t.N, &modes))) goto done;

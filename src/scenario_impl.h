@@ -38,6 +38,9 @@ void mlpv_scn_ctx_free(mlpv_scn_ctx *c);
 int mlpv_scn_line(const mlpv_scn_ctx *c, const cJSON *node, int key);
 
 /* Record a scenario error at `path`, located at node's value (or key). */
+/* file relative to the scenario's folder into full; an error at node/path if it does not fit. */
+mlpv_status mlpv_scn_full_path(mlpv_scn_ctx *c, const cJSON *node, const char *path,
+                               const char *file, char *full, size_t size);
 mlpv_status mlpv_scn_fail(mlpv_scn_ctx *c, const cJSON *node, const char *path, const char *fmt,
                           ...)
 #if defined(__GNUC__)

@@ -198,13 +198,21 @@ mlpv_status mlpv_scn_parse_tree(mlpv_scn_ctx *c, const char *text, cJSON **out)
                     line += *t == '\n';
             }
         }
+        const char *first = text;
+        while (*first == ' ' || *first == '\t' || *first == '\n' || *first == '\r')
+            first++;
         char near[32];
         size_t n = 0;
-        while (q[n] && q[n] != '\n' && q[n] != '\r' && n < 24)
+        while (q[n] && q[n] != '\n' && q[n] != '\r' && n < 24) { /* printable bytes only */
+            unsigned char ch = (unsigned char)q[n];
+            near[n] = ch < 0x20 || ch >= 0x7f ? '?' : (char)ch;
             n++;
-        memcpy(near, q, n);
+        }
         near[n] = '\0';
-        if (n)
+        if (*first != '{') /* not a scenario at all: quote nothing of it */
+            mlpv_error_set(c->err, MLPV_ESCENARIO, FUNC,
+                           "not a JSON scenario (it does not start with '{')");
+        else if (n)
             mlpv_error_set(c->err, MLPV_ESCENARIO, FUNC, "JSON syntax error near '%s'", near);
         else
             mlpv_error_set(c->err, MLPV_ESCENARIO, FUNC, "JSON syntax error: unexpected end");

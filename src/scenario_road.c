@@ -1,5 +1,6 @@
 /* Scenario road section: profiles, features, the tyre patch and table files. */
 #include "scenario_impl.h"
+#include "input_file.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -41,16 +42,15 @@ static mlpv_status read_table(mlpv_scn_ctx *c, const cJSON *node, const char *P,
 {
     mlpv_status st = MLPV_OK;
     char full[2048];
-    if (file[0] == '/' || !c->dir[0])
-        snprintf(full, sizeof full, "%s", file);
-    else
-        snprintf(full, sizeof full, "%s/%s", c->dir, file);
+    if ((st = mlpv_scn_full_path(c, node, P, file, full, sizeof full))) return st;
     double *x = NULL, *h = NULL;
     char *line = NULL;
     size_t cap = 0, n = 0, alloc = 0;
     int lineno = 0, header_ok = 1;
-    FILE *f = fopen(full, "r");
-    if (!f) return mlpv_scn_fail(c, node, P, "cannot open '%s': %s", full, strerror(errno));
+    FILE *f;
+    mlpv_error oe;
+    mlpv_error_clear(&oe);
+    if (mlpv__input_open(full, "road table", &f, &oe)) return mlpv_scn_fail(c, node, P, "%s", oe.message);
     while (getline(&line, &cap, f) != -1) {
         lineno++;
         char *q = line;

@@ -53,16 +53,87 @@ void mlpv_schedule_eval(const mlpv_schedule *s, double x, double *gains)
     }
 }
 
+/* A gain name as the laws make them: a letter or '_', then letters, digits, '_' and '.'
+ * ("c_sky", "front.k_body", "suspension_damping.rebound"). Anything else is refused, so
+ * no name can close a C comment, a JSON string or a CSV field. */
+static int valid_name(const char *n)
+{
+    size_t len = strlen(n);
+    if (len == 0 || len >= MLPV_SYNTH_NAME) return 0;
+    for (size_t i = 0; i < len; i++) {
+        char c = n[i];
+        int alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+        int digit = c >= '0' && c <= '9';
+        if (!(alpha || (i > 0 && (digit || c == '.')))) return 0;
+    }
+    return 1;
+}
+
+/* The table is written only when every name is a gain name and every number finite. */
+static mlpv_status check_schedule(const mlpv_schedule *s, mlpv_error *err)
+{
+    if (s->nknots < 1 || s->nknots > MLPV_SYNTH_MAX_KNOTS || s->ngain < 1 ||
+        s->ngain > MLPV_SYNTH_MAX_PARAMS)
+        return MLPV_FAIL(err, MLPV_EINVAL, "schedule: %d knots and %d gains", s->nknots, s->ngain);
+    for (int g = 0; g < s->ngain; g++)
+        if (!valid_name(s->gain[g]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "schedule: gain %d: not a gain name", g + 1);
+    for (int j = 0; j < s->nknots; j++) {
+        if (!isfinite(s->knots[j]) || (j > 0 && !(s->knots[j] > s->knots[j - 1])))
+            return MLPV_FAIL(err, MLPV_EINVAL, "schedule: knot %d is not finite and ascending", j + 1);
+        for (int g = 0; g < s->ngain; g++)
+            if (!isfinite(s->values[(size_t)j * s->ngain + g]))
+                return MLPV_FAIL(err, MLPV_EINVAL, "schedule: %s at knot %g is not finite", s->gain[g],
+                                 s->knots[j]);
+    }
+    return MLPV_OK;
+}
+
 static const char *ext(const char *file)
 {
     const char *dot = strrchr(file, '.'), *sl = strrchr(file, '/');
     return dot && (!sl || dot > sl) ? dot + 1 : "";
 }
 
+/* Each format escapes its strings itself, although check_schedule admits only gain names:
+ * the writers stay safe if that rule is ever widened. */
+static void csv_field(FILE *f, const char *t)
+{
+    if (!strpbrk(t, ",\"\r\n")) {
+        fputs(t, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *t; t++)
+        if (*t == '"') fputs("\"\"", f);
+        else fputc(*t, f);
+    fputc('"', f);
+}
+
+static void json_string(FILE *f, const char *t)
+{
+    fputc('"', f);
+    for (const unsigned char *c = (const unsigned char *)t; *c; c++)
+        if (*c == '"' || *c == '\\') fprintf(f, "\\%c", *c);
+        else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
+        else fputc(*c, f);
+    fputc('"', f);
+}
+
+/* Inside a C comment: nothing that could end it or start a line of code. */
+static void comment_text(FILE *f, const char *t)
+{
+    for (const char *c = t; *c; c++) {
+        int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+                 *c == '_' || *c == '.' || *c == '@';
+        fputc(ok ? *c : '?', f);
+    }
+}
+
 static void write_csv(FILE *f, const mlpv_schedule *s)
 {
     fprintf(f, "position");
-    for (int g = 0; g < s->ngain; g++) fprintf(f, ",%s", s->gain[g]);
+    for (int g = 0; g < s->ngain; g++) fputc(',', f), csv_field(f, s->gain[g]);
     fprintf(f, "\n");
     for (int j = 0; j < s->nknots; j++) {
         fprintf(f, "%.17g", s->knots[j]);
@@ -76,7 +147,7 @@ static void write_json(FILE *f, const mlpv_schedule *s)
     fprintf(f, "{\n  \"knots\": [");
     for (int j = 0; j < s->nknots; j++) fprintf(f, "%s%.17g", j ? ", " : "", s->knots[j]);
     fprintf(f, "],\n  \"names\": [");
-    for (int g = 0; g < s->ngain; g++) fprintf(f, "%s\"%s\"", g ? ", " : "", s->gain[g]);
+    for (int g = 0; g < s->ngain; g++) fputs(g ? ", " : "", f), json_string(f, s->gain[g]);
     fprintf(f, "],\n  \"values\": [");
     for (int j = 0; j < s->nknots; j++) {
         fprintf(f, "%s\n    [", j ? "," : "");
@@ -91,7 +162,11 @@ static void write_header(FILE *f, const mlpv_schedule *s)
 {
     fprintf(f, "/* Gain schedule exported by mlpv: gains at the vehicle's front-contact position\n"
                " * (m), linear between the knots, constant outside. Gains, in order:\n");
-    for (int g = 0; g < s->ngain; g++) fprintf(f, " *   gains[%d]  %s\n", g, s->gain[g]);
+    for (int g = 0; g < s->ngain; g++) {
+        fprintf(f, " *   gains[%d]  ", g);
+        comment_text(f, s->gain[g]);
+        fputc('\n', f);
+    }
     fprintf(f, " * Define the function in one translation unit: include this header once. */\n"
                "#ifndef MLPV_SCHEDULE_H\n#define MLPV_SCHEDULE_H\n\n"
                "#define MLPV_SCHEDULE_NKNOTS %d\n#define MLPV_SCHEDULE_NGAINS %d\n\n",
@@ -129,16 +204,19 @@ static void write_header(FILE *f, const mlpv_schedule *s)
 mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_error *err)
 {
     if (!s || !file || s->nknots < 1) return MLPV_FAIL(err, MLPV_EINVAL, "no schedule or file");
+    mlpv_status st = check_schedule(s, err);
+    if (st) return st;
     const char *e = ext(file);
     int kind = !strcmp(e, "csv") ? 0 : !strcmp(e, "json") ? 1 : !strcmp(e, "h") ? 2 : -1;
     if (kind < 0)
         return MLPV_FAIL(err, MLPV_EINVAL, "'%s': the schedule file must end in .csv, .json or .h", file);
     char dir[1024], name[256];
     const char *sl = strrchr(file, '/');
-    if (sl) snprintf(dir, sizeof dir, "%.*s", (int)(sl - file) ? (int)(sl - file) : 1, file);
-    else snprintf(dir, sizeof dir, ".");
-    snprintf(name, sizeof name, "%s", sl ? sl + 1 : file);
-    mlpv_status st;
+    int nd = sl ? snprintf(dir, sizeof dir, "%.*s", (int)(sl - file) ? (int)(sl - file) : 1, file)
+                : snprintf(dir, sizeof dir, ".");
+    int nn = snprintf(name, sizeof name, "%s", sl ? sl + 1 : file);
+    if (nd < 0 || nn < 0 || (size_t)nd >= sizeof dir || (size_t)nn >= sizeof name)
+        return MLPV_FAIL(err, MLPV_EINVAL, "schedule file name is too long");
     if ((st = mlpv_report_mkdir(dir, err))) return st;
     mlpv_afile f;
     if ((st = mlpv_afile_open(&f, dir, name, err))) return st;
@@ -170,12 +248,19 @@ static int find_name(const mlpv_schedule *s, const char *n)
 /* A "parameters" object: names with "@X" are the rows of knot X, others constant. */
 static mlpv_status from_parameters(const cJSON *pa, mlpv_schedule *s, mlpv_error *err)
 {
-    int nk = 0;
+    int nk = 0, nkey = 0;
     for (const cJSON *e = pa->child; e; e = e->next) { /* knots and names first */
+        nkey++;
         char base[MLPV_SYNTH_NAME];
-        double x;
-        if (!cJSON_IsNumber(e)) return MLPV_FAIL(err, MLPV_EINVAL, "parameters.%s: must be a number", e->string);
+        double x = 0;
         int has = split_knot(e->string, base, &x);
+        if (!valid_name(base) || strlen(e->string) >= MLPV_SYNTH_NAME)
+            return MLPV_FAIL(err, MLPV_EINVAL,
+                             "parameters: key %d is not a gain name (a letter or '_', then letters, "
+                             "digits, '_' and '.', optionally '@' and a knot)",
+                             nkey);
+        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
+            return MLPV_FAIL(err, MLPV_EINVAL, "parameters.%s: must be a finite number", e->string);
         if (!has && strchr(e->string, '@'))
             return MLPV_FAIL(err, MLPV_EINVAL, "parameters.%s: '@' must be followed by a knot", e->string);
         if (has) {
@@ -240,6 +325,7 @@ mlpv_status mlpv_schedule_parse(const char *text, const char *origin, mlpv_sched
                                          "(\"controller\")", origin ? origin : "schedule");
     else
         st = from_parameters(pa, s, err);
+    s->from_scenario = ctl != NULL;
     cJSON_Delete(root);
     return st;
 }

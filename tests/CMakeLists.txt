@@ -21,6 +21,14 @@ foreach(script ${MLPV_CLI_TESTS})
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:mlpv_cli> ${CMAKE_SOURCE_DIR}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+# Hostile input files: tests/security/*.sh (the reproducers of the hardening issue)
+file(GLOB MLPV_SECURITY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/security/*.sh)
+list(FILTER MLPV_SECURITY_TESTS EXCLUDE REGEX "/common\\.sh$")
+foreach(script ${MLPV_SECURITY_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME security_${name} COMMAND bash ${script} $<TARGET_FILE:mlpv_cli> ${CMAKE_SOURCE_DIR}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
 # test_alloc_failure fails the library's allocations one by one through linker wraps.
 if(TARGET test_alloc_failure)
   target_link_options(test_alloc_failure PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

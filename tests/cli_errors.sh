@@ -120,7 +120,7 @@ check directory_as_scenario 2 '.' out_u7 -- "$MLPV" simulate "$TMP" -o out_u7
 
 # --- the work fails: exit 1 ---
 echo file >not_a_dir
-check output_under_a_file 1 'not a directory' "" -- "$MLPV" simulate good.json -o not_a_dir/sub -q
+check output_under_a_file 2 'not a directory' "" -- "$MLPV" simulate good.json -o not_a_dir/sub -q
 check analyze_bad_threads 2 '--threads' "" -- "$MLPV" analyze good.json --threads 0
 check tune_no_section 2 'has no tune section' "" -- "$MLPV" tune good.json
 

@@ -155,7 +155,7 @@ check bad_channel 2 'tune.objective' "$MLPV" tune "$T" -q --set 'tune.objective.
 check retune 2 'already tuned' "$MLPV" tune P/tuned.json -q --set 'tune={}'
 check bad_param 2 'controller.parameters.freq' "$MLPV" simulate P/tuned.json -q \
     --set controller.parameters.freq=2
-check export_ext 1 'must end in .csv, .json or .h' "$MLPV" export S/tune.json --schedule x.txt
+check export_ext 2 'must end in .csv, .json or .h' "$MLPV" export S/tune.json --schedule x.txt
 check export_bad 2 'neither a tune.json' "$MLPV" export "$T" --schedule x.csv
 check export_usage 2 'missing --schedule' "$MLPV" export S/tune.json
 

@@ -484,7 +484,7 @@ static void test_bad_files(void **state)
     unlink(p);
     assert_int_equal(mlpv_complex_modes_read_csv("/nonexistent/cmodes.csv", &t, &e), MLPV_EIO);
     print_message("missing file: %s\n", e.message);
-    assert_non_null(strstr(e.message, "cannot open '/nonexistent/cmodes.csv': No such file"));
+    assert_non_null(strstr(e.message, "cannot open complex modes table '/nonexistent/cmodes.csv': No such file"));
 }
 
 /* The constructor's own checks (for C callers; the reader has already checked what it can

@@ -2,9 +2,11 @@
  *
  * A script NAME.gp is written next to its data (it reads e.g. simulate.csv from its own
  * directory), so users can restyle and rerun it with `gnuplot NAME.gp` inside DIR. When
- * asked to run it, the library calls gnuplot through a pipe with the output redirected to
- * a temporary file that is renamed onto the PNG only when gnuplot succeeded (atomic like
- * every other result). gnuplot's own messages are captured into the error, never printed. */
+ * asked to run it, the library starts gnuplot itself (no shell: no path or name is ever
+ * on a command line) with the output redirected to a temporary file that is renamed onto
+ * the PNG only when gnuplot succeeded and the PNG is complete (atomic like every other
+ * result). gnuplot's own messages are captured into the error, never printed. Every
+ * string in a script is a gnuplot single-quoted string, which gnuplot never evaluates. */
 #ifndef MLPV_PLOT_H
 #define MLPV_PLOT_H
 
@@ -23,13 +25,9 @@ int mlpv_plot_gnuplot_available(void);
 
 /* Write DIR/script_name (text) atomically; if run, execute it in DIR, the script's
  * `outfile` variable pointing at a temporary file renamed onto DIR/png_name.
- * Scripts should start with: if (!exists("outfile")) outfile = "NAME.png". */
+ * Scripts should start with: if (!exists("outfile")) outfile = 'NAME.png'. */
 mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
                              const char *png_name, int run, mlpv_error *err);
-
-/* Common preamble for a PNG script: the outfile default, a cairo PNG terminal (plain png
- * if cairo is missing) of the given size in pixels, CSV input. Writes at most size bytes. */
-void mlpv_plot_preamble(char *buf, size_t size, const char *png_name, int width, int height);
 
 /* simulate.gp -> simulate.png (bridge deflection at the output points above, contact
  * forces below, shared time axis) and positions.gp -> positions.png (contact positions

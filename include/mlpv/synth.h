@@ -251,6 +251,7 @@ mlpv_status mlpv_tune_write_scenario(const char *dir, const mlpv_scenario *sc,
 
 typedef struct {
     int nknots, ngain;                   /* nknots >= 1 (1: constant gains) */
+    int from_scenario;                   /* parse: read from a tuned scenario's controller */
     double knots[MLPV_SYNTH_MAX_KNOTS];
     char gain[MLPV_SYNTH_MAX_PARAMS][MLPV_SYNTH_NAME];
     double values[MLPV_SYNTH_MAX_KNOTS * MLPV_SYNTH_MAX_PARAMS]; /* row k: knot k */
@@ -265,7 +266,9 @@ void mlpv_schedule_eval(const mlpv_schedule *s, double x, double *gains);
  * "values"}), .h (a C11 header defining mlpv_schedule_eval(double, double *)). */
 mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_error *err);
 /* Read a schedule from tune.json ("schedule" or "parameters") or a tuned scenario
- * ("controller" section) text. */
+ * ("controller" section) text. Gain names must be as the laws make them (a letter or '_',
+ * then letters, digits, '_', '.'), values finite. A tuned scenario's names are checked
+ * against its controller only by loading it (mlpv_scenario_parse), as `mlpv export` does. */
 mlpv_status mlpv_schedule_parse(const char *text, const char *origin, mlpv_schedule *s,
                                 mlpv_error *err);
 

@@ -54,8 +54,13 @@ int cli_gnuplot(void);
 /* Default output folder: out/<name>, the name made safe as a folder name. */
 void cli_default_outdir(char *buf, size_t size, const char *name);
 
+/* Before any work: DIR's name fits every path written below it, DIR exists or can be
+ * created, and a file can be written in it. Prints why not and returns CLI_USAGE. */
+int cli_prepare_outdir(const char *dir, size_t size);
+
 /* The commands' common start: load a->pos[0] with a's --set overrides (reporting errors)
- * and choose the output folder (-o, else out/<name>) into dir. Returns an exit status. */
+ * and choose the output folder (-o, else out/<name>) into dir, checked and created by
+ * cli_prepare_outdir. Returns an exit status. */
 int cli_open_scenario(const cli_args *a, mlpv_scenario **sc, char *dir, size_t size);
 /* Parse --threads VALUE (1..256) for cmd into *threads; CLI_USAGE with a message if bad. */
 int cli_threads_flag(const char *cmd, const char *value, int *threads);

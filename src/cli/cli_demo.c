@@ -5,10 +5,12 @@
 #include "cli_demo.h"
 #include "cli_tune.h"
 #include "cli.h"
+#include "gpbuf.h"
 
 #include "mlpv/plot.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -77,8 +79,10 @@ static mlpv_status write_compare(const char *dir, const demo_case *cs, int run, 
             cmid = 2 + i;
     int cstat = 2 + 3 * np + 2 * m; /* w_static@L/2, the last column */
     int jl = m - 1;
-    char pre[1024], text[6000];
-    mlpv_plot_preamble(pre, sizeof pre, "compare.png", 1000, 800);
+    char text[6000];
+    mlpv_gpbuf pre = {0};
+    mlpv_gp_preamble(&pre, "compare.png", 1000, 800);
+    if (pre.bad) return MLPV_FAIL(err, MLPV_ENOMEM, "compare.gp");
     int n =
         snprintf(text, sizeof text,
                  "# Drawn by mlpv demo: soft against hard suspension. Reads soft/simulate.csv and\n"
@@ -105,8 +109,9 @@ static mlpv_status write_compare(const char *dir, const demo_case *cs, int run, 
                  "     \"hard/simulate.csv\" using 1:((column(2+%d)-%.10g)/1000) with lines lw 1.2 "
                  "title \"hard, vehicle %d\"\n"
                  "unset multiplot\n",
-                 pre, cs[0].sum.t_end, cmid > 0 ? cmid : cstat, cmid > 0 ? cmid : cstat, cstat, np,
+                 pre.s, cs[0].sum.t_end, cmid > 0 ? cmid : cstat, cmid > 0 ? cmid : cstat, cstat, np,
                  p->d[0], np + jl, p->d[jl], p->nveh, np, p->d[0], np + jl, p->d[jl], p->nveh);
+    free(pre.s);
     if (n < 0 || (size_t)n >= sizeof text)
         return MLPV_FAIL(err, MLPV_EINVAL, "compare.gp too long");
     return mlpv_plot_script(dir, "compare.gp", text, "compare.png", run, err);
@@ -178,6 +183,7 @@ int cli_demo(int argc, char **argv)
         return CLI_USAGE;
     }
     const char *base = a.outdir ? a.outdir : "out/demo";
+    if ((rc = cli_prepare_outdir(base, 1024))) return rc;
     demo_case cs[NCASE];
     memset(cs, 0, sizeof cs);
     mlpv_error err;

@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "cli_export_lpv.h"
 #include "cli_tune.h"
+#include "input_file.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -31,25 +32,25 @@ static void usage(FILE *f)
     cli_export_lpv_usage(f);
 }
 
-static char *read_text(const char *file)
+/* ".csv", ".json" or ".h" (what mlpv_schedule_write accepts); 0 otherwise. */
+static int schedule_extension(const char *file)
 {
-    FILE *f = fopen(file, "rb");
-    if (!f) return NULL;
-    size_t n = 0, cap = 65536;
-    char *b = malloc(cap);
-    while (b) {
-        size_t r = fread(b + n, 1, cap - n - 1, f);
-        n += r;
-        if (r == 0) break;
-        if (cap - n < 4096) {
-            char *nb = realloc(b, cap * 2);
-            if (!nb) free(b);
-            b = nb, cap *= 2;
-        }
-    }
-    if (b) b[n] = '\0';
-    fclose(f);
-    return b;
+    const char *dot = strrchr(file, '.'), *sl = strrchr(file, '/');
+    if (!dot || (sl && dot < sl)) return 0;
+    return !strcmp(dot, ".csv") || !strcmp(dot, ".json") || !strcmp(dot, ".h");
+}
+/* A tuned scenario is loaded before its schedule is written: its controller section names
+ * the gains the laws really have, and every parameter must be one of them. */
+static int check_tuned_scenario(const char *text, const char *file)
+{
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv_scenario *sc = NULL;
+    mlpv_status ls = mlpv_scenario_parse(text, file, NULL, 0, &sc, &err);
+    mlpv_scenario_free(sc);
+    if (!ls) return CLI_OK;
+    cli_report_error(file, &err);
+    return cli_load_status(ls);
 }
 
 int cli_export(int argc, char **argv)
@@ -80,14 +81,18 @@ int cli_export(int argc, char **argv)
         return CLI_USAGE;
     }
     const char *file = a.pos[0];
-    char *text = read_text(file);
-    if (!text) {
-        cli_error("%s: cannot read: %s", file, strerror(errno));
+    if (!schedule_extension(sched)) {
+        cli_error("export: --schedule %s: the file must end in .csv, .json or .h", sched);
+        return CLI_USAGE;
+    }
+    char *text = NULL;
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    if (mlpv__input_read(file, "tuned file", &text, NULL, &err)) {
+        cli_report_error(NULL, &err);
         return CLI_USAGE;
     }
     mlpv_schedule *s = malloc(sizeof *s);
-    mlpv_error err;
-    mlpv_error_clear(&err);
     rc = CLI_OK;
     if (!s) {
         cli_error("export: out of memory");
@@ -95,6 +100,8 @@ int cli_export(int argc, char **argv)
     } else if (mlpv_schedule_parse(text, file, s, &err)) {
         cli_report_error(file, &err);
         rc = CLI_USAGE;
+    } else if (s->from_scenario && (rc = check_tuned_scenario(text, file)) != CLI_OK) {
+        /* reported */
     } else if (mlpv_schedule_write(s, sched, &err)) {
         cli_report_error(NULL, &err);
         rc = CLI_FAILED;

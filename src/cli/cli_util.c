@@ -3,6 +3,7 @@
 
 #include "mlpv/plot.h"
 
+#include <errno.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -13,12 +14,18 @@
 
 void cli_error(const char *fmt, ...)
 {
+    char buf[4096];
     va_list ap;
     va_start(ap, fmt);
-    fputs("mlpv: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
+    fputs("mlpv: ", stderr);
+    /* messages quote keys and names from files: a control byte (an escape sequence, a
+     * carriage return) is shown as \xNN, never sent to the terminal */
+    for (const unsigned char *c = (const unsigned char *)buf; *c; c++)
+        if (*c < 0x20 || *c == 0x7f) fprintf(stderr, "\\x%02x", *c);
+        else fputc(*c, stderr);
+    fputc('\n', stderr);
 }
 
 void cli_report_error(const char *file, const mlpv_error *e)
@@ -239,6 +246,38 @@ int cli_open_scenario(const cli_args *a, mlpv_scenario **sc, char *dir, size_t s
     }
     if (a->outdir) snprintf(dir, size, "%s", a->outdir);
     else cli_default_outdir(dir, size, (*sc)->name);
+    int rc = cli_prepare_outdir(a->outdir ? a->outdir : dir, size);
+    if (rc) {
+        mlpv_scenario_free(*sc);
+        *sc = NULL;
+    }
+    return rc;
+}
+
+int cli_prepare_outdir(const char *dir, size_t size)
+{
+    /* room for the longest name written below DIR: "tuned/.rootloci.png.tmp.XXXXXX" */
+    size_t len = strlen(dir), room = 48, max = (size < 1024 ? size : 1024) - room;
+    if (len == 0 || len > max) {
+        cli_error("%s output folder name (%zu bytes; at most %zu)", len ? "too long an" : "an empty",
+                  len, max);
+        return CLI_USAGE;
+    }
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    if (mlpv_report_mkdir(dir, &err)) {
+        cli_report_error(NULL, &err);
+        return CLI_USAGE;
+    }
+    char probe[1100];
+    snprintf(probe, sizeof probe, "%s/.mlpv-write-test.XXXXXX", dir);
+    int fd = mkstemp(probe);
+    if (fd < 0) {
+        cli_error("cannot write into the output folder %s: %s", dir, strerror(errno));
+        return CLI_USAGE;
+    }
+    close(fd);
+    unlink(probe);
     return CLI_OK;
 }
 

@@ -1,0 +1,96 @@
+/* Bounded, checked opening of input files (input_file.h). */
+#include "input_file.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char *kind(mode_t m)
+{
+    return S_ISDIR(m) ? "a directory" : S_ISFIFO(m) ? "a pipe" : S_ISCHR(m) || S_ISBLK(m) ? "a device"
+           : S_ISSOCK(m)                             ? "a socket"
+                                                     : "not a regular file";
+}
+
+mlpv_status mlpv__input_open(const char *path, const char *what, FILE **out, mlpv_error *err)
+{
+    *out = NULL;
+    if (!path || !path[0]) return MLPV_FAIL(err, MLPV_EIO, "%s: no file name", what);
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer before fstat refuses it */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    if (fd < 0) return MLPV_FAIL(err, MLPV_EIO, "cannot open %s '%s': %s", what, path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        int e = errno;
+        close(fd);
+        return MLPV_FAIL(err, MLPV_EIO, "cannot stat %s '%s': %s", what, path, strerror(e));
+    }
+    if (!S_ISREG(st.st_mode)) {
+        close(fd);
+        return MLPV_FAIL(err, MLPV_EIO, "%s '%s' is %s, not a file", what, path, kind(st.st_mode));
+    }
+    if ((unsigned long long)st.st_size > MLPV_MAX_INPUT_BYTES) {
+        close(fd);
+        return MLPV_FAIL(err, MLPV_EIO, "%s '%s' is %.0f MB, more than the %zu MB an input may have",
+                         what, path, (double)st.st_size / 1e6, MLPV_MAX_INPUT_BYTES >> 20);
+    }
+    int fl = fcntl(fd, F_GETFL);
+    if (fl != -1) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        int e = errno;
+        close(fd);
+        return MLPV_FAIL(err, e == ENOMEM ? MLPV_ENOMEM : MLPV_EIO, "cannot open %s '%s'", what, path);
+    }
+    *out = f;
+    return MLPV_OK;
+}
+
+mlpv_status mlpv__input_read(const char *path, const char *what, char **text, size_t *len,
+                             mlpv_error *err)
+{
+    *text = NULL;
+    if (len) *len = 0;
+    FILE *f;
+    mlpv_status st = mlpv__input_open(path, what, &f, err);
+    if (st) return st;
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    for (;;) {
+        if (cap - n < 4096) {
+            size_t nc = cap ? 2 * cap : 16384;
+            char *nb = realloc(buf, nc);
+            if (!nb) {
+                st = MLPV_FAIL(err, MLPV_ENOMEM, "reading %s '%s'", what, path);
+                goto done;
+            }
+            buf = nb, cap = nc;
+        }
+        size_t r = fread(buf + n, 1, cap - n - 1, f);
+        n += r;
+        if (n > MLPV_MAX_INPUT_BYTES) { /* it grew while being read */
+            st = MLPV_FAIL(err, MLPV_EIO, "%s '%s' is more than the %zu MB an input may have", what,
+                           path, MLPV_MAX_INPUT_BYTES >> 20);
+            goto done;
+        }
+        if (r == 0) break;
+    }
+    if (ferror(f)) {
+        st = MLPV_FAIL(err, MLPV_EIO, "cannot read %s '%s'", what, path);
+        goto done;
+    }
+    buf[n] = '\0';
+    if (strlen(buf) != n) {
+        st = MLPV_FAIL(err, MLPV_EIO, "%s '%s' contains a NUL byte (not a text file)", what, path);
+        goto done;
+    }
+    *text = buf, buf = NULL;
+    if (len) *len = n;
+done:
+    fclose(f);
+    free(buf);
+    return st;
+}

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# A scenario name that gnuplot would execute (a backquoted command in a double-quoted
+# string, or a string that closes its quotes and calls system()) must reach every plot
+# script as an inert string: simulate, analyze (stability, norms, heatmap, root loci) and
+# tune (verify) run, and so does gnuplot on the kept scripts, and no command runs.
+# Usage: bash gnuplot_injection.sh MLPV_BINARY SOURCE_DIR
+source "$(dirname "$0")/common.sh" "$@"
+command -v gnuplot >/dev/null || { echo "gnuplot is missing (make installs gnuplot-nox)"; exit 1; }
+
+mkdir -p work/a/b && cd work/a/b || exit 1
+scenario 'x`cd ..;cd ..;cd ..;cd ..;touch PWNED_BACKQUOTE`' >backquote.json
+scenario 't\" ; system(\"touch PWNED_SYSTEM\") ; print \"' >system.json
+scenario "q' . system('touch PWNED_SINGLE') . '" >single.json
+for s in backquote system single; do
+    "$MLPV" simulate $s.json -o out_$s -q || fail "$s: simulate exited $?"
+    "$MLPV" analyze $s.json -o out_$s -q || fail "$s: analyze exited $?"
+    "$MLPV" tune $s.json -o out_$s -q || fail "$s: tune exited $?"
+    for png in simulate positions stability norms heatmap rootloci verify; do
+        [ -s out_$s/$png.png ] || fail "$s: $png.png not drawn (the check would prove nothing)"
+    done
+    # the kept scripts are rerun by users: they must be as inert as the first run
+    (cd out_$s && for gp in *.gp; do gnuplot "$gp" >/dev/null 2>&1 || echo "FAIL: $s: rerun $gp"; done) |
+        grep FAIL && fails=$((fails + 1))
+done
+found=$(find "$TMP" -name 'PWNED*')
+[ -z "$found" ] && ok "no injected command ran" || fail "an injected command ran: $found"
+# the title is in the script, quoted: gnuplot shows it literally
+grep -q "title 'x\`cd" out_backquote/simulate.gp || fail "the backquoted name is not in simulate.gp as a single-quoted string"
+grep -q "'q'' . system(''touch PWNED_SINGLE'') . '''" out_single/simulate.gp ||
+    fail "a quote in the name is not doubled in simulate.gp"
+finish
