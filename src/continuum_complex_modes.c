@@ -272,6 +272,18 @@ static void col_name(int N, int k, char *buf, size_t size)
 }
 
 /* A header: exactly the names col_name gives for ncol columns. */
+/* A cell worth quoting back: a short word of letters, digits and '_' (a mistyped header
+ * name), not a line of some other file. */
+static int header_like(const char *t)
+{
+    size_t n = strlen(t);
+    if (n == 0 || n > 24) return 0;
+    for (; *t; t++)
+        if (!((*t >= 'a' && *t <= 'z') || (*t >= 'A' && *t <= 'Z') || (*t >= '0' && *t <= '9') || *t == '_'))
+            return 0;
+    return 1;
+}
+
 static mlpv_status check_header(const char *path, int lineno, char **f, const int *col, int nf,
                                 int endcol, int N, int ncol, mlpv_error *err)
 {
@@ -281,10 +293,14 @@ static mlpv_status check_header(const char *path, int lineno, char **f, const in
                          : "the first header is mode, lambda_re, lambda_im";
     for (int k = 0; k < ncol && k < nf; k++) {
         col_name(N, k, want, sizeof want);
-        if (strcmp(f[k], want))
+        if (strcmp(f[k], want) && header_like(f[k]))
             return MLPV_FAIL(err, MLPV_EINVAL,
-                             "%s:%d:%d: column %d is '%.40s', expected '%s' (%s%s)", path, lineno,
+                             "%s:%d:%d: column %d is '%s', expected '%s' (%s%s)", path, lineno,
                              col[k], k + 1, f[k], want, what,
+                             N ? ", N the number of eigenvalue rows above" : "");
+        if (strcmp(f[k], want)) /* not a header name: perhaps not a table at all, quote none of it */
+            return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d is not '%s' (%s%s)", path,
+                             lineno, col[k], k + 1, want, what,
                              N ? ", N the number of eigenvalue rows above" : "");
     }
     if (nf != ncol) {

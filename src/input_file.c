@@ -34,8 +34,8 @@ mlpv_status mlpv__input_open(const char *path, const char *what, FILE **out, mlp
     }
     if ((unsigned long long)st.st_size > MLPV_MAX_INPUT_BYTES) {
         close(fd);
-        return MLPV_FAIL(err, MLPV_EIO, "%s '%s' is %.0f MB, more than the %zu MB an input may have",
-                         what, path, (double)st.st_size / 1e6, MLPV_MAX_INPUT_BYTES >> 20);
+        return MLPV_FAIL(err, MLPV_EIO, "%s '%s' is %.0f MiB, more than the %zu MiB an input may have",
+                         what, path, (double)st.st_size / 1048576.0, MLPV_MAX_INPUT_BYTES >> 20);
     }
     int fl = fcntl(fd, F_GETFL);
     if (fl != -1) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
@@ -72,7 +72,7 @@ mlpv_status mlpv__input_read(const char *path, const char *what, char **text, si
         size_t r = fread(buf + n, 1, cap - n - 1, f);
         n += r;
         if (n > MLPV_MAX_INPUT_BYTES) { /* it grew while being read */
-            st = MLPV_FAIL(err, MLPV_EIO, "%s '%s' is more than the %zu MB an input may have", what,
+            st = MLPV_FAIL(err, MLPV_EIO, "%s '%s' is more than the %zu MiB an input may have", what,
                            path, MLPV_MAX_INPUT_BYTES >> 20);
             goto done;
         }

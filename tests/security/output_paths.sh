@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Output paths: a -o that does not fit is refused before any work (a truncated path would
+# overwrite another folder's results); so are -o on a file and a read-only folder; scenario
+# names that would make hidden or odd folders (., .., ..., .x) or carry control characters
+# are exit 2; a control byte in a message never reaches the terminal raw.
+# Usage: bash output_paths.sh MLPV_BINARY SOURCE_DIR
+source "$(dirname "$0")/common.sh" "$@"
+scenario "paths" >s.json
+
+# 1010 slashes then a folder: the old code cut it at 1024 bytes and wrote elsewhere
+long=$(printf '/%.0s' $(seq 1010))$TMP/victim/deep
+mkdir -p victim
+"$MLPV" simulate s.json -o "$long" -q 2>long.err
+rc=$?
+[ $rc -eq 2 ] || fail "long -o: exit $rc, expected 2"
+grep -q 'too long' long.err || fail "long -o: message $(cat long.err)"
+[ -z "$(ls -A victim)" ] || fail "long -o: wrote into victim/: $(ls -A victim)"
+# a path as long as allowed still works (the limit is not off by a lot)
+mid=$TMP/$(printf 'd%.0s' $(seq 200))/$(printf 'e%.0s' $(seq 200))
+"$MLPV" simulate s.json -o "$mid" -q || fail "a 400-byte -o was refused"
+[ -s "$mid/simulate.csv" ] || fail "a 400-byte -o wrote no simulate.csv"
+ok "long output paths"
+
+touch plainfile
+"$MLPV" simulate s.json -o plainfile/sub -q 2>file.err
+[ $? -eq 2 ] && grep -q 'not a directory' file.err || fail "-o under a file: $(cat file.err)"
+if [ "$(id -u)" -ne 0 ]; then # root writes anywhere: the read-only case needs a user
+    mkdir ro && chmod 555 ro
+    "$MLPV" simulate s.json -o ro -q 2>ro.err
+    [ $? -eq 2 ] && grep -q 'cannot write' ro.err || fail "read-only -o: $(cat ro.err)"
+fi
+ok "unusable output folders are refused before the work"
+
+for n in . .. ... .hidden; do
+    scenario "$n" >"name.json"
+    "$MLPV" simulate name.json -q 2>name.err
+    rc=$?
+    [ $rc -eq 2 ] && grep -q "name: must not start with '.'" name.err || fail "name '$n': exit $rc, $(cat name.err)"
+done
+[ ! -e out ] || [ -z "$(ls -A out)" ] || fail "a refused name made a folder: $(ls -A out)"
+scenario 'red\u001b[31m' >ctl.json
+"$MLPV" simulate ctl.json -q 2>ctl.err
+[ $? -eq 2 ] && grep -q 'control characters' ctl.err || fail "control name: $(cat ctl.err)"
+printf '{ "name": "k", "evil\\u001b[2Jkey": 1 }' >key.json
+"$MLPV" simulate key.json -q 2>key.err
+[ $? -eq 2 ] || fail "a bad key is not exit 2"
+if LC_ALL=C grep -q "$(printf '\033')" ctl.err key.err; then fail "an escape byte reached stderr"; fi
+grep -q 'evil\\x1b\[2Jkey' key.err || fail "the key is not shown escaped: $(cat key.err)"
+ok "names and control characters"
+finish
