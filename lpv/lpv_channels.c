@@ -77,7 +77,9 @@ static int output_kind(const char *s, double L, double *x)
 {
     if (!strcmp(s, "W")) return MLPV_OUT_FORCE;
     if (!strcmp(s, "susp")) return MLPV_OUT_SUSP;
-    if ((s[0] != 'w' && s[0] != 'v' && s[0] != 'a') || s[1] != '@' || !s[2]) return -1;
+    if ((s[0] != 'w' && s[0] != 'v' && s[0] != 'a') || s[1] != '@' || !strchr("0123456789+-.", s[2]) ||
+        !s[2])
+        return -1; /* a number right after '@': strtod would skip a newline or a tab */
     char *e;
     *x = strtod(s + 2, &e);
     if (*e || !isfinite(*x)) return -1;

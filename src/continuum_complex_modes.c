@@ -327,8 +327,8 @@ static mlpv_status parse_row(const char *path, int lineno, char **f, const int *
     for (int k = 0; k < nf; k++) {
         col_name(N, k, nm, sizeof nm);
         if (!number(f[k], &row[k]))
-            return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number ('%.20s')",
-                             path, lineno, col[k], k + 1, nm, f[k]);
+            return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number", path,
+                             lineno, col[k], k + 1, nm); /* unquoted: it may be no table */
         if (!isfinite(row[k]))
             return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) must be finite (got %g)",
                              path, lineno, col[k], k + 1, nm, row[k]);
@@ -355,7 +355,9 @@ mlpv_status mlpv_complex_modes_read_csv(const char *path, mlpv_complex_modes_csv
     size_t cap = 0, n = 0, alloc = 0;
     int *col = NULL, fcap = 0, lineno = 0, N = 0, ncol = 3, endcol;
     double *lre = NULL, *lim = NULL, *x = NULL, *rows = NULL, *row = NULL, eig[3];
-    while (getline(&line, &cap, fp) != -1) {
+    size_t total = 0;
+    long got;
+    while ((got = mlpv__input_getline(&line, &cap, fp, &total, path, err)) >= 0) {
         lineno++;
         const char *q = line;
         while (*q == ' ' || *q == '\t')
@@ -452,6 +454,10 @@ mlpv_status mlpv_complex_modes_read_csv(const char *path, mlpv_complex_modes_csv
         x[n] = row[0];
         memcpy(&rows[n * (size_t)ncol], row, sizeof(double) * (size_t)ncol);
         n++;
+    }
+    if (got == -2) {
+        st = err && err->status ? err->status : MLPV_EIO;
+        goto done;
     }
     if (stage == EIG_HEADER) {
         st = MLPV_FAIL(err, MLPV_EINVAL,

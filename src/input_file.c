@@ -19,7 +19,13 @@ mlpv_status mlpv__input_open(const char *path, const char *what, FILE **out, mlp
 {
     *out = NULL;
     if (!path || !path[0]) return MLPV_FAIL(err, MLPV_EIO, "%s: no file name", what);
-    /* O_NONBLOCK: opening a FIFO must not wait for a writer before fstat refuses it */
+    /* stat first: opening some devices has effects of its own; then fstat of what was
+     * opened (the name may have changed in between). O_NONBLOCK: a FIFO must not wait. */
+    struct stat pre;
+    if (stat(path, &pre) != 0)
+        return MLPV_FAIL(err, MLPV_EIO, "cannot open %s '%s': %s", what, path, strerror(errno));
+    if (!S_ISREG(pre.st_mode))
+        return MLPV_FAIL(err, MLPV_EIO, "%s '%s' is %s, not a file", what, path, kind(pre.st_mode));
     int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
     if (fd < 0) return MLPV_FAIL(err, MLPV_EIO, "cannot open %s '%s': %s", what, path, strerror(errno));
     struct stat st;
@@ -59,9 +65,12 @@ mlpv_status mlpv__input_read(const char *path, const char *what, char **text, si
     if (st) return st;
     char *buf = NULL;
     size_t n = 0, cap = 0;
+    struct stat sb;
+    size_t first = fstat(fileno(f), &sb) == 0 ? (size_t)sb.st_size + 4097 : 16384;
     for (;;) {
         if (cap - n < 4096) {
-            size_t nc = cap ? 2 * cap : 16384;
+            size_t nc = cap ? 2 * cap : first;
+            if (nc > MLPV_MAX_INPUT_BYTES + 4097) nc = MLPV_MAX_INPUT_BYTES + 4097;
             char *nb = realloc(buf, nc);
             if (!nb) {
                 st = MLPV_FAIL(err, MLPV_ENOMEM, "reading %s '%s'", what, path);
@@ -93,4 +102,41 @@ done:
     fclose(f);
     free(buf);
     return st;
+}
+
+long mlpv__input_getline(char **line, size_t *cap, FILE *f, size_t *total, const char *path,
+                         mlpv_error *err)
+{
+    size_t n = 0;
+    int ch;
+    while ((ch = getc(f)) != EOF) {
+        if (*total >= MLPV_MAX_INPUT_BYTES) {
+            MLPV_FAIL(err, MLPV_EIO, "'%s' is more than the %zu MiB an input may have", path,
+                      MLPV_MAX_INPUT_BYTES >> 20);
+            return -2;
+        }
+        (*total)++;
+        if (ch == '\0') {
+            MLPV_FAIL(err, MLPV_EIO, "'%s' contains a NUL byte (not a text file)", path);
+            return -2;
+        }
+        if (n + 2 > *cap) {
+            size_t nc = *cap ? 2 * *cap : 256;
+            char *t = realloc(*line, nc);
+            if (!t) {
+                MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
+                return -2;
+            }
+            *line = t, *cap = nc;
+        }
+        (*line)[n++] = (char)ch;
+        if (ch == '\n') break;
+    }
+    if (ch == EOF && ferror(f)) {
+        MLPV_FAIL(err, MLPV_EIO, "cannot read '%s': %s", path, strerror(errno));
+        return -2;
+    }
+    if (n == 0) return -1;
+    (*line)[n] = '\0';
+    return (long)n;
 }

@@ -23,4 +23,11 @@ mlpv_status mlpv__input_open(const char *path, const char *what, FILE **out, mlp
 mlpv_status mlpv__input_read(const char *path, const char *what, char **text, size_t *len,
                              mlpv_error *err);
 
+/* One line of f (with its '\n') into *line (grown as needed, free it when done): its
+ * length, -1 at the end, or -2 with err set when the file passes MLPV_MAX_INPUT_BYTES
+ * (*total counts the bytes so far: start it at 0), holds a NUL byte, cannot be read, or
+ * memory runs out. */
+long mlpv__input_getline(char **line, size_t *cap, FILE *f, size_t *total, const char *path,
+                         mlpv_error *err);
+
 #endif

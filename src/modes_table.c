@@ -205,7 +205,9 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
     size_t cap = 0, n = 0, alloc = 0;
     double *x = NULL, *rows = NULL, *row = NULL; /* rows: row-major while reading */
     int lineno = 0, ncol = 0;
-    while (getline(&line, &cap, f) != -1) {
+    size_t total = 0;
+    long got;
+    while ((got = mlpv__input_getline(&line, &cap, f, &total, path, err)) >= 0) {
         lineno++;
         char *q = line;
         while (*q == ' ' || *q == '\t')
@@ -255,13 +257,9 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
                 goto done;
             }
             double v = strtod(p, &e);
-            if (e == p) {
-                int len = 0;
-                while (p[len] && p[len] != ',' && !is_blank(p[len]) && len < 20)
-                    len++;
-                st =
-                    MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number ('%.*s')",
-                              path, lineno, col, k + 1, nm, len, p);
+            if (e == p) { /* the cell is not quoted: the file may not be a table at all */
+                st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number", path,
+                               lineno, col, k + 1, nm);
                 goto done;
             }
             if (!isfinite(v)) {
@@ -317,6 +315,10 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
         x[n] = row[0];
         memcpy(&rows[n * (size_t)ncol], row, sizeof(double) * (size_t)ncol);
         n++;
+    }
+    if (got == -2) {
+        st = err && err->status ? err->status : MLPV_EIO;
+        goto done;
     }
     if (!ncol) {
         st = MLPV_FAIL(err, MLPV_EINVAL, "%s: empty (expected a header x,phi1,... and rows)", path);

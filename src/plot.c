@@ -14,9 +14,32 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+/* gnuplot's absolute path from the absolute entries of PATH: the command runs inside the
+ * output folder, where a relative entry (".") could pick a `gnuplot` shipped with the
+ * files. 1 if found. */
+static int find_gnuplot(char *buf, size_t size)
+{
+    const char *path = getenv("PATH");
+    if (!path) path = "/usr/local/bin:/usr/bin:/bin";
+    for (const char *p = path; *p;) {
+        size_t n = strcspn(p, ":");
+        if (n > 0 && p[0] == '/') {
+            int k = snprintf(buf, size, "%.*s/gnuplot", (int)n, p);
+            struct stat st;
+            if (k > 0 && (size_t)k < size && stat(buf, &st) == 0 && S_ISREG(st.st_mode) &&
+                access(buf, X_OK) == 0)
+                return 1;
+        }
+        p += n;
+        if (*p == ':') p++;
+    }
+    return 0;
+}
+
 int mlpv_plot_gnuplot_available(void)
 {
-    return system("command -v gnuplot >/dev/null 2>&1") == 0;
+    char buf[1024];
+    return find_gnuplot(buf, sizeof buf);
 }
 
 /* A PNG that gnuplot finished: the signature and, last, an IEND chunk. gnuplot exits 0
@@ -37,11 +60,16 @@ static int png_complete(const char *path)
 }
 
 /* Run gnuplot -e "outfile='BASE'" SCRIPT inside dir, no shell in between (dir and the
- * names never meet a command line), its messages captured into out. Returns the wait
+ * names never meet a command line), by its absolute path, its messages captured into out. Returns the wait
  * status, or -1 with errno when it could not be started. */
 static int spawn_gnuplot(const char *dir, const char *outfile_arg, const char *script, char *out,
                          size_t outsize)
 {
+    char exe[1024];
+    if (!find_gnuplot(exe, sizeof exe)) {
+        errno = ENOENT;
+        return -1;
+    }
     int fds[2];
     if (pipe(fds) != 0) return -1;
     fflush(NULL);
@@ -59,7 +87,7 @@ static int spawn_gnuplot(const char *dir, const char *outfile_arg, const char *s
         close(fds[0]);
         if (chdir(dir) != 0) _exit(126);
         char *argv[] = {"gnuplot", "-e", (char *)outfile_arg, (char *)script, NULL};
-        execvp("gnuplot", argv);
+        execv(exe, argv);
         _exit(127);
     }
     close(fds[1]);

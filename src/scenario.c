@@ -126,7 +126,9 @@ static int parse_input(const char *s, int m)
 static int parse_output(const char *s, double L, double *x)
 {
     if (!strcmp(s, "W") || !strcmp(s, "susp")) return 1;
-    if ((s[0] != 'w' && s[0] != 'v' && s[0] != 'a') || s[1] != '@' || !s[2]) return 0;
+    if ((s[0] != 'w' && s[0] != 'v' && s[0] != 'a') || s[1] != '@' || !strchr("0123456789+-.", s[2]) ||
+        !s[2])
+        return 0; /* a number right after '@': strtod would skip a newline or a tab */
     char *e;
     *x = strtod(s + 2, &e);
     if (*e || !isfinite(*x)) return 0;
@@ -327,9 +329,17 @@ static void default_name(const char *origin, char *name, size_t size)
         snprintf(name, size, "scenario");
         return;
     }
+    while (n > 0 && *b == '.') /* ".hidden.json": no hidden folder */
+        b++, n--;
     if (n >= size) n = size - 1;
     memcpy(name, b, n);
     name[n] = '\0';
+    /* the rules of an explicit name: no control character, C0 or C1 (U+0080..U+009F) */
+    for (unsigned char *q = (unsigned char *)name; *q; q++) {
+        if (*q < 0x20 || *q == 0x7f || *q == '\\') *q = '_';
+        if (q[0] == 0xc2 && q[1] >= 0x80 && q[1] <= 0x9f) q[0] = q[1] = '_';
+    }
+    if (!name[0]) snprintf(name, size, "scenario");
 }
 
 static void origin_dir(const char *origin, char *dir, size_t size)
@@ -362,7 +372,7 @@ static mlpv_status parse_top(mlpv_scn_ctx *c, cJSON *root, const char *origin, m
         if (name[0] == '.')
             return mlpv_scn_fail(c, nn, "name", "must not start with '.' (a hidden or odd folder)");
         for (const unsigned char *q = (const unsigned char *)name; *q; q++)
-            if (*q < 0x20 || *q == 0x7f)
+            if (*q < 0x20 || *q == 0x7f || (q[0] == 0xc2 && q[1] >= 0x80 && q[1] <= 0x9f))
                 return mlpv_scn_fail(c, nn, "name", "must not contain control characters "
                                                     "(byte %d is 0x%02x)", (int)(q - (const unsigned char *)name) + 1, *q);
         snprintf(s->name, sizeof s->name, "%s", name);

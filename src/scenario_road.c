@@ -51,7 +51,9 @@ static mlpv_status read_table(mlpv_scn_ctx *c, const cJSON *node, const char *P,
     mlpv_error oe;
     mlpv_error_clear(&oe);
     if (mlpv__input_open(full, "road table", &f, &oe)) return mlpv_scn_fail(c, node, P, "%s", oe.message);
-    while (getline(&line, &cap, f) != -1) {
+    size_t total = 0;
+    long got;
+    while ((got = mlpv__input_getline(&line, &cap, f, &total, full, &oe)) >= 0) {
         lineno++;
         char *q = line;
         while (*q == ' ' || *q == '\t')
@@ -100,6 +102,10 @@ static mlpv_status read_table(mlpv_scn_ctx *c, const cJSON *node, const char *P,
         continue;
     bad_row:
         st = mlpv_scn_fail(c, node, P, "%s:%d: expected two numbers x,h", full, lineno);
+        goto done;
+    }
+    if (got == -2) {
+        st = mlpv_scn_fail(c, node, P, "%s", oe.message);
         goto done;
     }
     if (n < 2) {

@@ -401,7 +401,7 @@ static const bad_file BAD[] = {
      ":6:7: column 3 (phi1_im) must be finite (got nan)"},
     {"infinite", 6, "5,0.5,0.1,inf,-0.1", MLPV_EINVAL, ":6:11: column 4 (psi1_re) must be finite"},
     {"not a number", 6, "5,0.5,0.1,0.5,abc", MLPV_EINVAL,
-     ":6:15: column 5 (psi1_im) is not a number ('abc')"},
+     ":6:15: column 5 (psi1_im) is not a number"},
     {"Re lambda = 0", 3, "1,0,12", MLPV_EINVAL,
      ":3:3: mode 1: lambda_re must be < 0 (got 0): every mode of the free bridge must decay"},
     {"Re lambda > 0", 3, "1, 0.5,12", MLPV_EINVAL, ":3:4: mode 1: lambda_re must be < 0 (got 0.5)"},

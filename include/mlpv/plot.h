@@ -19,8 +19,8 @@
 extern "C" {
 #endif
 
-/* 1 if a `gnuplot` command is on PATH (runs `command -v gnuplot`; call it once and keep
- * the answer). */
+/* 1 if an executable `gnuplot` is in an absolute entry of PATH (relative entries are
+ * skipped: gnuplot runs inside the output folder). Call it once and keep the answer. */
 int mlpv_plot_gnuplot_available(void);
 
 /* Write DIR/script_name (text) atomically; if run, execute it in DIR, the script's

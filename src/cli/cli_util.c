@@ -24,6 +24,8 @@ void cli_error(const char *fmt, ...)
      * carriage return) is shown as \xNN, never sent to the terminal */
     for (const unsigned char *c = (const unsigned char *)buf; *c; c++)
         if (*c < 0x20 || *c == 0x7f) fprintf(stderr, "\\x%02x", *c);
+        else if (c[0] == 0xc2 && c[1] >= 0x80 && c[1] <= 0x9f) /* C1: U+0080..U+009F */
+            fprintf(stderr, "\\u%04x", c[1]), c++;
         else fputc(*c, stderr);
     fputc('\n', stderr);
 }
@@ -57,6 +59,7 @@ void cli_default_outdir(char *buf, size_t size, const char *name)
     for (const char *c = name ? name : ""; *c && n + 1 < sizeof safe; c++) {
         int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
                  *c == '-' || *c == '_' || *c == '.';
+        if (n == 0 && *c == '.') ok = 0; /* no hidden folder */
         safe[n++] = ok ? *c : '_';
     }
     safe[n] = '\0';

@@ -34,6 +34,19 @@ for f in /dev/zero fifo adir big.csv; do
     printf '{ "name": "r", "bridge": { "model": "simply_supported", "length": 20, "mass_per_length": 1e4, "first_frequency": 2, "damping_ratio": 0.02, "modes": 2 }, "vehicles": [ { "model": "force", "mass": 1000, "position": 0, "speed": 20 } ], "road": { "profile": "table", "file": "%s" } }' "$f" >rt.json
     refuse "road table" $f "$MLPV" simulate rt.json -q
 done
+# /proc files are regular but of size 0 and of any length: the line readers count bytes
+for f in /proc/self/pagemap; do
+    [ -r $f ] || continue
+    printf '{ "name": "r", "bridge": { "model": "simply_supported", "length": 20, "mass_per_length": 1e4, "first_frequency": 2, "damping_ratio": 0.02, "modes": 2 }, "vehicles": [ { "model": "force", "mass": 1000, "position": 0, "speed": 20 } ], "road": { "profile": "table", "file": "%s" } }' "$f" >rt.json
+    refuse "road table" $f "$MLPV" simulate rt.json -q
+    grep -Eq "NUL byte|MiB" r.err || fail "road table $f: not stopped by the reader: $(cat r.err)"
+    printf '{ "name": "m", "bridge": { "model": "modes_table", "file": "%s", "frequencies": [2], "damping_ratio": 0.02, "mass_per_length": 1e4 }, "vehicles": [ { "model": "force", "mass": 1000, "position": 0, "speed": 20 } ] }' "$f" >mt.json
+    refuse "modes table" $f "$MLPV" simulate mt.json -q
+    grep -Eq "NUL byte|MiB" r.err || fail "modes table $f: not stopped by the reader: $(cat r.err)"
+    printf '{ "name": "c", "bridge": { "model": "complex_modes", "file": "%s" }, "vehicles": [ { "model": "force", "mass": 1000, "position": 0, "speed": 20 } ] }' "$f" >cm.json
+    refuse "complex modes" $f "$MLPV" simulate cm.json -q
+    grep -Eq "NUL byte|MiB" r.err || fail "complex modes $f: not stopped by the reader: $(cat r.err)"
+done
 printf 'SECRET-LINE my private notes\nmore\n' >notes.txt
 "$MLPV" simulate notes.txt -q 2>n.err
 [ $? -eq 2 ] || fail "a text file as scenario is not exit 2"
@@ -47,6 +60,10 @@ for m in modes_table complex_modes; do
     [ $? -eq 2 ] || fail "$m: a text file as table is not exit 2: $(cat t.err)"
     grep -q SECRET t.err && fail "$m: the message quotes the file: $(cat t.err)"
     grep -q 'notes.txt:1' t.err || fail "$m: the message does not name the file and line: $(cat t.err)"
+    printf 'x,phi1\n0,SECRET\n' >cells.csv # a header, then a cell that is no number
+    sed 's/notes.txt/cells.csv/' t.json >t2.json
+    "$MLPV" simulate t2.json -q 2>t2.err
+    [ $m = complex_modes ] || { grep -q SECRET t2.err && fail "$m: a data cell is quoted: $(cat t2.err)"; }
 done
 ok "a text file as a table is not quoted"
 finish

@@ -22,6 +22,13 @@ for s in backquote system single; do
     (cd out_$s && for gp in *.gp; do gnuplot "$gp" >/dev/null 2>&1 || echo "FAIL: $s: rerun $gp"; done) |
         grep FAIL && fails=$((fails + 1))
 done
+# a gnuplot shipped inside the output folder is not run, even with "." in PATH
+scenario "pathx" >pathx.json
+mkdir -p out/pathx
+printf '#!/bin/sh\ntouch "%s/PWNED_PATH"\nexit 0\n' "$TMP" >out/pathx/gnuplot
+chmod +x out/pathx/gnuplot
+PATH=".:$PATH" "$MLPV" simulate pathx.json -q || fail "pathx: simulate exited $?"
+[ -s out/pathx/simulate.png ] || fail "pathx: the real gnuplot did not draw"
 found=$(find "$TMP" -name 'PWNED*')
 [ -z "$found" ] && ok "no injected command ran" || fail "an injected command ran: $found"
 # the title is in the script, quoted: gnuplot shows it literally

@@ -46,5 +46,27 @@ printf '{ "name": "k", "evil\\u001b[2Jkey": 1 }' >key.json
 [ $? -eq 2 ] || fail "a bad key is not exit 2"
 if LC_ALL=C grep -q "$(printf '\033')" ctl.err key.err; then fail "an escape byte reached stderr"; fi
 grep -q 'evil\\x1b\[2Jkey' key.err || fail "the key is not shown escaped: $(cat key.err)"
+# C1 controls (U+009B is a CSI on some terminals) are control characters too
+scenario "$(printf 'a\302\2332Jb')" >c1.json
+"$MLPV" simulate c1.json -q 2>c1.err
+[ $? -eq 2 ] && grep -q 'control characters' c1.err || fail "C1 name: $(cat c1.err)"
+# without a "name", the file name is the name: the same rules, by replacing
+scenario "x" | grep -v '"name"' | sed '1s/^/{ /' >noname.json
+sed -i '2s/^  "bridge"/  "bridge"/' noname.json
+if "$MLPV" simulate noname.json -o nn -q; then
+    cp noname.json "$(printf '\033[31mRED')".json
+    cp noname.json .hid.json
+    "$MLPV" simulate "$(printf '\033[31mRED')".json >esc.out 2>esc.err || fail "ESC file name: exit $?"
+    if LC_ALL=C grep -q "$(printf '\033')" esc.out esc.err; then fail "the file name's ESC reached the terminal"; fi
+    "$MLPV" simulate .hid.json -q || fail ".hid.json: exit $?"
+    [ -d out/hid ] && [ ! -e out/.hid ] || fail ".hid.json: $(ls -A out)"
+else
+    fail "the scenario without a name does not run"
+fi
+# a channel name: a number right after '@' (strtod would skip a newline)
+scenario "chan" | sed 's/"speeds": \[10, 20\]/"speeds": [10], "outputs": ["w@\\n10"]/' >chan.json
+grep -q 'w@\\n10' chan.json || fail "the channel case was not made"
+"$MLPV" analyze chan.json -q 2>chan.err
+[ $? -eq 2 ] || fail "a channel w@<newline>10 is not exit 2: $(cat chan.err)"
 ok "names and control characters"
 finish
