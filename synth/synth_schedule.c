@@ -157,9 +157,48 @@ static void write_json(FILE *f, const mlpv_schedule *s)
     fprintf(f, "\n  ]\n}\n");
 }
 
-/* A header with the table and the interpolation: include it in exactly one C file. */
+static int lower_is(const char *t, const char *pre)
+{
+    for (; *pre; t++, pre++)
+        if (!*t || (*t | 0x20) != *pre) return 0;
+    return 1;
+}
+
+void mlpv_schedule_symbol_from(const char *text, char *symbol)
+{
+    char buf[MLPV_SYNTH_NAME];
+    size_t n = 0, max = MLPV_SYNTH_NAME - 20; /* room for "my_" and "_schedule_knots" */
+    for (const char *c = text ? text : ""; *c && n < max; c++) {
+        int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9');
+        buf[n++] = ok ? *c : '_';
+    }
+    buf[n] = '\0';
+    const char *pre = !n ? "" : (buf[0] >= '0' && buf[0] <= '9') || buf[0] == '_' ? "s" : lower_is(buf, "mlpv") ? "my_" : "";
+    snprintf(symbol, MLPV_SYNTH_NAME, "%s%s", pre, n ? buf : "gain");
+}
+
+int mlpv_schedule_symbol_valid(const char *symbol)
+{
+    size_t n = symbol ? strlen(symbol) : 0;
+    if (n == 0 || n >= MLPV_SYNTH_NAME - 16 || lower_is(symbol, "mlpv")) return 0;
+    if ((symbol[0] >= '0' && symbol[0] <= '9') || symbol[0] == '_') return 0;
+    for (const char *c = symbol; *c; c++)
+        if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || *c == '_'))
+            return 0;
+    return 1;
+}
+
+/* A header with the table and the interpolation: include it in exactly one C file. Its
+ * names carry the schedule's own prefix, so it links beside libmlpv and beside the header
+ * of another schedule. */
 static void write_header(FILE *f, const mlpv_schedule *s)
 {
+    char sym[MLPV_SYNTH_NAME], up[MLPV_SYNTH_NAME];
+    if (mlpv_schedule_symbol_valid(s->symbol)) snprintf(sym, sizeof sym, "%s", s->symbol);
+    else mlpv_schedule_symbol_from(s->symbol, sym);
+    size_t i = 0;
+    for (; sym[i]; i++) up[i] = (sym[i] >= 'a' && sym[i] <= 'z') ? (char)(sym[i] - 32) : sym[i];
+    up[i] = '\0';
     fprintf(f, "/* Gain schedule exported by mlpv: gains at the vehicle's front-contact position\n"
                " * (m), linear between the knots, constant outside. Gains, in order:\n");
     for (int g = 0; g < s->ngain; g++) {
@@ -168,37 +207,42 @@ static void write_header(FILE *f, const mlpv_schedule *s)
         fputc('\n', f);
     }
     fprintf(f, " * Define the function in one translation unit: include this header once. */\n"
-               "#ifndef MLPV_SCHEDULE_H\n#define MLPV_SCHEDULE_H\n\n"
-               "#define MLPV_SCHEDULE_NKNOTS %d\n#define MLPV_SCHEDULE_NGAINS %d\n\n",
-            s->nknots, s->ngain);
-    fprintf(f, "static const double mlpv_schedule_knots[MLPV_SCHEDULE_NKNOTS] = {");
+               "#ifndef %s_SCHEDULE_H\n#define %s_SCHEDULE_H\n\n"
+               "#define %s_SCHEDULE_NKNOTS %d\n#define %s_SCHEDULE_NGAINS %d\n\n",
+            up, up, up, s->nknots, up, s->ngain);
+    fprintf(f, "static const double %s_schedule_knots[%s_SCHEDULE_NKNOTS] = {", sym, up);
     for (int j = 0; j < s->nknots; j++) fprintf(f, "%s%.17g", j ? ", " : "", s->knots[j]);
-    fprintf(f, "};\n\nstatic const double mlpv_schedule_values[MLPV_SCHEDULE_NKNOTS][MLPV_SCHEDULE_NGAINS] = {");
+    fprintf(f, "};\n\nstatic const double %s_schedule_values[%s_SCHEDULE_NKNOTS][%s_SCHEDULE_NGAINS] = {",
+            sym, up, up);
     for (int j = 0; j < s->nknots; j++) {
         fprintf(f, "%s\n    {", j ? "," : "");
         for (int g = 0; g < s->ngain; g++) fprintf(f, "%s%.17g", g ? ", " : "", s->values[(size_t)j * s->ngain + g]);
         fprintf(f, "}");
     }
-    fprintf(f, "\n};\n\n"
-               "void mlpv_schedule_eval(double position, double *gains);\n\n"
-               "void mlpv_schedule_eval(double position, double *gains)\n{\n"
-               "    int j = 0, n = MLPV_SCHEDULE_NKNOTS;\n"
-               "    double f = 0;\n"
-               "    if (!(position > mlpv_schedule_knots[0])) {\n"
-               "        j = 0; /* before the first knot (and NaN): the first row */\n"
-               "    } else if (position >= mlpv_schedule_knots[n - 1]) {\n"
-               "        j = n - 1;\n"
-               "    } else {\n"
-               "        while (position >= mlpv_schedule_knots[j + 1]) j++;\n"
-               "        f = (position - mlpv_schedule_knots[j]) /\n"
-               "            (mlpv_schedule_knots[j + 1] - mlpv_schedule_knots[j]);\n"
-               "    }\n"
-               "    for (int g = 0; g < MLPV_SCHEDULE_NGAINS; g++) {\n"
-               "        double a = mlpv_schedule_values[j][g];\n"
-               "        double b = f > 0 ? mlpv_schedule_values[j + 1][g] : a;\n"
-               "        gains[g] = a + f * (b - a);\n"
-               "    }\n"
-               "}\n\n#endif\n");
+    const char *tmpl = "\n};\n\n"
+                       "void \001_schedule_eval(double position, double *gains);\n\n"
+                       "void \001_schedule_eval(double position, double *gains)\n{\n"
+                       "    int j = 0, n = \002_SCHEDULE_NKNOTS;\n"
+                       "    double f = 0;\n"
+                       "    if (!(position > \001_schedule_knots[0])) {\n"
+                       "        j = 0; /* before the first knot (and NaN): the first row */\n"
+                       "    } else if (position >= \001_schedule_knots[n - 1]) {\n"
+                       "        j = n - 1;\n"
+                       "    } else {\n"
+                       "        while (position >= \001_schedule_knots[j + 1]) j++;\n"
+                       "        f = (position - \001_schedule_knots[j]) /\n"
+                       "            (\001_schedule_knots[j + 1] - \001_schedule_knots[j]);\n"
+                       "    }\n"
+                       "    for (int g = 0; g < \002_SCHEDULE_NGAINS; g++) {\n"
+                       "        double a = \001_schedule_values[j][g];\n"
+                       "        double b = f > 0 ? \001_schedule_values[j + 1][g] : a;\n"
+                       "        gains[g] = a + f * (b - a);\n"
+                       "    }\n"
+                       "}\n\n#endif\n";
+    for (const char *c = tmpl; *c; c++) /* \\1: the prefix, \\2: its upper case */
+        if (*c == '\001') fputs(sym, f);
+        else if (*c == '\002') fputs(up, f);
+        else fputc(*c, f);
 }
 
 mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_error *err)
@@ -326,6 +370,8 @@ mlpv_status mlpv_schedule_parse(const char *text, const char *origin, mlpv_sched
     else
         st = from_parameters(pa, s, err);
     s->from_scenario = ctl != NULL;
+    const cJSON *nm = cJSON_GetObjectItemCaseSensitive(root, "name");
+    mlpv_schedule_symbol_from(cJSON_IsString(nm) ? nm->valuestring : "", s->symbol);
     cJSON_Delete(root);
     return st;
 }

@@ -95,9 +95,9 @@ if command -v cc >/dev/null 2>&1; then
 #include <stdio.h>
 int main(void)
 {
-    double g[MLPV_SCHEDULE_NGAINS], x[] = {-5, 0, 5, 10, 20, 30};
+    double g[TUNE_SKYHOOK_SCHEDULE_NGAINS], x[] = {-5, 0, 5, 10, 20, 30};
     for (int i = 0; i < 6; i++) {
-        mlpv_schedule_eval(x[i], g);
+        tune_skyhook_schedule_eval(x[i], g);
         printf("%.17g %.17g\n", g[0], g[1]);
     }
     return 0;

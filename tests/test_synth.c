@@ -224,7 +224,7 @@ static void test_exported_header(void **state)
     assert_non_null(f);
     fputs("#include \"schedule.h\"\n#include <stdio.h>\nint main(void)\n{\n"
           "    double x[] = {-1, 0, 5, 10, 20, 99}, g[2];\n"
-          "    for (int i = 0; i < 6; i++) {\n        mlpv_schedule_eval(x[i], g);\n"
+          "    for (int i = 0; i < 6; i++) {\n        gain_schedule_eval(x[i], g);\n"
           "        printf(\"%.17g %.17g\\n\", g[0], g[1]);\n    }\n    return 0;\n}\n", f);
     fclose(f);
     int rc = system("cc -std=c11 -Wall -Wextra -Werror -o synth_sched/eval synth_sched/main.c 2>synth_sched/cc.err "

@@ -252,6 +252,8 @@ mlpv_status mlpv_tune_write_scenario(const char *dir, const mlpv_scenario *sc,
 typedef struct {
     int nknots, ngain;                   /* nknots >= 1 (1: constant gains) */
     int from_scenario;                   /* parse: read from a tuned scenario's controller */
+    char symbol[MLPV_SYNTH_NAME];        /* C prefix of the header's names: SYMBOL_schedule_eval
+                                          * ("" : "gain"); parse derives it from "name" */
     double knots[MLPV_SYNTH_MAX_KNOTS];
     char gain[MLPV_SYNTH_MAX_PARAMS][MLPV_SYNTH_NAME];
     double values[MLPV_SYNTH_MAX_KNOTS * MLPV_SYNTH_MAX_PARAMS]; /* row k: knot k */
@@ -263,8 +265,16 @@ void mlpv_schedule_from_controller(const mlpv_controller *k, mlpv_schedule *s);
 /* Gains at position x: linear between knots, clamped outside. */
 void mlpv_schedule_eval(const mlpv_schedule *s, double x, double *gains);
 /* Write FILE by its extension: .csv (position, gains), .json ({"knots", "names",
- * "values"}), .h (a C11 header defining mlpv_schedule_eval(double, double *)). */
+ * "values"}), .h (a C11 header defining void SYMBOL_schedule_eval(double, double *) and
+ * SYMBOL_SCHEDULE_NKNOTS / _NGAINS, SYMBOL from s->symbol: it links beside libmlpv). */
 mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_error *err);
+/* A C prefix made of text: letters, digits and '_' kept, anything else '_'; "s" before a
+ * leading digit or '_'; "my_" before a name that starts with "mlpv" (the library's own
+ * namespace); "gain" for an empty text. Writes at most MLPV_SYNTH_NAME bytes. */
+void mlpv_schedule_symbol_from(const char *text, char *symbol);
+/* 1 if symbol may be used as it is: a C identifier of letters, digits and '_', not starting
+ * with a digit, '_' or "mlpv" (any case), shorter than MLPV_SYNTH_NAME - 16. */
+int mlpv_schedule_symbol_valid(const char *symbol);
 /* Read a schedule from tune.json ("schedule" or "parameters") or a tuned scenario
  * ("controller" section) text. Gain names must be as the laws make them (a letter or '_',
  * then letters, digits, '_', '.'), values finite. A tuned scenario's names are checked

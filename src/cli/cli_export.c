@@ -11,19 +11,21 @@
 
 static void usage(FILE *f)
 {
-    fputs("usage: mlpv export TUNED --schedule FILE [-q]\n"
+    fputs("usage: mlpv export TUNED --schedule FILE [--symbol NAME] [-q]\n"
           "       mlpv export SCENARIO --lpv FILE [--set PATH=VALUE]... [-q]\n"
           "\n"
           "Writes the gain schedule of a tuning: TUNED is its tune.json or tuned.json. FILE's\n"
           "extension picks the format:\n"
           "  .csv    position, then one column per gain, one row per knot\n"
           "  .json   {\"knots\": [..], \"names\": [..], \"values\": [[..] per knot]}\n"
-          "  .h      a C11 header defining void mlpv_schedule_eval(double position, double *gains)\n"
-          "          (linear between the knots, constant outside; gains in tune.json's order)\n"
+          "  .h      a C11 header defining void NAME_schedule_eval(double position, double *gains)\n"
+          "          (linear between the knots, constant outside; gains in tune.json's order;\n"
+          "          NAME: the scenario's name as a C identifier, or --symbol NAME)\n"
           "A controller without a schedule exports one row (constant gains).\n"
           "\n"
           "flags:\n"
           "  --schedule FILE   the schedule file to write (atomically)\n"
+          "  --symbol NAME     the prefix of the header's names (a C identifier, not mlpv...)\n"
           "  -q, --quiet       print nothing but errors\n"
           "  -h, --help        this help\n"
           "\n"
@@ -55,10 +57,10 @@ static int check_tuned_scenario(const char *text, const char *file)
 
 int cli_export(int argc, char **argv)
 {
-    const char *sched = NULL, *lpv = NULL;
-    cli_extra_flag extra[] = {{"--schedule", 1, &sched}, {"--lpv", 1, &lpv}};
+    const char *sched = NULL, *lpv = NULL, *symbol = NULL;
+    cli_extra_flag extra[] = {{"--schedule", 1, &sched}, {"--lpv", 1, &lpv}, {"--symbol", 1, &symbol}};
     cli_args a;
-    int rc = cli_parse("export", argc, argv, extra, 2, &a);
+    int rc = cli_parse("export", argc, argv, extra, 3, &a);
     if (rc) return rc;
     if (a.help) {
         usage(stdout);
@@ -66,6 +68,10 @@ int cli_export(int argc, char **argv)
     }
     if (lpv && sched) {
         cli_error("export: give --lpv or --schedule, not both");
+        return CLI_USAGE;
+    }
+    if (lpv && symbol) {
+        cli_error("export: --symbol is for --schedule");
         return CLI_USAGE;
     }
     if (lpv) {
@@ -81,6 +87,12 @@ int cli_export(int argc, char **argv)
         return CLI_USAGE;
     }
     const char *file = a.pos[0];
+    if (symbol && !mlpv_schedule_symbol_valid(symbol)) {
+        cli_error("export: --symbol '%s': expected a C identifier (letters, digits, '_'; not "
+                  "starting with a digit, '_' or 'mlpv'; at most %d characters)",
+                  symbol, MLPV_SYNTH_NAME - 17);
+        return CLI_USAGE;
+    }
     if (!schedule_extension(sched)) {
         cli_error("export: --schedule %s: the file must end in .csv, .json or .h", sched);
         return CLI_USAGE;
@@ -102,6 +114,8 @@ int cli_export(int argc, char **argv)
         rc = CLI_USAGE;
     } else if (s->from_scenario && (rc = check_tuned_scenario(text, file)) != CLI_OK) {
         /* reported */
+    } else if (symbol && snprintf(s->symbol, sizeof s->symbol, "%s", symbol) < 0) {
+        rc = CLI_FAILED; /* cannot happen: the flag was checked to fit */
     } else if (mlpv_schedule_write(s, sched, &err)) {
         cli_report_error(NULL, &err);
         rc = CLI_FAILED;
