@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.19)
 project(mlpv VERSION 0.1.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
@@ -19,7 +19,8 @@ if(MLPV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_definitions(_XOPEN_SOURCE=700 MLPV_VERSION="${PROJECT_VERSION}")
+add_compile_definitions(_XOPEN_SOURCE=700)
+include(GNUInstallDirs)
 
 # Dependencies: each missing one names the Debian package that provides it.
 find_package(PkgConfig REQUIRED)
@@ -34,7 +35,8 @@ mlpv_require_pc(BLAS blas libopenblas-dev)
 mlpv_require_pc(CJSON libcjson libcjson-dev)
 mlpv_require_pc(NLOPT nlopt libnlopt-dev)
 find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
-if(NOT SUNDIALS_FOUND)
+if(NOT SUNDIALS_FOUND OR SUNDIALS_VERSION VERSION_GREATER_EQUAL 7)
+  # 7 removed CVodeSetErrHandlerFn (src/sim/sim.c); its config file accepts any newer version
   message(FATAL_ERROR "mlpv needs SUNDIALS CVODE 6.x: install the Debian package 'libsundials-dev'")
 endif()
 find_library(CSDP_LIBRARY sdp)
@@ -42,27 +44,101 @@ find_path(CSDP_INCLUDE_DIR csdp/declarations.h)
 if(NOT CSDP_LIBRARY OR NOT CSDP_INCLUDE_DIR)
   message(FATAL_ERROR "mlpv needs CSDP: install the Debian package 'libsdp-dev' (apt-get install libsdp-dev)")
 endif()
-
-file(GLOB MLPV_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-file(GLOB MLPV_LPV_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lpv/*.c)
-file(GLOB MLPV_SYNTH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/synth/*.c)
-add_library(mlpv STATIC ${MLPV_CORE_SOURCES} ${MLPV_LPV_SOURCES} ${MLPV_SYNTH_SOURCES})
-target_include_directories(mlpv PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(mlpv PUBLIC PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON PkgConfig::NLOPT
-  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense m pthread)
-target_include_directories(mlpv PRIVATE ${CSDP_INCLUDE_DIR})
-target_link_libraries(mlpv PUBLIC ${CSDP_LIBRARY})
-# .mat export of the gridded LPV plant (lpv/lpv_export_mat.c)
 mlpv_require_pc(MATIO matio libmatio-dev)
-target_link_libraries(mlpv PUBLIC PkgConfig::MATIO)
+set(MLPV_DEPS PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON PkgConfig::NLOPT PkgConfig::MATIO
+  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+  ${CSDP_LIBRARY} m pthread)
+
+# The library's layers, lowest first (docs/architecture.md): each is one OBJECT library
+# whose files may use only their own layer and the ones before it. Its private headers
+# are visible only from there up, and every public header names its layer, so a
+# forbidden include fails the build; tests/layers.sh checks the symbols the same way.
+set(MLPV_LAYERS base bridge vehicle road plant sim io lpv synth scenario)
+set(MLPV_DIRS_base src/base)
+set(MLPV_DIRS_bridge src/bridge)
+set(MLPV_DIRS_vehicle src/vehicle)
+set(MLPV_DIRS_road src/road)
+set(MLPV_DIRS_plant src/plant)
+set(MLPV_DIRS_sim src/sim)
+set(MLPV_DIRS_io src/io)
+set(MLPV_DIRS_lpv lpv/norms lpv/lmi lpv/form lpv/sweep lpv/stream lpv/cert lpv/io)
+set(MLPV_DIRS_synth synth synth/law synth/tune synth/io)
+set(MLPV_DIRS_scenario src/scenario)
+set(MLPV_LAYER_RANKS)
+set(rank 0)
+foreach(layer IN LISTS MLPV_LAYERS)
+  string(TOUPPER ${layer} L)
+  list(APPEND MLPV_LAYER_RANKS MLPV_LAYER_${L}=${rank})
+  math(EXPR rank "${rank} + 1")
+endforeach()
+list(APPEND MLPV_LAYER_RANKS MLPV_LAYER_SWEEP=${rank})
+math(EXPR MLPV_LAYER_CLI "${rank} + 1")
+list(APPEND MLPV_LAYER_RANKS MLPV_LAYER_CLI=${MLPV_LAYER_CLI})
+
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/include/mlpv/version.h @ONLY)
+set(MLPV_PUBLIC_INCLUDE ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(MLPV_OBJECTS)
+set(MLPV_PRIVATE_INCLUDE_DIRS) # grows layer by layer: a layer sees the private headers below it
+set(rank 0)
+foreach(layer IN LISTS MLPV_LAYERS)
+  set(sources)
+  foreach(dir IN LISTS MLPV_DIRS_${layer})
+    file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.c)
+    list(APPEND sources ${dir_sources})
+    list(APPEND MLPV_PRIVATE_INCLUDE_DIRS ${CMAKE_SOURCE_DIR}/${dir})
+  endforeach()
+  add_library(mlpv_${layer} OBJECT ${sources})
+  set_target_properties(mlpv_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(mlpv_${layer} PRIVATE ${MLPV_PUBLIC_INCLUDE} ${MLPV_PRIVATE_INCLUDE_DIRS}
+    ${CSDP_INCLUDE_DIR})
+  target_compile_definitions(mlpv_${layer} PRIVATE MLPV_LAYER=${rank} ${MLPV_LAYER_RANKS})
+  target_link_libraries(mlpv_${layer} PRIVATE ${MLPV_DEPS})
+  list(APPEND MLPV_OBJECTS $<TARGET_OBJECTS:mlpv_${layer}>)
+  math(EXPR rank "${rank} + 1")
+endforeach()
+
+# libmlpv.a (target mlpv: the command, the tests and the benchmarks link it, internal
+# functions included) and libmlpv.so (only MLPV_API functions exported).
+add_library(mlpv STATIC ${MLPV_OBJECTS})
+add_library(mlpv_shared SHARED ${MLPV_OBJECTS})
+set_target_properties(mlpv PROPERTIES EXPORT_NAME mlpv_static)
+set_target_properties(mlpv_shared PROPERTIES OUTPUT_NAME mlpv EXPORT_NAME mlpv
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+foreach(t mlpv mlpv_shared)
+  target_include_directories(${t} INTERFACE "$<BUILD_INTERFACE:${MLPV_PUBLIC_INCLUDE}>"
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endforeach()
+target_link_libraries(mlpv PUBLIC ${MLPV_DEPS})
+target_link_libraries(mlpv_shared PRIVATE ${MLPV_DEPS})
 
 file(GLOB MLPV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
-if(MLPV_CLI_SOURCES)
-  add_executable(mlpv_cli ${MLPV_CLI_SOURCES})
-  set_target_properties(mlpv_cli PROPERTIES OUTPUT_NAME mlpv)
-  target_include_directories(mlpv_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(mlpv_cli PRIVATE mlpv)
-endif()
+add_executable(mlpv_cli ${MLPV_CLI_SOURCES})
+set_target_properties(mlpv_cli PROPERTIES OUTPUT_NAME mlpv)
+target_include_directories(mlpv_cli PRIVATE ${MLPV_PRIVATE_INCLUDE_DIRS})
+target_compile_definitions(mlpv_cli PRIVATE MLPV_LAYER=${MLPV_LAYER_CLI} ${MLPV_LAYER_RANKS})
+target_link_libraries(mlpv_cli PRIVATE mlpv)
+
+# make install PREFIX=... (SPEC "Installing the library")
+file(RELATIVE_PATH MLPV_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsdp -lm -lpthread")
+configure_file(cmake/mlpv.pc.in ${CMAKE_BINARY_DIR}/mlpv.pc @ONLY)
+install(TARGETS mlpv mlpv_shared EXPORT mlpvTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS mlpv_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB MLPV_PUBLIC_HEADERS ${CMAKE_SOURCE_DIR}/include/mlpv/*.h)
+install(FILES ${MLPV_PUBLIC_HEADERS} ${CMAKE_BINARY_DIR}/include/mlpv/version.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mlpv)
+install(FILES ${CMAKE_BINARY_DIR}/mlpv.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+include(CMakePackageConfigHelpers)
+set(MLPV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mlpv)
+configure_package_config_file(cmake/mlpvConfig.cmake.in ${CMAKE_BINARY_DIR}/mlpvConfig.cmake
+  INSTALL_DESTINATION ${MLPV_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/mlpvConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/mlpvConfig.cmake ${CMAKE_BINARY_DIR}/mlpvConfigVersion.cmake
+  DESTINATION ${MLPV_CMAKE_DIR})
+install(EXPORT mlpvTargets NAMESPACE mlpv:: DESTINATION ${MLPV_CMAKE_DIR})
 
 enable_testing()
 add_subdirectory(tests)

@@ -81,7 +81,9 @@ mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi
  * splines (O(h^4); slopes O(h^3)). Checked: n >= 4, finite values, lambda as above, every
  * phi_n and psi_n nonzero and within 1e-3 of its max |.| of 0 at both ends (supports).
  * Biorthogonality cannot be checked without the operators; a psi that breaks it usually
- * shows as a velocity feed-through, which mlpv_plant_create refuses (algebraic loop). */
+ * shows as a velocity feed-through, which mlpv_plant_create refuses (algebraic loop).
+ * N is at most MLPV_COMPLEX_MODES_MAX. */
+#define MLPV_COMPLEX_MODES_MAX 1000
 mlpv_status mlpv_continuum_complex_modes(int n, const double *x, int N, const double *lambda_re,
                                          const double *lambda_im, const double *phi_re,
                                          const double *phi_im, const double *psi_re,

@@ -2,13 +2,10 @@
 #include "cli.h"
 #include "cli_analyze.h"
 #include "cli_tune.h"
+#include "mlpv/version.h"
 
 #include <stdio.h>
 #include <string.h>
-
-#ifndef MLPV_VERSION
-#define MLPV_VERSION "unknown"
-#endif
 
 static void usage(FILE *f)
 {
@@ -62,7 +59,7 @@ int main(int argc, char **argv)
     }
     for (int i = 1; i < argc && strcmp(argv[i], "--"); i++) /* --version: a common flag */
         if (!strcmp(argv[i], "--version") || !strcmp(argv[i], "-V")) {
-            printf("mlpv %s\n", MLPV_VERSION);
+            printf("mlpv %s\n", mlpv_version());
             return CLI_OK;
         }
     if (!strcmp(cmd, "simulate")) return cli_simulate(argc - 1, argv + 1);
