@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "mlpv/element.h"
+#include "mlpv/sim.h"
 #include "plant_impl.h"
 #include "sim_linsol.h"
 

@@ -22,6 +22,7 @@
 #ifndef MLPV_ANALYZE_H
 #define MLPV_ANALYZE_H
 
+#include "mlpv/api.h"
 #include "mlpv/lpv.h"
 
 #ifdef __cplusplus
@@ -46,7 +47,7 @@ typedef struct {
     void *progress_ctx;
 } mlpv_analyze_opts;
 
-void mlpv_analyze_opts_default(mlpv_analyze_opts *o);
+MLPV_API void mlpv_analyze_opts_default(mlpv_analyze_opts *o);
 
 /* Results, point k = i * max(1, nspeeds) + s for position i and speed s (position-major,
  * the row order of analyze.csv). Quantities not computed are NAN (lyap: -1). */
@@ -68,16 +69,16 @@ typedef struct {
 
 /* Contacts at grid point (position, speed); speed <= 0: the trajectories (see above).
  * zeta, zetadot have p->ncontacts entries; *time may be NULL. */
-mlpv_status mlpv_analyze_contacts(const mlpv_plant *p, double position, double speed, double *zeta,
+MLPV_API mlpv_status mlpv_analyze_contacts(const mlpv_plant *p, double position, double speed, double *zeta,
                                   double *zetadot, double *time, mlpv_error *err);
 
 /* Run the sweep. res is filled (free with mlpv_analysis_free, also after an error).
  * A point whose norm or Lyapunov solve fails numerically gets NAN and is counted in
  * res->nfailed; other errors stop the sweep. Errors: MLPV_EINVAL (arguments, grid),
  * MLPV_ENOMEM, MLPV_ENUMERIC (eigenvalues), MLPV_ESOLVER (threads). */
-mlpv_status mlpv_analyze(const mlpv_plant *p, const mlpv_lpv_channels *ch,
+MLPV_API mlpv_status mlpv_analyze(const mlpv_plant *p, const mlpv_lpv_channels *ch,
                          const mlpv_analyze_opts *o, mlpv_analysis *res, mlpv_error *err);
-void mlpv_analysis_free(mlpv_analysis *res);
+MLPV_API void mlpv_analysis_free(mlpv_analysis *res);
 
 /* Index of the point with the largest abscissa / hinf (+INFINITY counts as largest; the
  * first one on ties), or -1 when none was computed. */
@@ -85,11 +86,11 @@ void mlpv_analysis_free(mlpv_analysis *res);
  * (Brent's method on log w within [w0 / 1.25, 1.25 w0], resolution 3e-6 relative): *w_out,
  * *s_out the frequency and sigma there, evals (may be NULL) the sigma evaluations. w0 <= 0 or
  * not finite: *w_out = w0, *s_out = NAN, nothing evaluated. */
-mlpv_status mlpv_hinf_refine_peak(const mlpv_ss *sys, double w0, double *w_out, double *s_out,
+MLPV_API mlpv_status mlpv_hinf_refine_peak(const mlpv_ss *sys, double w0, double *w_out, double *s_out,
                                   int *evals, mlpv_error *err);
 
-int mlpv_analysis_worst_abscissa(const mlpv_analysis *res);
-int mlpv_analysis_max_hinf(const mlpv_analysis *res);
+MLPV_API int mlpv_analysis_worst_abscissa(const mlpv_analysis *res);
+MLPV_API int mlpv_analysis_max_hinf(const mlpv_analysis *res);
 
 #ifdef __cplusplus
 }

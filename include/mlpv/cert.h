@@ -16,6 +16,7 @@
 #ifndef MLPV_CERT_H
 #define MLPV_CERT_H
 
+#include "mlpv/api.h"
 #include <stdio.h>
 
 #include "mlpv/lmi.h"
@@ -38,14 +39,14 @@ typedef struct {
 } mlpv_cert_grid;
 
 /* Allocate zero matrices and default names "x1".. (theta and rate are left to the caller). */
-mlpv_status mlpv_cert_grid_alloc(mlpv_cert_grid *g, int nx, int nu, int ny, int ngrid, int nrate,
+MLPV_API mlpv_status mlpv_cert_grid_alloc(mlpv_cert_grid *g, int nx, int nu, int ny, int ngrid, int nrate,
                                  mlpv_error *err);
-void mlpv_cert_grid_free(mlpv_cert_grid *g); /* NULL and a zeroed struct accepted */
+MLPV_API void mlpv_cert_grid_free(mlpv_cert_grid *g); /* NULL and a zeroed struct accepted */
 
 /* States kept by a reduced model with the first `modes` continuum modes: q_1..q_k,
  * qdot_1..qdot_k (s = [q; q'], or the pairs of a complex-mode continuum) and every vehicle
  * state. keep receives *nkeep indices into x (room for p->nx). modes <= 0 or >= N keeps all. */
-mlpv_status mlpv_cert_keep_states(const mlpv_plant *p, int modes, int *keep, int *nkeep,
+MLPV_API mlpv_status mlpv_cert_keep_states(const mlpv_plant *p, int modes, int *keep, int *nkeep,
                                   mlpv_error *err);
 
 /* The grid of plant p: theta (ngrid positions of vehicle 1's front contact, ascending).
@@ -56,7 +57,7 @@ mlpv_status mlpv_cert_keep_states(const mlpv_plant *p, int modes, int *keep, int
  * moves at r times its speed over vehicle 1's (r itself when vehicle 1 is at rest). With
  * channels ch (NULL: none) B, C, D are the frozen generalized plant's (mlpv_lpv_frozen) and
  * must not depend on the speeds through D. modes as in mlpv_cert_keep_states. */
-mlpv_status mlpv_cert_grid_from_plant(const mlpv_plant *p, const mlpv_lpv_channels *ch, int ngrid,
+MLPV_API mlpv_status mlpv_cert_grid_from_plant(const mlpv_plant *p, const mlpv_lpv_channels *ch, int ngrid,
                                       const double *theta, const double *zeta,
                                       const double *zetadot, double rate_lo, double rate_hi,
                                       int modes, mlpv_cert_grid *g, mlpv_error *err);
@@ -80,7 +81,7 @@ typedef struct {
     mlpv_sdp_options sdp;
 } mlpv_cert_options;
 
-void mlpv_cert_options_default(mlpv_cert_options *o);
+MLPV_API void mlpv_cert_options_default(mlpv_cert_options *o);
 
 typedef struct {
     mlpv_cert_kind kind;
@@ -104,26 +105,26 @@ typedef struct {
     double sdp_seconds, seconds; /* inside CSDP; whole call */
 } mlpv_cert_result;
 
-void mlpv_cert_result_free(mlpv_cert_result *r); /* NULL and a zeroed struct accepted */
-const char *mlpv_cert_status_name(mlpv_cert_status s); /* "certified", ... */
-const char *mlpv_cert_kind_name(mlpv_cert_kind k);     /* "cqlf", "pdlf", "l2gain" */
+MLPV_API void mlpv_cert_result_free(mlpv_cert_result *r); /* NULL and a zeroed struct accepted */
+MLPV_API const char *mlpv_cert_status_name(mlpv_cert_status s); /* "certified", ... */
+MLPV_API const char *mlpv_cert_kind_name(mlpv_cert_kind k);     /* "cqlf", "pdlf", "l2gain" */
 
 /* Compute a certificate. res is always filled (free it). Returns MLPV_OK whenever res says
  * what happened, including not_certified and failed (solver trouble, problem too large:
  * res->message). Errors, with res->status = failed: MLPV_EINVAL (bad grid or options, no
  * B/C for l2gain), MLPV_ENOMEM. opts may be NULL. */
-mlpv_status mlpv_cert_cqlf(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
+MLPV_API mlpv_status mlpv_cert_cqlf(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
                            mlpv_cert_result *res, mlpv_error *err);
-mlpv_status mlpv_cert_pdlf(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
+MLPV_API mlpv_status mlpv_cert_pdlf(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
                            mlpv_cert_result *res, mlpv_error *err);
-mlpv_status mlpv_cert_l2gain(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
+MLPV_API mlpv_status mlpv_cert_l2gain(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
                              mlpv_cert_result *res, mlpv_error *err);
 
 /* The independent check (used by the three above): re-evaluates every LMI of res's kind on g
  * from res->P (and res->gamma) in the original coordinates and sets res->check,
  * res->margin and, when it passes, res->status = certified (else not_certified, message
  * saying which LMI failed). */
-mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
+MLPV_API mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
                              mlpv_cert_result *res, mlpv_error *err);
 
 struct cJSON;
@@ -131,10 +132,10 @@ struct cJSON;
 /* certificate.json: {"cqlf": {...}, "pdlf": {...}, "l2gain": {...}, "modes": k,
  * "states": [...], "grid": [...]}; a certificate not computed (NULL) is left out.
  * Non-finite numbers are written as null. */
-mlpv_status mlpv_cert_to_json(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
+MLPV_API mlpv_status mlpv_cert_to_json(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
                               const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
                               struct cJSON **json, mlpv_error *err); /* cJSON_Delete it */
-mlpv_status mlpv_cert_write_json(FILE *f, const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
+MLPV_API mlpv_status mlpv_cert_write_json(FILE *f, const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
                                  const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
                                  mlpv_error *err);
 

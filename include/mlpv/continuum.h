@@ -15,6 +15,7 @@
 #ifndef MLPV_CONTINUUM_H
 #define MLPV_CONTINUUM_H
 
+#include "mlpv/api.h"
 #include "mlpv/status.h"
 
 #ifdef __cplusplus
@@ -40,7 +41,7 @@ struct mlpv_continuum {
 /* Simply supported Euler-Bernoulli beam, mass-normalised sine modes.
  * Give EI > 0, or EI = 0 and first_frequency > 0 (Hz). damping has ndamping entries:
  * 1 (same ratio for all modes) or nmodes (one per mode), each in [0, 1). */
-mlpv_status mlpv_continuum_simply_supported(double length, double mass_per_length, double EI,
+MLPV_API mlpv_status mlpv_continuum_simply_supported(double length, double mass_per_length, double EI,
                                             double first_frequency, const double *damping,
                                             int ndamping, int nmodes, mlpv_continuum **out,
                                             mlpv_error *err);
@@ -50,7 +51,7 @@ mlpv_status mlpv_continuum_simply_supported(double length, double mass_per_lengt
  * continuous). EI and mass_per_length: nEI / nmass values, 1 (uniform) or nspans (one per
  * span). Exact modes (Wittrick-Williams count, bisection to 1e-13 relative), mass-
  * normalised, sign such that phi'(0) > 0. damping as for simply_supported. */
-mlpv_status mlpv_continuum_continuous(int nspans, const double *spans, const double *EI, int nEI,
+MLPV_API mlpv_status mlpv_continuum_continuous(int nspans, const double *spans, const double *EI, int nEI,
                                       const double *mass_per_length, int nmass,
                                       const double *damping, int ndamping, int nmodes,
                                       mlpv_continuum **out, mlpv_error *err);
@@ -62,7 +63,7 @@ mlpv_status mlpv_continuum_continuous(int nspans, const double *spans, const dou
  * every mode within 1e-3 of its max |phi| of 0 at both ends (supports), and mass-normalised:
  * mass_per_length * int phi^2 (exact quadrature of the spline) within 1 % of 1 (the modes
  * are used as given, not rescaled). */
-mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi, int N,
+MLPV_API mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi, int N,
                                        const double *freq_hz, const double *damping,
                                        int ndamping, double mass_per_length,
                                        mlpv_continuum **out, mlpv_error *err);
@@ -84,24 +85,24 @@ mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi
  * shows as a velocity feed-through, which mlpv_plant_create refuses (algebraic loop).
  * N is at most MLPV_COMPLEX_MODES_MAX. */
 #define MLPV_COMPLEX_MODES_MAX 1000
-mlpv_status mlpv_continuum_complex_modes(int n, const double *x, int N, const double *lambda_re,
+MLPV_API mlpv_status mlpv_continuum_complex_modes(int n, const double *x, int N, const double *lambda_re,
                                          const double *lambda_im, const double *phi_re,
                                          const double *phi_im, const double *psi_re,
                                          const double *psi_im, mlpv_continuum **out,
                                          mlpv_error *err);
 
-void mlpv_continuum_free(mlpv_continuum *c);
+MLPV_API void mlpv_continuum_free(mlpv_continuum *c);
 
 /* Where the DAF and the default outputs are measured: c->midspan, or length / 2. */
-double mlpv_continuum_midspan(const mlpv_continuum *c);
+MLPV_API double mlpv_continuum_midspan(const mlpv_continuum *c);
 
 /* Eigenvalues of the free continuum, 2N of them (re, im each of length 2N). */
-mlpv_status mlpv_continuum_eigenvalues(const mlpv_continuum *c, double *re, double *im,
+MLPV_API mlpv_status mlpv_continuum_eigenvalues(const mlpv_continuum *c, double *re, double *im,
                                        mlpv_error *err);
 
 /* Static deflection at x of point forces F[k] at positions pos[k] (k < nf), from the
  * retained modes: s = -A^-1 sum bw F, w = cw . s. */
-mlpv_status mlpv_continuum_static(const mlpv_continuum *c, int nf, const double *pos,
+MLPV_API mlpv_status mlpv_continuum_static(const mlpv_continuum *c, int nf, const double *pos,
                                   const double *F, double x, double *w, mlpv_error *err);
 
 #ifdef __cplusplus

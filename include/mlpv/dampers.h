@@ -3,6 +3,7 @@
 #ifndef MLPV_DAMPERS_H
 #define MLPV_DAMPERS_H
 
+#include "mlpv/api.h"
 #include "mlpv/continuum.h"
 
 #ifdef __cplusplus
@@ -21,7 +22,7 @@ typedef mlpv_status (*mlpv_continuum_factory)(void *ctx, int nmodes, mlpv_contin
  * modes, doubling while it stays <= max_basis, until a doubling changes every kept
  * eigenvalue by less than 1e-6 relative (else MLPV_ENUMERIC); *basis_used (may be NULL)
  * receives the size that converged. Without dampers the base's modes are kept as they are. */
-mlpv_status mlpv_continuum_with_dampers(mlpv_continuum_factory make_base, void *ctx, int nd,
+MLPV_API mlpv_status mlpv_continuum_with_dampers(mlpv_continuum_factory make_base, void *ctx, int nd,
                                         const double *x, const double *c, int nkeep,
                                         int max_basis, mlpv_continuum **out, int *basis_used,
                                         mlpv_error *err);

@@ -2,6 +2,7 @@
 #ifndef MLPV_EIGTRACK_H
 #define MLPV_EIGTRACK_H
 
+#include "mlpv/api.h"
 #include "mlpv/status.h"
 
 #ifdef __cplusplus
@@ -15,19 +16,19 @@ extern "C" {
  * prev2_im (point k-2, same order) are given: needed to keep two branches apart where they
  * cross. Pass NULL for both at the second grid point.
  * Errors: MLPV_EINVAL (NULL arrays, n < 0, non-finite values), MLPV_ENOMEM. */
-mlpv_status mlpv_eig_track(int n, const double *prev_re, const double *prev_im,
+MLPV_API mlpv_status mlpv_eig_track(int n, const double *prev_re, const double *prev_im,
                            const double *prev2_re, const double *prev2_im, double *re, double *im,
                            mlpv_error *err);
 
 /* Spectral abscissa max_i re[i]; -INFINITY for n = 0, NaN for NULL. */
-double mlpv_eig_abscissa(int n, const double *re);
+MLPV_API double mlpv_eig_abscissa(int n, const double *re);
 
 /* Minimum damping ratio min_i -re[i] / |lambda_i| over the eigenvalues with
  * |lambda_i| > 1e-12 * max_j |lambda_j| (and > DBL_MIN). A real eigenvalue has ratio +1
  * (stable) or -1 (unstable); unstable complex ones are negative. Zero eigenvalues (rigid-body
  * modes, integrators) have no damping ratio and are skipped. Returns NaN when no eigenvalue
  * qualifies (n = 0 or all zero) or for NULL arrays. */
-double mlpv_eig_min_damping(int n, const double *re, const double *im);
+MLPV_API double mlpv_eig_min_damping(int n, const double *re, const double *im);
 
 #ifdef __cplusplus
 }

@@ -29,7 +29,7 @@
 #ifndef MLPV_ELEMENT_H
 #define MLPV_ELEMENT_H
 
-#include "mlpv/sim.h"
+#include "mlpv/api.h"
 #include "mlpv/status.h"
 #include "mlpv/vehicle.h"
 
@@ -57,24 +57,24 @@ typedef struct {
 } mlpv_law;
 
 /* Constructors (a law owns its table: release with mlpv_law_clear). */
-void mlpv_law_linear(mlpv_law *l, double rate);
-mlpv_status mlpv_law_bilinear(mlpv_law *l, double bump, double rebound, mlpv_error *err);
-mlpv_status mlpv_law_bump_stop(mlpv_law *l, double base, double gap, double stiffness,
+MLPV_API void mlpv_law_linear(mlpv_law *l, double rate);
+MLPV_API mlpv_status mlpv_law_bilinear(mlpv_law *l, double bump, double rebound, mlpv_error *err);
+MLPV_API mlpv_status mlpv_law_bump_stop(mlpv_law *l, double base, double gap, double stiffness,
                                mlpv_error *err);
-mlpv_status mlpv_law_coulomb(mlpv_law *l, double force, double smoothing, mlpv_error *err);
+MLPV_API mlpv_status mlpv_law_coulomb(mlpv_law *l, double force, double smoothing, mlpv_error *err);
 /* spring = 1: a spring table (deflection, force), force strictly increasing; 0: a damper
  * table (velocity, force), force non-decreasing and 0 at velocity 0. */
-mlpv_status mlpv_law_piecewise(mlpv_law *l, int n, const double *x, const double *f, int linear,
+MLPV_API mlpv_status mlpv_law_piecewise(mlpv_law *l, int n, const double *x, const double *f, int linear,
                                int spring, mlpv_error *err);
-mlpv_status mlpv_law_copy(mlpv_law *dst, const mlpv_law *src, mlpv_error *err);
-void mlpv_law_clear(mlpv_law *l);
+MLPV_API mlpv_status mlpv_law_copy(mlpv_law *dst, const mlpv_law *src, mlpv_error *err);
+MLPV_API void mlpv_law_clear(mlpv_law *l);
 
 /* Force and its derivative at argument `arg`. */
-void mlpv_law_eval(const mlpv_law *l, double arg, double *force, double *deriv);
+MLPV_API void mlpv_law_eval(const mlpv_law *l, double arg, double *force, double *deriv);
 /* Arguments at which the law's derivative jumps (at most max written); returns how many. */
-int mlpv_law_kinks(const mlpv_law *l, double *arg, int max);
+MLPV_API int mlpv_law_kinks(const mlpv_law *l, double *arg, int max);
 /* Total compression at which a spring law carries `force` (monotone inverse). */
-mlpv_status mlpv_law_solve(const mlpv_law *l, double force, double *arg, mlpv_error *err);
+MLPV_API mlpv_status mlpv_law_solve(const mlpv_law *l, double force, double *arg, mlpv_error *err);
 
 #define MLPV_ELEMENT_MAX_STATES 16
 
@@ -97,10 +97,10 @@ typedef struct mlpv_element {
 
 /* Fill the element's preload and tangents from its laws: delta0 solves
  * spring(delta0) = static_force, k0 = spring'(delta0), c0 = damper'(0) (> 0 and >= 0). */
-mlpv_status mlpv_element_prepare(mlpv_element *e, mlpv_error *err);
+MLPV_API mlpv_status mlpv_element_prepare(mlpv_element *e, mlpv_error *err);
 /* The correction dF at dynamic deflection `delta` and rate `rate`, and its derivatives
  * ka = d dF / d delta, ca = d dF / d rate (all exactly 0 for linear laws). */
-void mlpv_element_correction(const mlpv_element *e, double delta, double rate, double *dF,
+MLPV_API void mlpv_element_correction(const mlpv_element *e, double delta, double rate, double *dF,
                              double *ka, double *ca);
 
 /* Vehicles with laws: like the linear constructors, with each stiffness and damping given as
@@ -110,31 +110,19 @@ void mlpv_element_correction(const mlpv_element *e, double delta, double rate, d
  * "front.suspension", "front.tyre", "rear.suspension", "rear.tyre". laws[] order per axle:
  * suspension stiffness, suspension damping, tyre stiffness, tyre damping. The laws are
  * copied. */
-mlpv_status mlpv_vehicle_sprung_mass_laws(mlpv_vehicle *v, double mass, const mlpv_law *spring,
+MLPV_API mlpv_status mlpv_vehicle_sprung_mass_laws(mlpv_vehicle *v, double mass, const mlpv_law *spring,
                                           const mlpv_law *damper, double gravity, mlpv_error *err);
-mlpv_status mlpv_vehicle_quarter_car_laws(mlpv_vehicle *v, double body_mass, double axle_mass,
+MLPV_API mlpv_status mlpv_vehicle_quarter_car_laws(mlpv_vehicle *v, double body_mass, double axle_mass,
                                           const mlpv_law laws[4], double gravity, mlpv_error *err);
-mlpv_status mlpv_vehicle_half_car_laws(mlpv_vehicle *v, double body_mass, double pitch_inertia,
+MLPV_API mlpv_status mlpv_vehicle_half_car_laws(mlpv_vehicle *v, double body_mass, double pitch_inertia,
                                        double axle_spacing, double cg_to_front,
                                        double front_axle_mass, double rear_axle_mass,
                                        const mlpv_law front[4], const mlpv_law rear[4],
                                        double gravity, mlpv_error *err);
 /* Attach an element (copied; its laws deep-copied) to a vehicle. */
-mlpv_status mlpv_vehicle_add_element(mlpv_vehicle *v, const mlpv_element *e, mlpv_error *err);
+MLPV_API mlpv_status mlpv_vehicle_add_element(mlpv_vehicle *v, const mlpv_element *e, mlpv_error *err);
 /* Element by name, or NULL. */
-mlpv_element *mlpv_vehicle_element(mlpv_vehicle *v, const char *name);
-
-/* Which linearisation the plant's frozen matrices use: "static_equilibrium" (the linear
- * model: every element at (0, 0)) or "linearize_at" (some element has lin_set). */
-const char *mlpv_plant_linearization(const mlpv_plant *p);
-
-/* Simulation with an event hook: fn is called at every root event (kind 0 lift-off,
- * 1 touchdown, 2 an element kink; index the contact or the kink's element, counted over
- * all vehicles' elements in order) with the time and the state there. */
-typedef void (*mlpv_sim_event_fn)(void *ctx, double t, const double *x, int kind, int index);
-mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
-                                 mlpv_sim_event_fn fn, void *ctx, mlpv_sim_result *res,
-                                 mlpv_error *err);
+MLPV_API mlpv_element *mlpv_vehicle_element(mlpv_vehicle *v, const char *name);
 
 #ifdef __cplusplus
 }

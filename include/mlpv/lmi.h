@@ -12,6 +12,7 @@
 #ifndef MLPV_LMI_H
 #define MLPV_LMI_H
 
+#include "mlpv/api.h"
 #include <stddef.h>
 
 #include "mlpv/matrix.h"
@@ -35,18 +36,18 @@ typedef struct {
 
 typedef enum { MLPV_LMI_NSD = -1, MLPV_LMI_PSD = 1 } mlpv_lmi_sense;
 
-mlpv_status mlpv_lmi_create(mlpv_lmi **out, mlpv_error *err);
-void mlpv_lmi_free(mlpv_lmi *lmi);
+MLPV_API mlpv_status mlpv_lmi_create(mlpv_lmi **out, mlpv_error *err);
+MLPV_API void mlpv_lmi_free(mlpv_lmi *lmi);
 
 /* New decision variables. */
-mlpv_status mlpv_lmi_scalar(mlpv_lmi *lmi, int *var, mlpv_error *err);
-mlpv_status mlpv_lmi_symmetric(mlpv_lmi *lmi, int n, mlpv_lmi_sym *X, mlpv_error *err);
-int mlpv_lmi_nvars(const mlpv_lmi *lmi);
-int mlpv_lmi_nblocks(const mlpv_lmi *lmi);
-int mlpv_lmi_total_size(const mlpv_lmi *lmi); /* sum of the block sizes */
+MLPV_API mlpv_status mlpv_lmi_scalar(mlpv_lmi *lmi, int *var, mlpv_error *err);
+MLPV_API mlpv_status mlpv_lmi_symmetric(mlpv_lmi *lmi, int n, mlpv_lmi_sym *X, mlpv_error *err);
+MLPV_API int mlpv_lmi_nvars(const mlpv_lmi *lmi);
+MLPV_API int mlpv_lmi_nblocks(const mlpv_lmi *lmi);
+MLPV_API int mlpv_lmi_total_size(const mlpv_lmi *lmi); /* sum of the block sizes */
 
 /* New constraint block of the given size (starts as F = 0). */
-mlpv_status mlpv_lmi_block(mlpv_lmi *lmi, int size, mlpv_lmi_sense sense, int *blk,
+MLPV_API mlpv_status mlpv_lmi_block(mlpv_lmi *lmi, int size, mlpv_lmi_sense sense, int *blk,
                            mlpv_error *err);
 
 /* Terms. Each adds to the sub-block at rows r0.., columns c0.. of block blk. Off the diagonal
@@ -58,17 +59,17 @@ mlpv_status mlpv_lmi_block(mlpv_lmi *lmi, int size, mlpv_lmi_sense sense, int *b
  *   add_sym:    coef L X R     (L, R NULL: identity); on the diagonal coef (L X R + R' X L'),
  *               so A'P + P A is add_sym(P, L = A', R = NULL, coef 1)
  *   add_var:    coef X         (a symmetric variable itself on a diagonal sub-block) */
-mlpv_status mlpv_lmi_add_const(mlpv_lmi *lmi, int blk, int r0, int c0, const mlpv_mat *M,
+MLPV_API mlpv_status mlpv_lmi_add_const(mlpv_lmi *lmi, int blk, int r0, int c0, const mlpv_mat *M,
                                double coef, mlpv_error *err);
-mlpv_status mlpv_lmi_add_scalar(mlpv_lmi *lmi, int blk, int r0, int c0, int var,
+MLPV_API mlpv_status mlpv_lmi_add_scalar(mlpv_lmi *lmi, int blk, int r0, int c0, int var,
                                 const mlpv_mat *M, int size, double coef, mlpv_error *err);
-mlpv_status mlpv_lmi_add_sym(mlpv_lmi *lmi, int blk, int r0, int c0, mlpv_lmi_sym X,
+MLPV_API mlpv_status mlpv_lmi_add_sym(mlpv_lmi *lmi, int blk, int r0, int c0, mlpv_lmi_sym X,
                              const mlpv_mat *L, const mlpv_mat *R, double coef, mlpv_error *err);
-mlpv_status mlpv_lmi_add_var(mlpv_lmi *lmi, int blk, int r0, mlpv_lmi_sym X, double coef,
+MLPV_API mlpv_status mlpv_lmi_add_var(mlpv_lmi *lmi, int blk, int r0, mlpv_lmi_sym X, double coef,
                              mlpv_error *err);
 
 /* Objective: minimise sum_i c_i y_i; adds coef to c_var. */
-mlpv_status mlpv_lmi_objective(mlpv_lmi *lmi, int var, double coef, mlpv_error *err);
+MLPV_API mlpv_status mlpv_lmi_objective(mlpv_lmi *lmi, int var, double coef, mlpv_error *err);
 
 /* What CSDP said. SOLVED (CSDP 0) and REDUCED (3, reduced accuracy) are candidates only. */
 typedef enum {
@@ -92,21 +93,21 @@ typedef struct {
     int nvars, nblocks, total_size;
 } mlpv_sdp_info;
 
-void mlpv_sdp_options_default(mlpv_sdp_options *o);
-const char *mlpv_sdp_outcome_name(mlpv_sdp_outcome o);
+MLPV_API void mlpv_sdp_options_default(mlpv_sdp_options *o);
+MLPV_API const char *mlpv_sdp_outcome_name(mlpv_sdp_outcome o);
 
 /* Solve: y (nvars entries) receives CSDP's y for every outcome (meaningful for SOLVED and
  * REDUCED). opts may be NULL (defaults). Returns MLPV_OK whenever CSDP ran; MLPV_EINVAL for an
  * empty problem, a variable that appears in no block, or a problem above the size limits;
  * MLPV_ENOMEM. */
-mlpv_status mlpv_lmi_solve(mlpv_lmi *lmi, const mlpv_sdp_options *opts, double *y,
+MLPV_API mlpv_status mlpv_lmi_solve(mlpv_lmi *lmi, const mlpv_sdp_options *opts, double *y,
                            mlpv_sdp_info *info, mlpv_error *err);
 
 /* F(y) of block blk (allocated here, size x size). */
-mlpv_status mlpv_lmi_eval(const mlpv_lmi *lmi, int blk, const double *y, mlpv_mat *F,
+MLPV_API mlpv_status mlpv_lmi_eval(const mlpv_lmi *lmi, int blk, const double *y, mlpv_mat *F,
                           mlpv_error *err);
 /* The value of a symmetric variable (allocated here, n x n). */
-mlpv_status mlpv_lmi_sym_value(mlpv_lmi_sym X, const double *y, mlpv_mat *V, mlpv_error *err);
+MLPV_API mlpv_status mlpv_lmi_sym_value(mlpv_lmi_sym X, const double *y, mlpv_mat *V, mlpv_error *err);
 
 #ifdef __cplusplus
 }

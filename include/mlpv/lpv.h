@@ -20,6 +20,7 @@
 #ifndef MLPV_LPV_H
 #define MLPV_LPV_H
 
+#include "mlpv/api.h"
 #include "mlpv/plant.h"
 #include "mlpv/ss.h"
 
@@ -45,16 +46,16 @@ typedef struct {
 /* Expand channel names for plant p. Errors (MLPV_EINVAL, the message names the channel):
  * unknown name, no channel, dK with K outside 1..m, X not a number or outside [0, L],
  * "susp" when no vehicle has a suspension, more than 4096 columns or rows. */
-mlpv_status mlpv_lpv_channels_parse(const mlpv_plant *p, const char *const *inputs, int ninputs,
+MLPV_API mlpv_status mlpv_lpv_channels_parse(const mlpv_plant *p, const char *const *inputs, int ninputs,
                                     const char *const *outputs, int noutputs, mlpv_lpv_channels *ch,
                                     mlpv_error *err);
-void mlpv_lpv_channels_free(mlpv_lpv_channels *ch); /* NULL and a zeroed struct accepted */
+MLPV_API void mlpv_lpv_channels_free(mlpv_lpv_channels *ch); /* NULL and a zeroed struct accepted */
 
 /* The frozen generalized plant at contact positions zeta and speeds zetadot (m each):
  * A from mlpv_plant_frozen, B, C, D for the channels; sys is allocated here, with the
  * channel names and state names (q1.., dq1.. for real modes, then the vehicle states as
  * "e.1", "vz.1": state name, dot, vehicle number). */
-mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, const double *zeta,
+MLPV_API mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, const double *zeta,
                             const double *zetadot, mlpv_ss *sys, mlpv_error *err);
 
 /* ---- the LFT split: frozen plant = F_l(outer, Delta(zeta, zetadot)) ---------------------
@@ -76,16 +77,16 @@ typedef struct {
     mlpv_mat Gamma, Gammap;
 } mlpv_lpv_gamma;
 
-mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlpv_ss *outer,
+MLPV_API mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlpv_ss *outer,
                            mlpv_error *err);
-mlpv_status mlpv_lpv_gamma_eval(const mlpv_plant *p, const double *zeta, const double *zetadot,
+MLPV_API mlpv_status mlpv_lpv_gamma_eval(const mlpv_plant *p, const double *zeta, const double *zetadot,
                                 mlpv_lpv_gamma *g, mlpv_error *err);
-void mlpv_lpv_gamma_free(mlpv_lpv_gamma *g);
+MLPV_API void mlpv_lpv_gamma_free(mlpv_lpv_gamma *g);
 
 /* Lower LFT: P has inputs [w (nu - np); p (np)] and outputs [z (ny - nq); qo (nq)], Delta is
  * np x nq and closes p = Delta qo. The result (allocated in cl) has P's states, w's inputs and
  * z's outputs and names. MLPV_ENUMERIC if I - Delta D_qp is singular (ill-posed loop). */
-mlpv_status mlpv_ss_lft(const mlpv_ss *P, const mlpv_mat *Delta, mlpv_ss *cl, mlpv_error *err);
+MLPV_API mlpv_status mlpv_ss_lft(const mlpv_ss *P, const mlpv_mat *Delta, mlpv_ss *cl, mlpv_error *err);
 
 #ifdef __cplusplus
 }

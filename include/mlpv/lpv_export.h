@@ -37,6 +37,7 @@
 #ifndef MLPV_LPV_EXPORT_H
 #define MLPV_LPV_EXPORT_H
 
+#include "mlpv/api.h"
 #include "mlpv/lpv.h"
 
 #ifdef __cplusplus
@@ -75,22 +76,22 @@ typedef struct {
 /* Sample mlpv_lpv_frozen at every grid point. t is filled (free with mlpv_lpv_table_free, also
  * after an error). Errors: MLPV_EINVAL (arguments, grid: no position, a value not finite, a
  * speed <= 0, too many points), MLPV_ENOMEM, and those of mlpv_lpv_frozen. */
-mlpv_status mlpv_lpv_sample(const mlpv_plant *p, const mlpv_lpv_channels *ch,
+MLPV_API mlpv_status mlpv_lpv_sample(const mlpv_plant *p, const mlpv_lpv_channels *ch,
                             const mlpv_lpv_grid *grid, mlpv_lpv_table *t, mlpv_error *err);
-void mlpv_lpv_table_free(mlpv_lpv_table *t); /* NULL and a zeroed struct accepted */
+MLPV_API void mlpv_lpv_table_free(mlpv_lpv_table *t); /* NULL and a zeroed struct accepted */
 
 /* Write a sampled plant; name (may be NULL: "") is the scenario name. MLPV_EIO when the file
  * cannot be created, written or renamed (the message names the file). */
-mlpv_status mlpv_lpv_write_json(const mlpv_lpv_table *t, const char *name, const char *path,
+MLPV_API mlpv_status mlpv_lpv_write_json(const mlpv_lpv_table *t, const char *name, const char *path,
                                 mlpv_error *err);
-mlpv_status mlpv_lpv_write_mat(const mlpv_lpv_table *t, const char *name, const char *path,
+MLPV_API mlpv_status mlpv_lpv_write_mat(const mlpv_lpv_table *t, const char *name, const char *path,
                                mlpv_error *err);
 
 /* 1 for a .json path, 2 for .mat, 0 for anything else. */
-int mlpv_lpv_export_format(const char *path);
+MLPV_API int mlpv_lpv_export_format(const char *path);
 
 /* Sample and write, the format chosen by the extension (checked before any work). */
-mlpv_status mlpv_lpv_export(const mlpv_plant *p, const mlpv_lpv_channels *ch,
+MLPV_API mlpv_status mlpv_lpv_export(const mlpv_plant *p, const mlpv_lpv_channels *ch,
                             const mlpv_lpv_grid *grid, const char *name, const char *path,
                             mlpv_error *err);
 

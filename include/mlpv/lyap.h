@@ -2,6 +2,7 @@
 #ifndef MLPV_LYAP_H
 #define MLPV_LYAP_H
 
+#include "mlpv/api.h"
 #include "mlpv/matrix.h"
 
 #ifdef __cplusplus
@@ -17,7 +18,7 @@ extern "C" {
  * MLPV_ENUMERIC when the equation is (nearly) singular, i.e. A has eigenvalues with
  * lambda_i + lambda_j ~ 0 (dtrsyl perturbed them, info = 1) or the solution had to be
  * scaled down to avoid overflow (scale < 1), or when dgees fails. */
-mlpv_status mlpv_lyap_solve(char trans, const mlpv_mat *A, const mlpv_mat *Q, mlpv_mat *X,
+MLPV_API mlpv_status mlpv_lyap_solve(char trans, const mlpv_mat *A, const mlpv_mat *Q, mlpv_mat *X,
                             mlpv_error *err);
 
 /* Frozen Lyapunov test: solve A'P + P A = -I and set *is_pd = 1 iff P is positive definite,
@@ -28,7 +29,7 @@ mlpv_status mlpv_lyap_solve(char trans, const mlpv_mat *A, const mlpv_mat *Q, ml
  * certificate exists there. By Lyapunov's theorem *is_pd = 1 iff A is Hurwitz, up to rounding.
  * Optional min_eig (NULL allowed) receives lambda_min(S P S) (in (0, 1] when P > 0; -1 if some
  * P_ii <= 0; -INFINITY when the equation is singular). */
-mlpv_status mlpv_lyap_check(const mlpv_mat *A, int *is_pd, double *min_eig, mlpv_error *err);
+MLPV_API mlpv_status mlpv_lyap_check(const mlpv_mat *A, int *is_pd, double *min_eig, mlpv_error *err);
 
 #ifdef __cplusplus
 }

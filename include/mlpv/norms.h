@@ -2,6 +2,7 @@
 #ifndef MLPV_NORMS_H
 #define MLPV_NORMS_H
 
+#include "mlpv/api.h"
 #include "mlpv/ss.h"
 
 #ifdef __cplusplus
@@ -13,21 +14,21 @@ extern "C" {
  * or when the Lyapunov equation is numerically singular (poles on the imaginary axis up to
  * rounding). A system with no states has norm 0 if D = 0.
  * Errors: MLPV_EINVAL (NULL, inconsistent shapes, non-finite entries), MLPV_ENUMERIC. */
-mlpv_status mlpv_h2_norm(const mlpv_ss *sys, double *norm, mlpv_error *err);
+MLPV_API mlpv_status mlpv_h2_norm(const mlpv_ss *sys, double *norm, mlpv_error *err);
 
 /* Frequency response G(jw) = C (jwI - A)^-1 B + D evaluated repeatedly: A is balanced (dgebal)
  * and reduced to Hessenberg form once (dgehrd/dorghr), so each frequency costs one banded solve
  * (zgbsv, O(n^2 m)) and one small SVD. The object holds workspace: use one per thread. */
 typedef struct mlpv_freqresp mlpv_freqresp;
 
-mlpv_status mlpv_freqresp_create(const mlpv_ss *sys, mlpv_freqresp **fr, mlpv_error *err);
-void mlpv_freqresp_free(mlpv_freqresp *fr);
+MLPV_API mlpv_status mlpv_freqresp_create(const mlpv_ss *sys, mlpv_freqresp **fr, mlpv_error *err);
+MLPV_API void mlpv_freqresp_free(mlpv_freqresp *fr);
 /* Largest singular value of G(jw), w in rad/s (any sign; w = +-INFINITY gives sigma_max(D)).
  * jw on a pole gives +INFINITY with MLPV_OK. NaN w is MLPV_EINVAL. */
-mlpv_status mlpv_freqresp_sigma_max(mlpv_freqresp *fr, double w, double *smax, mlpv_error *err);
+MLPV_API mlpv_status mlpv_freqresp_sigma_max(mlpv_freqresp *fr, double w, double *smax, mlpv_error *err);
 
 /* One-off sigma_max(G(jw)) (builds and frees a mlpv_freqresp). */
-mlpv_status mlpv_sigma_max(const mlpv_ss *sys, double w, double *smax, mlpv_error *err);
+MLPV_API mlpv_status mlpv_sigma_max(const mlpv_ss *sys, double w, double *smax, mlpv_error *err);
 
 /* H-infinity norm details. The true norm lies in [lower, upper]: lower = sigma_max(G(j peak_freq))
  * is attained, upper = lower (1 + 2 tol) is certified by a Hamiltonian without imaginary-axis
@@ -52,16 +53,16 @@ typedef struct {
  * Errors: MLPV_EINVAL (NULL, shapes, non-finite entries, bad tol or warm_freq),
  * MLPV_ENOMEM, MLPV_ENUMERIC (LAPACK failure, no convergence in 60 iterations, or the final
  * check sigma_max(G(j peak_freq)) against the norm failing). */
-mlpv_status mlpv_hinf_compute(const mlpv_ss *sys, double tol, double warm_freq,
+MLPV_API mlpv_status mlpv_hinf_compute(const mlpv_ss *sys, double tol, double warm_freq,
                               mlpv_hinf_result *res, mlpv_error *err);
 
 /* Same, returning only the norm and the peak frequency (either pointer may be NULL). */
-mlpv_status mlpv_hinf_norm(const mlpv_ss *sys, double tol, double warm_freq, double *norm,
+MLPV_API mlpv_status mlpv_hinf_norm(const mlpv_ss *sys, double tol, double warm_freq, double *norm,
                            double *peak_freq, mlpv_error *err);
 
 /* Check a system before a norm: non-NULL, A square, B, C, D shapes consistent with nx, nu, ny,
  * entries finite (MLPV_EINVAL otherwise). Every norm above calls it. */
-mlpv_status mlpv_norms_check(const mlpv_ss *sys, mlpv_error *err);
+MLPV_API mlpv_status mlpv_norms_check(const mlpv_ss *sys, mlpv_error *err);
 
 #ifdef __cplusplus
 }

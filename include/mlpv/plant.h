@@ -10,6 +10,7 @@
 #ifndef MLPV_PLANT_H
 #define MLPV_PLANT_H
 
+#include "mlpv/api.h"
 #include "mlpv/continuum.h"
 #include "mlpv/matrix.h"
 #include "mlpv/road.h"
@@ -45,43 +46,47 @@ typedef struct {
 
 /* Build a plant from its parts; on success the plant owns cont, the vehicles array
  * (nveh entries, malloc'd) and road; on failure the caller still owns them. */
-mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh, mlpv_road *road,
+MLPV_API mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh, mlpv_road *road,
                               double gravity, mlpv_contact_law contact, mlpv_plant **out,
                               mlpv_error *err);
-void mlpv_plant_free(mlpv_plant *p);
+MLPV_API void mlpv_plant_free(mlpv_plant *p);
 
 /* Contact positions and speeds at time t (m each). */
-void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot);
+MLPV_API void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot);
 
 /* Frozen system at positions zeta and speeds zetadot (m each): x' = A x + Bd d + Br hdot,
  * d the contact force disturbance (N, downward), hdot the road elevation rate under each
  * contact (m/s, upward). A is nx x nx; Bd, Br are nx x m (either may be NULL). */
-mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const double *zetadot,
+MLPV_API mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const double *zetadot,
                               mlpv_mat *A, mlpv_mat *Bd, mlpv_mat *Br, mlpv_error *err);
 
 /* Workspace for the time-varying right-hand side (one per thread). */
 typedef struct mlpv_plant_work mlpv_plant_work;
-mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, mlpv_error *err);
-void mlpv_plant_work_free(mlpv_plant_work *w);
+MLPV_API mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, mlpv_error *err);
+MLPV_API void mlpv_plant_work_free(mlpv_plant_work *w);
 
 /* Right-hand side x' = f(t, x). in_contact[j] (m flags, NULL = all in contact) selects the
  * unilateral contacts that touch; W (m, may be NULL) receives the total contact forces. */
-void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+MLPV_API void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
                     const int *in_contact, double *xdot, double *W);
 /* Dense Jacobian df/dx (nx x nx, column-major with leading dimension ld). */
-void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
+MLPV_API void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
                          double *J, int ld);
 
 /* Contact element state for lift-off: geometric compression delta_j (m, > 0 when pressed)
  * and the force k delta + c delta' the element would carry. Returns 0 if contact j has
  * no contact element (a force vehicle never lifts off). */
-int mlpv_plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+MLPV_API int mlpv_plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
                            int j, double *delta, double *force);
 
 /* Bridge response at x: deflection, velocity, acceleration (any may be NULL); xdot must
  * be the right-hand side at (t, x) when acc is wanted. */
-void mlpv_plant_bridge(const mlpv_plant *p, const double *x, const double *xdot, double pos,
+MLPV_API void mlpv_plant_bridge(const mlpv_plant *p, const double *x, const double *xdot, double pos,
                        double *w, double *v, double *a);
+
+/* Which linearisation the plant's frozen matrices use: "static_equilibrium" (the linear
+ * model: every element at (0, 0)) or "linearize_at" (some element has lin_set). */
+MLPV_API const char *mlpv_plant_linearization(const mlpv_plant *p);
 
 #ifdef __cplusplus
 }

@@ -10,6 +10,7 @@
 #ifndef MLPV_PLOT_H
 #define MLPV_PLOT_H
 
+#include "mlpv/api.h"
 #include "mlpv/plant.h"
 #include "mlpv/sim.h"
 
@@ -21,19 +22,19 @@ extern "C" {
 
 /* 1 if an executable `gnuplot` is in an absolute entry of PATH (relative entries are
  * skipped: gnuplot runs inside the output folder). Call it once and keep the answer. */
-int mlpv_plot_gnuplot_available(void);
+MLPV_API int mlpv_plot_gnuplot_available(void);
 
 /* Write DIR/script_name (text) atomically; if run, execute it in DIR, the script's
  * `outfile` variable pointing at a temporary file renamed onto DIR/png_name.
  * Scripts should start with: if (!exists("outfile")) outfile = 'NAME.png'. */
-mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
+MLPV_API mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
                              const char *png_name, int run, mlpv_error *err);
 
 /* simulate.gp -> simulate.png (bridge deflection at the output points above, contact
  * forces below, shared time axis) and positions.gp -> positions.png (contact positions
  * against time, the span 0..L shaded). Both read DIR/simulate.csv as written by
  * mlpv_report_simulate_csv for this result. */
-mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
+MLPV_API mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err);
 
 #ifdef __cplusplus

@@ -7,6 +7,7 @@
 #ifndef MLPV_REPORT_H
 #define MLPV_REPORT_H
 
+#include "mlpv/api.h"
 #include "mlpv/plant.h"
 #include "mlpv/sim.h"
 
@@ -17,7 +18,7 @@ extern "C" {
 #endif
 
 /* Create a directory and its parents (mode 0777 & ~umask); an existing one is reused. */
-mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err);
+MLPV_API mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err);
 
 /* A file being written atomically. */
 typedef struct {
@@ -27,14 +28,14 @@ typedef struct {
 } mlpv_afile;
 
 /* Open DIR/.NAME.tmp.XXXXXX for writing (name: a plain file name, no '/'). */
-mlpv_status mlpv_afile_open(mlpv_afile *a, const char *dir, const char *name, mlpv_error *err);
+MLPV_API mlpv_status mlpv_afile_open(mlpv_afile *a, const char *dir, const char *name, mlpv_error *err);
 /* Flush, check every write succeeded, close and rename onto DIR/NAME. On failure the
  * temporary file is removed and DIR/NAME is left as it was. */
-mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err);
+MLPV_API mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err);
 /* Give up: close and remove the temporary file (safe on an unopened or committed file). */
-void mlpv_afile_abort(mlpv_afile *a);
+MLPV_API void mlpv_afile_abort(mlpv_afile *a);
 /* Write a whole string as DIR/NAME atomically. */
-mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char *text,
+MLPV_API mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char *text,
                                    mlpv_error *err);
 
 /* What a simulation amounts to (SPEC simulate.json). Arrays are malloc'd. */
@@ -55,22 +56,22 @@ typedef struct {
 
 /* Summarise res (from mlpv_simulate on p). The static midspan deflection at each output
  * time loads every contact (in flight too) with its static share d_j at its position. */
-mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
+MLPV_API mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
                                mlpv_sim_summary *sum, mlpv_error *err);
-void mlpv_sim_summary_free(mlpv_sim_summary *sum);
+MLPV_API void mlpv_sim_summary_free(mlpv_sim_summary *sum);
 
 /* "w@10" style label of a point: X printed with %g. */
-void mlpv_report_point_label(char *buf, size_t size, const char *prefix, double x);
+MLPV_API void mlpv_report_point_label(char *buf, size_t size, const char *prefix, double x);
 
 /* DIR/simulate.csv. Columns: t, w@X (each point), W1..Wm, then v@X, a@X (each point),
  * pos1..posm (contact positions, m), w_static@MID (midspan deflection under the static
  * loads). One row per output time, numbers as %.10g. */
-mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
+MLPV_API mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
                                      const mlpv_sim_result *res, const mlpv_sim_summary *sum,
                                      mlpv_error *err);
 /* DIR/simulate.json: name, max_w, min_w, max_W, min_W, max_dynamic_force, static_force,
  * DAF (with the peaks it is the ratio of), solver statistics. */
-mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const mlpv_plant *p,
+MLPV_API mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const mlpv_plant *p,
                                       const mlpv_sim_result *res, const mlpv_sim_summary *sum,
                                       mlpv_error *err);
 

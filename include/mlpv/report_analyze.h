@@ -4,6 +4,7 @@
 #ifndef MLPV_REPORT_ANALYZE_H
 #define MLPV_REPORT_ANALYZE_H
 
+#include "mlpv/api.h"
 #include "mlpv/analyze.h"
 
 #ifdef __cplusplus
@@ -13,12 +14,12 @@ extern "C" {
 /* DIR/analyze.csv: position,[speed,]time,abscissa,min_damping,h2,hinf,hinf_freq,lyap, one row
  * per grid point in the result's order (position-major); lyap is 1, 0, or nan (not computed
  * or failed). */
-mlpv_status mlpv_report_analyze_csv(const char *dir, const mlpv_analysis *r, mlpv_error *err);
+MLPV_API mlpv_status mlpv_report_analyze_csv(const char *dir, const mlpv_analysis *r, mlpv_error *err);
 
 /* DIR/eig.csv: position,[speed,]re,im,branch: every frozen eigenvalue, nx rows per grid point;
  * branch (1..nx) numbers the curve it continues from the previous position at the same speed
  * (mlpv_eig_track), so root loci join rows of equal branch. */
-mlpv_status mlpv_report_eig_csv(const char *dir, const mlpv_analysis *r, mlpv_error *err);
+MLPV_API mlpv_status mlpv_report_eig_csv(const char *dir, const mlpv_analysis *r, mlpv_error *err);
 
 /* What the run was, for the summary. */
 typedef struct {
@@ -37,7 +38,7 @@ typedef struct {
 /* DIR/analyze.json: name, grid (from, to, count, speeds), channels, worst abscissa and where,
  * minimum damping and where, max H2 and H-infinity and where, point counts (stable, with a
  * Lyapunov certificate, failed), timing, and the realization the frozen results depend on. */
-mlpv_status mlpv_report_analyze_json(const char *dir, const mlpv_analysis *r,
+MLPV_API mlpv_status mlpv_report_analyze_json(const char *dir, const mlpv_analysis *r,
                                      const mlpv_analyze_info *info, mlpv_error *err);
 
 /* Plots of analyze.csv and eig.csv (each with its .gp script, see mlpv_plot_script):
@@ -47,7 +48,7 @@ mlpv_status mlpv_report_analyze_json(const char *dir, const mlpv_analysis *r,
  *   rootloci.png    eigenvalues (Re, Im > 0) over the positions, coloured by position
  *                   (with a speed axis: the first speed); only when with_eig (it reads
  *                   eig.csv) */
-mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_analysis *r,
+MLPV_API mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_analysis *r,
                               int with_eig, int run, mlpv_error *err);
 
 #ifdef __cplusplus

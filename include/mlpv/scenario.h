@@ -28,8 +28,10 @@
 #ifndef MLPV_SCENARIO_H
 #define MLPV_SCENARIO_H
 
+#include "mlpv/api.h"
 #include "mlpv/plant.h"
 #include "mlpv/sim.h"
+#include "mlpv/synth.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -81,16 +83,33 @@ typedef struct {
  * object on the way) is created, then checked like the file's keys; a missing array element
  * or a step through a value that is not an object or array is an error.
  * Errors: MLPV_ESCENARIO with err->path (JSON path) and err->line set. */
-mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char *const *sets,
+MLPV_API mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char *const *sets,
                                 int nsets, mlpv_scenario **out, mlpv_error *err);
 /* Read and parse a file (MLPV_EIO if it cannot be read). */
-mlpv_status mlpv_scenario_load(const char *file, const char *const *sets, int nsets,
+MLPV_API mlpv_status mlpv_scenario_load(const char *file, const char *const *sets, int nsets,
                                mlpv_scenario **out, mlpv_error *err);
-void mlpv_scenario_free(mlpv_scenario *s);
+MLPV_API void mlpv_scenario_free(mlpv_scenario *s);
 
 /* Blank // and / * * / comments with spaces, keeping every newline and every string intact.
  * Works in place; returns MLPV_ESCENARIO (with the line) for an unterminated comment. */
-mlpv_status mlpv_json_strip_comments(char *text, mlpv_error *err);
+MLPV_API mlpv_status mlpv_json_strip_comments(char *text, mlpv_error *err);
+
+/* ---- what the scenario layer adds to synthesis (mlpv/synth.h) ---------------------- */
+
+/* The scenario's tune section (checked when the scenario was loaded) as a spec: objective
+ * channels default to the analyze section's, the grid to its from/to with 33 positions,
+ * the crossing to the simulate section. MLPV_EINVAL if there is no tune section. */
+MLPV_API mlpv_status mlpv_scenario_tune_spec(const mlpv_scenario *sc, mlpv_tune_spec *spec, mlpv_error *err);
+/* DIR/tuned.json: the scenario as run (after --set), its tune section replaced by a
+ * controller section holding k. */
+MLPV_API mlpv_status mlpv_tune_write_scenario(const char *dir, const mlpv_scenario *sc,
+                                     const mlpv_controller *k, mlpv_error *err);
+/* Read a schedule from tune.json ("schedule" or "parameters") or a tuned scenario
+ * ("controller" section) text. Gain names must be as the laws make them (a letter or '_',
+ * then letters, digits, '_', '.'), values finite. A tuned scenario's names are checked
+ * against its controller only by loading it (mlpv_scenario_parse), as `mlpv export` does. */
+MLPV_API mlpv_status mlpv_schedule_parse(const char *text, const char *origin, mlpv_schedule *s,
+                                mlpv_error *err);
 
 #ifdef __cplusplus
 }

@@ -3,6 +3,7 @@
 #ifndef MLPV_SIM_H
 #define MLPV_SIM_H
 
+#include "mlpv/api.h"
 #include "mlpv/plant.h"
 
 #ifdef __cplusplus
@@ -25,7 +26,7 @@ typedef struct {
     void *progress_ctx;
 } mlpv_sim_options;
 
-void mlpv_sim_options_default(mlpv_sim_options *o);
+MLPV_API void mlpv_sim_options_default(mlpv_sim_options *o);
 
 typedef struct {
     long steps, rhs_evals, jac_evals, lin_setups, nonlin_iters, err_test_fails, conv_fails;
@@ -47,12 +48,20 @@ typedef struct {
 } mlpv_sim_result;
 
 /* Simulate from the unloaded, undeflected state x = 0 at t = 0. */
-mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
+MLPV_API mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
                           mlpv_error *err);
-void mlpv_sim_result_free(mlpv_sim_result *r);
+MLPV_API void mlpv_sim_result_free(mlpv_sim_result *r);
 
 /* Default duration: until the last contact has left [0, L], plus 1 s (0 if never). */
-double mlpv_sim_default_duration(const mlpv_plant *p);
+MLPV_API double mlpv_sim_default_duration(const mlpv_plant *p);
+
+/* Simulation with an event hook: fn is called at every root event (kind 0 lift-off,
+ * 1 touchdown, 2 an element kink; index the contact or the kink's element, counted over
+ * all vehicles' elements in order) with the time and the state there. */
+typedef void (*mlpv_sim_event_fn)(void *ctx, double t, const double *x, int kind, int index);
+MLPV_API mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
+                                 mlpv_sim_event_fn fn, void *ctx, mlpv_sim_result *res,
+                                 mlpv_error *err);
 
 #ifdef __cplusplus
 }

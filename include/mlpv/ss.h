@@ -2,6 +2,7 @@
 #ifndef MLPV_SS_H
 #define MLPV_SS_H
 
+#include "mlpv/api.h"
 #include "mlpv/matrix.h"
 
 #ifdef __cplusplus
@@ -20,17 +21,17 @@ typedef struct {
 } mlpv_ss;
 
 /* Allocate a zero system with empty names ("x1", "u1", "y1" by default). */
-mlpv_status mlpv_ss_alloc(mlpv_ss *sys, int nx, int nu, int ny, mlpv_error *err);
-void mlpv_ss_free(mlpv_ss *sys);
-mlpv_status mlpv_ss_copy(mlpv_ss *dst, const mlpv_ss *src, mlpv_error *err);
+MLPV_API mlpv_status mlpv_ss_alloc(mlpv_ss *sys, int nx, int nu, int ny, mlpv_error *err);
+MLPV_API void mlpv_ss_free(mlpv_ss *sys);
+MLPV_API mlpv_status mlpv_ss_copy(mlpv_ss *dst, const mlpv_ss *src, mlpv_error *err);
 
 /* Name a channel: kind is 'x', 'u' or 'y'. Longer names are cut to fit. */
-mlpv_status mlpv_ss_set_name(mlpv_ss *sys, char kind, int index, const char *name, mlpv_error *err);
+MLPV_API mlpv_status mlpv_ss_set_name(mlpv_ss *sys, char kind, int index, const char *name, mlpv_error *err);
 /* Index of the channel called name, or -1. */
-int mlpv_ss_find(const mlpv_ss *sys, char kind, const char *name);
+MLPV_API int mlpv_ss_find(const mlpv_ss *sys, char kind, const char *name);
 
 /* Frozen poles: eigenvalues of A (re, im of length nx). */
-mlpv_status mlpv_ss_poles(const mlpv_ss *sys, double *re, double *im, mlpv_error *err);
+MLPV_API mlpv_status mlpv_ss_poles(const mlpv_ss *sys, double *re, double *im, mlpv_error *err);
 
 #ifdef __cplusplus
 }

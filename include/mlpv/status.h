@@ -2,6 +2,7 @@
 #ifndef MLPV_STATUS_H
 #define MLPV_STATUS_H
 
+#include "mlpv/api.h"
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -27,22 +28,22 @@ typedef struct {
     char message[512];
 } mlpv_error;
 
-const char *mlpv_status_name(mlpv_status s);   /* "MLPV_EINVAL" */
-const char *mlpv_status_string(mlpv_status s); /* "invalid argument" */
+MLPV_API const char *mlpv_status_name(mlpv_status s);   /* "MLPV_EINVAL" */
+MLPV_API const char *mlpv_status_string(mlpv_status s); /* "invalid argument" */
 
 /* Clear an error record (NULL is accepted). */
-void mlpv_error_clear(mlpv_error *err);
+MLPV_API void mlpv_error_clear(mlpv_error *err);
 
 /* Record an error and return its status, so callers can `return mlpv_error_set(...)`.
  * NULL err is accepted: the status is still returned. */
-mlpv_status mlpv_error_set(mlpv_error *err, mlpv_status s, const char *func, const char *fmt, ...)
+MLPV_API mlpv_status mlpv_error_set(mlpv_error *err, mlpv_status s, const char *func, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
 
 /* Format an error for people: "path: message, line N" (or "func: message"). */
-void mlpv_error_format(const mlpv_error *err, char *buf, int size);
+MLPV_API void mlpv_error_format(const mlpv_error *err, char *buf, int size);
 
 #define MLPV_FAIL(err, s, ...) mlpv_error_set((err), (s), __func__, __VA_ARGS__)
 

@@ -26,6 +26,7 @@
 #ifndef MLPV_STREAM_H
 #define MLPV_STREAM_H
 
+#include "mlpv/api.h"
 #include "mlpv/plant.h"
 
 #ifdef __cplusplus
@@ -46,7 +47,7 @@ typedef struct {
     void *progress_ctx;
 } mlpv_stream_opts;
 
-void mlpv_stream_opts_default(mlpv_stream_opts *o);
+MLPV_API void mlpv_stream_opts_default(mlpv_stream_opts *o);
 
 /* The period map at one speed. Matrices column-major. */
 typedef struct {
@@ -67,7 +68,7 @@ typedef struct {
 } mlpv_stream_period;
 
 /* Vehicles on the span at once for a stream of p->veh[0] at this spacing: K. */
-int mlpv_stream_vehicles(const mlpv_plant *p, double spacing);
+MLPV_API int mlpv_stream_vehicles(const mlpv_plant *p, double spacing);
 
 /* A plant of `count` copies of p->veh[0] (same continuum, gravity; smooth road, bilateral
  * contact) at constant speed `speed` (magnitude; the direction of p->veh[0]). ahead = 1:
@@ -75,14 +76,14 @@ int mlpv_stream_vehicles(const mlpv_plant *p, double spacing);
  * ahead = 0: k * spacing before it (a platoon whose lead enters at t = 0). The vehicles
  * are copies; the continuum's model data are borrowed from p: mlpv_plant_free the new
  * plant before p. */
-mlpv_status mlpv_stream_plant(const mlpv_plant *p, double spacing, double speed, int count,
+MLPV_API mlpv_status mlpv_stream_plant(const mlpv_plant *p, double spacing, double speed, int count,
                               int ahead, mlpv_plant **out, mlpv_error *err);
 
 /* The period map of the stream of p->veh[0] at speed (magnitude, > 0); o gives spacing,
  * points, tol and the step limits (its speeds are not used). */
-mlpv_status mlpv_stream_period_compute(const mlpv_plant *p, double speed, const mlpv_stream_opts *o,
+MLPV_API mlpv_status mlpv_stream_period_compute(const mlpv_plant *p, double speed, const mlpv_stream_opts *o,
                                        mlpv_stream_period *out, mlpv_error *err);
-void mlpv_stream_period_free(mlpv_stream_period *r);
+MLPV_API void mlpv_stream_period_free(mlpv_stream_period *r);
 
 /* Every speed: the rows of stream.csv. */
 typedef struct {
@@ -99,19 +100,19 @@ typedef struct {
     double seconds; /* wall-clock time of the analysis */
 } mlpv_stream_result;
 
-mlpv_status mlpv_stream_analyze(const mlpv_plant *p, const mlpv_stream_opts *o,
+MLPV_API mlpv_status mlpv_stream_analyze(const mlpv_plant *p, const mlpv_stream_opts *o,
                                 mlpv_stream_result *r, mlpv_error *err);
-void mlpv_stream_result_free(mlpv_stream_result *r);
+MLPV_API void mlpv_stream_result_free(mlpv_stream_result *r);
 
 /* DIR/stream.csv (SPEC): speed, period, max_multiplier, peak_<label> per point, then the
  * extensions vehicles (K), steps, halving_change. labels[i] (may be NULL: "w@%g") name
  * point i as the outputs were given, e.g. "w@10". Numbers %.10g, inf and nan spelled so. */
-mlpv_status mlpv_stream_write_csv(const char *dir, const mlpv_stream_result *r,
+MLPV_API mlpv_status mlpv_stream_write_csv(const char *dir, const mlpv_stream_result *r,
                                   const char *const *labels, mlpv_error *err);
 /* stream.gp -> stream.png: peak deflection (mm) per point against speed, the largest
  * Floquet multiplier on the right axis, the passing frequency v / spacing on the top axis
  * and the speeds at which it meets f1 (and f1 / 2, f1 / 3) marked. Reads stream.csv. */
-mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stream_result *r,
+MLPV_API mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stream_result *r,
                              const char *const *labels, int run, mlpv_error *err);
 
 #ifdef __cplusplus

@@ -36,9 +36,9 @@
 #ifndef MLPV_SYNTH_H
 #define MLPV_SYNTH_H
 
+#include "mlpv/api.h"
 #include "mlpv/analyze.h"
 #include "mlpv/plant.h"
-#include "mlpv/scenario.h"
 #include "mlpv/sim.h"
 
 #ifdef __cplusplus
@@ -80,32 +80,32 @@ typedef struct {
 } mlpv_controller;
 
 /* Law names: "passive", "skyhook", ...; parse returns -1 for an unknown name. */
-const char *mlpv_susp_law_name(mlpv_susp_law l);
-int mlpv_susp_law_parse(const char *name);
-const char *mlpv_struct_law_name(mlpv_struct_law l);
-int mlpv_struct_law_parse(const char *name);
+MLPV_API const char *mlpv_susp_law_name(mlpv_susp_law l);
+MLPV_API int mlpv_susp_law_parse(const char *name);
+MLPV_API const char *mlpv_struct_law_name(mlpv_struct_law l);
+MLPV_API int mlpv_struct_law_parse(const char *name);
 /* The gains a law offers on vehicle v (names into `names`, at most max); 0 and an error
  * when the law does not apply to the vehicle's model. */
-int mlpv_susp_law_gains(mlpv_susp_law law, const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME], int max,
+MLPV_API int mlpv_susp_law_gains(mlpv_susp_law law, const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME], int max,
                         mlpv_error *err);
 
-void mlpv_controller_init(mlpv_controller *k);
+MLPV_API void mlpv_controller_init(mlpv_controller *k);
 /* Suspension law with the tuned gains (names as mlpv_susp_law_gains gives them, any order:
  * stored in the law's order), shared or per vehicle, optional knots (ascending). Fills the
  * parameter names and their starting values: the vehicle's own for passive, 0 otherwise.
  * Errors: no suspended vehicle, an unknown gain, a scheduled vehicle, too many parameters. */
-mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant *open,
+MLPV_API mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant *open,
                                            mlpv_susp_law law, int shared, int ngain,
                                            const char *const *gains, int nknots,
                                            const double *knots, mlpv_error *err);
 /* Structure law (after the suspension, if any): sensor and actuator inside [0, L]. */
-mlpv_status mlpv_controller_set_structure(mlpv_controller *k, const mlpv_plant *open,
+MLPV_API mlpv_status mlpv_controller_set_structure(mlpv_controller *k, const mlpv_plant *open,
                                           mlpv_struct_law law, int order, double sensor,
                                           double actuator, mlpv_error *err);
-int mlpv_controller_find(const mlpv_controller *k, const char *name); /* -1 if absent */
+MLPV_API int mlpv_controller_find(const mlpv_controller *k, const char *name); /* -1 if absent */
 /* Vehicles a suspension set applies to: 1 if vehicle v of the open plant is suspended,
  * *set its set (0 when shared). */
-int mlpv_controller_vehicle_set(const mlpv_controller *k, const mlpv_plant *open, int v, int *set);
+MLPV_API int mlpv_controller_vehicle_set(const mlpv_controller *k, const mlpv_plant *open, int v, int *set);
 
 /* Close k around open. The closed plant has open's vehicles (modified by the suspension
  * law) in the same order, then the structural controller (one more vehicle, one more
@@ -113,30 +113,30 @@ int mlpv_controller_vehicle_set(const mlpv_controller *k, const mlpv_plant *open
  * continuum and road: release it with mlpv_synth_closed_free before freeing open. With
  * zero active gains (or a passive law at the vehicle's own values) it is the open plant
  * (the frozen matrices equal entry for entry). */
-mlpv_status mlpv_synth_close(const mlpv_plant *open, const mlpv_controller *k,
+MLPV_API mlpv_status mlpv_synth_close(const mlpv_plant *open, const mlpv_controller *k,
                              mlpv_plant **closed, mlpv_error *err);
-void mlpv_synth_closed_free(mlpv_plant *closed);
+MLPV_API void mlpv_synth_closed_free(mlpv_plant *closed);
 /* Replace *plant (owned) by its closed loop, which then owns the continuum and the road
  * (free it with mlpv_plant_free). On error *plant is unchanged. */
-mlpv_status mlpv_synth_close_owned(mlpv_plant **plant, const mlpv_controller *k, mlpv_error *err);
+MLPV_API mlpv_status mlpv_synth_close_owned(mlpv_plant **plant, const mlpv_controller *k, mlpv_error *err);
 
 /* Gains of suspension set `set` at front-contact position x (interpolated, clamped), in
  * the order of k->gain: ngain values. */
-void mlpv_controller_gains_at(const mlpv_controller *k, int set, double x, double *gains);
+MLPV_API void mlpv_controller_gains_at(const mlpv_controller *k, int set, double x, double *gains);
 
 /* Actuator forces along a simulation of closed = mlpv_synth_close(open, k): one column per
  * actuator (each suspended vehicle under an active law: the force on its body; the
  * structural controller: its force on the structure, downward positive), nt x nact
  * row-major in *force (malloc'd), names "u1".. . *nact = 0 for a passive law alone. */
-mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_controller *k,
+MLPV_API mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_controller *k,
                                        const mlpv_plant *closed, const mlpv_sim_result *res,
                                        double **force, int *nact, mlpv_error *err);
 
 /* ---- the tuning problem ------------------------------------------------------------- */
 
 typedef enum { MLPV_OBJ_HINF_MAX = 0, MLPV_OBJ_H2_MEAN, MLPV_OBJ_PEAK, MLPV_OBJ_RMS } mlpv_objective;
-const char *mlpv_objective_name(mlpv_objective o);
-int mlpv_objective_parse(const char *name);
+MLPV_API const char *mlpv_objective_name(mlpv_objective o);
+MLPV_API int mlpv_objective_parse(const char *name);
 
 typedef struct {
     mlpv_controller k;                  /* laws and parameter names; values = the start */
@@ -166,7 +166,7 @@ typedef struct {
 enum { MLPV_GRADIENT_ANALYTIC = 0, MLPV_GRADIENT_FD = 1 };
 
 /* Defaults: no laws, hinf_max from "d" to "w@L/2", 33 positions from 0 to L. */
-void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open);
+MLPV_API void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open);
 
 /* Objective and constraint values of one parameter set. */
 typedef struct {
@@ -180,7 +180,7 @@ typedef struct {
 
 /* Evaluate at parameter values x (spec->k.np of them; NULL: the open plant, no
  * controller). Errors from the analysis or simulation are returned. */
-mlpv_status mlpv_tune_evaluate(const mlpv_plant *open, const mlpv_tune_spec *spec,
+MLPV_API mlpv_status mlpv_tune_evaluate(const mlpv_plant *open, const mlpv_tune_spec *spec,
                                const double *x, mlpv_tune_value *val, mlpv_error *err);
 
 typedef struct {
@@ -203,16 +203,12 @@ typedef struct {
 /* Tune: NLopt on the parameters scaled to [0, 1] within their bounds; keeps the best
  * feasible point seen and re-evaluates it. Errors: MLPV_EINVAL (spec), MLPV_ESOLVER (NLopt
  * refused the problem, e.g. an unknown algorithm), analysis/simulation errors. */
-mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const mlpv_tune_opts *o,
+MLPV_API mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const mlpv_tune_opts *o,
                       mlpv_tune_result *res, mlpv_error *err);
 
 /* 1 if NLopt knows the algorithm name ("LN_COBYLA"). */
-int mlpv_tune_algorithm_known(const char *name);
+MLPV_API int mlpv_tune_algorithm_known(const char *name);
 
-/* The scenario's tune section (checked when the scenario was loaded) as a spec: objective
- * channels default to the analyze section's, the grid to its from/to with 33 positions,
- * the crossing to the simulate section. MLPV_EINVAL if there is no tune section. */
-mlpv_status mlpv_scenario_tune_spec(const mlpv_scenario *sc, mlpv_tune_spec *spec, mlpv_error *err);
 
 /* ---- results (synth_report.c; files written atomically) ---------------------------- */
 
@@ -227,25 +223,21 @@ typedef struct {
     double d[MLPV_MAX_VERIFY]; /* static contact forces of the open plant */
 } mlpv_tune_verification;
 
-mlpv_status mlpv_tune_verify(const mlpv_plant *open, const mlpv_controller *k,
+MLPV_API mlpv_status mlpv_tune_verify(const mlpv_plant *open, const mlpv_controller *k,
                              const mlpv_sim_options *sim, mlpv_tune_verification *v,
                              mlpv_error *err);
-void mlpv_tune_verification_free(mlpv_tune_verification *v);
+MLPV_API void mlpv_tune_verification_free(mlpv_tune_verification *v);
 /* DIR/verify.csv (t, w@X:passive, w@X:tuned per point, W<i>:passive, W<i>:tuned per
  * contact, u<i>:tuned per actuator) and DIR/verify.json (peaks and reductions). */
-mlpv_status mlpv_tune_write_verify(const char *dir, const mlpv_tune_verification *v,
+MLPV_API mlpv_status mlpv_tune_write_verify(const char *dir, const mlpv_tune_verification *v,
                                    mlpv_error *err);
 /* DIR/verify.gp and, if run, verify.png. */
-mlpv_status mlpv_tune_plot_verify(const char *dir, const char *title,
+MLPV_API mlpv_status mlpv_tune_plot_verify(const char *dir, const char *title,
                                   const mlpv_tune_verification *v, int run, mlpv_error *err);
 /* DIR/tune.json: parameters, bounds, schedule, objective passive/tuned, constraints,
  * algorithm, evaluations, NLopt result. */
-mlpv_status mlpv_tune_write_json(const char *dir, const char *name, const mlpv_tune_spec *spec,
+MLPV_API mlpv_status mlpv_tune_write_json(const char *dir, const char *name, const mlpv_tune_spec *spec,
                                  const mlpv_tune_result *r, mlpv_error *err);
-/* DIR/tuned.json: the scenario as run (after --set), its tune section replaced by a
- * controller section holding k. */
-mlpv_status mlpv_tune_write_scenario(const char *dir, const mlpv_scenario *sc,
-                                     const mlpv_controller *k, mlpv_error *err);
 
 /* ---- gain schedules ----------------------------------------------------------------- */
 
@@ -261,26 +253,24 @@ typedef struct {
 
 /* The schedule of a controller: knot rows of every parameter that is not a per-knot copy,
  * i.e. the gains of each set (names without "@X") then the structure's (constant). */
-void mlpv_schedule_from_controller(const mlpv_controller *k, mlpv_schedule *s);
+MLPV_API void mlpv_schedule_from_controller(const mlpv_controller *k, mlpv_schedule *s);
 /* Gains at position x: linear between knots, clamped outside. */
-void mlpv_schedule_eval(const mlpv_schedule *s, double x, double *gains);
+MLPV_API void mlpv_schedule_eval(const mlpv_schedule *s, double x, double *gains);
 /* Write FILE by its extension: .csv (position, gains), .json ({"knots", "names",
  * "values"}), .h (a C11 header defining void SYMBOL_schedule_eval(double, double *) and
  * SYMBOL_SCHEDULE_NKNOTS / _NGAINS, SYMBOL from s->symbol: it links beside libmlpv). */
-mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_error *err);
+MLPV_API mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_error *err);
 /* A C prefix made of text: letters, digits and '_' kept, anything else '_'; "s" before a
  * leading digit or '_'; "my_" before a name that starts with "mlpv" (the library's own
  * namespace); "gain" for an empty text. Writes at most MLPV_SYNTH_NAME bytes. */
-void mlpv_schedule_symbol_from(const char *text, char *symbol);
+MLPV_API void mlpv_schedule_symbol_from(const char *text, char *symbol);
 /* 1 if symbol may be used as it is: a C identifier of letters, digits and '_', not starting
  * with a digit, '_' or "mlpv" (any case), shorter than MLPV_SYNTH_NAME - 16. */
-int mlpv_schedule_symbol_valid(const char *symbol);
-/* Read a schedule from tune.json ("schedule" or "parameters") or a tuned scenario
- * ("controller" section) text. Gain names must be as the laws make them (a letter or '_',
- * then letters, digits, '_', '.'), values finite. A tuned scenario's names are checked
- * against its controller only by loading it (mlpv_scenario_parse), as `mlpv export` does. */
-mlpv_status mlpv_schedule_parse(const char *text, const char *origin, mlpv_schedule *s,
-                                mlpv_error *err);
+MLPV_API int mlpv_schedule_symbol_valid(const char *symbol);
+/* 1 if name is a gain name as the laws make them: a letter or '_', then letters, digits,
+ * '_' and '.' ("c_sky", "front.k_body"), shorter than MLPV_SYNTH_NAME. Nothing else is
+ * written into a schedule file. */
+MLPV_API int mlpv_schedule_name_valid(const char *name);
 
 #ifdef __cplusplus
 }

@@ -11,6 +11,7 @@
 #ifndef MLPV_VEHICLE_H
 #define MLPV_VEHICLE_H
 
+#include "mlpv/api.h"
 #include "mlpv/status.h"
 
 #ifdef __cplusplus
@@ -50,29 +51,29 @@ typedef struct {
  * senses the structure's velocity at the sensor (downward positive), through
  * x' = A x + B v_s, force = C x + D v_s (ns >= 0 states; A, B, C may be NULL if ns = 0).
  * Velocity feedback of gain g is ns = 0, D = -g. It never lifts off and carries no weight. */
-mlpv_status mlpv_vehicle_controller(mlpv_vehicle *v, int ns, const double *A, const double *B,
+MLPV_API mlpv_status mlpv_vehicle_controller(mlpv_vehicle *v, int ns, const double *A, const double *B,
                                     const double *C, double D, double actuator_x,
                                     double sensor_x, mlpv_error *err);
 
 /* Number of doubles in one set of A, B, C, D. */
-int mlpv_vehicle_mats_size(const mlpv_vehicle *v);
+MLPV_API int mlpv_vehicle_mats_size(const mlpv_vehicle *v);
 /* Matrices at front-contact position `front`: the vehicle's own when it has no schedule,
  * else interpolated into buf (mlpv_vehicle_mats_size doubles). */
-void mlpv_vehicle_mats(const mlpv_vehicle *v, double front, double *buf, const double **A,
+MLPV_API void mlpv_vehicle_mats(const mlpv_vehicle *v, double front, double *buf, const double **A,
                        const double **B, const double **C, const double **D);
 /* Give the vehicle a schedule: mats holds nknots sets of A, B, C, D (each set
  * column-major, in that order, mlpv_vehicle_mats_size doubles); knots strictly ascending. */
-mlpv_status mlpv_vehicle_set_schedule(mlpv_vehicle *v, int nknots, const double *knots,
+MLPV_API mlpv_status mlpv_vehicle_set_schedule(mlpv_vehicle *v, int nknots, const double *knots,
                                       const double *mats, mlpv_error *err);
 
 /* Constructors fill *v (caller owns it; release with mlpv_vehicle_clear). */
-mlpv_status mlpv_vehicle_force(mlpv_vehicle *v, double mass, mlpv_error *err);
-mlpv_status mlpv_vehicle_sprung_mass(mlpv_vehicle *v, double mass, double stiffness,
+MLPV_API mlpv_status mlpv_vehicle_force(mlpv_vehicle *v, double mass, mlpv_error *err);
+MLPV_API mlpv_status mlpv_vehicle_sprung_mass(mlpv_vehicle *v, double mass, double stiffness,
                                      double damping, mlpv_error *err);
 /* frequency in Hz, damping_ratio in [0, 1): k = m (2 pi f)^2, c = 2 zeta sqrt(k m). */
-mlpv_status mlpv_vehicle_sprung_mass_freq(mlpv_vehicle *v, double mass, double frequency,
+MLPV_API mlpv_status mlpv_vehicle_sprung_mass_freq(mlpv_vehicle *v, double mass, double frequency,
                                           double damping_ratio, mlpv_error *err);
-mlpv_status mlpv_vehicle_quarter_car(mlpv_vehicle *v, double body_mass, double axle_mass,
+MLPV_API mlpv_status mlpv_vehicle_quarter_car(mlpv_vehicle *v, double body_mass, double axle_mass,
                                      double ks, double cs, double kt, double ct, mlpv_error *err);
 /* One axle of a half car: the quarter-car axle keys (N/m, N s/m, kg). */
 typedef struct {
@@ -87,7 +88,7 @@ typedef struct {
  *   v_f, v_r    axle velocities
  * Static shares by the lever rule: front (body_mass b / L + front axle_mass) / mass,
  * b = axle_spacing - cg_to_front. Both tyres can lift off (contact elements e_tf, e_tr). */
-mlpv_status mlpv_vehicle_half_car(mlpv_vehicle *v, double body_mass, double pitch_inertia,
+MLPV_API mlpv_status mlpv_vehicle_half_car(mlpv_vehicle *v, double body_mass, double pitch_inertia,
                                   double axle_spacing, double cg_to_front, const mlpv_axle *front,
                                   const mlpv_axle *rear, mlpv_error *err);
 /* Any linear vehicle in the convention above: ns states (0 allowed: a pure feedthrough D),
@@ -98,23 +99,23 @@ mlpv_status mlpv_vehicle_half_car(mlpv_vehicle *v, double body_mass, double pitc
  * so contact k carries static_share[k] * mass * g. The matrices give no contact element,
  * so such a vehicle cannot lift off: contact_state is -1 and under unilateral contact its
  * contacts stay bilateral (W may go negative). States are named x1..xns. */
-mlpv_status mlpv_vehicle_state_space(mlpv_vehicle *v, int ns, int nc, const double *A,
+MLPV_API mlpv_status mlpv_vehicle_state_space(mlpv_vehicle *v, int ns, int nc, const double *A,
                                      const double *B, const double *C, const double *D,
                                      const double *axle_offsets, double mass,
                                      const double *static_share, mlpv_error *err);
 /* Set the trajectory: front contact at `position` when t = 0. */
-mlpv_status mlpv_vehicle_set_motion(mlpv_vehicle *v, double position, double speed,
+MLPV_API mlpv_status mlpv_vehicle_set_motion(mlpv_vehicle *v, double position, double speed,
                                     double acceleration, mlpv_error *err);
-mlpv_status mlpv_vehicle_copy(mlpv_vehicle *dst, const mlpv_vehicle *src, mlpv_error *err);
-void mlpv_vehicle_clear(mlpv_vehicle *v);
+MLPV_API mlpv_status mlpv_vehicle_copy(mlpv_vehicle *dst, const mlpv_vehicle *src, mlpv_error *err);
+MLPV_API void mlpv_vehicle_clear(mlpv_vehicle *v);
 
 /* Front-contact position and speed at time t: x0 + v t + a t^2/2; a vehicle that
  * decelerates to rest stays at rest (it never reverses). */
-void mlpv_vehicle_motion(const mlpv_vehicle *v, double t, double *pos, double *vel);
+MLPV_API void mlpv_vehicle_motion(const mlpv_vehicle *v, double t, double *pos, double *vel);
 /* Position of contact k at time t (offsets trail the direction of travel). */
-double mlpv_vehicle_contact_position(const mlpv_vehicle *v, int k, double front);
+MLPV_API double mlpv_vehicle_contact_position(const mlpv_vehicle *v, int k, double front);
 /* The times t >= 0 (ascending, at most `max`) at which the front reaches position x. */
-int mlpv_vehicle_times_at(const mlpv_vehicle *v, double x, double *t, int max);
+MLPV_API int mlpv_vehicle_times_at(const mlpv_vehicle *v, double x, double *t, int max);
 
 #ifdef __cplusplus
 }
