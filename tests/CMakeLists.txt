@@ -29,6 +29,8 @@ foreach(script ${MLPV_SECURITY_TESTS})
   add_test(NAME security_${name} COMMAND bash ${script} $<TARGET_FILE:mlpv_cli> ${CMAKE_SOURCE_DIR}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+# The one-way rule between the library's folders (docs/architecture.md), on the objects
+add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${CMAKE_BINARY_DIR})
 # test_alloc_failure fails the library's allocations one by one through linker wraps.
 if(TARGET test_alloc_failure)
   target_link_options(test_alloc_failure PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

@@ -24,6 +24,7 @@
 
 #include "mlpv/api.h"
 #include "mlpv/lpv.h"
+#include "mlpv/norms.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -82,13 +83,6 @@ MLPV_API void mlpv_analysis_free(mlpv_analysis *res);
 
 /* Index of the point with the largest abscissa / hinf (+INFINITY counts as largest; the
  * first one on ties), or -1 when none was computed. */
-/* Move a warm-start frequency w0 (rad/s) onto the nearby local maximum of sigma_max(G(jw))
- * (Brent's method on log w within [w0 / 1.25, 1.25 w0], resolution 3e-6 relative): *w_out,
- * *s_out the frequency and sigma there, evals (may be NULL) the sigma evaluations. w0 <= 0 or
- * not finite: *w_out = w0, *s_out = NAN, nothing evaluated. */
-MLPV_API mlpv_status mlpv_hinf_refine_peak(const mlpv_ss *sys, double w0, double *w_out, double *s_out,
-                                  int *evals, mlpv_error *err);
-
 MLPV_API int mlpv_analysis_worst_abscissa(const mlpv_analysis *res);
 MLPV_API int mlpv_analysis_max_hinf(const mlpv_analysis *res);
 

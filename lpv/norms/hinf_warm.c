@@ -3,7 +3,6 @@
  * method. With the lower bound at the peak to within the tolerance, the first Hamiltonian
  * already certifies the norm (one eigenvalue problem of order 2n instead of two), and a
  * sigma evaluation costs ~1/50 of one. */
-#include "mlpv/analyze.h"
 
 #include "mlpv/norms.h"
 

@@ -129,17 +129,6 @@ mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh,
     return MLPV_OK;
 }
 
-void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot)
-{
-    for (int j = 0; j < p->ncontacts; j++) {
-        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
-        double pos, vel;
-        mlpv_vehicle_motion(v, t, &pos, &vel);
-        zeta[j] = mlpv_vehicle_contact_position(v, p->contact_local[j], pos);
-        zetadot[j] = vel;
-    }
-}
-
 void mlpv_plant_work_free(mlpv_plant_work *w)
 {
     if (!w) return;
@@ -195,79 +184,10 @@ mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, m
     return MLPV_OK;
 }
 
-static double dot(int n, const double *a, const double *b)
-{
-    double s = 0;
-    for (int i = 0; i < n; i++) s += a[i] * b[i];
-    return s;
-}
-
-/* Mode shapes at the current contact positions and du'/ds for each contact. */
-static void eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
-{
-    int ns = p->ns;
-    for (int j = 0; j < p->ncontacts; j++) {
-        double *bw = w->bw + (size_t)j * ns, *cv = w->cv + (size_t)j * ns;
-        double *cx = w->cx + (size_t)j * ns, *g = w->g + (size_t)j * ns;
-        p->cont->eval(p->cont, w->zeta[j], bw, w->cw + (size_t)j * ns, cv, cx);
-        double so = p->veh[p->contact_veh[j]].sense_offset[p->contact_local[j]];
-        if (so != 0) p->cont->eval(p->cont, w->zeta[j] + so, NULL, NULL, cv, cx); /* sensor */
-        for (int i = 0; i < ns; i++) g[i] = cv[i] + w->zetadot[j] * cx[i];
-    }
-    int j0 = 0; /* each vehicle's matrices where its front contact is */
-    for (int v = 0; v < p->nveh; v++) {
-        const mlpv_vehicle *veh = &p->veh[v];
-        double front = w->zeta[j0] - mlpv_vehicle_contact_position(veh, 0, 0.0);
-        mlpv_vehicle_mats(veh, front, w->mbuf + w->moff[v], &w->mA[v], &w->mB[v], &w->mC[v],
-                          &w->mD[v]);
-        j0 += veh->nc;
-    }
-}
-
-/* dy_k/ds = sum_l D_kl g_l over the contacts l of the same vehicle. */
-void mlpv_plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
-{
-    int ns = p->ns, j0 = 0;
-    for (int v = 0; v < p->nveh; v++) {
-        const mlpv_vehicle *veh = &p->veh[v];
-        int nc = veh->nc;
-        for (int k = 0; k < nc; k++) {
-            double *dy = w->dy + (size_t)(j0 + k) * ns;
-            memset(dy, 0, (size_t)ns * sizeof(double));
-            for (int l = 0; l < nc; l++) {
-                double Dkl = w->mD[v][k + l * nc];
-                const double *g = w->g + (size_t)(j0 + l) * ns;
-                if (Dkl != 0)
-                    for (int i = 0; i < ns; i++) dy[i] += Dkl * g[i];
-            }
-        }
-        j0 += nc;
-    }
-}
-
-void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t)
-{
-    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
-    eval_contacts(p, w);
-    mlpv_plant_eval_dy(p, w);
-}
 
 static int touching(const int *in_contact, int j)
 {
     return !in_contact || in_contact[j];
-}
-
-void mlpv_plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
-{
-    int ns = p->ns;
-    for (int j = 0; j < p->ncontacts; j++) {
-        double h = 0, dh = 0;
-        if (p->road)
-            mlpv_road_eval(p->road, w->zeta[j] + p->veh[p->contact_veh[j]].sense_offset[p->contact_local[j]],
-                           &h, &dh);
-        /* u' = w_t + zetadot w_x + r', r = -h (SPEC: w down, h up), at the sensed point */
-        w->u[j] = dot(ns, w->g + (size_t)j * ns, x) - w->zetadot[j] * dh;
-    }
 }
 
 void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
@@ -276,7 +196,7 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
     int N = p->cont->nmodes, ns = p->ns;
     const mlpv_continuum *c = p->cont;
     mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
-    eval_contacts(p, w);
+    mlpv__plant_eval_contacts(p, w);
     mlpv_plant_eval_u(p, w, x);
     for (int n = 0; n < N; n++) {
         xdot[n] = c->a11[n] * x[n] + c->a12[n] * x[N + n];
@@ -414,7 +334,7 @@ mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const dou
     if (Br && (s = mlpv_mat_alloc(Br, nx, m, err))) goto done;
     memcpy(w->zeta, zeta, (size_t)m * sizeof(double));
     memcpy(w->zetadot, zetadot, (size_t)m * sizeof(double));
-    eval_contacts(p, w);
+    mlpv__plant_eval_contacts(p, w);
     mlpv_plant_eval_dy(p, w);
     if (strcmp(mlpv_plant_linearization(p), "static_equilibrium")) mlpv_plant_tangent_stated(p, w);
     fill_jacobian(p, w, NULL, A->data, A->ld);
@@ -489,8 +409,8 @@ void mlpv_plant_bridge(const mlpv_plant *p, const double *x, const double *xdot,
         cw = heap, cv = heap + ns;
     }
     p->cont->eval(p->cont, pos, NULL, cw, cv, NULL);
-    if (w) *w = dot(ns, cw, x);
-    if (v) *v = dot(ns, cv, x);
-    if (a) *a = xdot ? dot(ns, cv, xdot) : NAN;
+    if (w) *w = mlpv__dot(ns, cw, x);
+    if (v) *v = mlpv__dot(ns, cv, x);
+    if (a) *a = xdot ? mlpv__dot(ns, cv, xdot) : NAN;
     free(heap);
 }

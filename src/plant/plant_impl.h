@@ -26,6 +26,9 @@ struct mlpv_plant_work {
 };
 
 /* Contact positions, speeds and shapes at time t, with g, dy and the vehicles' matrices. */
+/* Mode shapes at the contacts in w (w->zeta, w->zetadot set) and the vehicles' matrices
+ * at their positions (plant_geometry.c). */
+void mlpv__plant_eval_contacts(const mlpv_plant *p, mlpv_plant_work *w);
 void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t);
 /* Contact velocities u' at the state x into w->u (geometry in w evaluated). */
 void mlpv_plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x);
@@ -46,5 +49,12 @@ void mlpv_plant_jacobian_at(const mlpv_plant *p, mlpv_plant_work *w, double t, c
                             const int *in_contact, double *J, int ld);
 /* Every element's dynamic deflection and rate at (t, x), in w->edelta and w->erate. */
 void mlpv_plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x);
+
+static inline double mlpv__dot(int n, const double *a, const double *b)
+{
+    double s = 0;
+    for (int i = 0; i < n; i++) s += a[i] * b[i];
+    return s;
+}
 
 #endif

@@ -1,4 +1,4 @@
-/* Scenario checks: errors located by JSON path and line, paths, typed getters. */
+/* Scenario checks: errors located by JSON path and line, typed getters, duplicate keys. */
 #include "scenario_impl.h"
 
 #include <math.h>
@@ -58,23 +58,6 @@ mlpv_status mlpv_scn_wrap(mlpv_scn_ctx *c, const cJSON *node, const char *path, 
     char msg[512];
     copy_str(msg, sizeof msg, c->err ? c->err->message : "invalid value");
     return mlpv_scn_fail(c, node, path, "%s", msg);
-}
-
-void mlpv_scn_path(char *buf, size_t size, const char *parent, const char *key)
-{
-    char tmp[512];
-    if (parent && parent[0])
-        snprintf(tmp, sizeof tmp, "%.250s.%.250s", parent, key);
-    else
-        snprintf(tmp, sizeof tmp, "%.250s", key);
-    copy_str(buf, size, tmp);
-}
-
-void mlpv_scn_path_index(char *buf, size_t size, const char *parent, int i)
-{
-    char tmp[512];
-    snprintf(tmp, sizeof tmp, "%.250s[%d]", parent ? parent : "", i);
-    copy_str(buf, size, tmp);
 }
 
 const char *mlpv_scn_type_name(const cJSON *node)
@@ -238,5 +221,27 @@ mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *p
         return mlpv_scn_fail(c, v, p, "must be one of %s (got \"%.60s\")", list, s);
     }
     *out = s;
+    return MLPV_OK;
+}
+
+/* ---- duplicate keys ---------------------------------------------------------------- */
+
+mlpv_status mlpv_scn_check_duplicates(mlpv_scn_ctx *c, const cJSON *node, const char *path)
+{
+    int i = 0;
+    for (const cJSON *ch = node->child; ch; ch = ch->next, i++) {
+        char p[160];
+        if (cJSON_IsObject(node)) {
+            mlpv_scn_path(p, sizeof p, path, ch->string ? ch->string : "");
+            for (const cJSON *prev = node->child; prev != ch; prev = prev->next)
+                if (prev->string && ch->string && !strcmp(prev->string, ch->string))
+                    return mlpv_scn_fail_key(c, ch, p, "duplicate key (first given at line %d)",
+                                             mlpv_scn_line(c, prev, 1));
+        } else {
+            mlpv_scn_path_index(p, sizeof p, path, i);
+        }
+        mlpv_status s = mlpv_scn_check_duplicates(c, ch, p);
+        if (s) return s;
+    }
     return MLPV_OK;
 }

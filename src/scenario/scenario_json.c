@@ -1,4 +1,4 @@
-/* Scenario JSON: comments, the line index, duplicate keys and --set overrides. */
+/* Scenario JSON: comments, the line index, JSON paths and --set overrides. */
 #include "scenario_impl.h"
 
 #include <math.h>
@@ -259,28 +259,6 @@ static void forget(mlpv_scn_ctx *c, const cJSON *node)
     c->npos = k;
 }
 
-/* ---- duplicate keys ---------------------------------------------------------------- */
-
-mlpv_status mlpv_scn_check_duplicates(mlpv_scn_ctx *c, const cJSON *node, const char *path)
-{
-    int i = 0;
-    for (const cJSON *ch = node->child; ch; ch = ch->next, i++) {
-        char p[160];
-        if (cJSON_IsObject(node)) {
-            mlpv_scn_path(p, sizeof p, path, ch->string ? ch->string : "");
-            for (const cJSON *prev = node->child; prev != ch; prev = prev->next)
-                if (prev->string && ch->string && !strcmp(prev->string, ch->string))
-                    return mlpv_scn_fail_key(c, ch, p, "duplicate key (first given at line %d)",
-                                             mlpv_scn_line(c, prev, 1));
-        } else {
-            mlpv_scn_path_index(p, sizeof p, path, i);
-        }
-        mlpv_status s = mlpv_scn_check_duplicates(c, ch, p);
-        if (s) return s;
-    }
-    return MLPV_OK;
-}
-
 /* ---- --set ------------------------------------------------------------------------- */
 
 static mlpv_status set_fail(mlpv_scn_ctx *c, const char *path, const char *fmt, ...)
@@ -440,4 +418,23 @@ mlpv_status mlpv_scn_apply_set(mlpv_scn_ctx *c, cJSON *root, const char *set)
 done:
     cJSON_Delete(val);
     return st;
+}
+
+/* ---- JSON paths ("vehicles[2].mass") ------------------------------------------------- */
+
+void mlpv_scn_path(char *buf, size_t size, const char *parent, const char *key)
+{
+    char tmp[512];
+    if (parent && parent[0])
+        snprintf(tmp, sizeof tmp, "%.250s.%.250s", parent, key);
+    else
+        snprintf(tmp, sizeof tmp, "%.250s", key);
+    copy_str(buf, size, tmp);
+}
+
+void mlpv_scn_path_index(char *buf, size_t size, const char *parent, int i)
+{
+    char tmp[512];
+    snprintf(tmp, sizeof tmp, "%.250s[%d]", parent ? parent : "", i);
+    copy_str(buf, size, tmp);
 }

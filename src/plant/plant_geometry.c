@@ -1,0 +1,85 @@
+/* Where the contacts are and what the bridge is there: contact positions and speeds, the
+ * mode shapes at the contacts, the vehicles' matrices at their positions, the contact
+ * motions u and their rates (plant_impl.h). Split from plant.c so that the element
+ * corrections (element_law_plant.c) and the right-hand side both build on it. */
+#include "mlpv/plant.h"
+
+#include "plant_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot)
+{
+    for (int j = 0; j < p->ncontacts; j++) {
+        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+        double pos, vel;
+        mlpv_vehicle_motion(v, t, &pos, &vel);
+        zeta[j] = mlpv_vehicle_contact_position(v, p->contact_local[j], pos);
+        zetadot[j] = vel;
+    }
+}
+
+/* Mode shapes at the current contact positions and du'/ds for each contact. */
+void mlpv__plant_eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
+{
+    int ns = p->ns;
+    for (int j = 0; j < p->ncontacts; j++) {
+        double *bw = w->bw + (size_t)j * ns, *cv = w->cv + (size_t)j * ns;
+        double *cx = w->cx + (size_t)j * ns, *g = w->g + (size_t)j * ns;
+        p->cont->eval(p->cont, w->zeta[j], bw, w->cw + (size_t)j * ns, cv, cx);
+        double so = p->veh[p->contact_veh[j]].sense_offset[p->contact_local[j]];
+        if (so != 0) p->cont->eval(p->cont, w->zeta[j] + so, NULL, NULL, cv, cx); /* sensor */
+        for (int i = 0; i < ns; i++) g[i] = cv[i] + w->zetadot[j] * cx[i];
+    }
+    int j0 = 0; /* each vehicle's matrices where its front contact is */
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        double front = w->zeta[j0] - mlpv_vehicle_contact_position(veh, 0, 0.0);
+        mlpv_vehicle_mats(veh, front, w->mbuf + w->moff[v], &w->mA[v], &w->mB[v], &w->mC[v],
+                          &w->mD[v]);
+        j0 += veh->nc;
+    }
+}
+
+/* dy_k/ds = sum_l D_kl g_l over the contacts l of the same vehicle. */
+void mlpv_plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
+{
+    int ns = p->ns, j0 = 0;
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        int nc = veh->nc;
+        for (int k = 0; k < nc; k++) {
+            double *dy = w->dy + (size_t)(j0 + k) * ns;
+            memset(dy, 0, (size_t)ns * sizeof(double));
+            for (int l = 0; l < nc; l++) {
+                double Dkl = w->mD[v][k + l * nc];
+                const double *g = w->g + (size_t)(j0 + l) * ns;
+                if (Dkl != 0)
+                    for (int i = 0; i < ns; i++) dy[i] += Dkl * g[i];
+            }
+        }
+        j0 += nc;
+    }
+}
+
+void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t)
+{
+    mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
+    mlpv__plant_eval_contacts(p, w);
+    mlpv_plant_eval_dy(p, w);
+}
+
+void mlpv_plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
+{
+    int ns = p->ns;
+    for (int j = 0; j < p->ncontacts; j++) {
+        double h = 0, dh = 0;
+        if (p->road)
+            mlpv_road_eval(p->road, w->zeta[j] + p->veh[p->contact_veh[j]].sense_offset[p->contact_local[j]],
+                           &h, &dh);
+        /* u' = w_t + zetadot w_x + r', r = -h (SPEC: w down, h up), at the sensed point */
+        w->u[j] = mlpv__dot(ns, w->g + (size_t)j * ns, x) - w->zetadot[j] * dh;
+    }
+}
