@@ -30,7 +30,7 @@ foreach(script ${MLPV_SECURITY_TESTS})
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 # The one-way rule between the library's folders (docs/architecture.md), on the objects
-add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${CMAKE_BINARY_DIR})
+add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 # test_alloc_failure fails the library's allocations one by one through linker wraps.
 if(TARGET test_alloc_failure)
   target_link_options(test_alloc_failure PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

@@ -3,9 +3,11 @@
 # layer references a symbol defined in a later one. Folders, lowest first; within lpv and
 # synth the folders are ordered too (norms < lmi < form < sweep < stream < cert < io).
 # Models (bridge, vehicle, road) must not call each other either.
-# Usage: bash layers.sh BUILD_DIR
+# Every public header above base carries a guard: compiled in a lower layer it is an error.
+# Usage: bash layers.sh BUILD_DIR SOURCE_DIR
 set -u
 build=$1
+src=${2:-}
 order=(src/base src/bridge src/vehicle src/road src/plant src/sim src/io
     lpv/norms lpv/lmi lpv/form lpv/sweep lpv/stream lpv/cert lpv/io
     synth synth/law synth/tune synth/io src/scenario)
@@ -51,5 +53,32 @@ for o in "${objs[@]}"; do
     done < <(nm -u "$o" | awk '{print $2}')
 done
 echo "${#objs[@]} objects, $edges calls between folders"
+if [ -n "$src" ] && command -v cc >/dev/null; then
+    tmp=$(mktemp -d)
+    trap 'rm -rf "$tmp"' EXIT
+    nguard=0
+    for h in "$src"/include/mlpv/*.h; do
+        name=$(basename "$h")
+        L=$(grep -o 'MLPV_LAYER < MLPV_LAYER_[A-Z]*' "$h" | head -n 1 | sed 's/.*MLPV_LAYER_//')
+        if [ -z "$L" ]; then
+            case $name in status.h | matrix.h | ss.h | api.h) continue ;; esac
+            echo "FAIL: $name has no layer guard"
+            bad=1
+            continue
+        fi
+        printf '#include "mlpv/%s"\nint main(void) { return 0; }\n' "$name" >"$tmp/t.c"
+        for d in "-DMLPV_LAYER=1 -DMLPV_LAYER_$L=1" "-DMLPV_LAYER=0 -DMLPV_LAYER_$L=1"; do
+            # shellcheck disable=SC2086
+            cc -std=c11 -fsyntax-only $d -I"$src/include" -I"$build/include" "$tmp/t.c" 2>/dev/null
+            rc=$?
+            case "$d" in
+            *LAYER=1*) [ $rc -eq 0 ] || { echo "FAIL: $name does not compile in its own layer"; bad=1; } ;;
+            *) [ $rc -ne 0 ] || { echo "FAIL: $name compiles in a lower layer"; bad=1; } ;;
+            esac
+        done
+        nguard=$((nguard + 1))
+    done
+    echo "$nguard public headers refuse a lower layer"
+fi
 [ $bad -eq 0 ] && echo "all calls go down the layers" || echo "FAIL: the layers are broken"
 exit $bad

@@ -15,6 +15,12 @@
 #ifndef MLPV_CONTINUUM_H
 #define MLPV_CONTINUUM_H
 
+/* The bridge layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_BRIDGE
+#error "mlpv/continuum.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/status.h"
 

@@ -3,6 +3,12 @@
 #ifndef MLPV_DAMPERS_H
 #define MLPV_DAMPERS_H
 
+/* The bridge layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_BRIDGE
+#error "mlpv/dampers.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/continuum.h"
 

@@ -3,6 +3,11 @@
 #ifndef MLPV_MLPV_H
 #define MLPV_MLPV_H
 
+/* Everything: for programs, never for the library's own files. */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_CLI
+#error "mlpv/mlpv.h is for programs: a file of the library includes the headers it uses"
+#endif
+
 #include "mlpv/status.h"   /* status codes, the error record */
 #include "mlpv/matrix.h"   /* column-major dense matrices over LAPACK */
 #include "mlpv/ss.h"       /* LTI state space with named channels */

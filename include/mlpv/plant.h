@@ -10,6 +10,12 @@
 #ifndef MLPV_PLANT_H
 #define MLPV_PLANT_H
 
+/* The plant layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_PLANT
+#error "mlpv/plant.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/continuum.h"
 #include "mlpv/matrix.h"

@@ -10,6 +10,12 @@
 #ifndef MLPV_PLOT_H
 #define MLPV_PLOT_H
 
+/* The io layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_IO
+#error "mlpv/plot.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/plant.h"
 #include "mlpv/sim.h"

@@ -7,6 +7,12 @@
 #ifndef MLPV_ROAD_H
 #define MLPV_ROAD_H
 
+/* The road layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_ROAD
+#error "mlpv/road.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/status.h"
 

@@ -28,6 +28,12 @@
 #ifndef MLPV_SCENARIO_H
 #define MLPV_SCENARIO_H
 
+/* The scenario layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_SCENARIO
+#error "mlpv/scenario.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/plant.h"
 #include "mlpv/sim.h"

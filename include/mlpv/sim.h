@@ -3,6 +3,12 @@
 #ifndef MLPV_SIM_H
 #define MLPV_SIM_H
 
+/* The sim layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_SIM
+#error "mlpv/sim.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/plant.h"
 

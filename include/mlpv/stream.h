@@ -26,6 +26,12 @@
 #ifndef MLPV_STREAM_H
 #define MLPV_STREAM_H
 
+/* The lpv layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_LPV
+#error "mlpv/stream.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/plant.h"
 

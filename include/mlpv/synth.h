@@ -36,6 +36,12 @@
 #ifndef MLPV_SYNTH_H
 #define MLPV_SYNTH_H
 
+/* The synth layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_SYNTH
+#error "mlpv/synth.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/analyze.h"
 #include "mlpv/plant.h"

@@ -11,6 +11,12 @@
 #ifndef MLPV_VEHICLE_H
 #define MLPV_VEHICLE_H
 
+/* The vehicle layer's header: the library's lower layers must not include it (the build
+ * defines MLPV_LAYER for each layer; docs/architecture.md). */
+#if defined(MLPV_LAYER) && MLPV_LAYER < MLPV_LAYER_VEHICLE
+#error "mlpv/vehicle.h belongs to a higher layer than the file that includes it"
+#endif
+
 #include "mlpv/api.h"
 #include "mlpv/status.h"
 
