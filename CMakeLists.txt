@@ -52,7 +52,7 @@ set(MLPV_DEPS PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON PkgConfig::NLOP
 # The library's layers, lowest first (docs/architecture.md): each is one OBJECT library
 # whose files may use only their own layer and the ones before it. Its private headers
 # are visible only from there up, and every public header names its layer, so a
-# forbidden include fails the build; tests/layers.sh checks the symbols the same way.
+# forbidden include fails the build; tests/package/layers.sh checks the symbols the same way.
 set(MLPV_LAYERS base bridge vehicle road plant sim io lpv synth scenario)
 set(MLPV_DIRS_base src/base)
 set(MLPV_DIRS_bridge src/bridge)

@@ -1,10 +1,12 @@
-# Every tests/test_*.c is one CTest test linked against mlpv and cmocka.
+# Tests are grouped in folders by layer (models, plant, sim, lpv, synth, scenario, cli,
+# security, package). Every tests/*/test_*.c is one CTest test linked against mlpv and
+# cmocka; tests/support/ holds what several share.
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)
 if(NOT CMOCKA_FOUND)
   message(FATAL_ERROR "mlpv tests need cmocka: install the Debian package 'libcmocka-dev'")
 endif()
 file(GLOB MLPV_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.c)
-file(GLOB MLPV_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+file(GLOB MLPV_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c)
 foreach(src ${MLPV_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${MLPV_TEST_SUPPORT})
@@ -14,8 +16,8 @@ foreach(src ${MLPV_TESTS})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "MLPV_SOURCE_DIR=${CMAKE_SOURCE_DIR};MLPV_BINARY_DIR=${CMAKE_BINARY_DIR};CMOCKA_MESSAGE_OUTPUT=stdout")
 endforeach()
-# Shell-driven end-to-end tests of the command: tests/cli_*.sh
-file(GLOB MLPV_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
+# Shell-driven end-to-end tests of the command: tests/cli/cli_*.sh
+file(GLOB MLPV_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_*.sh)
 foreach(script ${MLPV_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:mlpv_cli> ${CMAKE_SOURCE_DIR}
@@ -30,7 +32,7 @@ foreach(script ${MLPV_SECURITY_TESTS})
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 # The one-way rule between the library's folders (docs/architecture.md), on the objects
-add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/layers.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 # test_alloc_failure fails the library's allocations one by one through linker wraps.
 if(TARGET test_alloc_failure)
   target_link_options(test_alloc_failure PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

@@ -1,5 +1,5 @@
 /* Linear matrix inequalities over scalar and symmetric-matrix decision variables, solved as a
- * semidefinite program by CSDP behind our own adapter (lpv/sdp_csdp.c).
+ * semidefinite program by CSDP behind our own adapter (lpv/lmi/sdp_csdp.c).
  *
  * A problem has decision variables y (scalars; a symmetric n x n variable X is n(n+1)/2 of
  * them) and constraint blocks, each an affine symmetric matrix

@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-/* An embedded copy of examples/tune_platoon.json (tests/cli_tune.sh checks they agree). */
+/* An embedded copy of examples/tune_platoon.json (tests/cli/cli_tune.sh checks they agree). */
 const char cli_demo_tune_text[] =
     "// Tuning the seed paper's platoon (examples/paper_hard.json): one passive suspension shared\n"
     "// by the five vehicles, its frequency and damping ratio tuned within bounds so the\n"

@@ -1,6 +1,6 @@
 // clang-format off
 /* The demo's scenarios: the text of examples/paper_soft.json and examples/paper_hard.json,
- * embedded so an installed mlpv runs the demo without the source tree. tests/cli_demo.sh
+ * embedded so an installed mlpv runs the demo without the source tree. tests/cli/cli_demo.sh
  * checks that `mlpv demo --print-scenario soft|hard` equals the example files byte for
  * byte; after editing an example, regenerate this file with:
  *   python3 -c 'import sys; [print("    \"%s\\n\"" % l.replace("\\", "\\\\").replace("\"", "\\\"")) for l in open(sys.argv[1]).read().split("\n")[:-1]]' examples/paper_soft.json

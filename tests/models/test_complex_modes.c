@@ -571,7 +571,7 @@ static void test_example_file(void **state)
                 "beam\n(m = 1e4 kg/m, EI = 2.5938e9 N m^2, 1 % modal damping) with a viscous "
                 "damper to ground\nof 2e5 N s/m at x = 5 m. Computed by mlpv "
                 "(mlpv_continuum_with_dampers, 6 pairs,\nGalerkin basis grown to 1e-6) and "
-                "written by tests/test_complex_modes.c\n(MLPV_WRITE_EXAMPLE=1). Normalised as "
+                "written by tests/models/test_complex_modes.c\n(MLPV_WRITE_EXAMPLE=1). Normalised as "
                 "the seed paper's Eqs. (3)-(5):\nq_n' = lambda_n q_n + conj(psi_n(zeta)) W / "
                 "lambda_n, w = sum_n Re(phi_n q_n).\nUnits: lambda 1/s, x m, phi_n conj(psi_n) "
                 "1/kg.",

@@ -1,4 +1,4 @@
-/* Analytic gradients of the frozen H-infinity norms (synth/synth_gradient.c) against
+/* Analytic gradients of the frozen H-infinity norms (synth/tune/synth_gradient.c) against
  * central differences of the norms themselves, and a gradient-based minimax tuning that
  * reaches Den Hartog's closed-form optimum. */
 #include <setjmp.h>
@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../synth/synth_impl.h"
+#include "synth_impl.h"
 #include "synth_plants.h"
 
 /* The check: at x, analytic rows against Richardson-extrapolated central differences of
