@@ -1,20 +1,25 @@
 # Thin wrapper: install missing Debian packages, configure and build with CMake.
 #   make run   build and run `mlpv demo`
 #   make test  build, then the whole CTest suite: plain, then AddressSanitizer/UBSan
+#   make install PREFIX=/usr/local   the command, libmlpv.a/.so, headers, mlpv.pc, CMake package
 DEB_PACKAGES := build-essential cmake pkg-config liblapack-dev libopenblas-dev \
   libnlopt-dev libsundials-dev libsdp-dev libcjson-dev gnuplot-nox libmatio-dev libcmocka-dev
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 CTEST_FLAGS ?= --output-on-failure -j $(JOBS)
+PREFIX ?= /usr/local
 
-.PHONY: run test deps build build-asan clean
+.PHONY: run test install deps build build-asan clean
 run: build
 	./$(BUILD)/mlpv demo
 
 test: build build-asan
 	cd $(BUILD) && ctest $(CTEST_FLAGS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_FLAGS)
+
+install: build
+	cmake --install $(BUILD) --prefix "$(PREFIX)"
 
 deps:
 	@missing=""; for p in $(DEB_PACKAGES); do \

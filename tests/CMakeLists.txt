@@ -33,6 +33,11 @@ foreach(script ${MLPV_SECURITY_TESTS})
 endforeach()
 # The one-way rule between the library's folders (docs/architecture.md), on the objects
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/layers.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+# make install's package used by a program (not under the sanitizers: a program that links
+# an instrumented libmlpv.so needs the sanitizer runtime itself)
+if(NOT MLPV_SANITIZE)
+  add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+endif()
 # test_alloc_failure fails the library's allocations one by one through linker wraps.
 if(TARGET test_alloc_failure)
   target_link_options(test_alloc_failure PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)

@@ -105,8 +105,8 @@ static int lower_is(const char *t, const char *pre)
 
 void mlpv_schedule_symbol_from(const char *text, char *symbol)
 {
-    char buf[MLPV_SYNTH_NAME];
-    size_t n = 0, max = MLPV_SYNTH_NAME - 20; /* room for "my_" and "_schedule_knots" */
+    char buf[MLPV_SYNTH_NAME - 20]; /* room for "my_" before and "_schedule_knots" after */
+    size_t n = 0, max = sizeof buf - 1;
     for (const char *c = text ? text : ""; *c && n < max; c++) {
         int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9');
         buf[n++] = ok ? *c : '_';
