@@ -47,7 +47,7 @@ const char *mlpv_cert_kind_name(mlpv_cert_kind k)
     return "unknown";
 }
 
-void mlpv_cert_result_init(mlpv_cert_result *r, mlpv_cert_kind kind, const mlpv_cert_grid *g)
+void mlpv__cert_result_init(mlpv_cert_result *r, mlpv_cert_kind kind, const mlpv_cert_grid *g)
 {
     memset(r, 0, sizeof *r);
     r->kind = kind;
@@ -58,7 +58,7 @@ void mlpv_cert_result_init(mlpv_cert_result *r, mlpv_cert_kind kind, const mlpv_
     r->csdp_code = -1;
 }
 
-void mlpv_cert_result_msg(mlpv_cert_result *r, mlpv_cert_status s, const char *fmt, ...)
+void mlpv__cert_result_msg(mlpv_cert_result *r, mlpv_cert_status s, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -67,12 +67,12 @@ void mlpv_cert_result_msg(mlpv_cert_result *r, mlpv_cert_status s, const char *f
     r->status = s;
 }
 
-double mlpv_cert_rate(const mlpv_cert_grid *g, int r)
+double mlpv__cert_rate(const mlpv_cert_grid *g, int r)
 {
     return g->nrate == 2 ? g->rate[r] : g->rate[0];
 }
 
-int mlpv_cert_segments(double theta, double t0, double t1, int nknots, mlpv_cert_seg seg[2])
+int mlpv__cert_segments(double theta, double t0, double t1, int nknots, mlpv_cert_seg seg[2])
 {
     if (nknots < 2 || !(t1 > t0)) {
         seg[0] = (mlpv_cert_seg){0, 0, 0, 0};

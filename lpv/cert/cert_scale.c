@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-mlpv_status mlpv_cert_balance(const mlpv_cert_grid *g, double *t, mlpv_error *err)
+mlpv_status mlpv__cert_balance(const mlpv_cert_grid *g, double *t, mlpv_error *err)
 {
     int n = g->nx, nm = g->ngrid * g->nrate, used = 0;
     double *acc = calloc((size_t)n, sizeof *acc);

@@ -41,7 +41,7 @@ static mlpv_status check_input(const mlpv_cert_grid *g, const mlpv_cert_options 
         if (!isfinite(g->theta[k]) || (k && g->theta[k] <= g->theta[k - 1]))
             return MLPV_FAIL(err, MLPV_EINVAL, "grid must be finite and strictly ascending");
     for (int r = 0; r < g->nrate; r++)
-        if (!isfinite(mlpv_cert_rate(g, r)))
+        if (!isfinite(mlpv__cert_rate(g, r)))
             return MLPV_FAIL(err, MLPV_EINVAL, "rate must be finite");
     if (g->nrate == 2 && !(g->rate[0] < g->rate[1]))
         return MLPV_FAIL(err, MLPV_EINVAL, "rate interval [%g, %g] is not ordered", g->rate[0],
@@ -117,7 +117,7 @@ static mlpv_status balance(const mlpv_cert_grid *g, const mlpv_cert_options *o, 
         return MLPV_FAIL(err, MLPV_ENOMEM, "balanced grid");
     mlpv_status s;
     if (o->balance) {
-        if ((s = mlpv_cert_balance(g, b->t, err))) return s;
+        if ((s = mlpv__cert_balance(g, b->t, err))) return s;
     } else {
         for (int i = 0; i < n; i++) b->t[i] = 1;
     }
@@ -167,7 +167,7 @@ static mlpv_status add_lmi(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced 
 {
     int n = g->nx, nu = l2 ? g->nu : 0, ny = l2 ? g->ny : 0, N = n + nu + ny, blk;
     int x = k * g->nrate + r;
-    double rate = mlpv_cert_rate(g, r), w[2] = {1 - sg.lambda, sg.lambda};
+    double rate = mlpv__cert_rate(g, r), w[2] = {1 - sg.lambda, sg.lambda};
     int pv[2] = {sg.lo, sg.hi};
     mlpv_status s = mlpv_lmi_block(L, N, MLPV_LMI_NSD, &blk, err);
     for (int q = 0; q < 2 && !s; q++) {
@@ -233,7 +233,7 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced *b
     double t0 = g->theta[0], t1 = g->theta[g->ngrid - 1];
     for (int k = 0; k < g->ngrid && !s; k++) {
         mlpv_cert_seg seg[2];
-        int ns = mlpv_cert_segments(g->theta[k], t0, t1, nk, seg);
+        int ns = mlpv__cert_segments(g->theta[k], t0, t1, nk, seg);
         for (int r = 0; r < g->nrate && !s; r++)
             for (int q = 0; q < ns && !s; q++)
                 s = add_lmi(L, g, b, l2, gfix, P, *obj, k, r, seg[q], o->eps, err);
@@ -265,7 +265,7 @@ static mlpv_status solve(const mlpv_cert_grid *g, const balanced *b, int l2, dou
     s = mlpv_lmi_solve(L, &o->sdp, *y, info, &serr);
     res->sdp_seconds += info->seconds, res->csdp_code = info->code;
     if (s == MLPV_EINVAL) { /* too large: a failure to decide, not a bad input */
-        mlpv_cert_result_msg(res, MLPV_CERT_FAILED, "%s", serr.message);
+        mlpv__cert_result_msg(res, MLPV_CERT_FAILED, "%s", serr.message);
         info->outcome = MLPV_SDP_FAILED;
         s = MLPV_OK;
     } else if (s && err) {
@@ -320,7 +320,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
 {
     double start = now();
     if (!res) return MLPV_FAIL(err, MLPV_EINVAL, "result is NULL");
-    mlpv_cert_result_init(res, kind, g);
+    mlpv__cert_result_init(res, kind, g);
     mlpv_cert_options o;
     mlpv_cert_options_default(&o);
     if (opts) o = *opts;
@@ -330,7 +330,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
         s = MLPV_FAIL(err, MLPV_EINVAL, "l2gain needs inputs and outputs (B, C, D) on the grid");
     if (!s && l2) s = check_input(g, &o, 1, err);
     if (s) {
-        mlpv_cert_result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
+        mlpv__cert_result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
         return s;
     }
     int nm = g->ngrid * g->nrate, obj = -1;
@@ -356,7 +356,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
         (s = solve(g, &b, l2, NAN, &o, nk, P, &obj, &y, &info, res, err)))
         goto done;
     if (info.outcome == MLPV_SDP_INFEASIBLE || info.outcome == MLPV_SDP_UNBOUNDED) {
-        mlpv_cert_result_msg(res, info.outcome == MLPV_SDP_INFEASIBLE ? MLPV_CERT_NOT_CERTIFIED
+        mlpv__cert_result_msg(res, info.outcome == MLPV_SDP_INFEASIBLE ? MLPV_CERT_NOT_CERTIFIED
                                                                       : MLPV_CERT_FAILED,
                              "CSDP: the LMIs are %s (code %d)",
                              info.outcome == MLPV_SDP_INFEASIBLE ? "infeasible" : "unbounded",
@@ -394,16 +394,16 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
     } else if (info.outcome == MLPV_SDP_FAILED) {
         char m[sizeof res->message];
         memcpy(m, res->message, sizeof m);
-        mlpv_cert_result_msg(res, MLPV_CERT_FAILED, "CSDP failed (code %d): %.200s", info.code, m);
+        mlpv__cert_result_msg(res, MLPV_CERT_FAILED, "CSDP failed (code %d): %.200s", info.code, m);
     } else if (!l2 && best >= 0) {
-        mlpv_cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED,
+        mlpv__cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED,
                              "none exists on this grid with cond(P) <= kappa = %g in balanced "
                              "coordinates (SDP optimum t = %.3g >= 0)",
                              o.kappa, best);
     }
     if (l2 && res->status != MLPV_CERT_CERTIFIED) res->gamma = NAN;
 done:
-    if (s) mlpv_cert_result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
+    if (s) mlpv__cert_result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
     balanced_free(&b, b.At ? nm : 0);
     mlpv_cert_result_free(&kept);
     free(P), free(y);

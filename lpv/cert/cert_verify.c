@@ -123,12 +123,12 @@ mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *o
     if (l2 && !(gam > 0 && isfinite(gam))) worst = INFINITY, who = 1;
     for (int k = 0; k < g->ngrid && !fail; k++) {
         mlpv_cert_seg seg[2];
-        int ns = mlpv_cert_segments(g->theta[k], t0, t1, nk, seg);
+        int ns = mlpv__cert_segments(g->theta[k], t0, t1, nk, seg);
         for (int r = 0; r < g->nrate; r++)
             for (int q = 0; q < ns; q++) {
                 const mlpv_mat *Pl = &res->P[seg[q].lo], *Ph = &res->P[seg[q].hi];
                 const mlpv_mat *A = &g->A[k * g->nrate + r];
-                double lam = seg[q].lambda, rate = mlpv_cert_rate(g, r);
+                double lam = seg[q].lambda, rate = mlpv__cert_rate(g, r);
                 for (int j = 0; j < n; j++)
                     for (int i = 0; i < n; i++) {
                         double pl = MLPV_AT(Pl, i, j), ph = MLPV_AT(Ph, i, j);
@@ -179,17 +179,17 @@ mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *o
     res->check = worst;
     res->margin = alpha;
     if (worst < -o.min_margin) {
-        mlpv_cert_result_msg(res, MLPV_CERT_CERTIFIED, "every LMI holds (check %.3g)", worst);
+        mlpv__cert_result_msg(res, MLPV_CERT_CERTIFIED, "every LMI holds (check %.3g)", worst);
     } else if (who == 0) {
-        mlpv_cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED,
+        mlpv__cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED,
                              "P at knot %d is not positive definite (check %.3g)", bad_knot + 1,
                              worst);
     } else if (who == 1) {
-        mlpv_cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED, "gamma %g is not a positive bound", gam);
+        mlpv__cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED, "gamma %g is not a positive bound", gam);
     } else {
-        mlpv_cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED,
+        mlpv__cert_result_msg(res, MLPV_CERT_NOT_CERTIFIED,
                              "the LMI at theta = %g, rate %g fails our check (check %.3g)",
-                             g->theta[bad_k], mlpv_cert_rate(g, bad_r), worst);
+                             g->theta[bad_k], mlpv__cert_rate(g, bad_r), worst);
     }
 done:
     free(P), free(S), free(M), free(E), free(M11), free(wk);

@@ -10,7 +10,7 @@
 
 /* State names: q1.., dq1.. for a real-mode continuum (s = [q; q']), sR1.., sI1.. otherwise;
  * then "name.v" for the states of vehicle v (1-based). */
-void mlpv_lpv_name_states(const mlpv_plant *p, mlpv_ss *sys)
+void mlpv__lpv_name_states(const mlpv_plant *p, mlpv_ss *sys)
 {
     const mlpv_continuum *c = p->cont;
     int N = c->nmodes, real = 1;
@@ -131,7 +131,7 @@ mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, co
             MLPV_AT(&sys->C, r, ch->out_index[r]) = 1;
         }
     }
-    mlpv_lpv_name_states(p, sys);
+    mlpv__lpv_name_states(p, sys);
 done:
     if (s) mlpv_ss_free(sys);
     free(buf);

@@ -5,6 +5,6 @@
 #include "mlpv/lpv.h"
 
 /* State names of x: q1.., dq1.. (real modes) or sR1.., sI1.., then "name.v" per vehicle. */
-void mlpv_lpv_name_states(const mlpv_plant *p, mlpv_ss *sys);
+void mlpv__lpv_name_states(const mlpv_plant *p, mlpv_ss *sys);
 
 #endif

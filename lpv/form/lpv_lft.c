@@ -115,7 +115,7 @@ mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlp
             MLPV_AT(&P->D, r, nu + i) = cv[i];
         }
     }
-    mlpv_lpv_name_states(p, P);
+    mlpv__lpv_name_states(p, P);
     for (int i = 0; i < ns; i++) {
         MLPV_AT(&P->C, ny + m + i, i) = 1; /* s goes out to the block */
         snprintf(P->uname[nu + i], MLPV_NAME_LEN, "F%d", i + 1);

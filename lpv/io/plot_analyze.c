@@ -24,17 +24,17 @@ static int any_positive(const mlpv_analysis *r, const double *v)
 static void per_speed(mlpv_gpbuf *b, const mlpv_analysis *r, int col, const char *label)
 {
     int nsp = r->nspeeds > 0 ? r->nspeeds : 1;
-    mlpv_gp(b, "plot ");
+    mlpv__gp(b, "plot ");
     for (int s = 0; s < nsp; s++) {
-        mlpv_gp(b,
+        mlpv__gp(b,
            "%s\"analyze.csv\" skip 1 every %d::%d using 1:%d with linespoints pt 7 ps 0.4 lw 1.5 ",
            s ? ", \\\n     " : "", nsp, s, col);
         if (r->nspeeds > 0)
-            mlpv_gp(b, "title \"%g m/s\"", r->speed[s]);
+            mlpv__gp(b, "title \"%g m/s\"", r->speed[s]);
         else
-            mlpv_gp(b, "title "), mlpv_gp_string(b, label);
+            mlpv__gp(b, "title "), mlpv__gp_string(b, label);
     }
-    mlpv_gp(b, "\n");
+    mlpv__gp(b, "\n");
 }
 
 static mlpv_status finish(const char *dir, mlpv_gpbuf *b, const char *gpname, const char *png, int run,
@@ -49,10 +49,10 @@ static mlpv_status finish(const char *dir, mlpv_gpbuf *b, const char *gpname, co
 
 static void head(mlpv_gpbuf *b, const char *png, int w, int h, const char *what)
 {
-    mlpv_gp(b, "# Drawn by mlpv analyze: %s. Restyle and rerun inside this folder with gnuplot.\n",
+    mlpv__gp(b, "# Drawn by mlpv analyze: %s. Restyle and rerun inside this folder with gnuplot.\n",
             what); /* what: a constant */
-    mlpv_gp_preamble(b, png, w, h);
-    mlpv_gp(b, "set grid\nset key outside right top\nset lmargin 12\nset rmargin 22\n");
+    mlpv__gp_preamble(b, png, w, h);
+    mlpv__gp(b, "set grid\nset key outside right top\nset lmargin 12\nset rmargin 22\n");
 }
 
 mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_analysis *r,
@@ -65,35 +65,35 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
     mlpv_status s;
 
     head(&b, "stability.png", 1000, 800, "frozen spectral abscissa and minimum damping");
-    mlpv_gp(&b, "set multiplot layout 2,1 title ");
-    mlpv_gp_string(&b, title);
-    mlpv_gp(&b, "\nset xlabel \"\"\nset format x \"\"\nset ylabel \"spectral abscissa (1/s)\"\n"
+    mlpv__gp(&b, "set multiplot layout 2,1 title ");
+    mlpv__gp_string(&b, title);
+    mlpv__gp(&b, "\nset xlabel \"\"\nset format x \"\"\nset ylabel \"spectral abscissa (1/s)\"\n"
            "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead dt 2 lc rgb \"red\"\n");
     per_speed(&b, r, c_abs, "abscissa");
-    mlpv_gp(&b, "unset arrow 1\nset format x \"%%g\"\nset xlabel \"position of vehicle 1's front "
+    mlpv__gp(&b, "unset arrow 1\nset format x \"%%g\"\nset xlabel \"position of vehicle 1's front "
            "contact (m)\"\nset ylabel \"minimum damping ratio\"\n");
     per_speed(&b, r, c_damp, "min damping");
-    mlpv_gp(&b, "unset multiplot\n");
+    mlpv__gp(&b, "unset multiplot\n");
     if ((s = finish(dir, &b, "stability.gp", "stability.png", run, err))) return s;
 
     head(&b, "norms.png", 1000, 800, "frozen H2 and H-infinity norms");
-    mlpv_gp(&b, "set multiplot layout 2,1 title ");
-    mlpv_gp_string(&b, title);
-    mlpv_gp(&b, "\nset logscale y\nset format x \"\"\nset ylabel \"H2 norm\"\n");
+    mlpv__gp(&b, "set multiplot layout 2,1 title ");
+    mlpv__gp_string(&b, title);
+    mlpv__gp(&b, "\nset logscale y\nset format x \"\"\nset ylabel \"H2 norm\"\n");
     if (any_positive(r, r->h2))
         per_speed(&b, r, c_h2, "H2");
     else /* D != 0 or unstable everywhere: nothing finite to draw */
-        mlpv_gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H2 norm infinite (or not "
+        mlpv__gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H2 norm infinite (or not "
                "computed) at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n"
                "unset label 1\nset yrange [*:*]\nset logscale y\n");
-    mlpv_gp(&b, "set format x \"%%g\"\nset xlabel \"position of vehicle 1's front contact (m)\"\n"
+    mlpv__gp(&b, "set format x \"%%g\"\nset xlabel \"position of vehicle 1's front contact (m)\"\n"
            "set ylabel \"H-infinity norm\"\n");
     if (any_positive(r, r->hinf))
         per_speed(&b, r, c_hinf, "H-infinity");
     else
-        mlpv_gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H-infinity norm infinite, zero "
+        mlpv__gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H-infinity norm infinite, zero "
                "or not computed at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n");
-    mlpv_gp(&b, "unset multiplot\n");
+    mlpv__gp(&b, "unset multiplot\n");
     if ((s = finish(dir, &b, "norms.gp", "norms.png", run, err))) return s;
 
     if (r->nspeeds > 0) {
@@ -103,9 +103,9 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
             dy = fmin(dy, fabs(r->speed[i + 1] - r->speed[i]));
         if (!(dy > 0 && isfinite(dy))) dy = 1;
         head(&b, "heatmap.png", 1000, 700, "frozen spectral abscissa over position and speed");
-        mlpv_gp(&b, "set title ");
-        mlpv_gp_string(&b, title);
-        mlpv_gp(&b,
+        mlpv__gp(&b, "set title ");
+        mlpv__gp_string(&b, title);
+        mlpv__gp(&b,
            "\nset xlabel \"position of vehicle 1's front contact (m)\"\nset ylabel \"speed "
            "(m/s)\"\nset cblabel \"spectral abscissa (1/s)\"\nset palette defined (0 "
            "\"#2c7bb6\", 0.5 \"#ffffbf\", 1 \"#d7191c\")\nunset key\n"
@@ -120,20 +120,20 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
     for (size_t k = 0; k < (size_t)r->npoints * nx; k++)
         upper |= r->eig_im[k] > 0;
     head(&b, "rootloci.png", 1000, 800, "root loci of the frozen eigenvalues over position");
-    mlpv_gp(&b, "set title ");
+    mlpv__gp(&b, "set title ");
     if (r->nspeeds > 0) {
         char t[64];
         snprintf(t, sizeof t, ": root loci at %g m/s", r->speed[0]);
-        mlpv_gp_string2(&b, title, t);
+        mlpv__gp_string2(&b, title, t);
     } else {
-        mlpv_gp_string(&b, title);
+        mlpv__gp_string(&b, title);
     }
     char yexpr[96];
     if (upper)
         snprintf(yexpr, sizeof yexpr, "column(%d) > 0 ? column(%d) : NaN", c_im, c_im);
     else
         snprintf(yexpr, sizeof yexpr, "column(%d)", c_im);
-    mlpv_gp(&b,
+    mlpv__gp(&b,
        "\nset xlabel \"Re (1/s)\"\nset ylabel \"Im (rad/s)%s\"\nset cblabel \"position of "
        "vehicle 1 (m)\"\nunset key\n%s"
        "plot for [b=0:%d] \"eig.csv\" skip 1 every %d::b using %d:(%s):1 with lines lw 1.5 "

@@ -70,16 +70,16 @@ mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stre
     if (!(hi > lo)) lo *= 0.9, hi *= 1.1; /* one speed: a window around it */
     char t[160];
     mlpv_gpbuf b = {0};
-    mlpv_gp(&b,
+    mlpv__gp(&b,
        "# Drawn by mlpv: the periodic stream's resonance curve (peak deflection of the periodic\n"
        "# steady state against speed) and its largest Floquet multiplier. Reads stream.csv;\n"
        "# restyle and rerun inside this folder with: gnuplot stream.gp\n");
-    mlpv_gp_preamble(&b, "stream.png", 1000, 650);
+    mlpv__gp_preamble(&b, "stream.png", 1000, 650);
     snprintf(t, sizeof t, "%sstream every %g m: K = %d vehicles on the span at once",
              title && title[0] ? ": " : "", r->spacing, r->nveh);
-    mlpv_gp(&b, "set title ");
-    mlpv_gp_string2(&b, title, t);
-    mlpv_gp(&b,
+    mlpv__gp(&b, "set title ");
+    mlpv__gp_string2(&b, title, t);
+    mlpv__gp(&b,
        "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 30\n"
        "set xrange [%.10g:%.10g]\nset xlabel \"speed v (m/s)\"\n"
        "set x2range [%.10g:%.10g]\nset x2tics\nset x2label \"passing frequency v / spacing (Hz)\"\n"
@@ -90,27 +90,27 @@ mlpv_status mlpv_stream_plot(const char *dir, const char *title, const mlpv_stre
     for (int j = 1, a = 1; j <= 3; j++) {
         double v = r->spacing * r->f1 / j;
         if (!(v >= lo && v <= hi)) continue;
-        mlpv_gp(&b,
+        mlpv__gp(&b,
            "set arrow %d from first %.10g, graph 0 to first %.10g, graph 1 nohead dt 2 lc rgb "
            "\"gray40\"\nset label %d \"v/s = f1%s\" at first %.10g, graph 0.96 left offset "
            "0.5,0 tc rgb \"gray40\"\n",
            a, v, v, a, j == 1 ? "" : (j == 2 ? "/2" : "/3"), v);
         a++;
     }
-    mlpv_gp(&b, "plot ");
+    mlpv__gp(&b, "plot ");
     for (int k = 0; k < r->npoints; k++) {
         char lab[64];
         label(lab, sizeof lab, r, labels, k);
-        mlpv_gp(&b,
+        mlpv__gp(&b,
            "\"stream.csv\" skip 1 using 1:($%d*1000) axes x1y1 with linespoints pt 7 ps 0.6 lw 2 "
            "title ",
            4 + k);
         char peak[80];
         snprintf(peak, sizeof peak, "peak %s", lab);
-        mlpv_gp_string(&b, peak);
-        mlpv_gp(&b, ", \\\n     ");
+        mlpv__gp_string(&b, peak);
+        mlpv__gp(&b, ", \\\n     ");
     }
-    mlpv_gp(&b, "\"stream.csv\" skip 1 using 1:3 axes x1y2 with lines dt 3 lw 2 lc rgb \"black\" title "
+    mlpv__gp(&b, "\"stream.csv\" skip 1 using 1:3 axes x1y2 with lines dt 3 lw 2 lc rgb \"black\" title "
            "\"max |multiplier|\"\n");
     mlpv_status s = b.bad ? MLPV_FAIL(err, MLPV_ENOMEM, "stream.gp")
                           : mlpv_plot_script(dir, "stream.gp", b.s, "stream.png", run, err);

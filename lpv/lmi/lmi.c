@@ -94,7 +94,7 @@ mlpv_status mlpv_lmi_block(mlpv_lmi *lmi, int size, mlpv_lmi_sense sense, int *b
     return MLPV_OK;
 }
 
-int mlpv_lmi_term(mlpv_lmi_blk *b, int var)
+int mlpv__lmi_term(mlpv_lmi_blk *b, int var)
 {
     for (int k = 0; k < b->nterms; k++) {
         int t = (b->last + k) % b->nterms;
@@ -176,7 +176,7 @@ mlpv_status mlpv_lmi_add_scalar(mlpv_lmi *lmi, int blk, int r0, int c0, int var,
     if (!isfinite(coef) || (M && !mlpv_mat_isfinite(M)))
         return MLPV_FAIL(err, MLPV_EINVAL, "non-finite term");
     mlpv_lmi_blk *b = &lmi->blk[blk];
-    int t = mlpv_lmi_term(b, var);
+    int t = mlpv__lmi_term(b, var);
     if (t < 0) return MLPV_FAIL(err, MLPV_ENOMEM, "LMI term");
     if (M) {
         place(b->coef[t], b->size, r0, c0, M->data, M->ld, r, c, coef);
@@ -231,7 +231,7 @@ mlpv_status mlpv_lmi_add_sym(mlpv_lmi *lmi, int blk, int r0, int c0, mlpv_lmi_sy
                     }
                 }
             }
-            int t = mlpv_lmi_term(b, sym_index(X, i, j));
+            int t = mlpv__lmi_term(b, sym_index(X, i, j));
             if (t < 0) {
                 free(T);
                 return MLPV_FAIL(err, MLPV_ENOMEM, "LMI term");
@@ -252,7 +252,7 @@ mlpv_status mlpv_lmi_add_var(mlpv_lmi *lmi, int blk, int r0, mlpv_lmi_sym X, dou
     mlpv_lmi_blk *b = &lmi->blk[blk];
     for (int j = 0; j < X.n; j++)
         for (int i = 0; i <= j; i++) {
-            int t = mlpv_lmi_term(b, sym_index(X, i, j));
+            int t = mlpv__lmi_term(b, sym_index(X, i, j));
             if (t < 0) return MLPV_FAIL(err, MLPV_ENOMEM, "LMI term");
             b->coef[t][(r0 + i) + (size_t)(r0 + j) * b->size] += coef;
             if (i != j) b->coef[t][(r0 + j) + (size_t)(r0 + i) * b->size] += coef;

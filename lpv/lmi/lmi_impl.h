@@ -24,6 +24,6 @@ struct mlpv_lmi {
 };
 
 /* Index of the term of `var` in block b, created (zero) when absent; -1 on ENOMEM. */
-int mlpv_lmi_term(mlpv_lmi_blk *b, int var);
+int mlpv__lmi_term(mlpv_lmi_blk *b, int var);
 
 #endif

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 
 /* All N columns at once (de Boor; the tridiagonal form of MATLAB's spline.m): one dgtsv. */
-int mlpv_spline_slopes(int n, int N, const double *x, const double *y, double *s)
+int mlpv__spline_slopes(int n, int N, const double *x, const double *y, double *s)
 {
     double *dl = malloc(sizeof(double) * (size_t)(n - 1)), *d = malloc(sizeof(double) * (size_t)n);
     double *du = malloc(sizeof(double) * (size_t)(n - 1));
@@ -40,7 +40,7 @@ done:
     return info;
 }
 
-mlpv_spline_at mlpv_spline_locate(int n, const double *x, double xq)
+mlpv_spline_at mlpv__spline_locate(int n, const double *x, double xq)
 {
     mlpv_spline_at a;
     int lo = 0, hi = n - 1;

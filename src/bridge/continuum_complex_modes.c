@@ -56,13 +56,13 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
         }
         return;
     }
-    mlpv_spline_at a = mlpv_spline_locate(n, t->x, x);
+    mlpv_spline_at a = mlpv__spline_locate(n, t->x, x);
     for (int m = 0; m < N; m++) {
         double v[4], d[2];
         for (int k = 0; k < 4; k++) {
             const double *y = &t->y[(size_t)(4 * m + k) * n], *s = &t->s[(size_t)(4 * m + k) * n];
-            v[k] = mlpv_spline_value(&a, y, s);
-            if (k < 2) d[k] = mlpv_spline_deriv(&a, y, s);
+            v[k] = mlpv__spline_value(&a, y, s);
+            if (k < 2) d[k] = mlpv__spline_deriv(&a, y, s);
         }
         double complex lam = t->lre[m] + I * t->lim[m];
         if (bw) {
@@ -180,7 +180,7 @@ mlpv_status mlpv_continuum_complex_modes(int n, const double *x, int N, const do
     c->eval = eval;
     c->impl = t;
     c->free_impl = cm_free;
-    int info = mlpv_spline_slopes(n, 4 * N, t->x, t->y, t->s);
+    int info = mlpv__spline_slopes(n, 4 * N, t->x, t->y, t->s);
     if (info == -100) goto nomem;
     if (info != 0) {
         st = MLPV_FAIL(err, MLPV_ENUMERIC, "spline system is singular (dgtsv info %d)", info);

@@ -35,13 +35,13 @@ static void eval(const mlpv_continuum *c, double x, double *bw, double *cw, doub
     const mt_table *t = c->impl;
     int N = c->nmodes, n = t->n;
     int inside = (x >= 0 && x <= c->length);
-    mlpv_spline_at a = mlpv_spline_locate(n, t->x, x);
+    mlpv_spline_at a = mlpv__spline_locate(n, t->x, x);
     for (int m = 0; m < N; m++) {
         double phi = 0, dphi = 0;
         if (inside) {
             const double *y = &t->y[(size_t)m * n], *s = &t->s[(size_t)m * n];
-            phi = mlpv_spline_value(&a, y, s);
-            dphi = mlpv_spline_deriv(&a, y, s);
+            phi = mlpv__spline_value(&a, y, s);
+            dphi = mlpv__spline_deriv(&a, y, s);
         }
         if (bw) bw[m] = 0, bw[N + m] = phi;
         if (cw) cw[m] = phi, cw[N + m] = 0;
@@ -144,7 +144,7 @@ mlpv_status mlpv_continuum_modes_table(int n, const double *x, const double *phi
     c->eval = eval;
     c->impl = t;
     c->free_impl = mt_free;
-    int info = mlpv_spline_slopes(n, N, t->x, t->y, t->s);
+    int info = mlpv__spline_slopes(n, N, t->x, t->y, t->s);
     if (info == -100) goto nomem;
     if (info != 0) {
         st = MLPV_FAIL(err, MLPV_ENUMERIC, "spline system is singular (dgtsv info %d)", info);

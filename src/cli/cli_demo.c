@@ -81,7 +81,7 @@ static mlpv_status write_compare(const char *dir, const demo_case *cs, int run, 
     int jl = m - 1;
     char text[6000];
     mlpv_gpbuf pre = {0};
-    mlpv_gp_preamble(&pre, "compare.png", 1000, 800);
+    mlpv__gp_preamble(&pre, "compare.png", 1000, 800);
     if (pre.bad) return MLPV_FAIL(err, MLPV_ENOMEM, "compare.gp");
     int n =
         snprintf(text, sizeof text,

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-void mlpv_gp(mlpv_gpbuf *b, const char *fmt, ...)
+void mlpv__gp(mlpv_gpbuf *b, const char *fmt, ...)
 {
     if (b->bad) return;
     va_list ap;
@@ -35,31 +35,31 @@ static void body(mlpv_gpbuf *b, const char *t)
 {
     for (const unsigned char *c = (const unsigned char *)(t ? t : ""); *c; c++)
         if (*c == '\'')
-            mlpv_gp(b, "''");
+            mlpv__gp(b, "''");
         else
-            mlpv_gp(b, "%c", *c < 0x20 || *c == 0x7f ? ' ' : (char)*c);
+            mlpv__gp(b, "%c", *c < 0x20 || *c == 0x7f ? ' ' : (char)*c);
 }
 
-void mlpv_gp_string(mlpv_gpbuf *b, const char *t)
+void mlpv__gp_string(mlpv_gpbuf *b, const char *t)
 {
-    mlpv_gp(b, "'");
+    mlpv__gp(b, "'");
     body(b, t);
-    mlpv_gp(b, "'");
+    mlpv__gp(b, "'");
 }
 
-void mlpv_gp_string2(mlpv_gpbuf *b, const char *t, const char *suffix)
+void mlpv__gp_string2(mlpv_gpbuf *b, const char *t, const char *suffix)
 {
-    mlpv_gp(b, "'");
+    mlpv__gp(b, "'");
     body(b, t);
     body(b, suffix);
-    mlpv_gp(b, "'");
+    mlpv__gp(b, "'");
 }
 
-void mlpv_gp_preamble(mlpv_gpbuf *b, const char *png, int width, int height)
+void mlpv__gp_preamble(mlpv_gpbuf *b, const char *png, int width, int height)
 {
-    mlpv_gp(b, "if (!exists(\"outfile\")) outfile = ");
-    mlpv_gp_string(b, png);
-    mlpv_gp(b,
+    mlpv__gp(b, "if (!exists(\"outfile\")) outfile = ");
+    mlpv__gp_string(b, png);
+    mlpv__gp(b,
             "\nif (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
             "    set terminal pngcairo size %d,%d noenhanced font \",10\"\n"
             "} else {\n"

@@ -188,34 +188,34 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
     mlpv_gpbuf b = {0};
     mlpv_status s = MLPV_OK;
 
-    mlpv_gp(&b, "# Drawn by mlpv: bridge deflection above, contact forces below.\n"
+    mlpv__gp(&b, "# Drawn by mlpv: bridge deflection above, contact forces below.\n"
                 "# Reads simulate.csv in this directory; restyle and rerun with: gnuplot "
                 "simulate.gp\n");
-    mlpv_gp_preamble(&b, "simulate.png", 1000, 800);
-    mlpv_gp(&b, "set multiplot layout 2,1 title ");
-    mlpv_gp_string(&b, title);
-    mlpv_gp(&b,
+    mlpv__gp_preamble(&b, "simulate.png", 1000, 800);
+    mlpv__gp(&b, "set multiplot layout 2,1 title ");
+    mlpv__gp_string(&b, title);
+    mlpv__gp(&b,
               "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 16\n"
               "set xrange [0:%.10g]\n",
               T);
-    mlpv_gp(&b, "set ylabel \"deflection w (mm, down +)\"\nset format x \"\"\n");
+    mlpv__gp(&b, "set ylabel \"deflection w (mm, down +)\"\nset format x \"\"\n");
     if (np > 0)
-        mlpv_gp(&b,
+        mlpv__gp(&b,
                   "plot for [i=%d:%d] \"simulate.csv\" using 1:(1000*column(i)) with lines lw 1.5 "
                   "title columnhead(i)\n",
                   col_w(0), col_w(np - 1));
     else
-        mlpv_gp(&b, "plot 0 notitle\n");
-    mlpv_gp(&b,
+        mlpv__gp(&b, "plot 0 notitle\n");
+    mlpv__gp(&b,
               "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
     if (m > 0)
-        mlpv_gp(&b,
+        mlpv__gp(&b,
                   "plot for [i=%d:%d] \"simulate.csv\" using 1:(column(i)/1000) with lines lw 1.2 "
                   "title columnhead(i)\n",
                   col_W(np, 0), col_W(np, m - 1));
     else
-        mlpv_gp(&b, "plot 0 notitle\n");
-    mlpv_gp(&b, "unset multiplot\n");
+        mlpv__gp(&b, "plot 0 notitle\n");
+    mlpv__gp(&b, "unset multiplot\n");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");
         goto done;
@@ -223,13 +223,13 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
     if ((s = mlpv_plot_script(dir, "simulate.gp", b.s, "simulate.png", run, err))) goto done;
 
     b.n = 0;
-    mlpv_gp(&b, "# Drawn by mlpv: contact positions against time; the span 0..L is shaded,\n"
+    mlpv__gp(&b, "# Drawn by mlpv: contact positions against time; the span 0..L is shaded,\n"
                 "# the output points are dashed. Reads simulate.csv; rerun with: gnuplot "
                 "positions.gp\n");
-    mlpv_gp_preamble(&b, "positions.png", 900, 600);
-    mlpv_gp(&b, "set title ");
-    mlpv_gp_string(&b, title);
-    mlpv_gp(&b,
+    mlpv__gp_preamble(&b, "positions.png", 900, 600);
+    mlpv__gp(&b, "set title ");
+    mlpv__gp_string(&b, title);
+    mlpv__gp(&b,
               "\nset grid\nset key outside right top\nset xlabel \"t (s)\"\n"
               "set ylabel \"contact position x (m)\"\nset xrange [0:%.10g]\n"
               "set object 1 rectangle from graph 0, first 0 to graph 1, first %.10g "
@@ -237,17 +237,17 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
               "set label 1 \"span 0..%g m\" at graph 0.02, first %.10g offset 0,-1\n",
               T, L, L, L);
     for (int i = 0; i < np; i++)
-        mlpv_gp(&b,
+        mlpv__gp(&b,
                   "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead dashtype 2 "
                   "lc rgb \"#808080\"\n",
                   res->points[i], res->points[i]);
     if (m > 0)
-        mlpv_gp(
+        mlpv__gp(
             &b,
             "plot for [i=%d:%d] \"simulate.csv\" using 1:i with lines lw 1.5 title columnhead(i)\n",
             col_pos(np, m, 0), col_pos(np, m, m - 1));
     else
-        mlpv_gp(&b, "plot 0 notitle\n");
+        mlpv__gp(&b, "plot 0 notitle\n");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");
         goto done;

@@ -18,7 +18,7 @@ static double dot(int n, const double *a, const double *b)
 /* Vehicle v's elements at its states xv and contact velocities u: deflections, rates, the
  * corrections dF and their derivatives. A contact element in flight carries nothing (the
  * flight terms remove its whole force), so its correction is 0 there. */
-void mlpv_plant_eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, const double *xv,
+void mlpv__plant_eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, const double *xv,
                               const double *u, const int *in_contact, int j0)
 {
     const mlpv_vehicle *veh = &p->veh[v];
@@ -36,13 +36,13 @@ void mlpv_plant_eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, co
     }
 }
 
-void mlpv_plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x)
+void mlpv__plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x)
 {
-    mlpv_plant_geometry(p, w, t);
-    mlpv_plant_eval_u(p, w, x);
+    mlpv__plant_geometry(p, w, t);
+    mlpv__plant_eval_u(p, w, x);
     for (int v = 0, j0 = 0; v < p->nveh; j0 += p->veh[v].nc, v++)
         if (p->veh[v].nelem)
-            mlpv_plant_eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, NULL, j0);
+            mlpv__plant_eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, NULL, j0);
 }
 
 /* Vehicle v's matrices plus the elements' rank-1 tangents (their ka, ca in w):
@@ -80,21 +80,21 @@ static void add_tangents(const mlpv_plant *p, mlpv_plant_work *w, int v)
     w->mA[v] = A, w->mB[v] = B, w->mC[v] = C, w->mD[v] = D;
 }
 
-void mlpv_plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,
+void mlpv__plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,
                         const int *in_contact)
 {
     if (!x || w->nelem == 0) return;
-    mlpv_plant_eval_u(p, w, x);
+    mlpv__plant_eval_u(p, w, x);
     for (int v = 0, j0 = 0; v < p->nveh; j0 += p->veh[v].nc, v++) {
         if (!p->veh[v].nelem) continue;
-        mlpv_plant_eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, in_contact, j0);
+        mlpv__plant_eval_elements(p, w, v, x + p->veh_offset[v], w->u + j0, in_contact, j0);
         add_tangents(p, w, v);
     }
-    mlpv_plant_eval_dy(p, w);
+    mlpv__plant_eval_dy(p, w);
 }
 
 /* Frozen analysis: the tangents at the elements' stated points (lin_delta, lin_rate). */
-void mlpv_plant_tangent_stated(const mlpv_plant *p, mlpv_plant_work *w)
+void mlpv__plant_tangent_stated(const mlpv_plant *p, mlpv_plant_work *w)
 {
     for (int v = 0; v < p->nveh; v++) {
         const mlpv_vehicle *veh = &p->veh[v];
@@ -109,7 +109,7 @@ void mlpv_plant_tangent_stated(const mlpv_plant *p, mlpv_plant_work *w)
         }
         add_tangents(p, w, v);
     }
-    mlpv_plant_eval_dy(p, w);
+    mlpv__plant_eval_dy(p, w);
 }
 
 const char *mlpv_plant_linearization(const mlpv_plant *p)

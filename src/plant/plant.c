@@ -197,7 +197,7 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
     const mlpv_continuum *c = p->cont;
     mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
     mlpv__plant_eval_contacts(p, w);
-    mlpv_plant_eval_u(p, w, x);
+    mlpv__plant_eval_u(p, w, x);
     for (int n = 0; n < N; n++) {
         xdot[n] = c->a11[n] * x[n] + c->a12[n] * x[N + n];
         xdot[N + n] = c->a21[n] * x[n] + c->a22[n] * x[N + n];
@@ -216,7 +216,7 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
             fv[i] = s;
         }
         if (veh->nelem) { /* nonlinear corrections on top of the linear model */
-            mlpv_plant_eval_elements(p, w, v, xv, u, in_contact, j0);
+            mlpv__plant_eval_elements(p, w, v, xv, u, in_contact, j0);
             for (int e = 0; e < veh->nelem; e++) {
                 double dF = w->edF[w->eoff[v] + e];
                 if (dF != 0)
@@ -306,15 +306,15 @@ static void fill_jacobian(const mlpv_plant *p, mlpv_plant_work *w, const int *in
 void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
                          double *J, int ld)
 {
-    mlpv_plant_geometry(p, w, t);
+    mlpv__plant_geometry(p, w, t);
     fill_jacobian(p, w, in_contact, J, ld);
 }
 
-void mlpv_plant_jacobian_at(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+void mlpv__plant_jacobian_at(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
                             const int *in_contact, double *J, int ld)
 {
-    mlpv_plant_geometry(p, w, t);
-    mlpv_plant_tangent(p, w, x, in_contact);
+    mlpv__plant_geometry(p, w, t);
+    mlpv__plant_tangent(p, w, x, in_contact);
     fill_jacobian(p, w, in_contact, J, ld);
 }
 
@@ -335,8 +335,8 @@ mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const dou
     memcpy(w->zeta, zeta, (size_t)m * sizeof(double));
     memcpy(w->zetadot, zetadot, (size_t)m * sizeof(double));
     mlpv__plant_eval_contacts(p, w);
-    mlpv_plant_eval_dy(p, w);
-    if (strcmp(mlpv_plant_linearization(p), "static_equilibrium")) mlpv_plant_tangent_stated(p, w);
+    mlpv__plant_eval_dy(p, w);
+    if (strcmp(mlpv_plant_linearization(p), "static_equilibrium")) mlpv__plant_tangent_stated(p, w);
     fill_jacobian(p, w, NULL, A->data, A->ld);
     if (Bd) /* d_j enters the continuum only: the vehicles do not feel it */
         for (int j = 0; j < m; j++)

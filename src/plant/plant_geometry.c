@@ -44,7 +44,7 @@ void mlpv__plant_eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
 }
 
 /* dy_k/ds = sum_l D_kl g_l over the contacts l of the same vehicle. */
-void mlpv_plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
+void mlpv__plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
 {
     int ns = p->ns, j0 = 0;
     for (int v = 0; v < p->nveh; v++) {
@@ -64,14 +64,14 @@ void mlpv_plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w)
     }
 }
 
-void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t)
+void mlpv__plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t)
 {
     mlpv_plant_contacts(p, t, w->zeta, w->zetadot);
     mlpv__plant_eval_contacts(p, w);
-    mlpv_plant_eval_dy(p, w);
+    mlpv__plant_eval_dy(p, w);
 }
 
-void mlpv_plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
+void mlpv__plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x)
 {
     int ns = p->ns;
     for (int j = 0; j < p->ncontacts; j++) {

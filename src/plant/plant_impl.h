@@ -29,26 +29,26 @@ struct mlpv_plant_work {
 /* Mode shapes at the contacts in w (w->zeta, w->zetadot set) and the vehicles' matrices
  * at their positions (plant_geometry.c). */
 void mlpv__plant_eval_contacts(const mlpv_plant *p, mlpv_plant_work *w);
-void mlpv_plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t);
+void mlpv__plant_geometry(const mlpv_plant *p, mlpv_plant_work *w, double t);
 /* Contact velocities u' at the state x into w->u (geometry in w evaluated). */
-void mlpv_plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x);
+void mlpv__plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x);
 /* w->dy from w->g and the vehicles' D in w. */
-void mlpv_plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w);
+void mlpv__plant_eval_dy(const mlpv_plant *p, mlpv_plant_work *w);
 /* element_law_plant.c: vehicle v's elements at its states xv and contact velocities u
  * (its first contact is j0): deflections, rates, corrections and their derivatives. */
-void mlpv_plant_eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, const double *xv,
+void mlpv__plant_eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, const double *xv,
                               const double *u, const int *in_contact, int j0);
 /* The vehicles' matrices in w replaced by the tangents at the elements' stated points. */
-void mlpv_plant_tangent_stated(const mlpv_plant *p, mlpv_plant_work *w);
-/* After mlpv_plant_geometry: replace the vehicles' matrices in w by their tangents at the
+void mlpv__plant_tangent_stated(const mlpv_plant *p, mlpv_plant_work *w);
+/* After mlpv__plant_geometry: replace the vehicles' matrices in w by their tangents at the
  * state x (the elements' laws linearised there; x = NULL: the linear model). */
-void mlpv_plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,
+void mlpv__plant_tangent(const mlpv_plant *p, mlpv_plant_work *w, const double *x,
                         const int *in_contact);
 /* Dense Jacobian at the state x (mlpv_plant_jacobian is the one at x = NULL). */
-void mlpv_plant_jacobian_at(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+void mlpv__plant_jacobian_at(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
                             const int *in_contact, double *J, int ld);
 /* Every element's dynamic deflection and rate at (t, x), in w->edelta and w->erate. */
-void mlpv_plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x);
+void mlpv__plant_element_state(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x);
 
 static inline double mlpv__dot(int n, const double *a, const double *b)
 {

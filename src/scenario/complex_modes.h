@@ -22,8 +22,8 @@ typedef struct {
  * count, a missing or extra column, a field that is not a number or not finite, modes not
  * numbered 1, 2, ... in order, lambda_re >= 0, lambda_im <= 0, x not strictly increasing,
  * the first x not 0, fewer than 4 rows. */
-mlpv_status mlpv_complex_modes_read_csv(const char *path, mlpv_complex_modes_csv *out,
+mlpv_status mlpv__complex_modes_read_csv(const char *path, mlpv_complex_modes_csv *out,
                                         mlpv_error *err);
-void mlpv_complex_modes_csv_free(mlpv_complex_modes_csv *t);
+void mlpv__complex_modes_csv_free(mlpv_complex_modes_csv *t);
 
 #endif

@@ -14,7 +14,7 @@
 
 #define MAX_MODES MLPV_COMPLEX_MODES_MAX
 
-void mlpv_complex_modes_csv_free(mlpv_complex_modes_csv *t)
+void mlpv__complex_modes_csv_free(mlpv_complex_modes_csv *t)
 {
     if (!t) return;
     free(t->lre), free(t->lim), free(t->x);
@@ -154,7 +154,7 @@ static mlpv_status parse_row(const char *path, int lineno, char **f, const int *
     return MLPV_OK;
 }
 
-mlpv_status mlpv_complex_modes_read_csv(const char *path, mlpv_complex_modes_csv *out,
+mlpv_status mlpv__complex_modes_read_csv(const char *path, mlpv_complex_modes_csv *out,
                                         mlpv_error *err)
 {
     if (!path || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
@@ -312,7 +312,7 @@ mlpv_status mlpv_complex_modes_read_csv(const char *path, mlpv_complex_modes_csv
 nomem:
     st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
 done:
-    if (st) mlpv_complex_modes_csv_free(out);
+    if (st) mlpv__complex_modes_csv_free(out);
     fclose(fp);
     free(line), free(f), free(col);
     free(lre), free(lim), free(x), free(rows), free(row);

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void mlpv_modes_csv_free(mlpv_modes_csv *t)
+void mlpv__modes_csv_free(mlpv_modes_csv *t)
 {
     if (!t) return;
     free(t->x);
@@ -25,7 +25,7 @@ static int is_blank(int ch)
     return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n';
 }
 
-mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlpv_error *err)
+mlpv_status mlpv__modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlpv_error *err)
 {
     if (!path || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(out, 0, sizeof *out);
@@ -173,7 +173,7 @@ mlpv_status mlpv_modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlp
 nomem:
     st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
 done:
-    if (st) mlpv_modes_csv_free(out);
+    if (st) mlpv__modes_csv_free(out);
     fclose(f);
     free(line);
     free(x);

@@ -15,22 +15,22 @@ static const char *const TOP_KEYS[] = {"name",    "gravity", "bridge",  "vehicle
 
 /* ---- simulate ---------------------------------------------------------------------- */
 
-static mlpv_status parse_points(mlpv_scn_ctx *c, const cJSON *a, const char *P, double L,
+static mlpv_status parse_points(mlpv__scn_ctx *c, const cJSON *a, const char *P, double L,
                                 double *pts, int *n)
 {
     mlpv_status st;
-    if ((st = mlpv_scn_check_array(c, a, P))) return st;
+    if ((st = mlpv__scn_check_array(c, a, P))) return st;
     int k = cJSON_GetArraySize(a);
-    if (k < 1) return mlpv_scn_fail(c, a, P, "must list at least one point");
+    if (k < 1) return mlpv__scn_fail(c, a, P, "must list at least one point");
     if (k > MLPV_MAX_POINTS)
-        return mlpv_scn_fail(c, a, P, "too many points (%d, at most %d)", k, MLPV_MAX_POINTS);
+        return mlpv__scn_fail(c, a, P, "too many points (%d, at most %d)", k, MLPV_MAX_POINTS);
     int i = 0;
     for (const cJSON *e = a->child; e; e = e->next, i++) {
         char p[160];
-        mlpv_scn_path_index(p, sizeof p, P, i);
-        if ((st = mlpv_scn_check_number(c, e, p, 0, &pts[i]))) return st;
+        mlpv__scn_path_index(p, sizeof p, P, i);
+        if ((st = mlpv__scn_check_number(c, e, p, 0, &pts[i]))) return st;
         if (pts[i] < 0 || pts[i] > L)
-            return mlpv_scn_fail(c, e, p, "must be within the span [0, %g] (got %g)", L, pts[i]);
+            return mlpv__scn_fail(c, e, p, "must be within the span [0, %g] (got %g)", L, pts[i]);
     }
     *n = k;
     return MLPV_OK;
@@ -38,7 +38,7 @@ static mlpv_status parse_points(mlpv_scn_ctx *c, const cJSON *a, const char *P, 
 
 /* simulate: duration (<= 0 or absent: the library's default), output_step (default
  * 0.001), points (default L/4, L/2, 3L/4), rtol, atol (absent: library defaults). */
-static mlpv_status parse_simulate(mlpv_scn_ctx *c, const cJSON *root, mlpv_scenario *s)
+static mlpv_status parse_simulate(mlpv__scn_ctx *c, const cJSON *root, mlpv_scenario *s)
 {
     static const char *const KEYS[] = {"duration", "output_step", "points", "rtol", "atol", NULL};
     const char *P = "simulate";
@@ -55,13 +55,13 @@ static mlpv_status parse_simulate(mlpv_scn_ctx *c, const cJSON *root, mlpv_scena
     if (sec) {
         double dur, rtol, atol;
         int has_rtol, has_atol;
-        if ((st = mlpv_scn_check_object(c, sec, P)) ||
-            (st = mlpv_scn_check_keys(c, sec, P, KEYS, NULL, "simulate")) ||
-            (st = mlpv_scn_get_number(c, sec, P, "duration", 0, 0, &dur, NULL)) ||
-            (st = mlpv_scn_get_number(c, sec, P, "output_step", MLPV_SCN_POSITIVE, 0.001,
+        if ((st = mlpv__scn_check_object(c, sec, P)) ||
+            (st = mlpv__scn_check_keys(c, sec, P, KEYS, NULL, "simulate")) ||
+            (st = mlpv__scn_get_number(c, sec, P, "duration", 0, 0, &dur, NULL)) ||
+            (st = mlpv__scn_get_number(c, sec, P, "output_step", MLPV_SCN_POSITIVE, 0.001,
                                       &s->sim.output_step, NULL)) ||
-            (st = mlpv_scn_get_number(c, sec, P, "rtol", MLPV_SCN_POSITIVE, 0, &rtol, &has_rtol)) ||
-            (st = mlpv_scn_get_number(c, sec, P, "atol", MLPV_SCN_POSITIVE, 0, &atol, &has_atol)))
+            (st = mlpv__scn_get_number(c, sec, P, "rtol", MLPV_SCN_POSITIVE, 0, &rtol, &has_rtol)) ||
+            (st = mlpv__scn_get_number(c, sec, P, "atol", MLPV_SCN_POSITIVE, 0, &atol, &has_atol)))
             return st;
         if (dur > 0) {
             s->sim.duration = dur;
@@ -135,7 +135,7 @@ static int parse_output(const char *s, double L, double *x)
     return (*x >= 0 && *x <= L) ? 1 : -1;
 }
 
-static mlpv_status parse_channels(mlpv_scn_ctx *c, const cJSON *sec, const char *key, int input,
+static mlpv_status parse_channels(mlpv__scn_ctx *c, const cJSON *sec, const char *key, int input,
                                   const mlpv_plant *p, char (*out)[32], int *n)
 {
     char P[64];
@@ -143,31 +143,31 @@ static mlpv_status parse_channels(mlpv_scn_ctx *c, const cJSON *sec, const char 
     const cJSON *a = cJSON_GetObjectItemCaseSensitive(sec, key);
     if (!a) return MLPV_OK;
     mlpv_status st;
-    if ((st = mlpv_scn_check_array(c, a, P))) return st;
+    if ((st = mlpv__scn_check_array(c, a, P))) return st;
     int k = cJSON_GetArraySize(a);
-    if (k < 1) return mlpv_scn_fail(c, a, P, "must list at least one channel");
+    if (k < 1) return mlpv__scn_fail(c, a, P, "must list at least one channel");
     if (k > MLPV_MAX_CHANNELS)
-        return mlpv_scn_fail(c, a, P, "too many channels (%d, at most %d)", k, MLPV_MAX_CHANNELS);
+        return mlpv__scn_fail(c, a, P, "too many channels (%d, at most %d)", k, MLPV_MAX_CHANNELS);
     double L = p->cont->length;
     int i = 0;
     for (const cJSON *e = a->child; e; e = e->next, i++) {
         char pi[160];
-        mlpv_scn_path_index(pi, sizeof pi, P, i);
+        mlpv__scn_path_index(pi, sizeof pi, P, i);
         if (!cJSON_IsString(e) || !e->valuestring)
-            return mlpv_scn_fail(c, e, pi, "must be a string (got %s)", mlpv_scn_type_name(e));
+            return mlpv__scn_fail(c, e, pi, "must be a string (got %s)", mlpv__scn_type_name(e));
         const char *s = e->valuestring;
         double x = 0;
         int ok = input ? parse_input(s, p->ncontacts) : parse_output(s, L, &x);
         if (ok > 0 && strlen(s) >= 32) ok = 0;
         if (ok < 0)
-            return mlpv_scn_fail(c, e, pi, "point %g of \"%s\" is outside the span [0, %g]", x, s,
+            return mlpv__scn_fail(c, e, pi, "point %g of \"%s\" is outside the span [0, %g]", x, s,
                                  L);
         if (!ok && input)
-            return mlpv_scn_fail(c, e, pi,
+            return mlpv__scn_fail(c, e, pi,
                                  "unknown input \"%.40s\" (allowed: d, dK with K in 1..%d, road)",
                                  s, p->ncontacts);
         if (!ok)
-            return mlpv_scn_fail(c, e, pi,
+            return mlpv__scn_fail(c, e, pi,
                                  "unknown output \"%.40s\" (allowed: w@X, v@X, a@X with X in "
                                  "[0, %g], W, susp)",
                                  s, L);
@@ -177,7 +177,7 @@ static mlpv_status parse_channels(mlpv_scn_ctx *c, const cJSON *sec, const char 
     return MLPV_OK;
 }
 
-static mlpv_status parse_compute(mlpv_scn_ctx *c, const cJSON *sec, mlpv_analyze_options *a)
+static mlpv_status parse_compute(mlpv__scn_ctx *c, const cJSON *sec, mlpv_analyze_options *a)
 {
     static const char *const NAMES[] = {"eig",  "h2",   "hinf",   "lyap",
                                         "cqlf", "pdlf", "l2gain", NULL};
@@ -185,9 +185,9 @@ static mlpv_status parse_compute(mlpv_scn_ctx *c, const cJSON *sec, mlpv_analyze
     const cJSON *arr = cJSON_GetObjectItemCaseSensitive(sec, "compute");
     if (!arr) return MLPV_OK;
     mlpv_status st;
-    if ((st = mlpv_scn_check_array(c, arr, P))) return st;
+    if ((st = mlpv__scn_check_array(c, arr, P))) return st;
     if (cJSON_GetArraySize(arr) < 1)
-        return mlpv_scn_fail(c, arr, P,
+        return mlpv__scn_fail(c, arr, P,
                              "must list at least one of eig, h2, hinf, lyap, cqlf, pdlf, l2gain");
     int *flag[] = {&a->eig, &a->h2, &a->hinf, &a->lyap, &a->cqlf, &a->pdlf, &a->l2gain};
     for (int k = 0; k < 7; k++)
@@ -195,14 +195,14 @@ static mlpv_status parse_compute(mlpv_scn_ctx *c, const cJSON *sec, mlpv_analyze
     int i = 0;
     for (const cJSON *e = arr->child; e; e = e->next, i++) {
         char pi[160];
-        mlpv_scn_path_index(pi, sizeof pi, P, i);
+        mlpv__scn_path_index(pi, sizeof pi, P, i);
         if (!cJSON_IsString(e) || !e->valuestring)
-            return mlpv_scn_fail(c, e, pi, "must be a string (got %s)", mlpv_scn_type_name(e));
+            return mlpv__scn_fail(c, e, pi, "must be a string (got %s)", mlpv__scn_type_name(e));
         int k = 0;
         while (NAMES[k] && strcmp(NAMES[k], e->valuestring))
             k++;
         if (!NAMES[k])
-            return mlpv_scn_fail(c, e, pi,
+            return mlpv__scn_fail(c, e, pi,
                                  "must be one of eig, h2, hinf, lyap, cqlf, pdlf, l2gain (got "
                                  "\"%.40s\")",
                                  e->valuestring);
@@ -212,24 +212,24 @@ static mlpv_status parse_compute(mlpv_scn_ctx *c, const cJSON *sec, mlpv_analyze
 }
 
 /* A [lo, hi] pair of finite numbers with lo <= hi. */
-static mlpv_status parse_pair(mlpv_scn_ctx *c, const cJSON *a, const char *P, int flags,
+static mlpv_status parse_pair(mlpv__scn_ctx *c, const cJSON *a, const char *P, int flags,
                               double v[2])
 {
     mlpv_status st;
-    if ((st = mlpv_scn_check_array(c, a, P))) return st;
-    if (cJSON_GetArraySize(a) != 2) return mlpv_scn_fail(c, a, P, "must be [lo, hi]");
+    if ((st = mlpv__scn_check_array(c, a, P))) return st;
+    if (cJSON_GetArraySize(a) != 2) return mlpv__scn_fail(c, a, P, "must be [lo, hi]");
     for (int i = 0; i < 2; i++) {
         char pi[160];
-        mlpv_scn_path_index(pi, sizeof pi, P, i);
-        if ((st = mlpv_scn_check_number(c, cJSON_GetArrayItem(a, i), pi, flags, &v[i]))) return st;
+        mlpv__scn_path_index(pi, sizeof pi, P, i);
+        if ((st = mlpv__scn_check_number(c, cJSON_GetArrayItem(a, i), pi, flags, &v[i]))) return st;
     }
     if (v[0] > v[1])
-        return mlpv_scn_fail(c, a, P, "must be [lo, hi] with lo <= hi (got [%g, %g])", v[0], v[1]);
+        return mlpv__scn_fail(c, a, P, "must be [lo, hi] with lo <= hi (got [%g, %g])", v[0], v[1]);
     return MLPV_OK;
 }
 
 /* analyze: every key is checked now; absent keys get the defaults of the header. */
-static mlpv_status parse_analyze(mlpv_scn_ctx *c, const cJSON *root, mlpv_scenario *s)
+static mlpv_status parse_analyze(mlpv__scn_ctx *c, const cJSON *root, mlpv_scenario *s)
 {
     static const char *const KEYS[] = {"grid",  "speeds", "inputs", "outputs",      "compute",
                                        "modes", "stream", "knots",  "rate", "linearize_at", NULL};
@@ -252,52 +252,52 @@ static mlpv_status parse_analyze(mlpv_scn_ctx *c, const cJSON *root, mlpv_scenar
     if (!sec) return MLPV_OK;
     a->present = 1;
     long v;
-    if ((st = mlpv_scn_check_object(c, sec, P)) ||
-        (st = mlpv_scn_check_keys(c, sec, P, KEYS, NULL, "analyze")))
+    if ((st = mlpv__scn_check_object(c, sec, P)) ||
+        (st = mlpv__scn_check_keys(c, sec, P, KEYS, NULL, "analyze")))
         return st;
 
     const cJSON *g = cJSON_GetObjectItemCaseSensitive(sec, "grid");
     if (g) {
         const char *GP = "analyze.grid";
         a->grid_given = 1;
-        if ((st = mlpv_scn_check_object(c, g, GP)) ||
-            (st = mlpv_scn_check_keys(c, g, GP, GRID_KEYS, NULL, "analyze.grid")) ||
-            (st = mlpv_scn_get_number(c, g, GP, "from", 0, a->from, &a->from, NULL)) ||
-            (st = mlpv_scn_get_number(c, g, GP, "to", 0, a->to, &a->to, NULL)) ||
-            (st = mlpv_scn_get_int(c, g, GP, "count", 0, 1, 1000000, 201, &v)))
+        if ((st = mlpv__scn_check_object(c, g, GP)) ||
+            (st = mlpv__scn_check_keys(c, g, GP, GRID_KEYS, NULL, "analyze.grid")) ||
+            (st = mlpv__scn_get_number(c, g, GP, "from", 0, a->from, &a->from, NULL)) ||
+            (st = mlpv__scn_get_number(c, g, GP, "to", 0, a->to, &a->to, NULL)) ||
+            (st = mlpv__scn_get_int(c, g, GP, "count", 0, 1, 1000000, 201, &v)))
             return st;
         a->count = (int)v;
     }
     const cJSON *sp = cJSON_GetObjectItemCaseSensitive(sec, "speeds");
     if (sp) {
         const char *SP = "analyze.speeds";
-        if ((st = mlpv_scn_check_array(c, sp, SP))) return st;
+        if ((st = mlpv__scn_check_array(c, sp, SP))) return st;
         int k = cJSON_GetArraySize(sp);
-        if (k < 1) return mlpv_scn_fail(c, sp, SP, "must list at least one speed");
+        if (k < 1) return mlpv__scn_fail(c, sp, SP, "must list at least one speed");
         if (k > MLPV_MAX_SPEEDS)
-            return mlpv_scn_fail(c, sp, SP, "too many speeds (%d, at most %d)", k, MLPV_MAX_SPEEDS);
+            return mlpv__scn_fail(c, sp, SP, "too many speeds (%d, at most %d)", k, MLPV_MAX_SPEEDS);
         int i = 0;
         for (const cJSON *e = sp->child; e; e = e->next, i++) {
             char pi[160];
-            mlpv_scn_path_index(pi, sizeof pi, SP, i);
-            if ((st = mlpv_scn_check_number(c, e, pi, MLPV_SCN_POSITIVE, &a->speeds[i]))) return st;
+            mlpv__scn_path_index(pi, sizeof pi, SP, i);
+            if ((st = mlpv__scn_check_number(c, e, pi, MLPV_SCN_POSITIVE, &a->speeds[i]))) return st;
         }
         a->nspeeds = k;
     }
     if ((st = parse_channels(c, sec, "inputs", 1, p, a->inputs, &a->ninputs)) ||
         (st = parse_channels(c, sec, "outputs", 0, p, a->outputs, &a->noutputs)) ||
         (st = parse_compute(c, sec, a)) ||
-        (st = mlpv_scn_get_int(c, sec, P, "modes", 0, 1, p->cont->nmodes, 0, &v)))
+        (st = mlpv__scn_get_int(c, sec, P, "modes", 0, 1, p->cont->nmodes, 0, &v)))
         return st;
     a->modes = (int)v;
-    if ((st = mlpv_scn_get_int(c, sec, P, "knots", 0, 2, 1000, 5, &v))) return st;
+    if ((st = mlpv__scn_get_int(c, sec, P, "knots", 0, 2, 1000, 5, &v))) return st;
     a->knots = (int)v;
     const cJSON *sm = cJSON_GetObjectItemCaseSensitive(sec, "stream");
     if (sm) {
         const char *SP = "analyze.stream";
-        if ((st = mlpv_scn_check_object(c, sm, SP)) ||
-            (st = mlpv_scn_check_keys(c, sm, SP, STREAM_KEYS, NULL, "analyze.stream")) ||
-            (st = mlpv_scn_get_number(c, sm, SP, "spacing", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE,
+        if ((st = mlpv__scn_check_object(c, sm, SP)) ||
+            (st = mlpv__scn_check_keys(c, sm, SP, STREAM_KEYS, NULL, "analyze.stream")) ||
+            (st = mlpv__scn_get_number(c, sm, SP, "spacing", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE,
                                       0, &a->stream_spacing, NULL)))
             return st;
     }
@@ -308,7 +308,7 @@ static mlpv_status parse_analyze(mlpv_scn_ctx *c, const cJSON *root, mlpv_scenar
     }
     /* nonlinear elements: where the frozen analysis linearises them (default: at rest) */
     const cJSON *la = cJSON_GetObjectItemCaseSensitive(sec, "linearize_at");
-    if (la && (st = mlpv_scn_linearize_at(c, la, "analyze.linearize_at", s->plant))) return st;
+    if (la && (st = mlpv__scn_linearize_at(c, la, "analyze.linearize_at", s->plant))) return st;
     return MLPV_OK;
 }
 
@@ -354,49 +354,49 @@ static void origin_dir(const char *origin, char *dir, size_t size)
     dir[n] = '\0';
 }
 
-static mlpv_status parse_top(mlpv_scn_ctx *c, cJSON *root, const char *origin, mlpv_scenario *s)
+static mlpv_status parse_top(mlpv__scn_ctx *c, cJSON *root, const char *origin, mlpv_scenario *s)
 {
     mlpv_status st;
-    if ((st = mlpv_scn_check_keys(c, root, "", TOP_KEYS, NULL, "a scenario"))) return st;
+    if ((st = mlpv__scn_check_keys(c, root, "", TOP_KEYS, NULL, "a scenario"))) return st;
     const char *name;
-    if ((st = mlpv_scn_get_string(c, root, "", "name", 0, NULL, NULL, NULL, &name))) return st;
+    if ((st = mlpv__scn_get_string(c, root, "", "name", 0, NULL, NULL, NULL, &name))) return st;
     if (name) {
         const cJSON *nn = cJSON_GetObjectItemCaseSensitive(root, "name");
-        if (!name[0]) return mlpv_scn_fail(c, nn, "name", "must not be empty");
+        if (!name[0]) return mlpv__scn_fail(c, nn, "name", "must not be empty");
         if (strlen(name) >= sizeof s->name)
-            return mlpv_scn_fail(c, nn, "name", "is too long (at most %d characters)",
+            return mlpv__scn_fail(c, nn, "name", "is too long (at most %d characters)",
                                  (int)sizeof s->name - 1);
         /* it names the default output folder out/<name> and titles every plot */
         if (strchr(name, '/') || strchr(name, '\\'))
-            return mlpv_scn_fail(c, nn, "name", "must not contain '/' or '\\'");
+            return mlpv__scn_fail(c, nn, "name", "must not contain '/' or '\\'");
         if (name[0] == '.')
-            return mlpv_scn_fail(c, nn, "name", "must not start with '.' (a hidden or odd folder)");
+            return mlpv__scn_fail(c, nn, "name", "must not start with '.' (a hidden or odd folder)");
         for (const unsigned char *q = (const unsigned char *)name; *q; q++)
             if (*q < 0x20 || *q == 0x7f || (q[0] == 0xc2 && q[1] >= 0x80 && q[1] <= 0x9f))
-                return mlpv_scn_fail(c, nn, "name", "must not contain control characters "
+                return mlpv__scn_fail(c, nn, "name", "must not contain control characters "
                                                     "(byte %d is 0x%02x)", (int)(q - (const unsigned char *)name) + 1, *q);
         snprintf(s->name, sizeof s->name, "%s", name);
     } else {
         default_name(origin, s->name, sizeof s->name);
     }
-    if ((st = mlpv_scn_get_number(c, root, "", "gravity", MLPV_SCN_NONNEG, 9.81, &s->gravity,
+    if ((st = mlpv__scn_get_number(c, root, "", "gravity", MLPV_SCN_NONNEG, 9.81, &s->gravity,
                                   NULL)) ||
-        (st = mlpv_scn_build_plant(c, root, s->gravity, &s->plant)) ||
-        (st = mlpv_scn_apply_controller(c, root, &s->plant)) || /* synthesis: the closed loop */
+        (st = mlpv__scn_build_plant(c, root, s->gravity, &s->plant)) ||
+        (st = mlpv__scn_apply_controller(c, root, &s->plant)) || /* synthesis: the closed loop */
         (st = parse_simulate(c, root, s)) || (st = parse_analyze(c, root, s)))
         return st;
     /* tune: kept raw in s->json, its contents checked by scenario_control.c */
     const cJSON *tu = cJSON_GetObjectItemCaseSensitive(root, "tune");
-    if (tu && (st = mlpv_scn_check_object(c, tu, "tune"))) return st;
+    if (tu && (st = mlpv__scn_check_object(c, tu, "tune"))) return st;
     s->tune = (void *)tu;
-    return mlpv_scn_check_tune(c, root, s); /* scenario_control.c */
+    return mlpv__scn_check_tune(c, root, s); /* scenario_control.c */
 }
 
 mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char *const *sets,
                                 int nsets, mlpv_scenario **out, mlpv_error *err)
 {
     mlpv_status st;
-    mlpv_scn_ctx c;
+    mlpv__scn_ctx c;
     memset(&c, 0, sizeof c);
     c.err = err;
     char *buf = NULL;
@@ -416,16 +416,16 @@ mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char
     buf = malloc(len + 1);
     if (!buf) return MLPV_FAIL(err, MLPV_ENOMEM, "scenario text");
     memcpy(buf, text, len + 1);
-    if ((st = mlpv_json_strip_comments(buf, err)) || (st = mlpv_scn_parse_tree(&c, buf, &root)))
+    if ((st = mlpv_json_strip_comments(buf, err)) || (st = mlpv__scn_parse_tree(&c, buf, &root)))
         goto done;
     if (!cJSON_IsObject(root)) {
-        st = mlpv_scn_fail(&c, root, "", "a scenario must be a JSON object (got %s)",
-                           mlpv_scn_type_name(root));
+        st = mlpv__scn_fail(&c, root, "", "a scenario must be a JSON object (got %s)",
+                           mlpv__scn_type_name(root));
         goto done;
     }
-    if ((st = mlpv_scn_check_duplicates(&c, root, ""))) goto done;
+    if ((st = mlpv__scn_check_duplicates(&c, root, ""))) goto done;
     for (int i = 0; i < nsets; i++)
-        if ((st = mlpv_scn_apply_set(&c, root, sets[i]))) goto done;
+        if ((st = mlpv__scn_apply_set(&c, root, sets[i]))) goto done;
     s = calloc(1, sizeof *s);
     if (!s) {
         st = MLPV_FAIL(err, MLPV_ENOMEM, "scenario");
@@ -441,7 +441,7 @@ mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char
 done:
     mlpv_scenario_free(s);
     cJSON_Delete(root);
-    mlpv_scn_ctx_free(&c);
+    mlpv__scn_ctx_free(&c);
     free(buf);
     return st;
 }

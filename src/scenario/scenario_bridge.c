@@ -48,12 +48,12 @@ static mlpv_status make_base(void *ctx, int nmodes, mlpv_continuum **out, mlpv_e
 
 /* key: a number, or (max_n > 1) an array of 1..max_n numbers; *vals is malloc'd. exact_n
  * > 0 demands that many entries in an array ("one per mode", "one per span"). */
-static mlpv_status number_or_array(mlpv_scn_ctx *c, const cJSON *obj, const char *P,
+static mlpv_status number_or_array(mlpv__scn_ctx *c, const cJSON *obj, const char *P,
                                    const char *key, int flags, int exact_n, const char *per,
                                    double def, double **vals, int *n)
 {
     char p[160];
-    mlpv_scn_path(p, sizeof p, P, key);
+    mlpv__scn_path(p, sizeof p, P, key);
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     mlpv_status st;
     *vals = NULL, *n = 0;
@@ -63,7 +63,7 @@ static mlpv_status number_or_array(mlpv_scn_ctx *c, const cJSON *obj, const char
         return MLPV_FAIL(c->err, MLPV_ENOMEM, "%s", p);
     if (!v) {
         if (flags & MLPV_SCN_REQUIRED) {
-            st = mlpv_scn_fail(c, obj, p, "is required");
+            st = mlpv__scn_fail(c, obj, p, "is required");
             goto fail;
         }
         (*vals)[0] = def, *n = 1;
@@ -71,26 +71,26 @@ static mlpv_status number_or_array(mlpv_scn_ctx *c, const cJSON *obj, const char
     }
     if (cJSON_IsArray(v)) {
         if (cJSON_GetArraySize(v) != exact_n) {
-            st = mlpv_scn_fail(c, v, p, "must be one number or have one entry %s (%d), got %d", per,
+            st = mlpv__scn_fail(c, v, p, "must be one number or have one entry %s (%d), got %d", per,
                                exact_n, cJSON_GetArraySize(v));
             goto fail;
         }
         int i = 0;
         for (const cJSON *e = v->child; e; e = e->next, i++) {
             char pi[160];
-            mlpv_scn_path_index(pi, sizeof pi, p, i);
-            if ((st = mlpv_scn_check_number(c, e, pi, flags & ~MLPV_SCN_REQUIRED, &(*vals)[i])))
+            mlpv__scn_path_index(pi, sizeof pi, p, i);
+            if ((st = mlpv__scn_check_number(c, e, pi, flags & ~MLPV_SCN_REQUIRED, &(*vals)[i])))
                 goto fail;
         }
         *n = exact_n;
         return MLPV_OK;
     }
     if (!cJSON_IsNumber(v)) {
-        st = mlpv_scn_fail(c, v, p, "must be a number or an array of numbers (got %s)",
-                           mlpv_scn_type_name(v));
+        st = mlpv__scn_fail(c, v, p, "must be a number or an array of numbers (got %s)",
+                           mlpv__scn_type_name(v));
         goto fail;
     }
-    if ((st = mlpv_scn_check_number(c, v, p, flags & ~MLPV_SCN_REQUIRED, &(*vals)[0]))) goto fail;
+    if ((st = mlpv__scn_check_number(c, v, p, flags & ~MLPV_SCN_REQUIRED, &(*vals)[0]))) goto fail;
     *n = 1;
     return MLPV_OK;
 fail:
@@ -100,25 +100,25 @@ fail:
 }
 
 /* spans: a non-empty array of lengths > 0. */
-static mlpv_status get_spans(mlpv_scn_ctx *c, const cJSON *b, const char *P, double **spans,
+static mlpv_status get_spans(mlpv__scn_ctx *c, const cJSON *b, const char *P, double **spans,
                              int *ns)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(b, "spans");
     mlpv_status st;
     *spans = NULL;
-    if (!v) return mlpv_scn_fail(c, b, "bridge.spans", "is required (span lengths, m)");
-    if ((st = mlpv_scn_check_array(c, v, "bridge.spans"))) return st;
+    if (!v) return mlpv__scn_fail(c, b, "bridge.spans", "is required (span lengths, m)");
+    if ((st = mlpv__scn_check_array(c, v, "bridge.spans"))) return st;
     *ns = cJSON_GetArraySize(v);
     if (*ns < 1 || *ns > MAX_SPANS)
-        return mlpv_scn_fail(c, v, "bridge.spans", "must have 1 to %d spans (got %d)", MAX_SPANS,
+        return mlpv__scn_fail(c, v, "bridge.spans", "must have 1 to %d spans (got %d)", MAX_SPANS,
                              *ns);
     if (!(*spans = malloc(sizeof(double) * (size_t)*ns)))
         return MLPV_FAIL(c->err, MLPV_ENOMEM, "spans");
     int i = 0;
     for (const cJSON *e = v->child; e; e = e->next, i++) {
         char p[160];
-        mlpv_scn_path_index(p, sizeof p, "bridge.spans", i);
-        if ((st = mlpv_scn_check_number(c, e, p, MLPV_SCN_POSITIVE, &(*spans)[i]))) {
+        mlpv__scn_path_index(p, sizeof p, "bridge.spans", i);
+        if ((st = mlpv__scn_check_number(c, e, p, MLPV_SCN_POSITIVE, &(*spans)[i]))) {
             free(*spans);
             *spans = NULL;
             return st;
@@ -128,16 +128,16 @@ static mlpv_status get_spans(mlpv_scn_ctx *c, const cJSON *b, const char *P, dou
 }
 
 /* dampers: [{x in [0, L], c >= 0}, ...]; *nd = 0 for an empty list. */
-static mlpv_status get_dampers(mlpv_scn_ctx *c, const cJSON *v, double L, double **x, double **cd,
+static mlpv_status get_dampers(mlpv__scn_ctx *c, const cJSON *v, double L, double **x, double **cd,
                                int *nd)
 {
     const char *P = "bridge.dampers";
     mlpv_status st;
     *x = *cd = NULL;
-    if ((st = mlpv_scn_check_array(c, v, P))) return st;
+    if ((st = mlpv__scn_check_array(c, v, P))) return st;
     *nd = cJSON_GetArraySize(v);
     if (*nd > MAX_DAMPERS)
-        return mlpv_scn_fail(c, v, P, "at most %d dampers (got %d)", MAX_DAMPERS, *nd);
+        return mlpv__scn_fail(c, v, P, "at most %d dampers (got %d)", MAX_DAMPERS, *nd);
     *x = malloc(sizeof(double) * (size_t)(*nd + 1));
     *cd = malloc(sizeof(double) * (size_t)(*nd + 1));
     if (!*x || !*cd) {
@@ -147,16 +147,16 @@ static mlpv_status get_dampers(mlpv_scn_ctx *c, const cJSON *v, double L, double
     int i = 0;
     for (const cJSON *e = v->child; e; e = e->next, i++) {
         char p[160], px[170];
-        mlpv_scn_path_index(p, sizeof p, P, i);
-        if ((st = mlpv_scn_check_object(c, e, p)) ||
-            (st = mlpv_scn_check_keys(c, e, p, DAMPER_KEYS, NULL, "a damper")) ||
-            (st = mlpv_scn_get_number(c, e, p, "x", MLPV_SCN_REQUIRED, 0, &(*x)[i], NULL)) ||
-            (st = mlpv_scn_get_number(c, e, p, "c", MLPV_SCN_REQUIRED | MLPV_SCN_NONNEG, 0,
+        mlpv__scn_path_index(p, sizeof p, P, i);
+        if ((st = mlpv__scn_check_object(c, e, p)) ||
+            (st = mlpv__scn_check_keys(c, e, p, DAMPER_KEYS, NULL, "a damper")) ||
+            (st = mlpv__scn_get_number(c, e, p, "x", MLPV_SCN_REQUIRED, 0, &(*x)[i], NULL)) ||
+            (st = mlpv__scn_get_number(c, e, p, "c", MLPV_SCN_REQUIRED | MLPV_SCN_NONNEG, 0,
                                       &(*cd)[i], NULL)))
             goto fail;
         if ((*x)[i] < 0 || (*x)[i] > L) {
-            mlpv_scn_path(px, sizeof px, p, "x");
-            st = mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(e, "x"), px,
+            mlpv__scn_path(px, sizeof px, p, "x");
+            st = mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(e, "x"), px,
                                "must be on the bridge, in [0, %g] (got %g)", L, (*x)[i]);
             goto fail;
         }
@@ -169,7 +169,7 @@ fail:
 }
 
 /* simply_supported and continuous: the beam, then the dampers if any. */
-static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous, mlpv_continuum **out)
+static mlpv_status build_beam(mlpv__scn_ctx *c, const cJSON *b, int continuous, mlpv_continuum **out)
 {
     const char *P = "bridge";
     mlpv_status st;
@@ -179,7 +179,7 @@ static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous, m
     int ndamp = 0, nd = 0, has_ei = 0, has_f1 = 0;
     long modes;
     if ((st =
-             mlpv_scn_check_keys(c, b, P, continuous ? CONT_KEYS : SS_KEYS, NULL,
+             mlpv__scn_check_keys(c, b, P, continuous ? CONT_KEYS : SS_KEYS, NULL,
                                  continuous ? "a continuous bridge" : "a simply_supported bridge")))
         return st;
     if (continuous) {
@@ -192,25 +192,25 @@ static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous, m
         for (int j = 0; j < bb.ns; j++)
             bb.L += bb.spans[j];
     } else {
-        if ((st = mlpv_scn_get_number(c, b, P, "length", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0,
+        if ((st = mlpv__scn_get_number(c, b, P, "length", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0,
                                       &bb.L, NULL)) ||
-            (st = mlpv_scn_get_number(c, b, P, "mass_per_length",
+            (st = mlpv__scn_get_number(c, b, P, "mass_per_length",
                                       MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &bb.mu, NULL)) ||
-            (st = mlpv_scn_get_number(c, b, P, "EI", MLPV_SCN_POSITIVE, 0, &bb.EI, &has_ei)) ||
-            (st = mlpv_scn_get_number(c, b, P, "first_frequency", MLPV_SCN_POSITIVE, 0, &bb.f1,
+            (st = mlpv__scn_get_number(c, b, P, "EI", MLPV_SCN_POSITIVE, 0, &bb.EI, &has_ei)) ||
+            (st = mlpv__scn_get_number(c, b, P, "first_frequency", MLPV_SCN_POSITIVE, 0, &bb.f1,
                                       &has_f1)))
             goto done;
         if (has_ei && has_f1) {
-            st = mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(b, "first_frequency"),
+            st = mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(b, "first_frequency"),
                                "bridge.first_frequency", "give EI or first_frequency, not both");
             goto done;
         }
         if (!has_ei && !has_f1) {
-            st = mlpv_scn_fail(c, b, P, "needs EI or first_frequency (exactly one)");
+            st = mlpv__scn_fail(c, b, P, "needs EI or first_frequency (exactly one)");
             goto done;
         }
     }
-    if ((st = mlpv_scn_get_int(c, b, P, "modes", MLPV_SCN_REQUIRED, 1, MAX_MODES, 0, &modes)) ||
+    if ((st = mlpv__scn_get_int(c, b, P, "modes", MLPV_SCN_REQUIRED, 1, MAX_MODES, 0, &modes)) ||
         (st = number_or_array(c, b, P, "damping_ratio", MLPV_SCN_RATIO, (int)modes, "per mode", 0,
                               &damp, &ndamp)))
         goto done;
@@ -223,12 +223,12 @@ static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous, m
         else
             st = mlpv_continuum_simply_supported(bb.L, bb.mu, bb.EI, bb.f1, damp, ndamp, (int)modes,
                                                  out, c->err);
-        st = mlpv_scn_wrap(c, b, P, st);
+        st = mlpv__scn_wrap(c, b, P, st);
         goto done;
     }
     /* The Galerkin basis grows past `modes`, so a per-mode list cannot cover it. */
     if (ndamp != 1) {
-        st = mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(b, "damping_ratio"),
+        st = mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(b, "damping_ratio"),
                            "bridge.damping_ratio",
                            "with dampers must be one number (it applies to every mode of the "
                            "basis the damped modes are computed from)");
@@ -242,7 +242,7 @@ static mlpv_status build_beam(mlpv_scn_ctx *c, const cJSON *b, int continuous, m
     int used = 0;
     st = mlpv_continuum_with_dampers(make_base, &bb, nd, dx, dc, (int)modes, max_basis, out, &used,
                                      c->err);
-    st = mlpv_scn_wrap(c, dv, "bridge.dampers", st);
+    st = mlpv__scn_wrap(c, dv, "bridge.dampers", st);
 done:
     free(bb.spans), free(bb.EIs), free(bb.mus);
     free(damp), free(dx), free(dc);
@@ -251,13 +251,13 @@ done:
 
 /* A file name relative to the scenario's folder (absolute names as they are); an error at
  * node when it does not fit (a truncated name would open another file). */
-mlpv_status mlpv_scn_full_path(mlpv_scn_ctx *c, const cJSON *node, const char *path,
+mlpv_status mlpv__scn_full_path(mlpv__scn_ctx *c, const cJSON *node, const char *path,
                                const char *file, char *full, size_t size)
 {
     int n = (file[0] == '/' || !c->dir[0]) ? snprintf(full, size, "%s", file)
                                           : snprintf(full, size, "%s/%s", c->dir, file);
     if (n < 0 || (size_t)n >= size)
-        return mlpv_scn_fail(c, node, path, "file name is too long (at most %zu bytes with the "
+        return mlpv__scn_fail(c, node, path, "file name is too long (at most %zu bytes with the "
                              "scenario's folder)", size - 1);
     return MLPV_OK;
 }
@@ -265,7 +265,7 @@ mlpv_status mlpv_scn_full_path(mlpv_scn_ctx *c, const cJSON *node, const char *p
 /* modes_table: file (relative to the scenario's folder), frequencies (Hz, one per mode
  * column), damping_ratio (one or one per column), mass_per_length, modes (default: every
  * column; fewer keeps the first ones). */
-static mlpv_status build_table(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum **out)
+static mlpv_status build_table(mlpv__scn_ctx *c, const cJSON *b, mlpv_continuum **out)
 {
     const char *P = "bridge";
     mlpv_status st;
@@ -275,37 +275,37 @@ static mlpv_status build_table(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum *
     long modes;
     mlpv_modes_csv t = {0};
     if (cJSON_GetObjectItemCaseSensitive(b, "dampers"))
-        return mlpv_scn_fail_key(c, cJSON_GetObjectItemCaseSensitive(b, "dampers"),
+        return mlpv__scn_fail_key(c, cJSON_GetObjectItemCaseSensitive(b, "dampers"),
                                  "bridge.dampers",
                                  "needs a simply_supported or continuous bridge (a modes_table "
                                  "has no model to add them to)");
-    if ((st = mlpv_scn_check_keys(c, b, P, MT_KEYS, NULL, "a modes_table bridge")) ||
-        (st = mlpv_scn_get_string(c, b, P, "file", MLPV_SCN_REQUIRED, NULL, NULL, NULL, &file)) ||
-        (st = mlpv_scn_get_number(c, b, P, "mass_per_length", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE,
+    if ((st = mlpv__scn_check_keys(c, b, P, MT_KEYS, NULL, "a modes_table bridge")) ||
+        (st = mlpv__scn_get_string(c, b, P, "file", MLPV_SCN_REQUIRED, NULL, NULL, NULL, &file)) ||
+        (st = mlpv__scn_get_number(c, b, P, "mass_per_length", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE,
                                   0, &mu, NULL)))
         return st;
     const cJSON *fn = cJSON_GetObjectItemCaseSensitive(b, "file");
-    if (!file[0]) return mlpv_scn_fail(c, fn, "bridge.file", "must not be empty");
+    if (!file[0]) return mlpv__scn_fail(c, fn, "bridge.file", "must not be empty");
     char full[2048];
-    if ((st = mlpv_scn_full_path(c, fn, "bridge.file", file, full, sizeof full))) return st;
-    if ((st = mlpv_scn_wrap(c, fn, "bridge.file", mlpv_modes_table_read_csv(full, &t, c->err))))
+    if ((st = mlpv__scn_full_path(c, fn, "bridge.file", file, full, sizeof full))) return st;
+    if ((st = mlpv__scn_wrap(c, fn, "bridge.file", mlpv__modes_table_read_csv(full, &t, c->err))))
         return st;
     const cJSON *fv = cJSON_GetObjectItemCaseSensitive(b, "frequencies");
     if (!fv) {
-        st = mlpv_scn_fail(c, b, "bridge.frequencies",
+        st = mlpv__scn_fail(c, b, "bridge.frequencies",
                            "is required (Hz, one per mode column of %s)", full);
         goto done;
     }
-    if ((st = mlpv_scn_check_array(c, fv, "bridge.frequencies"))) goto done;
+    if ((st = mlpv__scn_check_array(c, fv, "bridge.frequencies"))) goto done;
     if (cJSON_GetArraySize(fv) != t.N) {
-        st = mlpv_scn_fail(c, fv, "bridge.frequencies",
+        st = mlpv__scn_fail(c, fv, "bridge.frequencies",
                            "must have one entry per mode column of %s (%d), got %d", full, t.N,
                            cJSON_GetArraySize(fv));
         goto done;
     }
     if ((st = number_or_array(c, b, P, "frequencies", MLPV_SCN_POSITIVE, t.N, "per mode column", 0,
                               &fr, &nfr)) ||
-        (st = mlpv_scn_get_int(c, b, P, "modes", 0, 1, t.N, t.N, &modes)) ||
+        (st = mlpv__scn_get_int(c, b, P, "modes", 0, 1, t.N, t.N, &modes)) ||
         (st = number_or_array(c, b, P, "damping_ratio", MLPV_SCN_RATIO, t.N, "per mode column", 0,
                               &damp, &ndamp)))
         goto done;
@@ -314,10 +314,10 @@ static mlpv_status build_table(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum *
     if (st && st != MLPV_ENOMEM) {
         char msg[512];
         snprintf(msg, sizeof msg, "%s", c->err ? c->err->message : "invalid modes table");
-        st = mlpv_scn_fail(c, fn, "bridge.file", "%s: %s", full, msg);
+        st = mlpv__scn_fail(c, fn, "bridge.file", "%s: %s", full, msg);
     }
 done:
-    mlpv_modes_csv_free(&t);
+    mlpv__modes_csv_free(&t);
     free(fr), free(damp);
     return st;
 }
@@ -325,7 +325,7 @@ done:
 /* complex_modes: file (relative to the scenario's folder: eigenvalues, then the right and
  * left eigenfunctions, complex_modes.h), modes (default: every mode of the file; fewer
  * keeps the first ones). The damping is in the eigenvalues: no damping_ratio, no dampers. */
-static mlpv_status build_complex(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum **out)
+static mlpv_status build_complex(mlpv__scn_ctx *c, const cJSON *b, mlpv_continuum **out)
 {
     const char *P = "bridge";
     mlpv_status st;
@@ -333,44 +333,44 @@ static mlpv_status build_complex(mlpv_scn_ctx *c, const cJSON *b, mlpv_continuum
     long modes;
     mlpv_complex_modes_csv t = {0};
     if (cJSON_GetObjectItemCaseSensitive(b, "dampers"))
-        return mlpv_scn_fail_key(c, cJSON_GetObjectItemCaseSensitive(b, "dampers"),
+        return mlpv__scn_fail_key(c, cJSON_GetObjectItemCaseSensitive(b, "dampers"),
                                  "bridge.dampers",
                                  "needs a simply_supported or continuous bridge (a complex_modes "
                                  "bridge has its damping in its eigenvalues)");
-    if ((st = mlpv_scn_check_keys(c, b, P, CM_KEYS, NULL, "a complex_modes bridge")) ||
-        (st = mlpv_scn_get_string(c, b, P, "file", MLPV_SCN_REQUIRED, NULL, NULL, NULL, &file)))
+    if ((st = mlpv__scn_check_keys(c, b, P, CM_KEYS, NULL, "a complex_modes bridge")) ||
+        (st = mlpv__scn_get_string(c, b, P, "file", MLPV_SCN_REQUIRED, NULL, NULL, NULL, &file)))
         return st;
     const cJSON *fn = cJSON_GetObjectItemCaseSensitive(b, "file");
-    if (!file[0]) return mlpv_scn_fail(c, fn, "bridge.file", "must not be empty");
+    if (!file[0]) return mlpv__scn_fail(c, fn, "bridge.file", "must not be empty");
     char full[2048];
-    if ((st = mlpv_scn_full_path(c, fn, "bridge.file", file, full, sizeof full))) return st;
-    if ((st = mlpv_scn_wrap(c, fn, "bridge.file", mlpv_complex_modes_read_csv(full, &t, c->err))))
+    if ((st = mlpv__scn_full_path(c, fn, "bridge.file", file, full, sizeof full))) return st;
+    if ((st = mlpv__scn_wrap(c, fn, "bridge.file", mlpv__complex_modes_read_csv(full, &t, c->err))))
         return st;
-    if ((st = mlpv_scn_get_int(c, b, P, "modes", 0, 1, t.N, t.N, &modes))) goto done;
+    if ((st = mlpv__scn_get_int(c, b, P, "modes", 0, 1, t.N, t.N, &modes))) goto done;
     /* column-major tables: the first `modes` columns are the first modes */
     st = mlpv_continuum_complex_modes(t.n, t.x, (int)modes, t.lre, t.lim, t.phi_re, t.phi_im,
                                       t.psi_re, t.psi_im, out, c->err);
     if (st && st != MLPV_ENOMEM) {
         char msg[512];
         snprintf(msg, sizeof msg, "%s", c->err ? c->err->message : "invalid complex modes");
-        st = mlpv_scn_fail(c, fn, "bridge.file", "%s: %s", full, msg);
+        st = mlpv__scn_fail(c, fn, "bridge.file", "%s: %s", full, msg);
     }
 done:
-    mlpv_complex_modes_csv_free(&t);
+    mlpv__complex_modes_csv_free(&t);
     return st;
 }
 
 /* bridge: model (default simply_supported) and that model's keys; damping_ratio defaults
  * to 0 (undamped). */
-mlpv_status mlpv_scn_build_bridge(mlpv_scn_ctx *c, const cJSON *root, mlpv_continuum **out)
+mlpv_status mlpv__scn_build_bridge(mlpv__scn_ctx *c, const cJSON *root, mlpv_continuum **out)
 {
     const char *P = "bridge";
     mlpv_status st;
     const cJSON *b = cJSON_GetObjectItemCaseSensitive(root, P);
-    if (!b) return mlpv_scn_fail(c, root, P, "is required");
-    if ((st = mlpv_scn_check_object(c, b, P))) return st;
+    if (!b) return mlpv__scn_fail(c, root, P, "is required");
+    if ((st = mlpv__scn_check_object(c, b, P))) return st;
     const char *model;
-    if ((st = mlpv_scn_get_string(c, b, P, "model", 0, "simply_supported", BRIDGE_MODELS, NULL,
+    if ((st = mlpv__scn_get_string(c, b, P, "model", 0, "simply_supported", BRIDGE_MODELS, NULL,
                                   &model)))
         return st;
     if (!strcmp(model, "modes_table")) return build_table(c, b, out);

@@ -18,13 +18,13 @@ static void copy_str(char *dst, size_t size, const char *src)
 
 /* ---- errors and paths -------------------------------------------------------------- */
 
-static mlpv_status vfail(mlpv_scn_ctx *c, const cJSON *node, int key, const char *path,
+static mlpv_status vfail(mlpv__scn_ctx *c, const cJSON *node, int key, const char *path,
                          const char *fmt, va_list ap)
 {
     if (!c->err) return MLPV_ESCENARIO;
     char msg[480];
     vsnprintf(msg, sizeof msg, fmt, ap);
-    int line = node ? mlpv_scn_line(c, node, key) : 0;
+    int line = node ? mlpv__scn_line(c, node, key) : 0;
     mlpv_error_set(c->err, MLPV_ESCENARIO, FUNC, "%s%s", msg,
                    (node && !line) ? " (from --set)" : "");
     copy_str(c->err->path, sizeof c->err->path, path ? path : "");
@@ -32,7 +32,7 @@ static mlpv_status vfail(mlpv_scn_ctx *c, const cJSON *node, int key, const char
     return MLPV_ESCENARIO;
 }
 
-mlpv_status mlpv_scn_fail(mlpv_scn_ctx *c, const cJSON *node, const char *path, const char *fmt,
+mlpv_status mlpv__scn_fail(mlpv__scn_ctx *c, const cJSON *node, const char *path, const char *fmt,
                           ...)
 {
     va_list ap;
@@ -42,7 +42,7 @@ mlpv_status mlpv_scn_fail(mlpv_scn_ctx *c, const cJSON *node, const char *path, 
     return s;
 }
 
-mlpv_status mlpv_scn_fail_key(mlpv_scn_ctx *c, const cJSON *node, const char *path, const char *fmt,
+mlpv_status mlpv__scn_fail_key(mlpv__scn_ctx *c, const cJSON *node, const char *path, const char *fmt,
                               ...)
 {
     va_list ap;
@@ -52,15 +52,15 @@ mlpv_status mlpv_scn_fail_key(mlpv_scn_ctx *c, const cJSON *node, const char *pa
     return s;
 }
 
-mlpv_status mlpv_scn_wrap(mlpv_scn_ctx *c, const cJSON *node, const char *path, mlpv_status s)
+mlpv_status mlpv__scn_wrap(mlpv__scn_ctx *c, const cJSON *node, const char *path, mlpv_status s)
 {
     if (s == MLPV_OK || s == MLPV_ENOMEM) return s;
     char msg[512];
     copy_str(msg, sizeof msg, c->err ? c->err->message : "invalid value");
-    return mlpv_scn_fail(c, node, path, "%s", msg);
+    return mlpv__scn_fail(c, node, path, "%s", msg);
 }
 
-const char *mlpv_scn_type_name(const cJSON *node)
+const char *mlpv__scn_type_name(const cJSON *node)
 {
     if (!node) return "nothing";
     if (cJSON_IsNumber(node)) return "a number";
@@ -74,7 +74,7 @@ const char *mlpv_scn_type_name(const cJSON *node)
 
 /* ---- typed getters ----------------------------------------------------------------- */
 
-mlpv_status mlpv_scn_check_keys(mlpv_scn_ctx *c, const cJSON *obj, const char *path,
+mlpv_status mlpv__scn_check_keys(mlpv__scn_ctx *c, const cJSON *obj, const char *path,
                                 const char *const *allowed, const char *const *later,
                                 const char *what)
 {
@@ -85,9 +85,9 @@ mlpv_status mlpv_scn_check_keys(mlpv_scn_ctx *c, const cJSON *obj, const char *p
             ok = !strcmp(allowed[i], k);
         if (ok) continue;
         char p[160];
-        mlpv_scn_path(p, sizeof p, path, k);
+        mlpv__scn_path(p, sizeof p, path, k);
         for (int i = 0; later && later[i]; i++)
-            if (!strcmp(later[i], k)) return mlpv_scn_fail_key(c, ch, p, "not supported yet");
+            if (!strcmp(later[i], k)) return mlpv__scn_fail_key(c, ch, p, "not supported yet");
         char list[400] = "";
         size_t used = 0;
         for (int i = 0; allowed[i]; i++) {
@@ -95,49 +95,49 @@ mlpv_status mlpv_scn_check_keys(mlpv_scn_ctx *c, const cJSON *obj, const char *p
             if (n < 0 || (size_t)n >= sizeof list - used) break;
             used += (size_t)n;
         }
-        return mlpv_scn_fail_key(c, ch, p, "unknown key (allowed in %s: %s)", what, list);
+        return mlpv__scn_fail_key(c, ch, p, "unknown key (allowed in %s: %s)", what, list);
     }
     return MLPV_OK;
 }
 
-mlpv_status mlpv_scn_check_object(mlpv_scn_ctx *c, const cJSON *node, const char *path)
+mlpv_status mlpv__scn_check_object(mlpv__scn_ctx *c, const cJSON *node, const char *path)
 {
     if (cJSON_IsObject(node)) return MLPV_OK;
-    return mlpv_scn_fail(c, node, path, "must be an object (got %s)", mlpv_scn_type_name(node));
+    return mlpv__scn_fail(c, node, path, "must be an object (got %s)", mlpv__scn_type_name(node));
 }
 
-mlpv_status mlpv_scn_check_array(mlpv_scn_ctx *c, const cJSON *node, const char *path)
+mlpv_status mlpv__scn_check_array(mlpv__scn_ctx *c, const cJSON *node, const char *path)
 {
     if (cJSON_IsArray(node)) return MLPV_OK;
-    return mlpv_scn_fail(c, node, path, "must be an array (got %s)", mlpv_scn_type_name(node));
+    return mlpv__scn_fail(c, node, path, "must be an array (got %s)", mlpv__scn_type_name(node));
 }
 
-mlpv_status mlpv_scn_check_number(mlpv_scn_ctx *c, const cJSON *node, const char *path, int flags,
+mlpv_status mlpv__scn_check_number(mlpv__scn_ctx *c, const cJSON *node, const char *path, int flags,
                                   double *out)
 {
     if (!cJSON_IsNumber(node))
-        return mlpv_scn_fail(c, node, path, "must be a number (got %s)", mlpv_scn_type_name(node));
+        return mlpv__scn_fail(c, node, path, "must be a number (got %s)", mlpv__scn_type_name(node));
     double v = node->valuedouble;
-    if (!isfinite(v)) return mlpv_scn_fail(c, node, path, "must be finite (got %g)", v);
+    if (!isfinite(v)) return mlpv__scn_fail(c, node, path, "must be finite (got %g)", v);
     if ((flags & MLPV_SCN_POSITIVE) && !(v > 0))
-        return mlpv_scn_fail(c, node, path, "must be > 0 (got %g)", v);
+        return mlpv__scn_fail(c, node, path, "must be > 0 (got %g)", v);
     if ((flags & MLPV_SCN_NONNEG) && !(v >= 0))
-        return mlpv_scn_fail(c, node, path, "must be >= 0 (got %g)", v);
+        return mlpv__scn_fail(c, node, path, "must be >= 0 (got %g)", v);
     if ((flags & MLPV_SCN_RATIO) && !(v >= 0 && v < 1))
-        return mlpv_scn_fail(c, node, path, "must be in [0, 1) (got %g)", v);
-    if ((flags & MLPV_SCN_NONZERO) && v == 0) return mlpv_scn_fail(c, node, path, "must not be 0");
+        return mlpv__scn_fail(c, node, path, "must be in [0, 1) (got %g)", v);
+    if ((flags & MLPV_SCN_NONZERO) && v == 0) return mlpv__scn_fail(c, node, path, "must not be 0");
     *out = v;
     return MLPV_OK;
 }
 
-static mlpv_status missing(mlpv_scn_ctx *c, const cJSON *obj, const char *path, const char *key)
+static mlpv_status missing(mlpv__scn_ctx *c, const cJSON *obj, const char *path, const char *key)
 {
     char p[160];
-    mlpv_scn_path(p, sizeof p, path, key);
-    return mlpv_scn_fail(c, obj, p, "is required");
+    mlpv__scn_path(p, sizeof p, path, key);
+    return mlpv__scn_fail(c, obj, p, "is required");
 }
 
-mlpv_status mlpv_scn_get_number(mlpv_scn_ctx *c, const cJSON *obj, const char *path,
+mlpv_status mlpv__scn_get_number(mlpv__scn_ctx *c, const cJSON *obj, const char *path,
                                 const char *key, int flags, double def, double *out, int *given)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
@@ -148,24 +148,24 @@ mlpv_status mlpv_scn_get_number(mlpv_scn_ctx *c, const cJSON *obj, const char *p
         return MLPV_OK;
     }
     char p[160];
-    mlpv_scn_path(p, sizeof p, path, key);
-    return mlpv_scn_check_number(c, v, p, flags, out);
+    mlpv__scn_path(p, sizeof p, path, key);
+    return mlpv__scn_check_number(c, v, p, flags, out);
 }
 
-mlpv_status mlpv_scn_check_int(mlpv_scn_ctx *c, const cJSON *node, const char *path, long min,
+mlpv_status mlpv__scn_check_int(mlpv__scn_ctx *c, const cJSON *node, const char *path, long min,
                                long max, long *out)
 {
     double v = 0;
-    mlpv_status s = mlpv_scn_check_number(c, node, path, 0, &v);
+    mlpv_status s = mlpv__scn_check_number(c, node, path, 0, &v);
     if (s) return s;
-    if (v != floor(v)) return mlpv_scn_fail(c, node, path, "must be an integer (got %g)", v);
-    if (v < (double)min) return mlpv_scn_fail(c, node, path, "must be >= %ld (got %g)", min, v);
-    if (v > (double)max) return mlpv_scn_fail(c, node, path, "must be <= %ld (got %g)", max, v);
+    if (v != floor(v)) return mlpv__scn_fail(c, node, path, "must be an integer (got %g)", v);
+    if (v < (double)min) return mlpv__scn_fail(c, node, path, "must be >= %ld (got %g)", min, v);
+    if (v > (double)max) return mlpv__scn_fail(c, node, path, "must be <= %ld (got %g)", max, v);
     *out = (long)v;
     return MLPV_OK;
 }
 
-mlpv_status mlpv_scn_get_int(mlpv_scn_ctx *c, const cJSON *obj, const char *path, const char *key,
+mlpv_status mlpv__scn_get_int(mlpv__scn_ctx *c, const cJSON *obj, const char *path, const char *key,
                              int flags, long min, long max, long def, long *out)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
@@ -175,8 +175,8 @@ mlpv_status mlpv_scn_get_int(mlpv_scn_ctx *c, const cJSON *obj, const char *path
         return MLPV_OK;
     }
     char p[160];
-    mlpv_scn_path(p, sizeof p, path, key);
-    return mlpv_scn_check_int(c, v, p, min, max, out);
+    mlpv__scn_path(p, sizeof p, path, key);
+    return mlpv__scn_check_int(c, v, p, min, max, out);
 }
 
 static void join_list(char *buf, size_t size, const char *const *names)
@@ -190,7 +190,7 @@ static void join_list(char *buf, size_t size, const char *const *names)
     }
 }
 
-mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *path,
+mlpv_status mlpv__scn_get_string(mlpv__scn_ctx *c, const cJSON *obj, const char *path,
                                 const char *key, int flags, const char *def,
                                 const char *const *allowed, const char *const *later,
                                 const char **out)
@@ -202,9 +202,9 @@ mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *p
         return MLPV_OK;
     }
     char p[160];
-    mlpv_scn_path(p, sizeof p, path, key);
+    mlpv__scn_path(p, sizeof p, path, key);
     if (!cJSON_IsString(v) || !v->valuestring)
-        return mlpv_scn_fail(c, v, p, "must be a string (got %s)", mlpv_scn_type_name(v));
+        return mlpv__scn_fail(c, v, p, "must be a string (got %s)", mlpv__scn_type_name(v));
     const char *s = v->valuestring;
     if (allowed) {
         for (int i = 0; allowed[i]; i++)
@@ -216,9 +216,9 @@ mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *p
         join_list(list, sizeof list, allowed);
         for (int i = 0; later && later[i]; i++)
             if (!strcmp(later[i], s))
-                return mlpv_scn_fail(c, v, p, "\"%.60s\" is not supported yet (supported: %s)", s,
+                return mlpv__scn_fail(c, v, p, "\"%.60s\" is not supported yet (supported: %s)", s,
                                      list);
-        return mlpv_scn_fail(c, v, p, "must be one of %s (got \"%.60s\")", list, s);
+        return mlpv__scn_fail(c, v, p, "must be one of %s (got \"%.60s\")", list, s);
     }
     *out = s;
     return MLPV_OK;
@@ -226,21 +226,21 @@ mlpv_status mlpv_scn_get_string(mlpv_scn_ctx *c, const cJSON *obj, const char *p
 
 /* ---- duplicate keys ---------------------------------------------------------------- */
 
-mlpv_status mlpv_scn_check_duplicates(mlpv_scn_ctx *c, const cJSON *node, const char *path)
+mlpv_status mlpv__scn_check_duplicates(mlpv__scn_ctx *c, const cJSON *node, const char *path)
 {
     int i = 0;
     for (const cJSON *ch = node->child; ch; ch = ch->next, i++) {
         char p[160];
         if (cJSON_IsObject(node)) {
-            mlpv_scn_path(p, sizeof p, path, ch->string ? ch->string : "");
+            mlpv__scn_path(p, sizeof p, path, ch->string ? ch->string : "");
             for (const cJSON *prev = node->child; prev != ch; prev = prev->next)
                 if (prev->string && ch->string && !strcmp(prev->string, ch->string))
-                    return mlpv_scn_fail_key(c, ch, p, "duplicate key (first given at line %d)",
-                                             mlpv_scn_line(c, prev, 1));
+                    return mlpv__scn_fail_key(c, ch, p, "duplicate key (first given at line %d)",
+                                             mlpv__scn_line(c, prev, 1));
         } else {
-            mlpv_scn_path_index(p, sizeof p, path, i);
+            mlpv__scn_path_index(p, sizeof p, path, i);
         }
-        mlpv_status s = mlpv_scn_check_duplicates(c, ch, p);
+        mlpv_status s = mlpv__scn_check_duplicates(c, ch, p);
         if (s) return s;
     }
     return MLPV_OK;

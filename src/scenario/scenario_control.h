@@ -5,8 +5,8 @@
 #include "scenario_impl.h"
 
 /* The controller section, if any: replaces *plant by its closed loop. */
-mlpv_status mlpv_scn_apply_controller(mlpv_scn_ctx *c, const cJSON *root, mlpv_plant **plant);
+mlpv_status mlpv__scn_apply_controller(mlpv__scn_ctx *c, const cJSON *root, mlpv_plant **plant);
 /* Check the tune section, if any, with the lines of its keys (sc: plant, sim, analyze). */
-mlpv_status mlpv_scn_check_tune(mlpv_scn_ctx *c, const cJSON *root, const mlpv_scenario *sc);
+mlpv_status mlpv__scn_check_tune(mlpv__scn_ctx *c, const cJSON *root, const mlpv_scenario *sc);
 
 #endif

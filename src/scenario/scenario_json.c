@@ -70,35 +70,35 @@ mlpv_status mlpv_json_strip_comments(char *text, mlpv_error *err)
 
 static int cmp_pos(const void *a, const void *b)
 {
-    uintptr_t x = (uintptr_t)((const mlpv_scn_pos *)a)->node;
-    uintptr_t y = (uintptr_t)((const mlpv_scn_pos *)b)->node;
+    uintptr_t x = (uintptr_t)((const mlpv__scn_pos *)a)->node;
+    uintptr_t y = (uintptr_t)((const mlpv__scn_pos *)b)->node;
     return x < y ? -1 : x > y;
 }
 
-static mlpv_scn_pos *find_pos(const mlpv_scn_ctx *c, const cJSON *node)
+static mlpv__scn_pos *find_pos(const mlpv__scn_ctx *c, const cJSON *node)
 {
     if (!c->npos || !node) return NULL;
-    mlpv_scn_pos key = {node, 0, 0};
+    mlpv__scn_pos key = {node, 0, 0};
     return bsearch(&key, c->pos, c->npos, sizeof key, cmp_pos);
 }
 
-int mlpv_scn_line(const mlpv_scn_ctx *c, const cJSON *node, int key)
+int mlpv__scn_line(const mlpv__scn_ctx *c, const cJSON *node, int key)
 {
-    const mlpv_scn_pos *e = find_pos(c, node);
+    const mlpv__scn_pos *e = find_pos(c, node);
     if (!e) return 0;
     return key ? e->key_line : e->line;
 }
 
-static int add_pos(mlpv_scn_ctx *c, const cJSON *node, int key_line, int line)
+static int add_pos(mlpv__scn_ctx *c, const cJSON *node, int key_line, int line)
 {
     if (c->npos == c->cap) {
         size_t cap = c->cap ? 2 * c->cap : 64;
-        mlpv_scn_pos *p = realloc(c->pos, cap * sizeof *p);
+        mlpv__scn_pos *p = realloc(c->pos, cap * sizeof *p);
         if (!p) return -1;
         c->pos = p;
         c->cap = cap;
     }
-    c->pos[c->npos++] = (mlpv_scn_pos){node, key_line ? key_line : line, line};
+    c->pos[c->npos++] = (mlpv__scn_pos){node, key_line ? key_line : line, line};
     return 0;
 }
 
@@ -127,7 +127,7 @@ static void scan_string(scanner *s)
     if (s->p < s->end) s->p++;
 }
 
-static int scan_value(mlpv_scn_ctx *c, scanner *s, const cJSON *node, int key_line)
+static int scan_value(mlpv__scn_ctx *c, scanner *s, const cJSON *node, int key_line)
 {
     scan_ws(s);
     if (add_pos(c, node, key_line, s->line)) return -1;
@@ -160,7 +160,7 @@ static int scan_value(mlpv_scn_ctx *c, scanner *s, const cJSON *node, int key_li
     return 0;
 }
 
-mlpv_status mlpv_scn_parse_tree(mlpv_scn_ctx *c, const char *text, cJSON **out)
+mlpv_status mlpv__scn_parse_tree(mlpv__scn_ctx *c, const char *text, cJSON **out)
 {
     *out = NULL;
     size_t len = strlen(text);
@@ -233,7 +233,7 @@ mlpv_status mlpv_scn_parse_tree(mlpv_scn_ctx *c, const char *text, cJSON **out)
     return MLPV_OK;
 }
 
-void mlpv_scn_ctx_free(mlpv_scn_ctx *c)
+void mlpv__scn_ctx_free(mlpv__scn_ctx *c)
 {
     if (!c) return;
     free(c->pos);
@@ -242,15 +242,15 @@ void mlpv_scn_ctx_free(mlpv_scn_ctx *c)
 }
 
 /* Forget a subtree about to be deleted (its addresses may be reused). */
-static void forget_mark(mlpv_scn_ctx *c, const cJSON *node)
+static void forget_mark(mlpv__scn_ctx *c, const cJSON *node)
 {
-    mlpv_scn_pos *e = find_pos(c, node);
+    mlpv__scn_pos *e = find_pos(c, node);
     if (e) e->node = NULL;
     for (const cJSON *ch = node->child; ch; ch = ch->next)
         forget_mark(c, ch);
 }
 
-static void forget(mlpv_scn_ctx *c, const cJSON *node)
+static void forget(mlpv__scn_ctx *c, const cJSON *node)
 {
     forget_mark(c, node);
     size_t k = 0; /* drop the marked entries; the rest stay sorted */
@@ -261,12 +261,12 @@ static void forget(mlpv_scn_ctx *c, const cJSON *node)
 
 /* ---- --set ------------------------------------------------------------------------- */
 
-static mlpv_status set_fail(mlpv_scn_ctx *c, const char *path, const char *fmt, ...)
+static mlpv_status set_fail(mlpv__scn_ctx *c, const char *path, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
-static mlpv_status set_fail(mlpv_scn_ctx *c, const char *path, const char *fmt, ...)
+static mlpv_status set_fail(mlpv__scn_ctx *c, const char *path, const char *fmt, ...)
 {
     if (!c->err) return MLPV_ESCENARIO;
     char msg[480];
@@ -285,7 +285,7 @@ static mlpv_status set_fail(mlpv_scn_ctx *c, const char *path, const char *fmt, 
  * file's keys: an unknown one is still rejected); a missing object on the way is created
  * too (`simulate.duration` without a simulate section); a missing array element or a
  * step through a value that is not an object/array is an error. */
-mlpv_status mlpv_scn_apply_set(mlpv_scn_ctx *c, cJSON *root, const char *set)
+mlpv_status mlpv__scn_apply_set(mlpv__scn_ctx *c, cJSON *root, const char *set)
 {
     mlpv_status st = MLPV_OK;
     cJSON *val = NULL;
@@ -362,7 +362,7 @@ mlpv_status mlpv_scn_apply_set(mlpv_scn_ctx *c, cJSON *root, const char *set)
                 st = set_fail(c, done[0] ? done : path, "is not an array");
                 goto done;
             }
-            mlpv_scn_path_index(here, sizeof here, done, (int)idx);
+            mlpv__scn_path_index(here, sizeof here, done, (int)idx);
             int n = cJSON_GetArraySize(cur);
             if (idx >= n) {
                 st = set_fail(c, here, "no such element (%s has %d)", done[0] ? done : "it", n);
@@ -380,7 +380,7 @@ mlpv_status mlpv_scn_apply_set(mlpv_scn_ctx *c, cJSON *root, const char *set)
             }
             cur = item;
         } else {
-            mlpv_scn_path(here, sizeof here, done, key);
+            mlpv__scn_path(here, sizeof here, done, key);
             if (!cJSON_IsObject(cur)) {
                 st = set_fail(c, done[0] ? done : path, "is not an object (cannot set %s)", here);
                 goto done;
@@ -422,7 +422,7 @@ done:
 
 /* ---- JSON paths ("vehicles[2].mass") ------------------------------------------------- */
 
-void mlpv_scn_path(char *buf, size_t size, const char *parent, const char *key)
+void mlpv__scn_path(char *buf, size_t size, const char *parent, const char *key)
 {
     char tmp[512];
     if (parent && parent[0])
@@ -432,7 +432,7 @@ void mlpv_scn_path(char *buf, size_t size, const char *parent, const char *key)
     copy_str(buf, size, tmp);
 }
 
-void mlpv_scn_path_index(char *buf, size_t size, const char *parent, int i)
+void mlpv__scn_path_index(char *buf, size_t size, const char *parent, int i)
 {
     char tmp[512];
     snprintf(tmp, sizeof tmp, "%.250s[%d]", parent ? parent : "", i);

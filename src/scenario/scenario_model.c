@@ -26,31 +26,31 @@ static void free_vehicles(mlpv_vehicle *veh, int n)
 
 /* vehicles[] and platoon {count, spacing}: vehicles[0] repeated `count` times in all, each
  * `spacing` behind the previous one (behind = against its direction of travel). */
-static mlpv_status build_vehicles(mlpv_scn_ctx *c, const cJSON *root, mlpv_vehicle **out, int *nout)
+static mlpv_status build_vehicles(mlpv__scn_ctx *c, const cJSON *root, mlpv_vehicle **out, int *nout)
 {
     mlpv_status st;
     const cJSON *va = cJSON_GetObjectItemCaseSensitive(root, "vehicles");
-    if (!va) return mlpv_scn_fail(c, root, "vehicles", "is required");
-    if ((st = mlpv_scn_check_array(c, va, "vehicles"))) return st;
+    if (!va) return mlpv__scn_fail(c, root, "vehicles", "is required");
+    if ((st = mlpv__scn_check_array(c, va, "vehicles"))) return st;
     int ngiven = cJSON_GetArraySize(va);
-    if (ngiven < 1) return mlpv_scn_fail(c, va, "vehicles", "must list at least one vehicle");
+    if (ngiven < 1) return mlpv__scn_fail(c, va, "vehicles", "must list at least one vehicle");
     if (ngiven > MAX_VEHICLES)
-        return mlpv_scn_fail(c, va, "vehicles", "too many vehicles (%d, at most %d)", ngiven,
+        return mlpv__scn_fail(c, va, "vehicles", "too many vehicles (%d, at most %d)", ngiven,
                              MAX_VEHICLES);
     static const char *const PL_KEYS[] = {"count", "spacing", NULL};
     const cJSON *pl = cJSON_GetObjectItemCaseSensitive(root, "platoon");
     long count = 1;
     double spacing = 0;
     if (pl) {
-        if ((st = mlpv_scn_check_object(c, pl, "platoon")) ||
-            (st = mlpv_scn_check_keys(c, pl, "platoon", PL_KEYS, NULL, "platoon")) ||
-            (st = mlpv_scn_get_int(c, pl, "platoon", "count", MLPV_SCN_REQUIRED, 1, MAX_VEHICLES, 1,
+        if ((st = mlpv__scn_check_object(c, pl, "platoon")) ||
+            (st = mlpv__scn_check_keys(c, pl, "platoon", PL_KEYS, NULL, "platoon")) ||
+            (st = mlpv__scn_get_int(c, pl, "platoon", "count", MLPV_SCN_REQUIRED, 1, MAX_VEHICLES, 1,
                                    &count)) ||
-            (st = mlpv_scn_get_number(c, pl, "platoon", "spacing",
+            (st = mlpv__scn_get_number(c, pl, "platoon", "spacing",
                                       MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &spacing, NULL)))
             return st;
         if (ngiven != 1)
-            return mlpv_scn_fail(c, pl, "platoon",
+            return mlpv__scn_fail(c, pl, "platoon",
                                  "repeats vehicles[0]: vehicles must then have exactly one "
                                  "entry (got %d)",
                                  ngiven);
@@ -61,15 +61,15 @@ static mlpv_status build_vehicles(mlpv_scn_ctx *c, const cJSON *root, mlpv_vehic
     int i = 0;
     for (const cJSON *v = va->child; v; v = v->next, i++) {
         char p[160];
-        mlpv_scn_path_index(p, sizeof p, "vehicles", i);
-        if ((st = mlpv_scn_build_vehicle(c, v, p, &veh[i]))) goto fail;
+        mlpv__scn_path_index(p, sizeof p, "vehicles", i);
+        if ((st = mlpv__scn_build_vehicle(c, v, p, &veh[i]))) goto fail;
     }
     for (int k = 1; pl && k < n; k++) {
         const mlpv_vehicle *v0 = &veh[0];
         if ((st = mlpv_vehicle_copy(&veh[k], v0, c->err)) ||
             (st = mlpv_vehicle_set_motion(&veh[k], v0->position - direction(v0) * k * spacing,
                                           v0->speed, v0->acceleration, c->err))) {
-            st = mlpv_scn_wrap(c, pl, "platoon", st);
+            st = mlpv__scn_wrap(c, pl, "platoon", st);
             goto fail;
         }
     }
@@ -83,7 +83,7 @@ fail:
 
 /* ---- the plant --------------------------------------------------------------------- */
 
-mlpv_status mlpv_scn_build_plant(mlpv_scn_ctx *c, const cJSON *root, double gravity,
+mlpv_status mlpv__scn_build_plant(mlpv__scn_ctx *c, const cJSON *root, double gravity,
                                  mlpv_plant **out)
 {
     static const char *const LAWS[] = {"bilateral", "unilateral", NULL};
@@ -94,15 +94,15 @@ mlpv_status mlpv_scn_build_plant(mlpv_scn_ctx *c, const cJSON *root, double grav
     mlpv_road *road = NULL;
     const char *law;
     c->gravity = gravity;
-    if ((st = mlpv_scn_build_bridge(c, root, &cont)) || (st = build_vehicles(c, root, &veh, &nveh)) ||
-        (st = mlpv_scn_build_road(c, root, veh, nveh, cont->length, &road)) ||
-        (st = mlpv_scn_get_string(c, root, "", "contact", 0, "bilateral", LAWS, NULL, &law)))
+    if ((st = mlpv__scn_build_bridge(c, root, &cont)) || (st = build_vehicles(c, root, &veh, &nveh)) ||
+        (st = mlpv__scn_build_road(c, root, veh, nveh, cont->length, &road)) ||
+        (st = mlpv__scn_get_string(c, root, "", "contact", 0, "bilateral", LAWS, NULL, &law)))
         goto fail;
     mlpv_contact_law cl =
         !strcmp(law, "unilateral") ? MLPV_CONTACT_UNILATERAL : MLPV_CONTACT_BILATERAL;
     st = mlpv_plant_create(cont, veh, nveh, road, gravity, cl, out, c->err);
     if (st) {
-        st = mlpv_scn_wrap(c, NULL, "", st);
+        st = mlpv__scn_wrap(c, NULL, "", st);
         goto fail;
     }
     return MLPV_OK;

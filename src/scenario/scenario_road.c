@@ -37,12 +37,12 @@ static void road_range(const mlpv_vehicle *veh, int n, double L, double *from, d
 
 /* Table CSV: rows "x,h" (x ascending); blank lines and '#' comments skipped; one header
  * line (not a number) allowed before the data. */
-static mlpv_status read_table(mlpv_scn_ctx *c, const cJSON *node, const char *P, const char *file,
+static mlpv_status read_table(mlpv__scn_ctx *c, const cJSON *node, const char *P, const char *file,
                               mlpv_road *r)
 {
     mlpv_status st = MLPV_OK;
     char full[2048];
-    if ((st = mlpv_scn_full_path(c, node, P, file, full, sizeof full))) return st;
+    if ((st = mlpv__scn_full_path(c, node, P, file, full, sizeof full))) return st;
     double *x = NULL, *h = NULL;
     char *line = NULL;
     size_t cap = 0, n = 0, alloc = 0;
@@ -50,7 +50,7 @@ static mlpv_status read_table(mlpv_scn_ctx *c, const cJSON *node, const char *P,
     FILE *f;
     mlpv_error oe;
     mlpv_error_clear(&oe);
-    if (mlpv__input_open(full, "road table", &f, &oe)) return mlpv_scn_fail(c, node, P, "%s", oe.message);
+    if (mlpv__input_open(full, "road table", &f, &oe)) return mlpv__scn_fail(c, node, P, "%s", oe.message);
     size_t total = 0;
     long got;
     while ((got = mlpv__input_getline(&line, &cap, f, &total, full, &oe)) >= 0) {
@@ -76,11 +76,11 @@ static mlpv_status read_table(mlpv_scn_ctx *c, const cJSON *node, const char *P,
             e2++;
         if (*e2) goto bad_row;
         if (!isfinite(xv) || !isfinite(hv)) {
-            st = mlpv_scn_fail(c, node, P, "%s:%d: x and h must be finite", full, lineno);
+            st = mlpv__scn_fail(c, node, P, "%s:%d: x and h must be finite", full, lineno);
             goto done;
         }
         if (n && !(xv > x[n - 1])) {
-            st = mlpv_scn_fail(c, node, P, "%s:%d: x must increase (got %g after %g)", full, lineno,
+            st = mlpv__scn_fail(c, node, P, "%s:%d: x must increase (got %g after %g)", full, lineno,
                                xv, x[n - 1]);
             goto done;
         }
@@ -101,22 +101,22 @@ static mlpv_status read_table(mlpv_scn_ctx *c, const cJSON *node, const char *P,
         n++;
         continue;
     bad_row:
-        st = mlpv_scn_fail(c, node, P, "%s:%d: expected two numbers x,h", full, lineno);
+        st = mlpv__scn_fail(c, node, P, "%s:%d: expected two numbers x,h", full, lineno);
         goto done;
     }
     if (got == -2) {
-        st = mlpv_scn_fail(c, node, P, "%s", oe.message);
+        st = mlpv__scn_fail(c, node, P, "%s", oe.message);
         goto done;
     }
     if (n < 2) {
-        st = mlpv_scn_fail(c, node, P, "%s: needs at least two rows x,h (got %zu)", full, n);
+        st = mlpv__scn_fail(c, node, P, "%s: needs at least two rows x,h (got %zu)", full, n);
         goto done;
     }
     if (n > INT_MAX) {
-        st = mlpv_scn_fail(c, node, P, "%s: too many rows", full);
+        st = mlpv__scn_fail(c, node, P, "%s: too many rows", full);
         goto done;
     }
-    st = mlpv_scn_wrap(c, node, P, mlpv_road_add_table(r, (int)n, x, h, c->err));
+    st = mlpv__scn_wrap(c, node, P, mlpv_road_add_table(r, (int)n, x, h, c->err));
 done:
     fclose(f);
     free(line);
@@ -126,14 +126,14 @@ done:
 }
 
 /* One profile object (the road itself when top, else an element of features). */
-static mlpv_status add_profile(mlpv_scn_ctx *c, mlpv_road *r, const cJSON *obj, const char *P,
+static mlpv_status add_profile(mlpv__scn_ctx *c, mlpv_road *r, const cJSON *obj, const char *P,
                                int top, const double range[2])
 {
     const int R = MLPV_SCN_REQUIRED, POS = MLPV_SCN_POSITIVE;
     mlpv_status st;
     const char *prof;
-    if ((st = mlpv_scn_check_object(c, obj, P)) ||
-        (st = mlpv_scn_get_string(c, obj, P, "profile", top ? 0 : R, "smooth", PROFILES, NULL,
+    if ((st = mlpv__scn_check_object(c, obj, P)) ||
+        (st = mlpv__scn_get_string(c, obj, P, "profile", top ? 0 : R, "smooth", PROFILES, NULL,
                                   &prof)))
         return st;
     const char *keys[16];
@@ -150,19 +150,19 @@ static mlpv_status add_profile(mlpv_scn_ctx *c, mlpv_road *r, const cJSON *obj, 
     keys[nk] = NULL;
     char what[48];
     snprintf(what, sizeof what, "a %s road", prof);
-    if ((st = mlpv_scn_check_keys(c, obj, P, keys, NULL, what))) return st;
+    if ((st = mlpv__scn_check_keys(c, obj, P, keys, NULL, what))) return st;
 
     if (bump) {
         double at, len, height;
         const char *shape;
-        if ((st = mlpv_scn_get_number(c, obj, P, "at", R, 0, &at, NULL)) ||
-            (st = mlpv_scn_get_number(c, obj, P, "length", R | POS, 0, &len, NULL)) ||
-            (st = mlpv_scn_get_number(c, obj, P, "height", R | POS, 0, &height, NULL)) ||
-            (st = mlpv_scn_get_string(c, obj, P, "shape", 0, "cosine", SHAPES, NULL, &shape)))
+        if ((st = mlpv__scn_get_number(c, obj, P, "at", R, 0, &at, NULL)) ||
+            (st = mlpv__scn_get_number(c, obj, P, "length", R | POS, 0, &len, NULL)) ||
+            (st = mlpv__scn_get_number(c, obj, P, "height", R | POS, 0, &height, NULL)) ||
+            (st = mlpv__scn_get_string(c, obj, P, "shape", 0, "cosine", SHAPES, NULL, &shape)))
             return st;
         mlpv_road_shape sh =
             !strcmp(shape, "rectangular") ? MLPV_SHAPE_RECTANGULAR : MLPV_SHAPE_COSINE;
-        return mlpv_scn_wrap(
+        return mlpv__scn_wrap(
             c, obj, P,
             mlpv_road_add_bump(r, at, len, height, !strcmp(prof, "bump") ? 1 : -1, sh, c->err));
     }
@@ -175,39 +175,39 @@ static mlpv_status add_profile(mlpv_scn_ctx *c, mlpv_road *r, const cJSON *obj, 
 #else
         const long seed_max = LONG_MAX;
 #endif
-        if ((st = mlpv_scn_get_string(c, obj, P, "class", R, NULL, CLASSES, NULL, &cls)) ||
-            (st = mlpv_scn_get_int(c, obj, P, "seed", R, 0, seed_max, 0, &seed)) ||
-            (st = mlpv_scn_get_number(c, obj, P, "n0", POS, 0.1, &n0, NULL)) ||
-            (st = mlpv_scn_get_number(c, obj, P, "waviness", POS, 2.0, &wav, NULL)))
+        if ((st = mlpv__scn_get_string(c, obj, P, "class", R, NULL, CLASSES, NULL, &cls)) ||
+            (st = mlpv__scn_get_int(c, obj, P, "seed", R, 0, seed_max, 0, &seed)) ||
+            (st = mlpv__scn_get_number(c, obj, P, "n0", POS, 0.1, &n0, NULL)) ||
+            (st = mlpv__scn_get_number(c, obj, P, "waviness", POS, 2.0, &wav, NULL)))
             return st;
         const cJSON *bd = cJSON_GetObjectItemCaseSensitive(obj, "band");
         if (bd) {
             char p[160];
-            mlpv_scn_path(p, sizeof p, P, "band");
-            if ((st = mlpv_scn_check_array(c, bd, p))) return st;
+            mlpv__scn_path(p, sizeof p, P, "band");
+            if ((st = mlpv__scn_check_array(c, bd, p))) return st;
             if (cJSON_GetArraySize(bd) != 2)
-                return mlpv_scn_fail(c, bd, p, "must be [lo, hi] (cycles/m)");
+                return mlpv__scn_fail(c, bd, p, "must be [lo, hi] (cycles/m)");
             for (int i = 0; i < 2; i++) {
                 char pi[160];
-                mlpv_scn_path_index(pi, sizeof pi, p, i);
-                if ((st = mlpv_scn_check_number(c, cJSON_GetArrayItem(bd, i), pi, POS, &band[i])))
+                mlpv__scn_path_index(pi, sizeof pi, p, i);
+                if ((st = mlpv__scn_check_number(c, cJSON_GetArrayItem(bd, i), pi, POS, &band[i])))
                     return st;
             }
             if (!(band[1] > band[0]))
-                return mlpv_scn_fail(c, bd, p, "must be [lo, hi] with lo < hi (got [%g, %g])",
+                return mlpv__scn_fail(c, bd, p, "must be [lo, hi] with lo < hi (got [%g, %g])",
                                      band[0], band[1]);
         }
-        return mlpv_scn_wrap(c, obj, P,
+        return mlpv__scn_wrap(c, obj, P,
                              mlpv_road_add_iso8608(r, cls[0], (unsigned long long)seed, n0, wav,
                                                    band[0], band[1], range[0], range[1], c->err));
     }
     if (table) {
         const char *file;
         char p[160];
-        mlpv_scn_path(p, sizeof p, P, "file");
-        if ((st = mlpv_scn_get_string(c, obj, P, "file", R, NULL, NULL, NULL, &file))) return st;
+        mlpv__scn_path(p, sizeof p, P, "file");
+        if ((st = mlpv__scn_get_string(c, obj, P, "file", R, NULL, NULL, NULL, &file))) return st;
         const cJSON *fn = cJSON_GetObjectItemCaseSensitive(obj, "file");
-        if (!file[0]) return mlpv_scn_fail(c, fn, p, "must not be empty");
+        if (!file[0]) return mlpv__scn_fail(c, fn, p, "must not be empty");
         return read_table(c, fn, p, file, r);
     }
     return MLPV_OK; /* smooth */
@@ -215,7 +215,7 @@ static mlpv_status add_profile(mlpv_scn_ctx *c, mlpv_road *r, const cJSON *obj, 
 
 /* road: {profile, its keys, patch (tyre patch length, m, default 0.24, 0 disables),
  * features: [profile objects, summed]}; absent: smooth. */
-mlpv_status mlpv_scn_build_road(mlpv_scn_ctx *c, const cJSON *root, const mlpv_vehicle *veh,
+mlpv_status mlpv__scn_build_road(mlpv__scn_ctx *c, const cJSON *root, const mlpv_vehicle *veh,
                                 int nveh, double L, mlpv_road **out)
 {
     const char *P = "road";
@@ -225,20 +225,20 @@ mlpv_status mlpv_scn_build_road(mlpv_scn_ctx *c, const cJSON *root, const mlpv_v
     road_range(veh, nveh, L, &range[0], &range[1]);
     const cJSON *rd = cJSON_GetObjectItemCaseSensitive(root, P);
     if (rd) {
-        if ((st = mlpv_scn_check_object(c, rd, P)) ||
-            (st = mlpv_scn_get_number(c, rd, P, "patch", MLPV_SCN_NONNEG, 0.24, &patch, NULL)))
+        if ((st = mlpv__scn_check_object(c, rd, P)) ||
+            (st = mlpv__scn_get_number(c, rd, P, "patch", MLPV_SCN_NONNEG, 0.24, &patch, NULL)))
             return st;
     }
-    if ((st = mlpv_scn_wrap(c, rd, P, mlpv_road_create(patch, &r, c->err)))) return st;
+    if ((st = mlpv__scn_wrap(c, rd, P, mlpv_road_create(patch, &r, c->err)))) return st;
     if (rd) {
         if ((st = add_profile(c, r, rd, P, 1, range))) goto fail;
         const cJSON *fe = cJSON_GetObjectItemCaseSensitive(rd, "features");
         if (fe) {
-            if ((st = mlpv_scn_check_array(c, fe, "road.features"))) goto fail;
+            if ((st = mlpv__scn_check_array(c, fe, "road.features"))) goto fail;
             int i = 0;
             for (const cJSON *e = fe->child; e; e = e->next, i++) {
                 char p[160];
-                mlpv_scn_path_index(p, sizeof p, "road.features", i);
+                mlpv__scn_path_index(p, sizeof p, "road.features", i);
                 if ((st = add_profile(c, r, e, p, 0, range))) goto fail;
             }
         }

@@ -45,199 +45,199 @@ static const char *const SS_KEYS[] = {
     "model", "position", "speed",        "acceleration", "A", "B", "C",
     "D",     "mass",     "axle_offsets", "static_share", NULL};
 
-static mlpv_status build_sprung_laws(mlpv_scn_ctx *c, const cJSON *v, const char *P,
+static mlpv_status build_sprung_laws(mlpv__scn_ctx *c, const cJSON *v, const char *P,
                                      mlpv_vehicle *out)
 {
     static const char *const MODAL[] = {"frequency", "damping_ratio", NULL};
     for (int i = 0; MODAL[i]; i++) {
         const cJSON *o = cJSON_GetObjectItemCaseSensitive(v, MODAL[i]);
         char p[160];
-        mlpv_scn_path(p, sizeof p, P, MODAL[i]);
+        mlpv__scn_path(p, sizeof p, P, MODAL[i]);
         if (o)
-            return mlpv_scn_fail(c, o, p, "cannot be combined with a stiffness or damping law");
+            return mlpv__scn_fail(c, o, p, "cannot be combined with a stiffness or damping law");
     }
     double m;
     mlpv_law l[2];
     mlpv_law_linear(&l[0], 0), mlpv_law_linear(&l[1], 0);
     mlpv_status st;
-    if ((st = mlpv_scn_get_number(c, v, P, "mass", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &m,
+    if ((st = mlpv__scn_get_number(c, v, P, "mass", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &m,
                                   NULL)) ||
-        (st = mlpv_scn_get_law(c, v, P, "stiffness", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 1, 0, &l[0],
+        (st = mlpv__scn_get_law(c, v, P, "stiffness", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 1, 0, &l[0],
                       NULL)) ||
-        (st = mlpv_scn_get_law(c, v, P, "damping", MLPV_SCN_REQUIRED | MLPV_SCN_NONNEG, 0, 0, &l[1], NULL)))
+        (st = mlpv__scn_get_law(c, v, P, "damping", MLPV_SCN_REQUIRED | MLPV_SCN_NONNEG, 0, 0, &l[1], NULL)))
         goto done;
-    st = mlpv_scn_wrap(c, v, P,
+    st = mlpv__scn_wrap(c, v, P,
                        mlpv_vehicle_sprung_mass_laws(out, m, &l[0], &l[1], c->gravity, c->err));
 done:
-    mlpv_scn_clear_laws(l, 2);
+    mlpv__scn_clear_laws(l, 2);
     return st;
 }
 
-static mlpv_status build_sprung(mlpv_scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
+static mlpv_status build_sprung(mlpv__scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
 {
     static const char *const LAW_KEYS[] = {"stiffness", "damping", NULL};
-    if (mlpv_scn_any_law(v, LAW_KEYS)) return build_sprung_laws(c, v, P, out);
+    if (mlpv__scn_any_law(v, LAW_KEYS)) return build_sprung_laws(c, v, P, out);
     const int R = MLPV_SCN_REQUIRED;
     mlpv_status st;
     double m, k, cc, f, z;
     int has_k, has_c, has_f, has_z;
-    if ((st = mlpv_scn_get_number(c, v, P, "mass", R | MLPV_SCN_POSITIVE, 0, &m, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "stiffness", MLPV_SCN_POSITIVE, 0, &k, &has_k)) ||
-        (st = mlpv_scn_get_number(c, v, P, "damping", MLPV_SCN_NONNEG, 0, &cc, &has_c)) ||
-        (st = mlpv_scn_get_number(c, v, P, "frequency", MLPV_SCN_POSITIVE, 0, &f, &has_f)) ||
-        (st = mlpv_scn_get_number(c, v, P, "damping_ratio", MLPV_SCN_RATIO, 0, &z, &has_z)))
+    if ((st = mlpv__scn_get_number(c, v, P, "mass", R | MLPV_SCN_POSITIVE, 0, &m, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "stiffness", MLPV_SCN_POSITIVE, 0, &k, &has_k)) ||
+        (st = mlpv__scn_get_number(c, v, P, "damping", MLPV_SCN_NONNEG, 0, &cc, &has_c)) ||
+        (st = mlpv__scn_get_number(c, v, P, "frequency", MLPV_SCN_POSITIVE, 0, &f, &has_f)) ||
+        (st = mlpv__scn_get_number(c, v, P, "damping_ratio", MLPV_SCN_RATIO, 0, &z, &has_z)))
         return st;
     int physical = has_k || has_c, modal = has_f || has_z;
     char p[160];
     if (physical && modal) {
         const char *key = has_f ? "frequency" : "damping_ratio";
-        mlpv_scn_path(p, sizeof p, P, key);
-        return mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(v, key), p,
+        mlpv__scn_path(p, sizeof p, P, key);
+        return mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(v, key), p,
                              "give stiffness and damping, or frequency and damping_ratio, not a "
                              "mix");
     }
     if (!physical && !modal)
-        return mlpv_scn_fail(c, v, P,
+        return mlpv__scn_fail(c, v, P,
                              "a sprung_mass needs stiffness and damping, or frequency and "
                              "damping_ratio");
     if (physical && (!has_k || !has_c)) {
-        mlpv_scn_path(p, sizeof p, P, has_k ? "damping" : "stiffness");
-        return mlpv_scn_fail(c, v, p, "is required with %s", has_k ? "stiffness" : "damping");
+        mlpv__scn_path(p, sizeof p, P, has_k ? "damping" : "stiffness");
+        return mlpv__scn_fail(c, v, p, "is required with %s", has_k ? "stiffness" : "damping");
     }
     if (modal && (!has_f || !has_z)) {
-        mlpv_scn_path(p, sizeof p, P, has_f ? "damping_ratio" : "frequency");
-        return mlpv_scn_fail(c, v, p, "is required with %s", has_f ? "frequency" : "damping_ratio");
+        mlpv__scn_path(p, sizeof p, P, has_f ? "damping_ratio" : "frequency");
+        return mlpv__scn_fail(c, v, p, "is required with %s", has_f ? "frequency" : "damping_ratio");
     }
     st = physical ? mlpv_vehicle_sprung_mass(out, m, k, cc, c->err)
                   : mlpv_vehicle_sprung_mass_freq(out, m, f, z, c->err);
-    return mlpv_scn_wrap(c, v, P, st);
+    return mlpv__scn_wrap(c, v, P, st);
 }
 
-static mlpv_status build_quarter(mlpv_scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
+static mlpv_status build_quarter(mlpv__scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
 {
     const int R = MLPV_SCN_REQUIRED, POS = MLPV_SCN_POSITIVE, NN = MLPV_SCN_NONNEG;
     mlpv_status st;
     double mb, ma, ks, cs, kt, ct;
-    if (mlpv_scn_any_law(v, MLPV_SCN_AXLE_LAW_KEYS)) {
+    if (mlpv__scn_any_law(v, MLPV__SCN_AXLE_LAW_KEYS)) {
         mlpv_law l[4];
-        if ((st = mlpv_scn_get_number(c, v, P, "body_mass", R | POS, 0, &mb, NULL)) ||
-            (st = mlpv_scn_get_number(c, v, P, "axle_mass", R | POS, 0, &ma, NULL)) ||
-            (st = mlpv_scn_get_axle_laws(c, v, P, l)))
+        if ((st = mlpv__scn_get_number(c, v, P, "body_mass", R | POS, 0, &mb, NULL)) ||
+            (st = mlpv__scn_get_number(c, v, P, "axle_mass", R | POS, 0, &ma, NULL)) ||
+            (st = mlpv__scn_get_axle_laws(c, v, P, l)))
             return st;
-        st = mlpv_scn_wrap(c, v, P,
+        st = mlpv__scn_wrap(c, v, P,
                            mlpv_vehicle_quarter_car_laws(out, mb, ma, l, c->gravity, c->err));
-        mlpv_scn_clear_laws(l, 4);
+        mlpv__scn_clear_laws(l, 4);
         return st;
     }
-    if ((st = mlpv_scn_get_number(c, v, P, "body_mass", R | POS, 0, &mb, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "axle_mass", R | POS, 0, &ma, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "suspension_stiffness", R | POS, 0, &ks, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "suspension_damping", R | NN, 0, &cs, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "tyre_stiffness", R | POS, 0, &kt, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "tyre_damping", NN, 0, &ct, NULL)))
+    if ((st = mlpv__scn_get_number(c, v, P, "body_mass", R | POS, 0, &mb, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "axle_mass", R | POS, 0, &ma, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "suspension_stiffness", R | POS, 0, &ks, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "suspension_damping", R | NN, 0, &cs, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "tyre_stiffness", R | POS, 0, &kt, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "tyre_damping", NN, 0, &ct, NULL)))
         return st;
-    return mlpv_scn_wrap(c, v, P, mlpv_vehicle_quarter_car(out, mb, ma, ks, cs, kt, ct, c->err));
+    return mlpv__scn_wrap(c, v, P, mlpv_vehicle_quarter_car(out, mb, ma, ks, cs, kt, ct, c->err));
 }
 
 /* front / rear of a half_car: an object with the quarter-car axle keys. */
-static mlpv_status get_axle(mlpv_scn_ctx *c, const cJSON *v, const char *P, const char *key,
+static mlpv_status get_axle(mlpv__scn_ctx *c, const cJSON *v, const char *P, const char *key,
                             mlpv_axle *ax)
 {
     const int R = MLPV_SCN_REQUIRED, POS = MLPV_SCN_POSITIVE, NN = MLPV_SCN_NONNEG;
     const cJSON *o = cJSON_GetObjectItemCaseSensitive(v, key);
     char p[160];
-    mlpv_scn_path(p, sizeof p, P, key);
-    if (!o) return mlpv_scn_fail(c, v, p, "is required (an object with the axle's keys)");
+    mlpv__scn_path(p, sizeof p, P, key);
+    if (!o) return mlpv__scn_fail(c, v, p, "is required (an object with the axle's keys)");
     mlpv_status st;
-    if ((st = mlpv_scn_check_object(c, o, p)) ||
-        (st = mlpv_scn_check_keys(c, o, p, AXLE_KEYS, NULL, "a half_car axle")) ||
-        (st = mlpv_scn_get_number(c, o, p, "axle_mass", R | POS, 0, &ax->axle_mass, NULL)) ||
-        (st = mlpv_scn_get_number(c, o, p, "suspension_stiffness", R | POS, 0,
+    if ((st = mlpv__scn_check_object(c, o, p)) ||
+        (st = mlpv__scn_check_keys(c, o, p, AXLE_KEYS, NULL, "a half_car axle")) ||
+        (st = mlpv__scn_get_number(c, o, p, "axle_mass", R | POS, 0, &ax->axle_mass, NULL)) ||
+        (st = mlpv__scn_get_number(c, o, p, "suspension_stiffness", R | POS, 0,
                                   &ax->suspension_stiffness, NULL)) ||
-        (st = mlpv_scn_get_number(c, o, p, "suspension_damping", R | NN, 0, &ax->suspension_damping,
+        (st = mlpv__scn_get_number(c, o, p, "suspension_damping", R | NN, 0, &ax->suspension_damping,
                                   NULL)) ||
-        (st = mlpv_scn_get_number(c, o, p, "tyre_stiffness", R | POS, 0, &ax->tyre_stiffness,
+        (st = mlpv__scn_get_number(c, o, p, "tyre_stiffness", R | POS, 0, &ax->tyre_stiffness,
                                   NULL)) ||
-        (st = mlpv_scn_get_number(c, o, p, "tyre_damping", NN, 0, &ax->tyre_damping, NULL)))
+        (st = mlpv__scn_get_number(c, o, p, "tyre_damping", NN, 0, &ax->tyre_damping, NULL)))
         return st;
     return MLPV_OK;
 }
 
-static mlpv_status build_half(mlpv_scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
+static mlpv_status build_half(mlpv__scn_ctx *c, const cJSON *v, const char *P, mlpv_vehicle *out)
 {
     const int RP = MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE;
     mlpv_status st;
     double mb, I, L, a;
     mlpv_axle front, rear;
-    if ((st = mlpv_scn_get_number(c, v, P, "body_mass", RP, 0, &mb, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "pitch_inertia", RP, 0, &I, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "axle_spacing", RP, 0, &L, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "cg_to_front", RP, 0, &a, NULL)))
+    if ((st = mlpv__scn_get_number(c, v, P, "body_mass", RP, 0, &mb, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "pitch_inertia", RP, 0, &I, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "axle_spacing", RP, 0, &L, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "cg_to_front", RP, 0, &a, NULL)))
         return st;
     if (!(a < L)) {
         char p[160];
-        mlpv_scn_path(p, sizeof p, P, "cg_to_front");
-        return mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(v, "cg_to_front"), p,
+        mlpv__scn_path(p, sizeof p, P, "cg_to_front");
+        return mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(v, "cg_to_front"), p,
                              "must be < axle_spacing = %g (the centre of gravity lies between "
                              "the axles; got %g)",
                              L, a);
     }
     const cJSON *fo = cJSON_GetObjectItemCaseSensitive(v, "front");
     const cJSON *ro = cJSON_GetObjectItemCaseSensitive(v, "rear");
-    if ((fo && mlpv_scn_any_law(fo, MLPV_SCN_AXLE_LAW_KEYS)) || (ro && mlpv_scn_any_law(ro, MLPV_SCN_AXLE_LAW_KEYS))) {
+    if ((fo && mlpv__scn_any_law(fo, MLPV__SCN_AXLE_LAW_KEYS)) || (ro && mlpv__scn_any_law(ro, MLPV__SCN_AXLE_LAW_KEYS))) {
         mlpv_law lf[4], lr[4];
         char pf[160], pr[160];
-        mlpv_scn_path(pf, sizeof pf, P, "front");
-        mlpv_scn_path(pr, sizeof pr, P, "rear");
+        mlpv__scn_path(pf, sizeof pf, P, "front");
+        mlpv__scn_path(pr, sizeof pr, P, "rear");
         const cJSON *ax[2] = {fo, ro};
         const char *pa[2] = {pf, pr};
         double *mass[2] = {&front.axle_mass, &rear.axle_mass};
         for (int i = 0; i < 2; i++) { /* the axle's object, its keys and mass, as for numbers */
-            if (!ax[i]) return mlpv_scn_fail(c, v, pa[i], "is required (an object with the axle's keys)");
-            if ((st = mlpv_scn_check_object(c, ax[i], pa[i])) ||
-                (st = mlpv_scn_check_keys(c, ax[i], pa[i], AXLE_KEYS, NULL, "a half_car axle")) ||
-                (st = mlpv_scn_get_number(c, ax[i], pa[i], "axle_mass",
+            if (!ax[i]) return mlpv__scn_fail(c, v, pa[i], "is required (an object with the axle's keys)");
+            if ((st = mlpv__scn_check_object(c, ax[i], pa[i])) ||
+                (st = mlpv__scn_check_keys(c, ax[i], pa[i], AXLE_KEYS, NULL, "a half_car axle")) ||
+                (st = mlpv__scn_get_number(c, ax[i], pa[i], "axle_mass",
                                           MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, mass[i], NULL)))
                 return st;
         }
-        if ((st = mlpv_scn_get_axle_laws(c, fo, pf, lf))) return st;
-        if ((st = mlpv_scn_get_axle_laws(c, ro, pr, lr))) {
-            mlpv_scn_clear_laws(lf, 4);
+        if ((st = mlpv__scn_get_axle_laws(c, fo, pf, lf))) return st;
+        if ((st = mlpv__scn_get_axle_laws(c, ro, pr, lr))) {
+            mlpv__scn_clear_laws(lf, 4);
             return st;
         }
-        st = mlpv_scn_wrap(c, v, P,
+        st = mlpv__scn_wrap(c, v, P,
                            mlpv_vehicle_half_car_laws(out, mb, I, L, a, front.axle_mass,
                                                       rear.axle_mass, lf, lr, c->gravity, c->err));
-        mlpv_scn_clear_laws(lf, 4), mlpv_scn_clear_laws(lr, 4);
+        mlpv__scn_clear_laws(lf, 4), mlpv__scn_clear_laws(lr, 4);
         return st;
     }
     if ((st = get_axle(c, v, P, "front", &front)) || (st = get_axle(c, v, P, "rear", &rear)))
         return st;
-    return mlpv_scn_wrap(c, v, P, mlpv_vehicle_half_car(out, mb, I, L, a, &front, &rear, c->err));
+    return mlpv__scn_wrap(c, v, P, mlpv_vehicle_half_car(out, mb, I, L, a, &front, &rear, c->err));
 }
 
 /* Member `key`: an array of numbers; n entries when n >= 0, else 1..MLPV_MAX_CONTACTS. */
-static mlpv_status get_vector(mlpv_scn_ctx *c, const cJSON *v, const char *P, const char *key,
+static mlpv_status get_vector(mlpv__scn_ctx *c, const cJSON *v, const char *P, const char *key,
                               int n, int flags, double *out, int *count)
 {
     const cJSON *a = cJSON_GetObjectItemCaseSensitive(v, key);
     char p[160];
-    mlpv_scn_path(p, sizeof p, P, key);
+    mlpv__scn_path(p, sizeof p, P, key);
     mlpv_status st;
-    if (!a) return mlpv_scn_fail(c, v, p, "is required");
-    if ((st = mlpv_scn_check_array(c, a, p))) return st;
+    if (!a) return mlpv__scn_fail(c, v, p, "is required");
+    if ((st = mlpv__scn_check_array(c, a, p))) return st;
     int got = cJSON_GetArraySize(a);
     if (n >= 0 && got != n)
-        return mlpv_scn_fail(c, a, p, "must have %d entr%s, one per axle (got %d)", n,
+        return mlpv__scn_fail(c, a, p, "must have %d entr%s, one per axle (got %d)", n,
                              n == 1 ? "y" : "ies", got);
     if (n < 0 && (got < 1 || got > MLPV_MAX_CONTACTS))
-        return mlpv_scn_fail(c, a, p, "must have 1..%d entries, one per axle (got %d)",
+        return mlpv__scn_fail(c, a, p, "must have 1..%d entries, one per axle (got %d)",
                              MLPV_MAX_CONTACTS, got);
     int i = 0;
     for (const cJSON *e = a->child; e; e = e->next, i++) {
         char pe[160];
-        mlpv_scn_path_index(pe, sizeof pe, p, i);
-        if ((st = mlpv_scn_check_number(c, e, pe, flags, &out[i]))) return st;
+        mlpv__scn_path_index(pe, sizeof pe, p, i);
+        if ((st = mlpv__scn_check_number(c, e, pe, flags, &out[i]))) return st;
     }
     if (count) *count = got;
     return MLPV_OK;
@@ -245,31 +245,31 @@ static mlpv_status get_vector(mlpv_scn_ctx *c, const cJSON *v, const char *P, co
 
 /* Member `key`: `rows` arrays of `cols` numbers (row-major, as written), stored
  * column-major into out (rows x cols). Absent and optional: zeros. */
-static mlpv_status get_matrix(mlpv_scn_ctx *c, const cJSON *v, const char *P, const char *key,
+static mlpv_status get_matrix(mlpv__scn_ctx *c, const cJSON *v, const char *P, const char *key,
                               int rows, int cols, const char *rows_are, int required, double *out)
 {
     const cJSON *a = cJSON_GetObjectItemCaseSensitive(v, key);
     char p[160];
-    mlpv_scn_path(p, sizeof p, P, key);
+    mlpv__scn_path(p, sizeof p, P, key);
     mlpv_status st;
-    if (!a) return required ? mlpv_scn_fail(c, v, p, "is required") : MLPV_OK;
-    if ((st = mlpv_scn_check_array(c, a, p))) return st;
+    if (!a) return required ? mlpv__scn_fail(c, v, p, "is required") : MLPV_OK;
+    if ((st = mlpv__scn_check_array(c, a, p))) return st;
     if (cJSON_GetArraySize(a) != rows)
-        return mlpv_scn_fail(c, a, p, "must have %d row%s, one per %s (got %d)", rows,
+        return mlpv__scn_fail(c, a, p, "must have %d row%s, one per %s (got %d)", rows,
                              rows == 1 ? "" : "s", rows_are, cJSON_GetArraySize(a));
     int i = 0;
     for (const cJSON *row = a->child; row; row = row->next, i++) {
         char pr[160];
-        mlpv_scn_path_index(pr, sizeof pr, p, i);
-        if ((st = mlpv_scn_check_array(c, row, pr))) return st;
+        mlpv__scn_path_index(pr, sizeof pr, p, i);
+        if ((st = mlpv__scn_check_array(c, row, pr))) return st;
         if (cJSON_GetArraySize(row) != cols)
-            return mlpv_scn_fail(c, row, pr, "must have %d entr%s (got %d)", cols,
+            return mlpv__scn_fail(c, row, pr, "must have %d entr%s (got %d)", cols,
                                  cols == 1 ? "y" : "ies", cJSON_GetArraySize(row));
         int j = 0;
         for (const cJSON *e = row->child; e; e = e->next, j++) {
             char pe[160];
-            mlpv_scn_path_index(pe, sizeof pe, pr, j);
-            if ((st = mlpv_scn_check_number(c, e, pe, 0, &out[i + (size_t)j * rows]))) return st;
+            mlpv__scn_path_index(pe, sizeof pe, pr, j);
+            if ((st = mlpv__scn_check_number(c, e, pe, 0, &out[i + (size_t)j * rows]))) return st;
         }
     }
     return MLPV_OK;
@@ -277,7 +277,7 @@ static mlpv_status get_matrix(mlpv_scn_ctx *c, const cJSON *v, const char *P, co
 
 /* A state_space vehicle: A gives the number of states (its rows), axle_offsets the number
  * of contacts. D is optional (zero); static_share may be left out for one axle. */
-static mlpv_status build_state_space(mlpv_scn_ctx *c, const cJSON *v, const char *P,
+static mlpv_status build_state_space(mlpv__scn_ctx *c, const cJSON *v, const char *P,
                                      mlpv_vehicle *out)
 {
     enum { MAX_NS = 1024 }; /* far above any lumped vehicle; bounds the allocation */
@@ -286,26 +286,26 @@ static mlpv_status build_state_space(mlpv_scn_ctx *c, const cJSON *v, const char
     double *A = NULL, *B = NULL, *C = NULL, *D = NULL;
     int nc = 0;
     char p[160];
-    if ((st = mlpv_scn_get_number(c, v, P, "mass", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &mass,
+    if ((st = mlpv__scn_get_number(c, v, P, "mass", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &mass,
                                   NULL)) ||
         (st = get_vector(c, v, P, "axle_offsets", -1, 0, off, &nc)))
         return st;
-    mlpv_scn_path(p, sizeof p, P, "axle_offsets");
+    mlpv__scn_path(p, sizeof p, P, "axle_offsets");
     const cJSON *ao = cJSON_GetObjectItemCaseSensitive(v, "axle_offsets");
     for (int k = 0; k < nc; k++) {
         char pk[160];
-        mlpv_scn_path_index(pk, sizeof pk, p, k);
+        mlpv__scn_path_index(pk, sizeof pk, p, k);
         const cJSON *e = cJSON_GetArrayItem(ao, k);
         if (k == 0 && off[0] != 0)
-            return mlpv_scn_fail(c, e, pk,
+            return mlpv__scn_fail(c, e, pk,
                                  "must be 0 (offsets are measured from the front "
                                  "contact; got %g)",
                                  off[0]);
         if (k > 0 && off[k] < off[k - 1])
-            return mlpv_scn_fail(c, e, pk, "must be >= the offset before it (%g; got %g)",
+            return mlpv__scn_fail(c, e, pk, "must be >= the offset before it (%g; got %g)",
                                  off[k - 1], off[k]);
     }
-    mlpv_scn_path(p, sizeof p, P, "static_share");
+    mlpv__scn_path(p, sizeof p, P, "static_share");
     const cJSON *sh = cJSON_GetObjectItemCaseSensitive(v, "static_share");
     if (sh || nc > 1) {
         if ((st = get_vector(c, v, P, "static_share", nc, MLPV_SCN_NONNEG, share, NULL))) return st;
@@ -313,15 +313,15 @@ static mlpv_status build_state_space(mlpv_scn_ctx *c, const cJSON *v, const char
         for (int k = 0; k < nc; k++)
             sum += share[k];
         if (!(fabs(sum - 1) <= 1e-9))
-            return mlpv_scn_fail(c, sh, p, "must sum to 1 (got %.12g)", sum);
+            return mlpv__scn_fail(c, sh, p, "must sum to 1 (got %.12g)", sum);
     }
-    mlpv_scn_path(p, sizeof p, P, "A");
+    mlpv__scn_path(p, sizeof p, P, "A");
     const cJSON *aj = cJSON_GetObjectItemCaseSensitive(v, "A");
-    if (!aj) return mlpv_scn_fail(c, v, p, "is required");
-    if ((st = mlpv_scn_check_array(c, aj, p))) return st;
+    if (!aj) return mlpv__scn_fail(c, v, p, "is required");
+    if ((st = mlpv__scn_check_array(c, aj, p))) return st;
     int ns = cJSON_GetArraySize(aj);
     if (ns > MAX_NS)
-        return mlpv_scn_fail(c, aj, p, "too many states (%d rows, at most %d)", ns, MAX_NS);
+        return mlpv__scn_fail(c, aj, p, "too many states (%d rows, at most %d)", ns, MAX_NS);
     size_t a = (size_t)ns * ns, b = (size_t)ns * nc;
     A = calloc(a ? a : 1, sizeof *A), B = calloc(b ? b : 1, sizeof *B);
     C = calloc(b ? b : 1, sizeof *C), D = calloc((size_t)nc * nc, sizeof *D);
@@ -334,7 +334,7 @@ static mlpv_status build_state_space(mlpv_scn_ctx *c, const cJSON *v, const char
         (st = get_matrix(c, v, P, "C", nc, ns, "axle", 1, C)) ||
         (st = get_matrix(c, v, P, "D", nc, nc, "axle", 0, D)))
         goto done;
-    st = mlpv_scn_wrap(c, v, P,
+    st = mlpv__scn_wrap(c, v, P,
                        mlpv_vehicle_state_space(out, ns, nc, A, B, C, D, off, mass, share, c->err));
 done:
     free(A), free(B), free(C), free(D);
@@ -343,13 +343,13 @@ done:
 
 /* One vehicle: its model's keys, then the motion. A vehicle must move: speed or
  * acceleration must be non-zero (a parked load has no crossing to simulate or analyse). */
-mlpv_status mlpv_scn_build_vehicle(mlpv_scn_ctx *c, const cJSON *v, const char *P,
+mlpv_status mlpv__scn_build_vehicle(mlpv__scn_ctx *c, const cJSON *v, const char *P,
                                    mlpv_vehicle *out)
 {
     mlpv_status st;
     const char *model;
-    if ((st = mlpv_scn_check_object(c, v, P)) ||
-        (st = mlpv_scn_get_string(c, v, P, "model", MLPV_SCN_REQUIRED, NULL, VEH_MODELS, NULL,
+    if ((st = mlpv__scn_check_object(c, v, P)) ||
+        (st = mlpv__scn_get_string(c, v, P, "model", MLPV_SCN_REQUIRED, NULL, VEH_MODELS, NULL,
                                   &model)))
         return st;
     const char *const *keys = !strcmp(model, "force")         ? FORCE_KEYS
@@ -360,23 +360,23 @@ mlpv_status mlpv_scn_build_vehicle(mlpv_scn_ctx *c, const cJSON *v, const char *
     char what[48];
     snprintf(what, sizeof what, "a %s", model);
     double x0, speed, acc;
-    if ((st = mlpv_scn_check_keys(c, v, P, keys, NULL, what)) ||
-        (st = mlpv_scn_get_number(c, v, P, "position", MLPV_SCN_REQUIRED, 0, &x0, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "speed", MLPV_SCN_REQUIRED, 0, &speed, NULL)) ||
-        (st = mlpv_scn_get_number(c, v, P, "acceleration", 0, 0, &acc, NULL)))
+    if ((st = mlpv__scn_check_keys(c, v, P, keys, NULL, what)) ||
+        (st = mlpv__scn_get_number(c, v, P, "position", MLPV_SCN_REQUIRED, 0, &x0, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "speed", MLPV_SCN_REQUIRED, 0, &speed, NULL)) ||
+        (st = mlpv__scn_get_number(c, v, P, "acceleration", 0, 0, &acc, NULL)))
         return st;
     if (speed == 0 && acc == 0) {
         char p[160];
-        mlpv_scn_path(p, sizeof p, P, "speed");
-        return mlpv_scn_fail(c, cJSON_GetObjectItemCaseSensitive(v, "speed"), p,
+        mlpv__scn_path(p, sizeof p, P, "speed");
+        return mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(v, "speed"), p,
                              "must not be 0 without an acceleration (the vehicle never moves)");
     }
     if (!strcmp(model, "force")) {
         double m;
-        if ((st = mlpv_scn_get_number(c, v, P, "mass", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &m,
+        if ((st = mlpv__scn_get_number(c, v, P, "mass", MLPV_SCN_REQUIRED | MLPV_SCN_POSITIVE, 0, &m,
                                       NULL)))
             return st;
-        st = mlpv_scn_wrap(c, v, P, mlpv_vehicle_force(out, m, c->err));
+        st = mlpv__scn_wrap(c, v, P, mlpv_vehicle_force(out, m, c->err));
     } else if (!strcmp(model, "sprung_mass")) {
         st = build_sprung(c, v, P, out);
     } else if (!strcmp(model, "quarter_car")) {
@@ -387,5 +387,5 @@ mlpv_status mlpv_scn_build_vehicle(mlpv_scn_ctx *c, const cJSON *v, const char *
         st = build_state_space(c, v, P, out);
     }
     if (st) return st;
-    return mlpv_scn_wrap(c, v, P, mlpv_vehicle_set_motion(out, x0, speed, acc, c->err));
+    return mlpv__scn_wrap(c, v, P, mlpv_vehicle_set_motion(out, x0, speed, acc, c->err));
 }

@@ -90,7 +90,7 @@ static int root_fn(realtype t, N_Vector y, realtype *g, void *ud)
         g[r] = c->in_contact[j] ? force : fmin(delta, force);
     }
     if (c->nroot > c->nlift) {
-        mlpv_plant_element_state(c->p, c->w, t, N_VGetArrayPointer(y));
+        mlpv__plant_element_state(c->p, c->w, t, N_VGetArrayPointer(y));
         for (int r = c->nlift; r < c->nroot; r++) {
             int i = r - c->nlift, e = c->kink_elem[i];
             double arg = c->kink_rate[i] ? c->w->erate[e] : c->delta0[e] + c->w->edelta[e];
@@ -393,14 +393,14 @@ mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
         s = MLPV_FAIL(err, MLPV_ENOMEM, "CVODE memory");
         goto done;
     }
-    mlpv_nvector_fast_ops(y), mlpv_nvector_fast_ops(av), mlpv_nvector_fast_ops(yk); /* clones too */
+    mlpv__nvector_fast_ops(y), mlpv__nvector_fast_ops(av), mlpv__nvector_fast_ops(yk); /* clones too */
     N_VConst(0.0, y);
     set_atol(p, rtol, o->atol, lmm == CV_ADAMS, N_VGetArrayPointer(av));
-    if ((s = mlpv_woodbury_create(p, &wb, err))) goto done;
-    LS = mlpv_woodbury_sunlinsol(wb, cv, c.in_contact, sun);
+    if ((s = mlpv__woodbury_create(p, &wb, err))) goto done;
+    LS = mlpv__woodbury_sunlinsol(wb, cv, c.in_contact, sun);
     if (!LS || CVodeSetErrHandlerFn(cv, err_fn, &c) || CVodeInit(cv, rhs_fn, 0.0, y) ||
         CVodeSVtolerances(cv, rtol, av) || CVodeSetUserData(cv, &c) ||
-        mlpv_woodbury_attach(cv, LS) ||
+        mlpv__woodbury_attach(cv, LS) ||
         CVodeSetMaxNumSteps(cv, 10000000) || CVodeSetMaxOrd(cv, maxord) ||
         (o->max_step > 0 && CVodeSetMaxStep(cv, o->max_step)) ||
         (c.nroot && (CVodeRootInit(cv, c.nroot, root_fn) || CVodeSetNoInactiveRootWarn(cv)))) {
@@ -483,7 +483,7 @@ done:
     res->stats.cpu_seconds = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
     if (cv) CVodeFree(&cv);
     if (LS) SUNLinSolFree(LS);
-    mlpv_woodbury_free(wb);
+    mlpv__woodbury_free(wb);
     if (y) N_VDestroy(y);
     if (av) N_VDestroy(av);
     if (yk) N_VDestroy(yk);

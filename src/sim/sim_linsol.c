@@ -32,7 +32,7 @@ struct mlpv_woodbury {
     const int *in_contact;
 };
 
-void mlpv_woodbury_free(mlpv_woodbury *wb)
+void mlpv__woodbury_free(mlpv_woodbury *wb)
 {
     if (!wb) return;
     mlpv_plant_work_free(wb->w);
@@ -41,7 +41,7 @@ void mlpv_woodbury_free(mlpv_woodbury *wb)
     free(wb);
 }
 
-mlpv_status mlpv_woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv_error *err)
+mlpv_status mlpv__woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv_error *err)
 {
     if (!p || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     *out = NULL;
@@ -64,7 +64,7 @@ mlpv_status mlpv_woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv_
     wb->kpiv = malloc(r * sizeof(int));
     wb->t = malloc(r * sizeof(double));
     if (!wb->pinv || !wb->Q || !wb->qpiv || !wb->Z || !wb->V || !wb->K || !wb->kpiv || !wb->t) {
-        mlpv_woodbury_free(wb);
+        mlpv__woodbury_free(wb);
         return MLPV_FAIL(err, MLPV_ENOMEM, "structured solver");
     }
     *out = wb;
@@ -89,23 +89,23 @@ static int touching(const int *in_contact, int j)
     return !in_contact || in_contact[j];
 }
 
-int mlpv_woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in_contact)
+int mlpv__woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in_contact)
 {
-    return mlpv_woodbury_setup_at(wb, t, NULL, gamma, in_contact);
+    return mlpv__woodbury_setup_at(wb, t, NULL, gamma, in_contact);
 }
 
 /* Nonlinear elements need no structure of their own: their tangents are rank-1 terms in
  * the vehicle block (A) and in the columns driven by u' (B) and the rows of the contact
- * forces (C, D), which mlpv_plant_tangent folds into the vehicle's matrices. */
-int mlpv_woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double gamma,
+ * forces (C, D), which mlpv__plant_tangent folds into the vehicle's matrices. */
+int mlpv__woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double gamma,
                            const int *in_contact)
 {
     const mlpv_plant *p = wb->p;
     const mlpv_continuum *c = p->cont;
     mlpv_plant_work *w = wb->w;
     int N = c->nmodes, ns = wb->ns, nv = wb->nv, n = wb->n, info = 0;
-    mlpv_plant_geometry(p, w, t);
-    mlpv_plant_tangent(p, w, x, in_contact);
+    mlpv__plant_geometry(p, w, t);
+    mlpv__plant_tangent(p, w, x, in_contact);
     wb->gamma = gamma;
     for (int k = 0; k < N; k++) { /* [1 - g a11, -g a12; -g a21, 1 - g a22]^-1 */
         double a = 1 - gamma * c->a11[k], b = -gamma * c->a12[k];
@@ -178,7 +178,7 @@ int mlpv_woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double 
     return 0;
 }
 
-void mlpv_woodbury_solve(mlpv_woodbury *wb, const double *b, double *x)
+void mlpv__woodbury_solve(mlpv_woodbury *wb, const double *b, double *x)
 {
     int n = wb->n, r = wb->r, one = 1, info = 0;
     if (x != b) memcpy(x, b, (size_t)n * sizeof(double));
@@ -225,14 +225,14 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A)
     if (CVodeGetNonlinearSystemData(wb->cv, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1, &ud))
         return -1;
     /* the Jacobian at the predicted state, as CVODE's own direct solvers do */
-    return mlpv_woodbury_setup_at(wb, tcur, N_VGetArrayPointer(ypred), gamma, wb->in_contact);
+    return mlpv__woodbury_setup_at(wb, tcur, N_VGetArrayPointer(ypred), gamma, wb->in_contact);
 }
 
 static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
 {
     mlpv_woodbury *wb = S->content;
     realtype gamma = wb->gamma;
-    mlpv_woodbury_solve(wb, N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+    mlpv__woodbury_solve(wb, N_VGetArrayPointer(b), N_VGetArrayPointer(x));
     if (CVodeGetCurrentGamma(wb->cv, &gamma) == 0 && gamma != wb->gamma && wb->gamma != 0)
         N_VScale(2.0 / (1.0 + gamma / wb->gamma), x, x);
     return 0;
@@ -259,7 +259,7 @@ static int noop_psolve(realtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector
     return 0;
 }
 
-int mlpv_woodbury_attach(void *cvode_mem, SUNLinearSolver S)
+int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S)
 {
     if (CVodeSetLinearSolver(cvode_mem, S, NULL)) return -1;
     return CVodeSetPreconditioner(cvode_mem, noop_psetup, noop_psolve) ? -1 : 0;
@@ -273,7 +273,7 @@ static int ls_free(SUNLinearSolver S)
     return 0;
 }
 
-SUNLinearSolver mlpv_woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
+SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
                                         SUNContext sun)
 {
     SUNLinearSolver S = SUNLinSolNewEmpty(sun);

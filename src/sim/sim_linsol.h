@@ -11,24 +11,24 @@
 
 typedef struct mlpv_woodbury mlpv_woodbury;
 
-mlpv_status mlpv_woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv_error *err);
-void mlpv_woodbury_free(mlpv_woodbury *wb);
+mlpv_status mlpv__woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv_error *err);
+void mlpv__woodbury_free(mlpv_woodbury *wb);
 /* Factor I - gamma J(t) with the contact flags (NULL: all touching). Returns 0, or 1 if a
  * factor is singular (CVODE then retries with a smaller step). */
-int mlpv_woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in_contact);
+int mlpv__woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *in_contact);
 /* The same at the state x (nonlinear elements linearised there; NULL: the linear model). */
-int mlpv_woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double gamma,
+int mlpv__woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double gamma,
                            const int *in_contact);
 /* x = (I - gamma J)^-1 b; x and b may be the same array. */
-void mlpv_woodbury_solve(mlpv_woodbury *wb, const double *b, double *x);
+void mlpv__woodbury_solve(mlpv_woodbury *wb, const double *b, double *x);
 
 /* A SUNDIALS matrix-embedded linear solver around it for CVODE; `cvode_mem` gives the
  * current time and gamma at each setup, `in_contact` the contact flags. */
-SUNLinearSolver mlpv_woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
+SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
                                         SUNContext sun);
 
 /* Give CVODE the solver (CVodeSetLinearSolver plus the hook that makes CVODE call its
  * setup). Returns 0 or -1. */
-int mlpv_woodbury_attach(void *cvode_mem, SUNLinearSolver S);
+int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S);
 
 #endif

@@ -251,7 +251,7 @@ static int lincombarray(int nvec, int nsum, realtype *c, N_Vector **X, N_Vector 
     return 0;
 }
 
-void mlpv_nvector_fast_ops(N_Vector v)
+void mlpv__nvector_fast_ops(N_Vector v)
 {
     N_Vector_Ops o = v->ops;
     o->nvlinearsum = linearsum, o->nvconst = cnst, o->nvprod = prod, o->nvdiv = divide;

@@ -8,6 +8,6 @@
 
 #include <nvector/nvector_serial.h>
 
-void mlpv_nvector_fast_ops(N_Vector v);
+void mlpv__nvector_fast_ops(N_Vector v);
 
 #endif

@@ -218,38 +218,38 @@ mlpv_status mlpv_tune_plot_verify(const char *dir, const char *title, const mlpv
     int np = a->npoints, m = v->ncontacts < MLPV_MAX_VERIFY ? v->ncontacts : MLPV_MAX_VERIFY;
     char lab[64], leg[96];
     mlpv_gpbuf b = {0};
-    mlpv_gp(&b, "# Drawn by mlpv tune: passive (dashed) against tuned (solid).\n"
+    mlpv__gp(&b, "# Drawn by mlpv tune: passive (dashed) against tuned (solid).\n"
                 "# Reads verify.csv; restyle and rerun with: gnuplot verify.gp\n");
-    mlpv_gp_preamble(&b, "verify.png", 1000, 800);
-    mlpv_gp(&b, "set multiplot layout 2,1 title ");
-    mlpv_gp_string2(&b, title ? title : "tune", ": passive vs tuned");
-    mlpv_gp(&b, "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 24\n"
+    mlpv__gp_preamble(&b, "verify.png", 1000, 800);
+    mlpv__gp(&b, "set multiplot layout 2,1 title ");
+    mlpv__gp_string2(&b, title ? title : "tune", ": passive vs tuned");
+    mlpv__gp(&b, "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 24\n"
                 "set ylabel \"deflection (mm, down +)\"\nset format x \"\"\nplot ");
     for (int i = 0; i < np; i++) {
         mlpv_report_point_label(lab, sizeof lab, "w", a->points[i]);
         const char *kind[2] = {"passive", "tuned"}, *style[2] = {"dt 2", "lw 1.5"};
         for (int t = 0; t < 2; t++) {
-            mlpv_gp(&b, "%s\"verify.csv\" using 1:(1000*column(%d)) with lines %s lc %d title ",
+            mlpv__gp(&b, "%s\"verify.csv\" using 1:(1000*column(%d)) with lines %s lc %d title ",
                     i || t ? ", \\\n     " : "", 2 + 2 * i + t, style[t], i + 1);
             snprintf(leg, sizeof leg, "%s %s", lab, kind[t]);
-            mlpv_gp_string(&b, leg);
+            mlpv__gp_string(&b, leg);
         }
     }
     int c0 = 2 + 2 * np, jl = m - 1;
     if (m > 0) {
-        mlpv_gp(&b, "\nset format x \"%%g\"\nset xlabel \"t (s)\"\n"
+        mlpv__gp(&b, "\nset format x \"%%g\"\nset xlabel \"t (s)\"\n"
                     "set ylabel \"dynamic contact force (kN)\"\nplot ");
         int js[2] = {0, jl};
         for (int q = 0; q < 2; q++)
             for (int t = 0; t < 2; t++) {
                 int j = js[q];
-                mlpv_gp(&b, "%s\"verify.csv\" using 1:((column(%d)-%.10g)/1000) with lines %s lc %d title ",
+                mlpv__gp(&b, "%s\"verify.csv\" using 1:((column(%d)-%.10g)/1000) with lines %s lc %d title ",
                         q || t ? ", \\\n     " : "", c0 + 2 * j + t, v->d[j], t ? "lw 1.2" : "dt 2", q + 1);
                 snprintf(leg, sizeof leg, "W%d %s", j + 1, t ? "tuned" : "passive");
-                mlpv_gp_string(&b, leg);
+                mlpv__gp_string(&b, leg);
             }
     }
-    mlpv_gp(&b, "\nunset multiplot\n");
+    mlpv__gp(&b, "\nunset multiplot\n");
     mlpv_status s = b.bad ? MLPV_FAIL(err, MLPV_ENOMEM, "verify.gp")
                           : mlpv_plot_script(dir, "verify.gp", b.s, "verify.png", run, err);
     free(b.s);

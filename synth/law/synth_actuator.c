@@ -16,12 +16,12 @@ mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_contro
     *force = NULL, *nact = 0;
     if (res->nx != closed->nx || res->ncontacts != closed->ncontacts)
         return MLPV_FAIL(err, MLPV_EINVAL, "the simulation is not of this closed loop");
-    int na = 0, active = mlpv_synth_is_active(k);
+    int na = 0, active = mlpv__synth_is_active(k);
     double G[2][8], h[2][MLPV_MAX_CONTACTS], (*arm)[2] = calloc((size_t)open->nveh + 1, sizeof *arm);
     if (!arm) return MLPV_FAIL(err, MLPV_ENOMEM, "actuator forces");
     for (int v = 0; v < open->nveh; v++) /* the geometry once per vehicle, not per sample */
         if (active && mlpv_controller_vehicle_set(k, open, v, NULL))
-            na += mlpv_synth_actuators(&open->veh[v], G, h, arm[v]);
+            na += mlpv__synth_actuators(&open->veh[v], G, h, arm[v]);
     int jc = k->structure != MLPV_STRUCT_NONE ? closed->ncontacts - 1 : -1;
     na += jc >= 0;
     if (na == 0) {
@@ -49,7 +49,7 @@ mlpv_status mlpv_synth_actuator_forces(const mlpv_plant *open, const mlpv_contro
             double pos, g[MLPV_SYNTH_MAX_GAINS], K[2][8], cu[2][MLPV_MAX_CONTACTS];
             mlpv_vehicle_motion(veh, t, &pos, NULL);
             mlpv_controller_gains_at(k, set, pos, g);
-            int nva = mlpv_synth_active_terms(k, veh, arm[v], g, K, cu);
+            int nva = mlpv__synth_active_terms(k, veh, arm[v], g, K, cu);
             const double *xv = x + closed->veh_offset[v];
             for (int b = 0; b < nva; b++) {
                 double y = 0;

@@ -8,16 +8,16 @@
 
 #define AT(M, ld, i, j) (M)[(i) + (j) * (ld)]
 
-int mlpv_synth_is_active(const mlpv_controller *k)
+int mlpv__synth_is_active(const mlpv_controller *k)
 {
     return k->susp != MLPV_SUSP_NONE && k->susp != MLPV_SUSP_PASSIVE;
 }
 
 /* Actuator feedback f_a = -(K[a] x + cu[a] u') of a law's gains (see synth.h). */
-int mlpv_synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double arm[2],
+int mlpv__synth_active_terms(const mlpv_controller *k, const mlpv_vehicle *v, const double arm[2],
                             const double *g, double K[2][8], double cu[2][MLPV_MAX_CONTACTS])
 {
-    int kind = mlpv_synth_vehicle_kind(v), half = kind == MLPV_SYNTH_HALF, na = half ? 2 : kind ? 1 : 0;
+    int kind = mlpv__synth_vehicle_kind(v), half = kind == MLPV_SYNTH_HALF, na = half ? 2 : kind ? 1 : 0;
     int body = kind == MLPV_SYNTH_SPRUNG ? 1 : half ? 4 : 2; /* vz; v_b */
     memset(K, 0, 2 * sizeof K[0]);
     memset(cu, 0, 2 * sizeof cu[0]);
@@ -51,13 +51,13 @@ static mlpv_status law_vehicle(const mlpv_controller *k, const mlpv_vehicle *bas
                                mlpv_vehicle *out, mlpv_error *err)
 {
     if (k->susp == MLPV_SUSP_PASSIVE)
-        return mlpv_synth_passive_vehicle(base, k, g, out, err);
+        return mlpv__synth_passive_vehicle(base, k, g, out, err);
     mlpv_status s = mlpv_vehicle_copy(out, base, err);
     if (s) return s;
     int ns = base->ns, nc = base->nc;
     double K[2][8], cu[2][MLPV_MAX_CONTACTS], G[2][8], h[2][MLPV_MAX_CONTACTS], arm[2];
-    mlpv_synth_actuators(base, G, h, arm);
-    int na = mlpv_synth_active_terms(k, base, arm, g, K, cu);
+    mlpv__synth_actuators(base, G, h, arm);
+    int na = mlpv__synth_active_terms(k, base, arm, g, K, cu);
     for (int a = 0; a < na; a++) {
         for (int i = 0; i < ns; i++) {
             for (int j = 0; j < ns; j++) AT(out->A, ns, i, j) -= G[a][i] * K[a][j];

@@ -36,7 +36,7 @@ int mlpv_struct_law_parse(const char *name)
 
 static int is_suspended(const mlpv_vehicle *v)
 {
-    return mlpv_synth_vehicle_kind(v) != 0;
+    return mlpv__synth_vehicle_kind(v) != 0;
 }
 
 static int add_name(char (*names)[MLPV_SYNTH_NAME], int n, int max, const char *s)
@@ -48,14 +48,14 @@ static int add_name(char (*names)[MLPV_SYNTH_NAME], int n, int max, const char *
 int mlpv_susp_law_gains(mlpv_susp_law law, const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME],
                         int max, mlpv_error *err)
 {
-    int kind = mlpv_synth_vehicle_kind(v), n = 0;
+    int kind = mlpv__synth_vehicle_kind(v), n = 0;
     if (!kind) {
         MLPV_FAIL(err, MLPV_EINVAL, "suspension laws apply to sprung_mass, quarter_car and half_car "
                                     "vehicles (got %s)", v->model);
         return 0;
     }
     switch (law) {
-    case MLPV_SUSP_PASSIVE: n = mlpv_synth_passive_keys(v, names, max); break;
+    case MLPV_SUSP_PASSIVE: n = mlpv__synth_passive_keys(v, names, max); break;
     case MLPV_SUSP_SKYHOOK: n = add_name(names, n, max, "c_sky"); break;
     case MLPV_SUSP_GROUNDHOOK:
         if (kind == MLPV_SYNTH_SPRUNG) {
@@ -186,7 +186,7 @@ mlpv_status mlpv_controller_set_suspension(mlpv_controller *k, const mlpv_plant 
                 if (!shared) snprintf(vs, sizeof vs, ".%d", v + 1);
                 if (nknots) snprintf(ks, sizeof ks, "@%g", knots[j]);
                 snprintf(k->name[i], MLPV_SYNTH_NAME, "%.40s%.8s%.15s", k->gain[g], vs, ks);
-                k->value[i] = law == MLPV_SUSP_PASSIVE ? mlpv_synth_passive_value(&open->veh[v], k->gain[g]) : 0;
+                k->value[i] = law == MLPV_SUSP_PASSIVE ? mlpv__synth_passive_value(&open->veh[v], k->gain[g]) : 0;
             }
         s++;
     }

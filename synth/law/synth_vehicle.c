@@ -26,7 +26,7 @@ typedef struct {
     double gravity;        /* of the elements' preload (0 if all linear) */
 } parts;
 
-int mlpv_synth_vehicle_kind(const mlpv_vehicle *v)
+int mlpv__synth_vehicle_kind(const mlpv_vehicle *v)
 {
     if (!strcmp(v->model, "sprung_mass")) return MLPV_SYNTH_SPRUNG;
     if (!strcmp(v->model, "quarter_car")) return MLPV_SYNTH_QUARTER;
@@ -45,7 +45,7 @@ static const mlpv_element *element(const mlpv_vehicle *v, const char *name)
 static void parts_of(const mlpv_vehicle *v, parts *p)
 {
     memset(p, 0, sizeof *p);
-    p->kind = mlpv_synth_vehicle_kind(v);
+    p->kind = mlpv__synth_vehicle_kind(v);
     p->naxle = p->kind == MLPV_SYNTH_HALF ? 2 : 1;
     double rate[2][4] = {{0}};
     if (p->kind == MLPV_SYNTH_SPRUNG) {
@@ -172,7 +172,7 @@ static int add(char (*names)[MLPV_SYNTH_NAME], int n, int max, const char *s)
     return n + 1;
 }
 
-int mlpv_synth_passive_keys(const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME], int max)
+int mlpv__synth_passive_keys(const mlpv_vehicle *v, char (*names)[MLPV_SYNTH_NAME], int max)
 {
     parts p;
     parts_of(v, &p);
@@ -215,7 +215,7 @@ static double key_value(const parts *p, const key *k, int i)
 }
 
 /* Value of a key on the vehicle (on every axle: they are equal, see key_valid). */
-double mlpv_synth_passive_value(const mlpv_vehicle *v, const char *name)
+double mlpv__synth_passive_value(const mlpv_vehicle *v, const char *name)
 {
     parts p;
     key k;
@@ -240,7 +240,7 @@ static mlpv_status remake(mlpv_law *l, mlpv_error *err)
     }
 }
 
-mlpv_status mlpv_synth_passive_vehicle(const mlpv_vehicle *base, const mlpv_controller *ctl,
+mlpv_status mlpv__synth_passive_vehicle(const mlpv_vehicle *base, const mlpv_controller *ctl,
                                        const double *g, mlpv_vehicle *out, mlpv_error *err)
 {
     int n = ctl->ngain;
@@ -295,7 +295,7 @@ mlpv_status mlpv_synth_passive_vehicle(const mlpv_vehicle *base, const mlpv_cont
 
 /* ---- actuators of the active laws ---------------------------------------------------- */
 
-int mlpv_synth_actuators(const mlpv_vehicle *v, double G[2][8], double h[2][MLPV_MAX_CONTACTS],
+int mlpv__synth_actuators(const mlpv_vehicle *v, double G[2][8], double h[2][MLPV_MAX_CONTACTS],
                          double arm[2])
 {
     parts p;

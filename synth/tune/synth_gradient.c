@@ -184,7 +184,7 @@ static mlpv_status close_at(const mlpv_plant *open, const mlpv_tune_spec *spec, 
     return mlpv_synth_close(open, k, closed, err);
 }
 
-mlpv_status mlpv_synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
+mlpv_status mlpv__synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
                                      const double *fk, const double *wk, int n, const int *idx,
                                      double *grad, mlpv_error *err)
 {
@@ -203,7 +203,7 @@ mlpv_status mlpv_synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_spe
         goto done;
     }
     memset(grad, 0, (size_t)np * n * sizeof *grad);
-    if ((s = mlpv_synth_channels(open, spec, &ch, err)) || (s = close_at(open, spec, x, k, &closed, err)))
+    if ((s = mlpv__synth_channels(open, spec, &ch, err)) || (s = close_at(open, spec, x, k, &closed, err)))
         goto done;
     int m = closed->ncontacts;
     zeta = calloc((size_t)np * m + 1, sizeof *zeta), zd = calloc((size_t)np * m + 1, sizeof *zd);
@@ -213,7 +213,7 @@ mlpv_status mlpv_synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_spe
     }
     for (int p = 0; p < np && !s; p++) {
         double t;
-        if (!(s = mlpv_analyze_contacts(closed, mlpv_synth_grid_position(spec, p), 0, zeta + (size_t)p * m,
+        if (!(s = mlpv_analyze_contacts(closed, mlpv__synth_grid_position(spec, p), 0, zeta + (size_t)p * m,
                                         zd + (size_t)p * m, &t, err)))
             s = frozen_at(closed, &ch, zeta + (size_t)p * m, zd + (size_t)p * m, &sys[p], err);
     }

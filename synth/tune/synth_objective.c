@@ -38,13 +38,13 @@ void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open)
     mlpv_sim_options_default(&s->sim);
 }
 
-double mlpv_synth_grid_position(const mlpv_tune_spec *spec, int i)
+double mlpv__synth_grid_position(const mlpv_tune_spec *spec, int i)
 {
     int n = spec->npos;
     return n > 1 ? spec->from + (spec->to - spec->from) * i / (n - 1) : spec->from;
 }
 
-mlpv_status mlpv_synth_channels(const mlpv_plant *open, const mlpv_tune_spec *spec,
+mlpv_status mlpv__synth_channels(const mlpv_plant *open, const mlpv_tune_spec *spec,
                                 mlpv_lpv_channels *ch, mlpv_error *err)
 {
     const char *in[32], *out[32];
@@ -62,7 +62,7 @@ static mlpv_status frozen_terms(const mlpv_plant *closed, const mlpv_tune_spec *
     int n = spec->npos;
     double *pos = malloc((size_t)n * sizeof *pos);
     if (!pos) return MLPV_FAIL(err, MLPV_ENOMEM, "grid");
-    for (int i = 0; i < n; i++) pos[i] = mlpv_synth_grid_position(spec, i);
+    for (int i = 0; i < n; i++) pos[i] = mlpv__synth_grid_position(spec, i);
     mlpv_analyze_opts o;
     mlpv_analyze_opts_default(&o);
     o.npos = n, o.position = pos;
@@ -103,7 +103,7 @@ static int susp_states(const mlpv_vehicle *v, int q[2])
         if (!strcmp(s, "e") ? !strcmp(v->model, "sprung_mass") : !strcmp(s, "e_s") || !strcmp(s, "e_sf") || !strcmp(s, "e_sr"))
             q[n++] = i;
     }
-    return mlpv_synth_vehicle_kind(v) ? n : 0;
+    return mlpv__synth_vehicle_kind(v) ? n : 0;
 }
 
 /* Time-domain terms of the crossing: peak or RMS of the outputs (the largest over the
@@ -168,10 +168,10 @@ done:
 mlpv_status mlpv_tune_evaluate(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
                                mlpv_tune_value *val, mlpv_error *err)
 {
-    return mlpv_synth_evaluate_points(open, spec, x, val, NULL, NULL, err);
+    return mlpv__synth_evaluate_points(open, spec, x, val, NULL, NULL, err);
 }
 
-mlpv_status mlpv_synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_spec *spec,
+mlpv_status mlpv__synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_spec *spec,
                                        const double *x, mlpv_tune_value *val, double *fk,
                                        double *wk, mlpv_error *err)
 {
@@ -191,7 +191,7 @@ mlpv_status mlpv_synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_s
         if ((s = mlpv_synth_close(open, k, &closed, err))) goto done;
     }
     const mlpv_plant *p = closed ? closed : open;
-    if ((s = mlpv_synth_channels(open, spec, &ch, err))) goto done;
+    if ((s = mlpv__synth_channels(open, spec, &ch, err))) goto done;
     int frozen = spec->objective <= MLPV_OBJ_H2_MEAN || spec->has_abscissa;
     int crossing = spec->objective >= MLPV_OBJ_PEAK || spec->has_force || spec->has_stroke;
     if (frozen && (s = frozen_terms(p, spec, &ch, val, fk, wk, err))) goto done;

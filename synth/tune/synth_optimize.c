@@ -87,7 +87,7 @@ static const mlpv_tune_value *eval_z(tctx *c, const double *z)
     if (c->status) return NULL;
     double x[MLPV_SYNTH_MAX_PARAMS];
     to_params(c, z, x);
-    mlpv_status s = mlpv_synth_evaluate_points(c->open, c->spec, x, &c->last, c->fk, c->wk, c->err);
+    mlpv_status s = mlpv__synth_evaluate_points(c->open, c->spec, x, &c->last, c->fk, c->wk, c->err);
     if (s) {
         c->status = s;
         if (c->cur) nlopt_force_stop(c->cur);
@@ -157,7 +157,7 @@ static int norm_rows(tctx *c, const double *z)
     double x[MLPV_SYNTH_MAX_PARAMS];
     to_params(c, z, x);
     mlpv_error e;
-    if (mlpv_synth_norm_gradient(c->open, c->spec, x, c->fk, c->wk, c->n, c->idx, c->gk, &e)) return 0;
+    if (mlpv__synth_norm_gradient(c->open, c->spec, x, c->fk, c->wk, c->n, c->idx, c->gk, &e)) return 0;
     for (int k = 0; k < c->spec->npos; k++)
         for (int j = 0; j < c->n; j++) /* unstable points (a constant 1e3) are flat */
             c->gk[(size_t)k * c->n + j] = isfinite(c->fk[k]) ? c->gk[(size_t)k * c->n + j] / c->scale : 0;

@@ -65,7 +65,7 @@ static mlpv_continuum *read_file(const char *path)
 {
     mlpv_complex_modes_csv t;
     mlpv_error e;
-    mlpv_status st = mlpv_complex_modes_read_csv(path, &t, &e);
+    mlpv_status st = mlpv__complex_modes_read_csv(path, &t, &e);
     if (st) print_error("%s\n", e.message);
     assert_int_equal(st, MLPV_OK);
     mlpv_continuum *c = NULL;
@@ -73,7 +73,7 @@ static mlpv_continuum *read_file(const char *path)
                                       t.psi_im, &c, &e);
     if (st) print_error("%s\n", e.message);
     assert_int_equal(st, MLPV_OK);
-    mlpv_complex_modes_csv_free(&t);
+    mlpv__complex_modes_csv_free(&t);
     return c;
 }
 
@@ -454,7 +454,7 @@ static void test_bad_files(void **state)
     mlpv_complex_modes_csv t;
     mlpv_error e;
     write_lines(p, &(bad_file){"good", 0, NULL, MLPV_OK, NULL});
-    assert_int_equal(mlpv_complex_modes_read_csv(p, &t, &e), MLPV_OK);
+    assert_int_equal(mlpv__complex_modes_read_csv(p, &t, &e), MLPV_OK);
     assert_int_equal(t.n, 5);
     assert_int_equal(t.N, 1);
     assert_true(t.lre[0] == -0.5 && t.lim[0] == 12 && t.x[4] == 20);
@@ -464,13 +464,13 @@ static void test_bad_files(void **state)
                                                   t.psi_re, t.psi_im, &c, &e),
                      MLPV_OK);
     mlpv_continuum_free(c);
-    mlpv_complex_modes_csv_free(&t);
+    mlpv__complex_modes_csv_free(&t);
     int failures = 0;
     for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
         const bad_file *b = &BAD[i];
         write_lines(p, b);
         mlpv_error_clear(&e);
-        mlpv_status st = mlpv_complex_modes_read_csv(p, &t, &e);
+        mlpv_status st = mlpv__complex_modes_read_csv(p, &t, &e);
         char want[512];
         snprintf(want, sizeof want, "%s%s", p, b->msg);
         if (st != b->status || !strstr(e.message, want)) {
@@ -482,7 +482,7 @@ static void test_bad_files(void **state)
     }
     assert_int_equal(failures, 0);
     unlink(p);
-    assert_int_equal(mlpv_complex_modes_read_csv("/nonexistent/cmodes.csv", &t, &e), MLPV_EIO);
+    assert_int_equal(mlpv__complex_modes_read_csv("/nonexistent/cmodes.csv", &t, &e), MLPV_EIO);
     print_message("missing file: %s\n", e.message);
     assert_non_null(strstr(e.message, "cannot open complex modes table '/nonexistent/cmodes.csv': No such file"));
 }

@@ -58,14 +58,14 @@ static mlpv_continuum *from_csv(const char *path, const double *f_hz)
 {
     mlpv_modes_csv t;
     mlpv_error e;
-    mlpv_status st = mlpv_modes_table_read_csv(path, &t, &e);
+    mlpv_status st = mlpv__modes_table_read_csv(path, &t, &e);
     if (st) print_error("%s\n", e.message);
     assert_int_equal(st, MLPV_OK);
     mlpv_continuum *c = NULL;
     st = mlpv_continuum_modes_table(t.n, t.x, t.phi, t.N, f_hz, &ZETA, 1, MU, &c, &e);
     if (st) print_error("%s\n", e.message);
     assert_int_equal(st, MLPV_OK);
-    mlpv_modes_csv_free(&t);
+    mlpv__modes_csv_free(&t);
     return c;
 }
 
@@ -215,7 +215,7 @@ static void expect_bad_csv(const char *name, const char *text, const char *want)
     fclose(f);
     mlpv_modes_csv t;
     mlpv_error e;
-    mlpv_status st = mlpv_modes_table_read_csv(p, &t, &e);
+    mlpv_status st = mlpv__modes_table_read_csv(p, &t, &e);
     char full[256];
     snprintf(full, sizeof full, "%s:%s", p, want);
     if (st == MLPV_OK || !strstr(e.message, full))
@@ -246,7 +246,7 @@ static void test_bad_tables(void **state)
     /* a file that does not exist: EIO */
     mlpv_modes_csv t;
     mlpv_error e;
-    assert_int_equal(mlpv_modes_table_read_csv("/nonexistent/modes.csv", &t, &e), MLPV_EIO);
+    assert_int_equal(mlpv__modes_table_read_csv("/nonexistent/modes.csv", &t, &e), MLPV_EIO);
 }
 
 /* The constructor's physics checks: not mass-normalised (unit-amplitude sines: int m phi^2

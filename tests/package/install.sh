@@ -30,7 +30,7 @@ hver=$(sed -n 's/#define MLPV_VERSION_STRING "\(.*\)"/\1/p' "$P/include/mlpv/ver
 [ "$ver" = "mlpv $hver" ] || fail "mlpv --version says '$ver', version.h '$hver'"
 # internal functions are not exported
 nexp=$(nm -D --defined-only "$libdir/libmlpv.so" | grep -c ' T ')
-ninternal=$(nm -D --defined-only "$libdir/libmlpv.so" | grep -c ' T mlpv_scn_\| T mlpv__')
+ninternal=$(nm -D --defined-only "$libdir/libmlpv.so" | grep -c ' T mlpv__scn_\| T mlpv__')
 [ "$ninternal" -eq 0 ] || fail "libmlpv.so exports $ninternal internal functions"
 echo "libmlpv.so exports $nexp functions, SONAME $soname, version $hver"
 

@@ -167,7 +167,7 @@ static void test_jacobian_and_solver_with_control(void **state)
     mlpv_woodbury *wb = NULL;
     mlpv_error e;
     assert_int_equal(mlpv_plant_work_create(p, &w, &e), 0);
-    assert_int_equal(mlpv_woodbury_create(p, &wb, &e), 0);
+    assert_int_equal(mlpv__woodbury_create(p, &wb, &e), 0);
     int n = p->nx;
     double *x = calloc((size_t)n, sizeof *x), *f1 = calloc((size_t)n, sizeof *x);
     double *f2 = calloc((size_t)n, sizeof *x), *J = calloc((size_t)n * n, sizeof *x);
@@ -193,15 +193,15 @@ static void test_jacobian_and_solver_with_control(void **state)
         for (int i = 0; i < n; i++) MLPV_AT(&M, i, j) = (i == j) - g * J[i + (size_t)j * n];
     for (int i = 0; i < n; i++) f1[i] = X.data[i] = sin(0.2 * i + 1);
     assert_int_equal(mlpv_mat_solve(&M, &X, &e), 0);
-    assert_int_equal(mlpv_woodbury_setup(wb, t, g, NULL), 0);
-    mlpv_woodbury_solve(wb, f1, f2);
+    assert_int_equal(mlpv__woodbury_setup(wb, t, g, NULL), 0);
+    mlpv__woodbury_solve(wb, f1, f2);
     double dn = 0, dd = 0;
     for (int i = 0; i < n; i++) dn = fmax(dn, fabs(f2[i] - X.data[i])), dd = fmax(dd, fabs(X.data[i]));
     print_message("with control: Woodbury vs dense %.2e\n", dn / dd);
     assert_true(dn < 1e-10 * dd);
     free(x), free(f1), free(f2), free(J);
     mlpv_mat_free(&M), mlpv_mat_free(&X);
-    mlpv_woodbury_free(wb);
+    mlpv__woodbury_free(wb);
     mlpv_plant_work_free(w);
     mlpv_plant_free(p);
 }

@@ -198,7 +198,7 @@ static void test_woodbury_solve(void **state)
     mlpv_woodbury *wb = NULL;
     mlpv_error e;
     assert_int_equal(mlpv_plant_work_create(p, &w, &e), 0);
-    assert_int_equal(mlpv_woodbury_create(p, &wb, &e), 0);
+    assert_int_equal(mlpv__woodbury_create(p, &wb, &e), 0);
     int n = p->nx;
     mlpv_mat M, X;
     assert_int_equal(mlpv_mat_alloc(&M, n, n, &e), 0);
@@ -215,8 +215,8 @@ static void test_woodbury_solve(void **state)
                 for (int i = 0; i < n; i++) MLPV_AT(&M, i, j) = (i == j) - g * MLPV_AT(&M, i, j);
             for (int i = 0; i < n; i++) b[i] = X.data[i] = cos(0.3 * i) + 0.1 * i;
             assert_int_equal(mlpv_mat_solve(&M, &X, &e), 0);
-            assert_int_equal(mlpv_woodbury_setup(wb, t, g, flags[f]), 0);
-            mlpv_woodbury_solve(wb, b, x);
+            assert_int_equal(mlpv__woodbury_setup(wb, t, g, flags[f]), 0);
+            mlpv__woodbury_solve(wb, b, x);
             double num = 0, den = 0;
             for (int i = 0; i < n; i++) num = fmax(num, fabs(x[i] - X.data[i])), den = fmax(den, fabs(X.data[i]));
             worst = fmax(worst, num / den);
@@ -225,7 +225,7 @@ static void test_woodbury_solve(void **state)
     assert_true(worst < 1e-10);
     free(b), free(x);
     mlpv_mat_free(&M), mlpv_mat_free(&X);
-    mlpv_woodbury_free(wb);
+    mlpv__woodbury_free(wb);
     mlpv_plant_work_free(w);
     mlpv_plant_free(p);
 }

@@ -121,13 +121,13 @@ static void test_linearize_at(void **state)
     mlpv_error e;
     assert_int_equal(mlpv_plant_frozen(p, zeta, zd, &A0, NULL, NULL, &e), 0);
     assert_string_equal(mlpv_plant_linearization(p), "static_equilibrium");
-    mlpv_scn_ctx c;
+    mlpv__scn_ctx c;
     memset(&c, 0, sizeof c);
     c.err = &e;
     cJSON *node = cJSON_Parse("[{\"element\": \"suspension\", \"deflection\": 0.01, "
                               "\"rate\": -0.2}]");
     assert_non_null(node);
-    assert_int_equal(mlpv_scn_linearize_at(&c, node, "analyze.linearize_at", p), 0);
+    assert_int_equal(mlpv__scn_linearize_at(&c, node, "analyze.linearize_at", p), 0);
     cJSON_Delete(node);
     for (int v = 0; v < 2; v++)
         assert_true(p->veh[v].elem[0].lin_set && p->veh[v].elem[0].lin_rate == -0.2);
@@ -139,10 +139,10 @@ static void test_linearize_at(void **state)
     assert_true(fabs(MLPV_AT(&A1, vb, va) - 3e3 / 400) < 1e-12);
     mlpv_mat_free(&A0), mlpv_mat_free(&A1);
     node = cJSON_Parse("[{\"vehicle\": 1, \"element\": \"tyre\", \"deflection\": 0, \"rate\": 0}]");
-    assert_int_equal(mlpv_scn_linearize_at(&c, node, "analyze.linearize_at", p), MLPV_ESCENARIO);
+    assert_int_equal(mlpv__scn_linearize_at(&c, node, "analyze.linearize_at", p), MLPV_ESCENARIO);
     assert_string_equal(e.path, "analyze.linearize_at[0].element");
     cJSON_Delete(node);
-    mlpv_scn_ctx_free(&c);
+    mlpv__scn_ctx_free(&c);
     mlpv_scenario_free(s);
 }
 

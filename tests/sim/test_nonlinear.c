@@ -226,7 +226,7 @@ static void test_jacobian_and_solver_at_state(void **state)
     int flags[2][1] = {{1}, {0}};
     double t = 0.31;
     for (int f = 0; f < 2; f++) {
-        mlpv_plant_jacobian_at(p, w, t, x, flags[f], J, n);
+        mlpv__plant_jacobian_at(p, w, t, x, flags[f], J, n);
         double worst = 0, jmax = 0;
         for (size_t i = 0; i < (size_t)n * n; i++)
             jmax = fmax(jmax, fabs(J[i]));
@@ -257,9 +257,9 @@ static void test_jacobian_and_solver_at_state(void **state)
             M[i + (size_t)i * n] += 1, b[i] = cos(0.3 * i);
         mlpv_mat Mm = {n, n, n, M};
         mlpv_woodbury *wb = NULL;
-        assert_int_equal(mlpv_woodbury_create(p, &wb, &e), 0);
-        assert_int_equal(mlpv_woodbury_setup_at(wb, t, x, gamma, flags[f]), 0);
-        mlpv_woodbury_solve(wb, b, xs);
+        assert_int_equal(mlpv__woodbury_create(p, &wb, &e), 0);
+        assert_int_equal(mlpv__woodbury_setup_at(wb, t, x, gamma, flags[f]), 0);
+        mlpv__woodbury_solve(wb, b, xs);
         double res = 0, sc = 0;
         for (int i = 0; i < n; i++) {
             double s = 0;
@@ -269,7 +269,7 @@ static void test_jacobian_and_solver_at_state(void **state)
         }
         print_message("flags %d: structured solve residual %.2e\n", f, res / sc);
         assert_true(res < 1e-9 * sc);
-        mlpv_woodbury_free(wb);
+        mlpv__woodbury_free(wb);
         free(M), free(b), free(xs), free(piv);
     }
     free(x), free(f1), free(f2), free(J);
@@ -549,7 +549,7 @@ static void test_rows_match_linear_models(void **state)
                     !strcmp(pn->veh[0].state_name[i - pn->ns], "omega"))
                     x[i] *= 100; /* velocities ~0.3 m/s */
             double t = 0.1 + 0.05 * trial;
-            mlpv_plant_element_state(pn, w, t, x);
+            mlpv__plant_element_state(pn, w, t, x);
             for (int i = 0; i < ne; i++) { /* the linear model on each element's side */
                 k[2 * i] = w->edelta[i] > 0 ? kk[2 * i + 1] : kk[2 * i];
                 c[2 * i] = w->erate[i] > 0 ? cc[2 * i + 1] : cc[2 * i];

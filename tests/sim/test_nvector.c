@@ -34,7 +34,7 @@ static void test_ops_match_sundials(void **state)
     SUNContext sun;
     assert_int_equal(SUNContext_Create(NULL, &sun), 0);
     N_Vector ref = N_VNew_Serial(N, sun), fast = N_VNew_Serial(N, sun);
-    mlpv_nvector_fast_ops(fast);
+    mlpv__nvector_fast_ops(fast);
     N_Vector rx = N_VClone(ref), ry = N_VClone(ref), rz = N_VClone(ref), rw = N_VClone(ref);
     N_Vector fx = N_VClone(fast), fy = N_VClone(fast), fz = N_VClone(fast), fw = N_VClone(fast);
     assert_ptr_equal(fx->ops->nvwrmsnorm, fast->ops->nvwrmsnorm); /* clones inherit */

@@ -30,8 +30,8 @@ static void check_gradient(const mlpv_plant *p, const mlpv_tune_spec *s, const d
     double *g = calloc((size_t)np * n, sizeof *g), xx[MLPV_SYNTH_MAX_PARAMS];
     mlpv_tune_value v;
     mlpv_error e;
-    assert_int_equal(mlpv_synth_evaluate_points(p, s, x, &v, fk, wk, &e), 0);
-    assert_int_equal(mlpv_synth_norm_gradient(p, s, x, fk, wk, n, idx, g, &e), 0);
+    assert_int_equal(mlpv__synth_evaluate_points(p, s, x, &v, fk, wk, &e), 0);
+    assert_int_equal(mlpv__synth_norm_gradient(p, s, x, fk, wk, n, idx, g, &e), 0);
     double worst = 0, big = 0, fmax = 0;
     for (int k = 0; k < np; k++) fmax = fmax > fk[k] ? fmax : fk[k];
     for (int j = 0; j < n; j++) {
@@ -41,9 +41,9 @@ static void check_gradient(const mlpv_plant *p, const mlpv_tune_spec *s, const d
             double hz = r ? 5e-4 : 1e-3, h = hz * (s->hi[j] - s->lo[j]);
             memcpy(xx, x, (size_t)n * sizeof *x);
             xx[j] = x[j] + h;
-            assert_int_equal(mlpv_synth_evaluate_points(p, s, xx, &v, fp, NULL, &e), 0);
+            assert_int_equal(mlpv__synth_evaluate_points(p, s, xx, &v, fp, NULL, &e), 0);
             xx[j] = x[j] - h;
-            assert_int_equal(mlpv_synth_evaluate_points(p, s, xx, &v, fm, NULL, &e), 0);
+            assert_int_equal(mlpv__synth_evaluate_points(p, s, xx, &v, fm, NULL, &e), 0);
             for (int k = 0; k < np; k++) D[r][k] = (fp[k] - fm[k]) / (2 * hz);
         }
         for (int k = 0; k < np; k++) {
