@@ -23,7 +23,6 @@
 #endif
 
 #include "mlpv/api.h"
-#include <stdio.h>
 
 #include "mlpv/lmi.h"
 #include "mlpv/lpv.h"
@@ -133,17 +132,17 @@ MLPV_API mlpv_status mlpv_cert_l2gain(const mlpv_cert_grid *g, const mlpv_cert_o
 MLPV_API mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
                              mlpv_cert_result *res, mlpv_error *err);
 
-struct cJSON;
-
 /* certificate.json: {"cqlf": {...}, "pdlf": {...}, "l2gain": {...}, "modes": k,
  * "states": [...], "grid": [...]}; a certificate not computed (NULL) is left out.
- * Non-finite numbers are written as null. */
-MLPV_API mlpv_status mlpv_cert_to_json(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
-                              const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
-                              struct cJSON **json, mlpv_error *err); /* cJSON_Delete it */
-MLPV_API mlpv_status mlpv_cert_write_json(FILE *f, const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
-                                 const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
-                                 mlpv_error *err);
+ * Non-finite numbers are written as null. As text (*text malloc'd: free it), or as the
+ * file DIR/NAME written atomically. */
+MLPV_API mlpv_status mlpv_cert_json_text(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
+                                         const mlpv_cert_result *pdlf,
+                                         const mlpv_cert_result *l2gain, char **text,
+                                         mlpv_error *err);
+MLPV_API mlpv_status mlpv_cert_write_json(const char *dir, const char *name, const mlpv_cert_grid *g,
+                                          const mlpv_cert_result *cqlf, const mlpv_cert_result *pdlf,
+                                          const mlpv_cert_result *l2gain, mlpv_error *err);
 
 #ifdef __cplusplus
 }

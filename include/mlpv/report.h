@@ -17,8 +17,6 @@
 #include "mlpv/plant.h"
 #include "mlpv/sim.h"
 
-#include <stdio.h>
-
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -26,20 +24,6 @@ extern "C" {
 /* Create a directory and its parents (mode 0777 & ~umask); an existing one is reused. */
 MLPV_API mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err);
 
-/* A file being written atomically. */
-typedef struct {
-    FILE *f;          /* write through this */
-    char tmp[1200];   /* DIR/.NAME.tmp.XXXXXX */
-    char final[1200]; /* DIR/NAME */
-} mlpv_afile;
-
-/* Open DIR/.NAME.tmp.XXXXXX for writing (name: a plain file name, no '/'). */
-MLPV_API mlpv_status mlpv_afile_open(mlpv_afile *a, const char *dir, const char *name, mlpv_error *err);
-/* Flush, check every write succeeded, close and rename onto DIR/NAME. On failure the
- * temporary file is removed and DIR/NAME is left as it was. */
-MLPV_API mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err);
-/* Give up: close and remove the temporary file (safe on an unopened or committed file). */
-MLPV_API void mlpv_afile_abort(mlpv_afile *a);
 /* Write a whole string as DIR/NAME atomically. */
 MLPV_API mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char *text,
                                    mlpv_error *err);
@@ -66,8 +50,6 @@ MLPV_API mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_resu
                                mlpv_sim_summary *sum, mlpv_error *err);
 MLPV_API void mlpv_sim_summary_free(mlpv_sim_summary *sum);
 
-/* "w@10" style label of a point: X printed with %g. */
-MLPV_API void mlpv_report_point_label(char *buf, size_t size, const char *prefix, double x);
 
 /* DIR/simulate.csv. Columns: t, w@X (each point), W1..Wm, then v@X, a@X (each point),
  * pos1..posm (contact positions, m), w_static@MID (midspan deflection under the static

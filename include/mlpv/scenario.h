@@ -67,6 +67,9 @@ typedef struct {
     double rate[2];         /* parameter-rate bounds [lo, hi] for the certificates */
 } mlpv_analyze_options;
 
+/* The parsed JSON document of a scenario, opaque outside the scenario layer. */
+typedef struct mlpv_scenario_doc mlpv_scenario_doc;
+
 typedef struct {
     char name[128];
     char path[1024];          /* file it came from ("" for text) */
@@ -77,9 +80,9 @@ typedef struct {
     double points[MLPV_MAX_POINTS];
     int duration_given;
     mlpv_analyze_options analyze;
-    void *json;               /* the parsed document (cJSON *), after --set overrides */
-    void *tune;               /* its "tune" section (cJSON *, inside json), NULL if absent;
-                               * only checked to be an object: the synthesis issue owns it */
+    mlpv_scenario_doc *doc;   /* the parsed document after --set overrides (opaque: the
+                               * scenario layer's; tuned.json and the tune spec use it) */
+    int has_tune;             /* a "tune" section was given (checked when loaded) */
 } mlpv_scenario;
 
 /* Parse scenario text; `origin` names it in messages (a file name or "<demo>").

@@ -3,6 +3,7 @@
 #include "mlpv/cert.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 

@@ -18,6 +18,7 @@
 #include "mlpv/norms.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>

@@ -2,11 +2,13 @@
  * P matrices are in the original coordinates of the (reduced) plant, rows as nested arrays;
  * they are written only for a certified result (a failed candidate is no certificate). */
 #include "mlpv/cert.h"
+#include "mlpv/report.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* %.17g, as raw text: cJSON's own printing may drop the last bit, and a P read back must be
  * the P that was checked. */
@@ -93,9 +95,9 @@ static cJSON *result(const mlpv_cert_result *r)
     return ok ? o : NULL;
 }
 
-mlpv_status mlpv_cert_to_json(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
+static mlpv_status to_json(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
                               const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
-                              struct cJSON **json, mlpv_error *err)
+                              cJSON **json, mlpv_error *err)
 {
     if (json) *json = NULL;
     if (!g || !json || !g->theta || !g->xname) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
@@ -128,19 +130,31 @@ mlpv_status mlpv_cert_to_json(const mlpv_cert_grid *g, const mlpv_cert_result *c
     return MLPV_OK;
 }
 
-mlpv_status mlpv_cert_write_json(FILE *f, const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
-                                 const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
-                                 mlpv_error *err)
+mlpv_status mlpv_cert_json_text(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf,
+                                const mlpv_cert_result *pdlf, const mlpv_cert_result *l2gain,
+                                char **text, mlpv_error *err)
 {
-    if (!f) return MLPV_FAIL(err, MLPV_EINVAL, "file is NULL");
+    if (!text) return MLPV_FAIL(err, MLPV_EINVAL, "text is NULL");
+    *text = NULL;
     cJSON *o = NULL;
-    mlpv_status s = mlpv_cert_to_json(g, cqlf, pdlf, l2gain, &o, err);
+    mlpv_status s = to_json(g, cqlf, pdlf, l2gain, &o, err);
     if (s) return s;
-    char *text = cJSON_Print(o);
+    char *t = cJSON_Print(o);
     cJSON_Delete(o);
-    if (!text) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON text");
-    int bad = fputs(text, f) < 0 || fputc('\n', f) == EOF;
+    size_t n = t ? strlen(t) : 0;
+    *text = t ? malloc(n + 2) : NULL; /* ours, not cJSON's allocator: the caller frees it */
+    if (*text) memcpy(*text, t, n), (*text)[n] = '\n', (*text)[n + 1] = '\0';
+    cJSON_free(t);
+    return *text ? MLPV_OK : MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON text");
+}
+
+mlpv_status mlpv_cert_write_json(const char *dir, const char *name, const mlpv_cert_grid *g,
+                                 const mlpv_cert_result *cqlf, const mlpv_cert_result *pdlf,
+                                 const mlpv_cert_result *l2gain, mlpv_error *err)
+{
+    char *text = NULL;
+    mlpv_status s = mlpv_cert_json_text(g, cqlf, pdlf, l2gain, &text, err);
+    if (!s) s = mlpv_report_write_text(dir, name, text, err);
     free(text);
-    if (bad) return MLPV_FAIL(err, MLPV_EIO, "writing certificate JSON failed");
-    return MLPV_OK;
+    return s;
 }

@@ -4,6 +4,7 @@
 
 #include "mlpv/analyze.h"
 #include "mlpv/report.h"
+#include "afile.h"
 
 #include <limits.h>
 #include <math.h>
@@ -188,7 +189,7 @@ static void put_stack(FILE *f, const char *key, const double *v, int npoints, in
     fprintf(f, "\n  ]%s\n", last ? "" : ",");
 }
 
-/* DIR and NAME of path for mlpv_afile_open. */
+/* DIR and NAME of path for mlpv__afile_open. */
 static mlpv_status split_path(const char *path, char *dir, size_t size, const char **base,
                               mlpv_error *err)
 {
@@ -213,9 +214,9 @@ mlpv_status mlpv_lpv_write_json(const mlpv_lpv_table *t, const char *name, const
     if (!t->A || t->npoints < 1) return MLPV_FAIL(err, MLPV_EINVAL, "the table is empty");
     char dir[1024];
     const char *base;
-    mlpv_afile a;
+    mlpv__afile a;
     mlpv_status s = split_path(path, dir, sizeof dir, &base, err);
-    if (s || (s = mlpv_afile_open(&a, dir, base, err))) return s;
+    if (s || (s = mlpv__afile_open(&a, dir, base, err))) return s;
     FILE *f = a.f;
     int np = t->npoints, m = t->ncontacts;
     fprintf(f, "{\n  \"format\": \"%s\",\n  \"format_version\": %d,\n  \"name\": ", MLPV_LPV_FORMAT,
@@ -247,7 +248,7 @@ mlpv_status mlpv_lpv_write_json(const mlpv_lpv_table *t, const char *name, const
     put_stack(f, "C", t->C, np, t->ny, t->nx, 0);
     put_stack(f, "D", t->D, np, t->ny, t->nu, 1);
     fputs("}\n", f);
-    return mlpv_afile_commit(&a, err);
+    return mlpv__afile_commit(&a, err);
 }
 
 /* ---- entry point ----------------------------------------------------------------------- */

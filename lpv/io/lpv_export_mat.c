@@ -1,12 +1,13 @@
 /* The gridded LPV plant as a MAT 5 file through matio (layout: mlpv/lpv_export.h).
  *
- * matio writes to a named file, so the temporary file of mlpv_afile_open is closed and
- * handed to matio by name, then renamed by mlpv_afile_commit. matio does not check its
+ * matio writes to a named file, so the temporary file of mlpv__afile_open is closed and
+ * handed to matio by name, then renamed by mlpv__afile_commit. matio does not check its
  * fwrite calls, so a full disk would go unnoticed: the file is opened again and read back
  * (every variable counted, the last one's value checked) before the rename. */
 #include "mlpv/lpv_export.h"
 
 #include "mlpv/report.h"
+#include "afile.h"
 
 #include <matio.h>
 #include <stdint.h>
@@ -178,8 +179,8 @@ mlpv_status mlpv_lpv_write_mat(const mlpv_lpv_table *t, const char *name, const 
         memcpy(dir, "/", 2);
     else
         memcpy(dir, path, n), dir[n] = '\0';
-    mlpv_afile a;
-    mlpv_status s = mlpv_afile_open(&a, dir, base, err);
+    mlpv__afile a;
+    mlpv_status s = mlpv__afile_open(&a, dir, base, err);
     if (s) return s;
     fclose(a.f); /* matio opens the file by name */
     a.f = NULL;
@@ -195,10 +196,10 @@ mlpv_status mlpv_lpv_write_mat(const mlpv_lpv_table *t, const char *name, const 
     if (!s && !read_back_ok(a.tmp, w.nvars))
         s = MLPV_FAIL(err, MLPV_EIO, "cannot write %s: the file does not read back (disk full?)",
                       a.final);
-    /* reopened only for mlpv_afile_commit, which closes it and renames */
+    /* reopened only for mlpv__afile_commit, which closes it and renames */
     if (!s && !(a.f = fopen(a.tmp, "ab"))) s = MLPV_FAIL(err, MLPV_EIO, "cannot reopen %s", a.tmp);
-    if (!s) return mlpv_afile_commit(&a, err);
+    if (!s) return mlpv__afile_commit(&a, err);
 done:
-    mlpv_afile_abort(&a);
+    mlpv__afile_abort(&a);
     return s;
 }

@@ -2,6 +2,7 @@
 #include "mlpv/report_analyze.h"
 
 #include "mlpv/report.h"
+#include "afile.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -28,8 +29,8 @@ static void put_point(FILE *f, const mlpv_analysis *r, int k)
 mlpv_status mlpv_report_analyze_csv(const char *dir, const mlpv_analysis *r, mlpv_error *err)
 {
     if (!dir || !r) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    mlpv_afile a;
-    mlpv_status s = mlpv_afile_open(&a, dir, "analyze.csv", err);
+    mlpv__afile a;
+    mlpv_status s = mlpv__afile_open(&a, dir, "analyze.csv", err);
     if (s) return s;
     FILE *f = a.f;
     fprintf(f, "position,%stime,abscissa,min_damping,h2,hinf,hinf_freq,lyap\n",
@@ -45,14 +46,14 @@ mlpv_status mlpv_report_analyze_csv(const char *dir, const mlpv_analysis *r, mlp
         put(f, ",", r->lyap[k] < 0 ? NAN : (double)r->lyap[k]);
         fputc('\n', f);
     }
-    return mlpv_afile_commit(&a, err);
+    return mlpv__afile_commit(&a, err);
 }
 
 mlpv_status mlpv_report_eig_csv(const char *dir, const mlpv_analysis *r, mlpv_error *err)
 {
     if (!dir || !r) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    mlpv_afile a;
-    mlpv_status s = mlpv_afile_open(&a, dir, "eig.csv", err);
+    mlpv__afile a;
+    mlpv_status s = mlpv__afile_open(&a, dir, "eig.csv", err);
     if (s) return s;
     FILE *f = a.f;
     fprintf(f, "position,%sre,im,branch\n", r->nspeeds > 0 ? "speed," : "");
@@ -63,7 +64,7 @@ mlpv_status mlpv_report_eig_csv(const char *dir, const mlpv_analysis *r, mlpv_er
             put(f, ",", r->eig_im[(size_t)k * r->nx + b]);
             fprintf(f, ",%d\n", b + 1);
         }
-    return mlpv_afile_commit(&a, err);
+    return mlpv__afile_commit(&a, err);
 }
 
 /* cJSON writes non-finite numbers as null: keep them visible as strings ("inf"). */
@@ -196,11 +197,11 @@ mlpv_status mlpv_report_analyze_json(const char *dir, const mlpv_analysis *r,
         s = MLPV_FAIL(err, MLPV_ENOMEM, "analyze.json");
         goto done;
     }
-    mlpv_afile a;
-    if ((s = mlpv_afile_open(&a, dir, "analyze.json", err))) goto done;
+    mlpv__afile a;
+    if ((s = mlpv__afile_open(&a, dir, "analyze.json", err))) goto done;
     fputs(text, a.f);
     fputc('\n', a.f);
-    s = mlpv_afile_commit(&a, err);
+    s = mlpv__afile_commit(&a, err);
 done:
     cJSON_Delete(root), cJSON_Delete(grid), cJSON_Delete(chn), cJSON_Delete(cnt);
     if (text) cJSON_free(text);

@@ -3,6 +3,7 @@
 
 #include "mlpv/plot.h"
 #include "mlpv/report.h"
+#include "afile.h"
 
 #include "gpbuf.h"
 
@@ -29,15 +30,15 @@ static void label(char *buf, size_t size, const mlpv_stream_result *r, const cha
     if (labels && labels[k])
         snprintf(buf, size, "%s", labels[k]);
     else
-        mlpv_report_point_label(buf, size, "w", r->points[k]);
+        mlpv__report_point_label(buf, size, "w", r->points[k]);
 }
 
 mlpv_status mlpv_stream_write_csv(const char *dir, const mlpv_stream_result *r,
                                   const char *const *labels, mlpv_error *err)
 {
     if (!dir || !r || r->nspeeds < 1) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    mlpv_afile a;
-    mlpv_status s = mlpv_afile_open(&a, dir, "stream.csv", err);
+    mlpv__afile a;
+    mlpv_status s = mlpv__afile_open(&a, dir, "stream.csv", err);
     if (s) return s;
     fprintf(a.f, "speed,period,max_multiplier");
     for (int k = 0; k < r->npoints; k++) {
@@ -56,7 +57,7 @@ mlpv_status mlpv_stream_write_csv(const char *dir, const mlpv_stream_result *r,
         put(a.f, ",", r->change[i]);
         fputc('\n', a.f);
     }
-    return mlpv_afile_commit(&a, err);
+    return mlpv__afile_commit(&a, err);
 }
 
 

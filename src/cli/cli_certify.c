@@ -5,7 +5,6 @@
 #include "mlpv/analyze.h"
 #include "mlpv/cert.h"
 
-#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,8 +26,6 @@ int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const 
     memset(res, 0, sizeof res);
     cli_cert_summary su;
     memset(&su, 0, sizeof su);
-    cJSON *json = NULL;
-    char *text = NULL;
     double *zeta = malloc((size_t)npos * (size_t)(m ? m : 1) * sizeof *zeta);
     double *zd = malloc((size_t)npos * (size_t)(m ? m : 1) * sizeof *zd);
     if (!zeta || !zd) {
@@ -69,15 +66,9 @@ int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const 
         if (i == 2) su.gamma = res[i].gamma;
     }
     su.modes = modes, su.nx = g.nx, su.ngrid = npos;
-    if ((s = mlpv_cert_to_json(&g, want[0] ? &res[0] : NULL, want[1] ? &res[1] : NULL,
-                               want[2] ? &res[2] : NULL, &json, &err))) {
+    if ((s = mlpv_cert_write_json(dir, "certificate.json", &g, want[0] ? &res[0] : NULL,
+                                  want[1] ? &res[1] : NULL, want[2] ? &res[2] : NULL, &err))) {
         cli_report_error(NULL, &err);
-        goto done;
-    }
-    text = cJSON_Print(json);
-    if (!text || (s = mlpv_report_write_text(dir, "certificate.json", text, &err))) {
-        if (!text) cli_error("%s: out of memory writing certificate.json", sc->name);
-        else cli_report_error(NULL, &err);
         goto done;
     }
     if (!quiet) {
@@ -100,8 +91,6 @@ int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const 
     if (sum) *sum = su;
     rc = CLI_OK;
 done:
-    cJSON_free(text);
-    cJSON_Delete(json);
     for (int i = 0; i < 3; i++) mlpv_cert_result_free(&res[i]);
     mlpv_cert_grid_free(&g);
     free(zeta), free(zd);

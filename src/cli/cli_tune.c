@@ -202,7 +202,7 @@ int cli_tune(int argc, char **argv)
     mlpv_scenario *sc = NULL;
     char dir[1024];
     if ((rc = cli_open_scenario(&a, &sc, dir, sizeof dir))) return rc;
-    if (!sc->tune) {
+    if (!sc->has_tune) {
         cli_error("%s: tune: the scenario has no tune section (see docs/controller.md)", a.pos[0]);
         mlpv_scenario_free(sc);
         return CLI_USAGE;

@@ -1,6 +1,7 @@
 /* Result files written atomically (temporary file, then rename) and the simulation
  * summary behind simulate.json. */
 #include "mlpv/report.h"
+#include "afile.h"
 
 #include "mlpv/continuum.h"
 
@@ -38,7 +39,7 @@ mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err)
     return MLPV_OK;
 }
 
-mlpv_status mlpv_afile_open(mlpv_afile *a, const char *dir, const char *name, mlpv_error *err)
+mlpv_status mlpv__afile_open(mlpv__afile *a, const char *dir, const char *name, mlpv_error *err)
 {
     if (!a || !dir || !name || !name[0] || strchr(name, '/'))
         return MLPV_FAIL(err, MLPV_EINVAL, "bad output file name");
@@ -65,7 +66,7 @@ mlpv_status mlpv_afile_open(mlpv_afile *a, const char *dir, const char *name, ml
     return MLPV_OK;
 }
 
-void mlpv_afile_abort(mlpv_afile *a)
+void mlpv__afile_abort(mlpv__afile *a)
 {
     if (!a) return;
     if (a->f) fclose(a->f);
@@ -74,7 +75,7 @@ void mlpv_afile_abort(mlpv_afile *a)
     a->tmp[0] = '\0';
 }
 
-mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err)
+mlpv_status mlpv__afile_commit(mlpv__afile *a, mlpv_error *err)
 {
     if (!a || !a->f) return MLPV_FAIL(err, MLPV_EINVAL, "file is not open");
     int bad = ferror(a->f) || fflush(a->f) != 0;
@@ -83,13 +84,13 @@ mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err)
     a->f = NULL;
     if (bad) {
         mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot write %s: %s", a->final, strerror(e));
-        mlpv_afile_abort(a);
+        mlpv__afile_abort(a);
         return s;
     }
     if (rename(a->tmp, a->final) != 0) {
         mlpv_status s =
             MLPV_FAIL(err, MLPV_EIO, "cannot rename onto %s: %s", a->final, strerror(errno));
-        mlpv_afile_abort(a);
+        mlpv__afile_abort(a);
         return s;
     }
     a->tmp[0] = '\0';
@@ -99,14 +100,14 @@ mlpv_status mlpv_afile_commit(mlpv_afile *a, mlpv_error *err)
 mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char *text,
                                    mlpv_error *err)
 {
-    mlpv_afile a;
-    mlpv_status s = mlpv_afile_open(&a, dir, name, err);
+    mlpv__afile a;
+    mlpv_status s = mlpv__afile_open(&a, dir, name, err);
     if (s) return s;
     fputs(text ? text : "", a.f);
-    return mlpv_afile_commit(&a, err);
+    return mlpv__afile_commit(&a, err);
 }
 
-void mlpv_report_point_label(char *buf, size_t size, const char *prefix, double x)
+void mlpv__report_point_label(char *buf, size_t size, const char *prefix, double x)
 {
     snprintf(buf, size, "%s@%g", prefix, x);
 }
@@ -190,24 +191,24 @@ mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
                                      mlpv_error *err)
 {
     if (!dir || !p || !res || !sum) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    mlpv_afile a;
-    mlpv_status s = mlpv_afile_open(&a, dir, "simulate.csv", err);
+    mlpv__afile a;
+    mlpv_status s = mlpv__afile_open(&a, dir, "simulate.csv", err);
     if (s) return s;
     int np = res->npoints, m = res->ncontacts;
     char lab[64];
     FILE *f = a.f;
     fputs("t", f);
     for (int i = 0; i < np; i++)
-        mlpv_report_point_label(lab, sizeof lab, "w", res->points[i]), fprintf(f, ",%s", lab);
+        mlpv__report_point_label(lab, sizeof lab, "w", res->points[i]), fprintf(f, ",%s", lab);
     for (int j = 0; j < m; j++)
         fprintf(f, ",W%d", j + 1);
     for (int i = 0; i < np; i++)
-        mlpv_report_point_label(lab, sizeof lab, "v", res->points[i]), fprintf(f, ",%s", lab);
+        mlpv__report_point_label(lab, sizeof lab, "v", res->points[i]), fprintf(f, ",%s", lab);
     for (int i = 0; i < np; i++)
-        mlpv_report_point_label(lab, sizeof lab, "a", res->points[i]), fprintf(f, ",%s", lab);
+        mlpv__report_point_label(lab, sizeof lab, "a", res->points[i]), fprintf(f, ",%s", lab);
     for (int j = 0; j < m; j++)
         fprintf(f, ",pos%d", j + 1);
-    mlpv_report_point_label(lab, sizeof lab, "w_static", sum->mid);
+    mlpv__report_point_label(lab, sizeof lab, "w_static", sum->mid);
     fprintf(f, ",%s\n", lab);
     for (int k = 0; k < res->nt; k++) {
         size_t kp = (size_t)k * np, km = (size_t)k * m;
@@ -224,7 +225,7 @@ mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
             fprintf(f, ",%.10g", res->zeta[km + j]);
         fprintf(f, ",%.10g\n", sum->w_static_mid[k]);
     }
-    return mlpv_afile_commit(&a, err);
+    return mlpv__afile_commit(&a, err);
 }
 
 /* cJSON writes non-finite numbers as null: keep them visible as strings ("inf"). */
@@ -245,7 +246,7 @@ static cJSON *per_point(const char *prefix, const double *pts, const double *v, 
     cJSON *o = cJSON_CreateObject();
     char lab[64];
     for (int i = 0; o && i < n; i++) {
-        mlpv_report_point_label(lab, sizeof lab, prefix, pts[i]);
+        mlpv__report_point_label(lab, sizeof lab, prefix, pts[i]);
         if (!add_num(o, lab, v[i])) return cJSON_Delete(o), NULL;
     }
     return o;
@@ -308,11 +309,11 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
         s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.json");
         goto done;
     }
-    mlpv_afile a;
-    if ((s = mlpv_afile_open(&a, dir, "simulate.json", err))) goto done;
+    mlpv__afile a;
+    if ((s = mlpv__afile_open(&a, dir, "simulate.json", err))) goto done;
     fputs(text, a.f);
     fputc('\n', a.f);
-    s = mlpv_afile_commit(&a, err);
+    s = mlpv__afile_commit(&a, err);
 done:
     cJSON_Delete(root), cJSON_Delete(daf), cJSON_Delete(st);
     if (text) cJSON_free(text);

@@ -385,10 +385,10 @@ static mlpv_status parse_top(mlpv__scn_ctx *c, cJSON *root, const char *origin, 
         (st = mlpv__scn_apply_controller(c, root, &s->plant)) || /* synthesis: the closed loop */
         (st = parse_simulate(c, root, s)) || (st = parse_analyze(c, root, s)))
         return st;
-    /* tune: kept raw in s->json, its contents checked by scenario_control.c */
+    /* tune: kept raw in the document, its contents checked by scenario_control.c */
     const cJSON *tu = cJSON_GetObjectItemCaseSensitive(root, "tune");
     if (tu && (st = mlpv__scn_check_object(c, tu, "tune"))) return st;
-    s->tune = (void *)tu;
+    s->has_tune = tu != NULL;
     return mlpv__scn_check_tune(c, root, s); /* scenario_control.c */
 }
 
@@ -433,7 +433,7 @@ mlpv_status mlpv_scenario_parse(const char *text, const char *origin, const char
     }
     if (origin && origin[0] != '<') snprintf(s->path, sizeof s->path, "%s", origin);
     if ((st = parse_top(&c, root, origin, s))) goto done;
-    s->json = root;
+    s->doc = (mlpv_scenario_doc *)root;
     root = NULL;
     *out = s;
     s = NULL;
@@ -462,6 +462,6 @@ void mlpv_scenario_free(mlpv_scenario *s)
 {
     if (!s) return;
     mlpv_plant_free(s->plant);
-    cJSON_Delete(s->json);
+    cJSON_Delete((cJSON *)s->doc);
     free(s);
 }

@@ -356,12 +356,12 @@ mlpv_status mlpv__scn_check_tune(mlpv__scn_ctx *c, const cJSON *root, const mlpv
 mlpv_status mlpv_scenario_tune_spec(const mlpv_scenario *sc, mlpv_tune_spec *s, mlpv_error *err)
 {
     if (!sc || !s) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    if (!sc->tune) return MLPV_FAIL(err, MLPV_EINVAL, "the scenario has no tune section");
+    if (!sc->has_tune) return MLPV_FAIL(err, MLPV_EINVAL, "the scenario has no tune section");
     mlpv__scn_ctx c;
     memset(&c, 0, sizeof c);
     c.err = err;
     spec_defaults(s, sc);
-    mlpv_status st = tune_section(&c, sc->tune, sc->plant, s);
+    mlpv_status st = tune_section(&c, mlpv__scn_doc_tune(sc), sc->plant, s);
     mlpv__scn_ctx_free(&c);
     return st;
 }

@@ -126,4 +126,15 @@ mlpv_status mlpv__scn_build_road(mlpv__scn_ctx *c, const cJSON *root, const mlpv
 mlpv_status mlpv__scn_build_plant(mlpv__scn_ctx *c, const cJSON *root, double gravity,
                                  mlpv_plant **out);
 
+/* The scenario's document: the opaque mlpv_scenario_doc is its cJSON tree. */
+static inline const cJSON *mlpv__scn_doc_json(const mlpv_scenario *s)
+{
+    return (const cJSON *)s->doc;
+}
+/* Its "tune" section, NULL if absent. */
+static inline const cJSON *mlpv__scn_doc_tune(const mlpv_scenario *s)
+{
+    return cJSON_GetObjectItemCaseSensitive((const cJSON *)s->doc, "tune");
+}
+
 #endif

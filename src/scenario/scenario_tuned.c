@@ -2,6 +2,7 @@
  * that scenario_control.c parses back (mlpv/scenario.h). */
 #include "mlpv/scenario.h"
 #include "mlpv/report.h"
+#include "scenario_impl.h"
 
 #include <cjson/cJSON.h>
 
@@ -35,7 +36,7 @@ static cJSON *controller_json(const mlpv_controller *k)
 mlpv_status mlpv_tune_write_scenario(const char *dir, const mlpv_scenario *sc, const mlpv_controller *k,
                                      mlpv_error *err)
 {
-    cJSON *root = cJSON_Duplicate((const cJSON *)sc->json, 1);
+    cJSON *root = cJSON_Duplicate(mlpv__scn_doc_json(sc), 1);
     if (!root) return MLPV_FAIL(err, MLPV_ENOMEM, "tuned.json");
     cJSON_DeleteItemFromObjectCaseSensitive(root, "tune"); /* the record is tune.json */
     cJSON_DeleteItemFromObjectCaseSensitive(root, "controller");

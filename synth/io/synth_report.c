@@ -4,6 +4,7 @@
 
 #include "mlpv/plot.h"
 #include "mlpv/report.h"
+#include "afile.h"
 
 #include "gpbuf.h"
 
@@ -157,13 +158,13 @@ mlpv_status mlpv_tune_write_verify(const char *dir, const mlpv_tune_verification
 {
     const mlpv_sim_result *a = &v->passive, *b = &v->tuned;
     int np = a->npoints, m = v->ncontacts < MLPV_MAX_VERIFY ? v->ncontacts : MLPV_MAX_VERIFY;
-    mlpv_afile f;
-    mlpv_status s = mlpv_afile_open(&f, dir, "verify.csv", err);
+    mlpv__afile f;
+    mlpv_status s = mlpv__afile_open(&f, dir, "verify.csv", err);
     if (s) return s;
     char lab[64];
     fprintf(f.f, "t");
     for (int i = 0; i < np; i++) {
-        mlpv_report_point_label(lab, sizeof lab, "w", a->points[i]);
+        mlpv__report_point_label(lab, sizeof lab, "w", a->points[i]);
         fprintf(f.f, ",%s:passive,%s:tuned", lab, lab);
     }
     for (int j = 0; j < m; j++) fprintf(f.f, ",W%d:passive,W%d:tuned", j + 1, j + 1);
@@ -178,11 +179,11 @@ mlpv_status mlpv_tune_write_verify(const char *dir, const mlpv_tune_verification
         for (int u = 0; u < v->nact; u++) fprintf(f.f, ",%.10g", v->force[(size_t)r * v->nact + u]);
         fprintf(f.f, "\n");
     }
-    if ((s = mlpv_afile_commit(&f, err))) return s;
+    if ((s = mlpv__afile_commit(&f, err))) return s;
     cJSON *root = cJSON_CreateObject(), *pw = cJSON_AddObjectToObject(root, "peak_w");
     for (int i = 0; i < np; i++) {
         double pa = peak_abs(a->w, a->nt, np, i, 0), pb = peak_abs(b->w, b->nt, np, i, 0);
-        mlpv_report_point_label(lab, sizeof lab, "w", a->points[i]);
+        mlpv__report_point_label(lab, sizeof lab, "w", a->points[i]);
         cJSON *o = pair(pa, pb, NAN);
         add_num(o, "reduction", reduction(pa, pb));
         cJSON_AddItemToObject(pw, lab, o);
@@ -226,7 +227,7 @@ mlpv_status mlpv_tune_plot_verify(const char *dir, const char *title, const mlpv
     mlpv__gp(&b, "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 24\n"
                 "set ylabel \"deflection (mm, down +)\"\nset format x \"\"\nplot ");
     for (int i = 0; i < np; i++) {
-        mlpv_report_point_label(lab, sizeof lab, "w", a->points[i]);
+        mlpv__report_point_label(lab, sizeof lab, "w", a->points[i]);
         const char *kind[2] = {"passive", "tuned"}, *style[2] = {"dt 2", "lw 1.5"};
         for (int t = 0; t < 2; t++) {
             mlpv__gp(&b, "%s\"verify.csv\" using 1:(1000*column(%d)) with lines %s lc %d title ",

@@ -1,6 +1,7 @@
 /* A gain schedule written as CSV, JSON or a self-contained C header (what an actuator's
  * firmware would run), atomically (mlpv/synth.h). */
 #include "mlpv/report.h"
+#include "afile.h"
 #include "mlpv/synth.h"
 
 #include <math.h>
@@ -201,11 +202,11 @@ mlpv_status mlpv_schedule_write(const mlpv_schedule *s, const char *file, mlpv_e
     if (nd < 0 || nn < 0 || (size_t)nd >= sizeof dir || (size_t)nn >= sizeof name)
         return MLPV_FAIL(err, MLPV_EINVAL, "schedule file name is too long");
     if ((st = mlpv_report_mkdir(dir, err))) return st;
-    mlpv_afile f;
-    if ((st = mlpv_afile_open(&f, dir, name, err))) return st;
+    mlpv__afile f;
+    if ((st = mlpv__afile_open(&f, dir, name, err))) return st;
     if (kind == 0) write_csv(f.f, s);
     else if (kind == 1) write_json(f.f, s);
     else write_header(f.f, s);
-    return mlpv_afile_commit(&f, err);
+    return mlpv__afile_commit(&f, err);
 }
 

@@ -33,14 +33,8 @@ static void test_json(void **state)
     assert_int_equal(mlpv_cert_l2gain(&g, &o, &r[2], &e), 0);
     for (int i = 0; i < 3; i++) assert_int_equal(r[i].status, MLPV_CERT_CERTIFIED);
     r[2].status = MLPV_CERT_NOT_CERTIFIED; /* written without P and gamma */
-    FILE *f = tmpfile();
-    assert_non_null(f);
-    assert_int_equal(mlpv_cert_write_json(f, &g, &r[0], &r[1], &r[2], &e), 0);
-    long len = ftell(f);
-    rewind(f);
-    char *text = calloc((size_t)len + 1, 1);
-    assert_int_equal(fread(text, 1, (size_t)len, f), (size_t)len);
-    fclose(f);
+    char *text = NULL;
+    assert_int_equal(mlpv_cert_json_text(&g, &r[0], &r[1], &r[2], &text, &e), 0);
     cJSON *root = cJSON_Parse(text);
     assert_non_null(root);
     cJSON *cq = cJSON_GetObjectItem(root, "cqlf"), *pd = cJSON_GetObjectItem(root, "pdlf");
@@ -69,12 +63,30 @@ static void test_json(void **state)
     cJSON_Delete(root);
     free(text);
     /* a certificate left out is absent; mismatched sizes are refused */
-    cJSON *j = NULL;
-    assert_int_equal(mlpv_cert_to_json(&g, &r[0], NULL, NULL, &j, &e), 0);
+    char *t1 = NULL;
+    assert_int_equal(mlpv_cert_json_text(&g, &r[0], NULL, NULL, &t1, &e), 0);
+    cJSON *j = cJSON_Parse(t1);
+    assert_non_null(cJSON_GetObjectItem(j, "cqlf"));
     assert_null(cJSON_GetObjectItem(j, "pdlf"));
     cJSON_Delete(j);
+    free(t1);
     r[1].nx = 7;
-    assert_int_equal(mlpv_cert_to_json(&g, &r[0], &r[1], NULL, &j, &e), MLPV_EINVAL);
+    assert_int_equal(mlpv_cert_json_text(&g, &r[0], &r[1], NULL, &t1, &e), MLPV_EINVAL);
+    assert_null(t1);
+    /* the file: DIR/NAME, atomically, the same text */
+    char *t2 = NULL;
+    r[1].nx = 3;
+    assert_int_equal(mlpv_cert_json_text(&g, &r[0], &r[1], &r[2], &t2, &e), 0);
+    assert_int_equal(mlpv_cert_write_json(".", "test_cert_json.json", &g, &r[0], &r[1], &r[2], &e), 0);
+    FILE *f = fopen("test_cert_json.json", "r");
+    assert_non_null(f);
+    char *back = calloc(strlen(t2) + 16, 1);
+    size_t got = fread(back, 1, strlen(t2) + 8, f);
+    fclose(f);
+    remove("test_cert_json.json");
+    assert_int_equal(got, strlen(t2));
+    assert_string_equal(back, t2);
+    free(back), free(t2);
     r[1].nx = 3;
     for (int i = 0; i < 3; i++) mlpv_cert_result_free(&r[i]);
     mlpv_cert_grid_free(&g);

@@ -79,6 +79,12 @@ if [ -n "$src" ] && command -v cc >/dev/null; then
         nguard=$((nguard + 1))
     done
     echo "$nguard public headers refuse a lower layer"
+    # the public API speaks only mlpv: no stdio, no third-party type, no internal name
+    for h in "$src"/include/mlpv/*.h; do
+        code=$(perl -0pe 's{/\*.*?\*/}{}gs' "$h")
+        leak=$(printf '%s\n' "$code" | grep -nE 'stdio\.h|FILE \*|cJSON|nlopt_opt|nlopt_algorithm|N_Vector|SUNMatrix|sunrealtype|mat_t|matvar|\bmlpv__' | head -n 3)
+        [ -z "$leak" ] || { echo "FAIL: $(basename "$h") exposes: $leak"; bad=1; }
+    done
 fi
 [ $bad -eq 0 ] && echo "all calls go down the layers" || echo "FAIL: the layers are broken"
 exit $bad

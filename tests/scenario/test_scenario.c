@@ -13,6 +13,7 @@
 
 #include "bad_scenario.h"
 #include "mlpv/scenario.h"
+#include "scenario_impl.h"
 
 static int near(double a, double b)
 {
@@ -120,9 +121,9 @@ static void test_full(void **state)
     assert_int_equal(a->rate_given, 1);
     NEAR(a->rate[0], -1);
     NEAR(a->rate[1], 1);
-    assert_non_null(s->tune);
-    assert_non_null(s->json);
-    const cJSON *alg = cJSON_GetObjectItemCaseSensitive((const cJSON *)s->tune, "algorithm");
+    assert_true(s->has_tune);
+    assert_non_null(mlpv__scn_doc_json(s));
+    const cJSON *alg = cJSON_GetObjectItemCaseSensitive(mlpv__scn_doc_tune(s), "algorithm");
     assert_true(cJSON_IsString(alg));
     assert_string_equal(alg->valuestring, "LN_COBYLA");
     mlpv_scenario_free(s);
@@ -165,7 +166,8 @@ static void test_defaults(void **state)
     assert_string_equal(a->inputs[0], "d");
     assert_int_equal(a->noutputs, 1);
     assert_string_equal(a->outputs[0], "w@10");
-    assert_null(s->tune);
+    assert_false(s->has_tune);
+    assert_null(mlpv__scn_doc_tune(s));
     mlpv_scenario_free(s);
 
     s = parse_ok(MINIMAL, "<demo>", NULL, 0);
@@ -227,7 +229,7 @@ static void test_set(void **state)
     assert_string_equal(s->name, "renamed");
     assert_int_equal(s->plant->cont->nmodes, 2);
     /* the overrides are in the kept tree */
-    const cJSON *road = cJSON_GetObjectItemCaseSensitive((const cJSON *)s->json, "road");
+    const cJSON *road = cJSON_GetObjectItemCaseSensitive(mlpv__scn_doc_json(s), "road");
     assert_string_equal(cJSON_GetObjectItemCaseSensitive(road, "profile")->valuestring, "bump");
     mlpv_scenario_free(s);
 }
@@ -290,7 +292,7 @@ static void test_comments_in_scenario(void **state)
     assert_int_equal(err.line, 4);
     const char *sets[] = {"name=plain"};
     s = parse_ok(text, "<t>", sets, 1);
-    const cJSON *note = cJSON_GetObjectItemCaseSensitive((const cJSON *)s->tune, "note");
+    const cJSON *note = cJSON_GetObjectItemCaseSensitive(mlpv__scn_doc_tune(s), "note");
     assert_string_equal(note->valuestring, "a\\");
     mlpv_scenario_free(s);
 }

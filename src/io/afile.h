@@ -1,0 +1,30 @@
+/* Private: atomic result files for the writers of every layer (src/io, lpv/io, synth/io).
+ * Every file is written to DIR/.NAME.tmp.XXXXXX and renamed onto DIR/NAME only once it is
+ * complete (mlpv/report.h). */
+#ifndef MLPV_AFILE_H
+#define MLPV_AFILE_H
+
+#include "mlpv/status.h"
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* A file being written atomically. */
+typedef struct {
+    FILE *f;          /* write through this */
+    char tmp[1200];   /* DIR/.NAME.tmp.XXXXXX */
+    char final[1200]; /* DIR/NAME */
+} mlpv__afile;
+
+/* Open DIR/.NAME.tmp.XXXXXX for writing (name: a plain file name, no '/'). */
+mlpv_status mlpv__afile_open(mlpv__afile *a, const char *dir, const char *name, mlpv_error *err);
+/* Flush, check every write succeeded, close and rename onto DIR/NAME. On failure the
+ * temporary file is removed and DIR/NAME is left as it was. */
+mlpv_status mlpv__afile_commit(mlpv__afile *a, mlpv_error *err);
+/* Give up: close and remove the temporary file (safe on an unopened or committed file). */
+void mlpv__afile_abort(mlpv__afile *a);
+
+/* "w@10" style label of a point: X printed with %g. */
+void mlpv__report_point_label(char *buf, size_t size, const char *prefix, double x);
+
+#endif
