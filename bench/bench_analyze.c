@@ -43,7 +43,7 @@ static int run(const mlpv_plant *p, const mlpv_lpv_channels *ch, const double *p
     o.warm = warm, o.threads = threads, o.block = block;
     *best = *cpu = INFINITY;
     for (int k = 0; k < reps; k++) {
-        mlpv_analysis_free(r);
+        mlpv_analysis_clear(r);
         double c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
         if (mlpv_analyze(p, ch, &o, r, &e)) {
             fprintf(stderr, "bench_analyze: %s\n", e.message);
@@ -93,7 +93,7 @@ static int write_octave(const char *file, const mlpv_plant *p, const mlpv_lpv_ch
                 "s = ss(A, B, C, D); tic; g = norm(s, inf, 1e-7); t = t + toc; k = k + 1;\n"
                 "n(end+1, :) = [g, %.17g];\n",
                 r->hinf[i]);
-        mlpv_ss_free(&sys);
+        mlpv_ss_clear(&sys);
     }
     fprintf(f, "printf('octave norm(sys, inf): %%.3g ms per point, mlpv %%.3g ms: ratio %%.1f; "
                "max relative difference %%.2e\\n', 1e3 * t / k, 1e3 * our, t / k / our, "
@@ -179,9 +179,9 @@ int main(int argc, char **argv)
             printf("  wrote %s: run `octave-cli %s` for the ratio against norm(sys, inf)\n", octave,
                    octave);
     }
-    mlpv_analysis_free(&cold), mlpv_analysis_free(&warm), mlpv_analysis_free(&par);
-    mlpv_analysis_free(&serial), mlpv_analysis_free(&raw);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_analysis_clear(&cold), mlpv_analysis_clear(&warm), mlpv_analysis_clear(&par);
+    mlpv_analysis_clear(&serial), mlpv_analysis_clear(&raw);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_scenario_free(sc);
     return rc;
 }

@@ -92,7 +92,7 @@ static int run(int modes)
     report("l2gain", &r[2]);
     double tot = r[0].seconds + r[1].seconds + r[2].seconds;
     printf("  all three %.3f s = %.0f x the frozen Lyapunov sweep\n", tot, tot / fmax(tbase, 1e-9));
-    for (int i = 0; i < 3; i++) mlpv_cert_result_free(&r[i]);
+    for (int i = 0; i < 3; i++) mlpv_cert_result_clear(&r[i]);
     if (mlpv_cert_pdlf(&g0, NULL, &r[1], &e) || mlpv_cert_l2gain(&g0, NULL, &r[2], &e)) {
         fprintf(stderr, "certificate: %s\n", e.message);
         goto done;
@@ -102,9 +102,9 @@ static int run(int modes)
     report("l2gain", &r[2]);
     rc = 0;
 done:
-    for (int i = 0; i < 3; i++) mlpv_cert_result_free(&r[i]);
-    mlpv_cert_grid_free(&g), mlpv_cert_grid_free(&g0);
-    mlpv_lpv_channels_free(&ch);
+    for (int i = 0; i < 3; i++) mlpv_cert_result_clear(&r[i]);
+    mlpv_cert_grid_clear(&g), mlpv_cert_grid_clear(&g0);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
     return rc;
 }

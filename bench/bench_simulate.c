@@ -89,7 +89,7 @@ static double run_mlpv(const mlpv_plant *p, peaks *pk, mlpv_sim_stats *st)
                          p->d);
     }
     if (st) *st = r.stats;
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     return el;
 }
 

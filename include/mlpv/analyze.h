@@ -79,13 +79,13 @@ typedef struct {
 MLPV_API mlpv_status mlpv_analyze_contacts(const mlpv_plant *p, double position, double speed, double *zeta,
                                   double *zetadot, double *time, mlpv_error *err);
 
-/* Run the sweep. res is filled (free with mlpv_analysis_free, also after an error).
+/* Run the sweep. res is filled (free with mlpv_analysis_clear, also after an error).
  * A point whose norm or Lyapunov solve fails numerically gets NAN and is counted in
  * res->nfailed; other errors stop the sweep. Errors: MLPV_EINVAL (arguments, grid),
  * MLPV_ENOMEM, MLPV_ENUMERIC (eigenvalues), MLPV_ESOLVER (threads). */
 MLPV_API mlpv_status mlpv_analyze(const mlpv_plant *p, const mlpv_lpv_channels *ch,
                          const mlpv_analyze_opts *o, mlpv_analysis *res, mlpv_error *err);
-MLPV_API void mlpv_analysis_free(mlpv_analysis *res);
+MLPV_API void mlpv_analysis_clear(mlpv_analysis *res);
 
 /* Index of the point with the largest abscissa / hinf (+INFINITY counts as largest; the
  * first one on ties), or -1 when none was computed. */

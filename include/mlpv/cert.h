@@ -46,7 +46,7 @@ typedef struct {
 /* Allocate zero matrices and default names "x1".. (theta and rate are left to the caller). */
 MLPV_API mlpv_status mlpv_cert_grid_alloc(mlpv_cert_grid *g, int nx, int nu, int ny, int ngrid, int nrate,
                                  mlpv_error *err);
-MLPV_API void mlpv_cert_grid_free(mlpv_cert_grid *g); /* NULL and a zeroed struct accepted */
+MLPV_API void mlpv_cert_grid_clear(mlpv_cert_grid *g); /* NULL and a zeroed struct accepted */
 
 /* States kept by a reduced model with the first `modes` continuum modes: q_1..q_k,
  * qdot_1..qdot_k (s = [q; q'], or the pairs of a complex-mode continuum) and every vehicle
@@ -110,7 +110,7 @@ typedef struct {
     double sdp_seconds, seconds; /* inside CSDP; whole call */
 } mlpv_cert_result;
 
-MLPV_API void mlpv_cert_result_free(mlpv_cert_result *r); /* NULL and a zeroed struct accepted */
+MLPV_API void mlpv_cert_result_clear(mlpv_cert_result *r); /* NULL and a zeroed struct accepted */
 MLPV_API const char *mlpv_cert_status_name(mlpv_cert_status s); /* "certified", ... */
 MLPV_API const char *mlpv_cert_kind_name(mlpv_cert_kind k);     /* "cqlf", "pdlf", "l2gain" */
 

@@ -55,7 +55,7 @@ typedef struct {
 MLPV_API mlpv_status mlpv_lpv_channels_parse(const mlpv_plant *p, const char *const *inputs, int ninputs,
                                     const char *const *outputs, int noutputs, mlpv_lpv_channels *ch,
                                     mlpv_error *err);
-MLPV_API void mlpv_lpv_channels_free(mlpv_lpv_channels *ch); /* NULL and a zeroed struct accepted */
+MLPV_API void mlpv_lpv_channels_clear(mlpv_lpv_channels *ch); /* NULL and a zeroed struct accepted */
 
 /* The frozen generalized plant at contact positions zeta and speeds zetadot (m each):
  * A from mlpv_plant_frozen, B, C, D for the channels; sys is allocated here, with the
@@ -87,7 +87,7 @@ MLPV_API mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels
                            mlpv_error *err);
 MLPV_API mlpv_status mlpv_lpv_gamma_eval(const mlpv_plant *p, const double *zeta, const double *zetadot,
                                 mlpv_lpv_gamma *g, mlpv_error *err);
-MLPV_API void mlpv_lpv_gamma_free(mlpv_lpv_gamma *g);
+MLPV_API void mlpv_lpv_gamma_clear(mlpv_lpv_gamma *g);
 
 /* Lower LFT: P has inputs [w (nu - np); p (np)] and outputs [z (ny - nq); qo (nq)], Delta is
  * np x nq and closes p = Delta qo. The result (allocated in cl) has P's states, w's inputs and

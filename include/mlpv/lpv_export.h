@@ -79,12 +79,12 @@ typedef struct {
     char (*yname)[MLPV_NAME_LEN]; /* ny output names */
 } mlpv_lpv_table;
 
-/* Sample mlpv_lpv_frozen at every grid point. t is filled (free with mlpv_lpv_table_free, also
+/* Sample mlpv_lpv_frozen at every grid point. t is filled (free with mlpv_lpv_table_clear, also
  * after an error). Errors: MLPV_EINVAL (arguments, grid: no position, a value not finite, a
  * speed <= 0, too many points), MLPV_ENOMEM, and those of mlpv_lpv_frozen. */
 MLPV_API mlpv_status mlpv_lpv_sample(const mlpv_plant *p, const mlpv_lpv_channels *ch,
                             const mlpv_lpv_grid *grid, mlpv_lpv_table *t, mlpv_error *err);
-MLPV_API void mlpv_lpv_table_free(mlpv_lpv_table *t); /* NULL and a zeroed struct accepted */
+MLPV_API void mlpv_lpv_table_clear(mlpv_lpv_table *t); /* NULL and a zeroed struct accepted */
 
 /* Write a sampled plant; name (may be NULL: "") is the scenario name. MLPV_EIO when the file
  * cannot be created, written or renamed (the message names the file). */

@@ -19,7 +19,7 @@ typedef struct {
 
 /* Allocate a zero matrix (rows, cols >= 0). */
 MLPV_API mlpv_status mlpv_mat_alloc(mlpv_mat *m, int rows, int cols, mlpv_error *err);
-MLPV_API void mlpv_mat_free(mlpv_mat *m); /* NULL and a zeroed matrix are accepted */
+MLPV_API void mlpv_mat_clear(mlpv_mat *m); /* NULL and a zeroed matrix are accepted */
 MLPV_API mlpv_status mlpv_mat_copy(mlpv_mat *dst, const mlpv_mat *src, mlpv_error *err); /* allocates dst */
 MLPV_API void mlpv_mat_zero(mlpv_mat *m);
 

@@ -48,7 +48,7 @@ typedef struct {
  * time loads every contact (in flight too) with its static share d_j at its position. */
 MLPV_API mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
                                mlpv_sim_summary *sum, mlpv_error *err);
-MLPV_API void mlpv_sim_summary_free(mlpv_sim_summary *sum);
+MLPV_API void mlpv_sim_summary_clear(mlpv_sim_summary *sum);
 
 
 /* DIR/simulate.csv. Columns: t, w@X (each point), W1..Wm, then v@X, a@X (each point),

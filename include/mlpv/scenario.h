@@ -65,7 +65,7 @@ typedef struct {
     int knots;              /* pdlf knots (default 5) */
     int rate_given;
     double rate[2];         /* parameter-rate bounds [lo, hi] for the certificates */
-} mlpv_analyze_options;
+} mlpv_scenario_analyze;
 
 /* The parsed JSON document of a scenario, opaque outside the scenario layer. */
 typedef struct mlpv_scenario_doc mlpv_scenario_doc;
@@ -79,7 +79,7 @@ typedef struct {
     int npoints;
     double points[MLPV_MAX_POINTS];
     int duration_given;
-    mlpv_analyze_options analyze;
+    mlpv_scenario_analyze analyze;
     mlpv_scenario_doc *doc;   /* the parsed document after --set overrides (opaque: the
                                * scenario layer's; tuned.json and the tune spec use it) */
     int has_tune;             /* a "tune" section was given (checked when loaded) */

@@ -56,7 +56,7 @@ typedef struct {
 /* Simulate from the unloaded, undeflected state x = 0 at t = 0. */
 MLPV_API mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
                           mlpv_error *err);
-MLPV_API void mlpv_sim_result_free(mlpv_sim_result *r);
+MLPV_API void mlpv_sim_result_clear(mlpv_sim_result *r);
 
 /* Default duration: until the last contact has left [0, L], plus 1 s (0 if never). */
 MLPV_API double mlpv_sim_default_duration(const mlpv_plant *p);

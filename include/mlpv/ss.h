@@ -22,7 +22,7 @@ typedef struct {
 
 /* Allocate a zero system with empty names ("x1", "u1", "y1" by default). */
 MLPV_API mlpv_status mlpv_ss_alloc(mlpv_ss *sys, int nx, int nu, int ny, mlpv_error *err);
-MLPV_API void mlpv_ss_free(mlpv_ss *sys);
+MLPV_API void mlpv_ss_clear(mlpv_ss *sys);
 MLPV_API mlpv_status mlpv_ss_copy(mlpv_ss *dst, const mlpv_ss *src, mlpv_error *err);
 
 /* Name a channel: kind is 'x', 'u' or 'y'. Longer names are cut to fit. */

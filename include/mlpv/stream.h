@@ -89,7 +89,7 @@ MLPV_API mlpv_status mlpv_stream_plant(const mlpv_plant *p, double spacing, doub
  * points, tol and the step limits (its speeds are not used). */
 MLPV_API mlpv_status mlpv_stream_period_compute(const mlpv_plant *p, double speed, const mlpv_stream_opts *o,
                                        mlpv_stream_period *out, mlpv_error *err);
-MLPV_API void mlpv_stream_period_free(mlpv_stream_period *r);
+MLPV_API void mlpv_stream_period_clear(mlpv_stream_period *r);
 
 /* Every speed: the rows of stream.csv. */
 typedef struct {
@@ -108,7 +108,7 @@ typedef struct {
 
 MLPV_API mlpv_status mlpv_stream_analyze(const mlpv_plant *p, const mlpv_stream_opts *o,
                                 mlpv_stream_result *r, mlpv_error *err);
-MLPV_API void mlpv_stream_result_free(mlpv_stream_result *r);
+MLPV_API void mlpv_stream_result_clear(mlpv_stream_result *r);
 
 /* DIR/stream.csv (SPEC): speed, period, max_multiplier, peak_<label> per point, then the
  * extensions vehicles (K), steps, halving_change. labels[i] (may be NULL: "w@%g") name

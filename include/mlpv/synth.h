@@ -232,7 +232,7 @@ typedef struct {
 MLPV_API mlpv_status mlpv_tune_verify(const mlpv_plant *open, const mlpv_controller *k,
                              const mlpv_sim_options *sim, mlpv_tune_verification *v,
                              mlpv_error *err);
-MLPV_API void mlpv_tune_verification_free(mlpv_tune_verification *v);
+MLPV_API void mlpv_tune_verification_clear(mlpv_tune_verification *v);
 /* DIR/verify.csv (t, w@X:passive, w@X:tuned per point, W<i>:passive, W<i>:tuned per
  * contact, u<i>:tuned per actuator) and DIR/verify.json (peaks and reductions). */
 MLPV_API mlpv_status mlpv_tune_write_verify(const char *dir, const mlpv_tune_verification *v,

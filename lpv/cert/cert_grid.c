@@ -7,17 +7,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-void mlpv_cert_grid_free(mlpv_cert_grid *g)
+void mlpv_cert_grid_clear(mlpv_cert_grid *g)
 {
     if (!g) return;
     int nm = g->ngrid * g->nrate;
     for (int i = 0; i < nm; i++) {
-        if (g->A) mlpv_mat_free(&g->A[i]);
-        if (g->B) mlpv_mat_free(&g->B[i]);
-        if (g->C) mlpv_mat_free(&g->C[i]);
+        if (g->A) mlpv_mat_clear(&g->A[i]);
+        if (g->B) mlpv_mat_clear(&g->B[i]);
+        if (g->C) mlpv_mat_clear(&g->C[i]);
     }
     free(g->A), free(g->B), free(g->C), free(g->theta), free(g->xname);
-    mlpv_mat_free(&g->D);
+    mlpv_mat_clear(&g->D);
     memset(g, 0, sizeof *g);
 }
 
@@ -51,7 +51,7 @@ mlpv_status mlpv_cert_grid_alloc(mlpv_cert_grid *g, int nx, int nu, int ny, int 
 done:
     if (s) {
         g->nrate = g->nrate ? g->nrate : 1;
-        mlpv_cert_grid_free(g);
+        mlpv_cert_grid_clear(g);
     }
     return s;
 }
@@ -170,18 +170,18 @@ mlpv_status mlpv_cert_grid_from_plant(const mlpv_plant *p, const mlpv_lpv_channe
                                       "channels without feed-through changes");
                         goto done;
                     }
-                mlpv_ss_free(&sys);
+                mlpv_ss_clear(&sys);
             } else {
                 if ((s = mlpv_plant_frozen(p, zt, zr, &A, NULL, NULL, err))) goto done;
                 take(&A, keep, n, keep, n, &g->A[idx]);
-                mlpv_mat_free(&A);
+                mlpv_mat_clear(&A);
             }
         }
     }
 done:
-    if (s) mlpv_cert_grid_free(g);
-    mlpv_mat_free(&A);
-    mlpv_ss_free(&sys);
+    if (s) mlpv_cert_grid_clear(g);
+    mlpv_mat_clear(&A);
+    mlpv_ss_clear(&sys);
     free(keep), free(zt), free(zd), free(zr), free(names);
     return s;
 }

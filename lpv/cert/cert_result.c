@@ -19,10 +19,10 @@ void mlpv_cert_options_default(mlpv_cert_options *o)
     mlpv_sdp_options_default(&o->sdp);
 }
 
-void mlpv_cert_result_free(mlpv_cert_result *r)
+void mlpv_cert_result_clear(mlpv_cert_result *r)
 {
     if (!r) return;
-    for (int j = 0; r->P && j < r->nknots; j++) mlpv_mat_free(&r->P[j]);
+    for (int j = 0; r->P && j < r->nknots; j++) mlpv_mat_clear(&r->P[j]);
     free(r->P), free(r->knots);
     r->P = NULL, r->knots = NULL, r->nknots = 0;
 }

@@ -29,7 +29,7 @@ mlpv_status mlpv__cert_balance(const mlpv_cert_grid *g, double *t, mlpv_error *e
             for (int i = 0; i < n; i++) acc[i] += log(MLPV_AT(&X, i, i));
             used++;
         }
-        mlpv_mat_free(&X);
+        mlpv_mat_clear(&X);
     }
     if (used) {
         for (int i = 0; i < n; i++) t[i] = exp(-0.5 * acc[i] / used);
@@ -38,7 +38,7 @@ mlpv_status mlpv__cert_balance(const mlpv_cert_grid *g, double *t, mlpv_error *e
         int ilo, ihi, info;
         if ((s = mlpv_mat_copy(&B, &g->A[0], err))) goto done;
         dgebal_("S", &n, B.data, &B.ld, &ilo, &ihi, t, &info);
-        mlpv_mat_free(&B);
+        mlpv_mat_clear(&B);
         if (info != 0) {
             s = MLPV_FAIL(err, MLPV_ENUMERIC, "dgebal failed (info %d)", info);
             goto done;
@@ -49,7 +49,7 @@ mlpv_status mlpv__cert_balance(const mlpv_cert_grid *g, double *t, mlpv_error *e
     for (int i = 0; i < n; i++) lg += log(t[i]);
     for (int i = 0; i < n; i++) t[i] *= exp(-lg / n);
 done:
-    mlpv_mat_free(&I);
+    mlpv_mat_clear(&I);
     free(acc);
     return s;
 }

@@ -78,12 +78,12 @@ typedef struct {
 static void balanced_free(balanced *b, int nm)
 {
     for (int i = 0; i < nm; i++) {
-        if (b->At) mlpv_mat_free(&b->At[i]);
-        if (b->Bt) mlpv_mat_free(&b->Bt[i]);
-        if (b->Ct) mlpv_mat_free(&b->Ct[i]);
+        if (b->At) mlpv_mat_clear(&b->At[i]);
+        if (b->Bt) mlpv_mat_clear(&b->Bt[i]);
+        if (b->Ct) mlpv_mat_clear(&b->Ct[i]);
     }
     free(b->At), free(b->Bt), free(b->Ct), free(b->t);
-    mlpv_mat_free(&b->Dt), mlpv_mat_free(&b->I);
+    mlpv_mat_clear(&b->Dt), mlpv_mat_clear(&b->I);
 }
 
 /* A frozen H-infinity norm of the balanced system at the middle grid point (1 if unstable). */
@@ -95,14 +95,14 @@ static double gain_scale(const mlpv_cert_grid *g, const balanced *b, int idx)
     if (mlpv_ss_alloc(&sys, g->nx, g->nu, g->ny, &e) == MLPV_OK) {
         for (int j = 0; j < g->nx; j++)
             for (int i = 0; i < g->nx; i++) MLPV_AT(&sys.A, i, j) = MLPV_AT(&b->At[idx], j, i);
-        mlpv_mat_free(&sys.B), mlpv_mat_free(&sys.C), mlpv_mat_free(&sys.D);
+        mlpv_mat_clear(&sys.B), mlpv_mat_clear(&sys.C), mlpv_mat_clear(&sys.D);
         if (mlpv_mat_copy(&sys.B, &b->Bt[idx], &e) == MLPV_OK &&
             mlpv_mat_copy(&sys.C, &b->Ct[idx], &e) == MLPV_OK &&
             mlpv_mat_copy(&sys.D, &b->Dt, &e) == MLPV_OK &&
             mlpv_hinf_norm(&sys, 1e-4, 0, &norm, NULL, &e) != MLPV_OK)
             norm = NAN;
     }
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
     return isfinite(norm) && norm > 0 ? norm : 1;
 }
 
@@ -239,7 +239,7 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced *b
             for (int q = 0; q < ns && !s; q++)
                 s = add_lmi(L, g, b, l2, gfix, P, *obj, k, r, seg[q], o->eps, err);
     }
-    mlpv_mat_free(&In);
+    mlpv_mat_clear(&In);
     return s;
 }
 
@@ -286,7 +286,7 @@ static mlpv_status candidate(const mlpv_cert_grid *g, const balanced *b, int l2,
     int n = g->nx;
     mlpv_status s = MLPV_OK;
     for (int j = 0; j < nk && !s; j++) {
-        mlpv_mat_free(&res->P[j]);
+        mlpv_mat_clear(&res->P[j]);
         if ((s = mlpv_lmi_sym_value(P[j], y, &res->P[j], err))) break;
         for (int c = 0; c < n; c++)
             for (int i = 0; i < n; i++)
@@ -306,7 +306,7 @@ static mlpv_status keep_result(const mlpv_cert_result *res, mlpv_cert_result *ke
         if (!kept->P) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate copy");
     }
     for (int j = 0; j < res->nknots; j++) {
-        mlpv_mat_free(&kept->P[j]);
+        mlpv_mat_clear(&kept->P[j]);
         mlpv_status s = mlpv_mat_copy(&kept->P[j], &res->P[j], err);
         if (s) return s;
     }
@@ -406,7 +406,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
 done:
     if (s) mlpv__cert_result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
     balanced_free(&b, b.At ? nm : 0);
-    mlpv_cert_result_free(&kept);
+    mlpv_cert_result_clear(&kept);
     free(P), free(y);
     res->seconds = now() - start;
     return s;

@@ -8,7 +8,7 @@
 
 #define MAX_CHANNELS 4096
 
-void mlpv_lpv_channels_free(mlpv_lpv_channels *ch)
+void mlpv_lpv_channels_clear(mlpv_lpv_channels *ch)
 {
     if (!ch) return;
     free(ch->in_kind), free(ch->in_contact), free(ch->out_kind), free(ch->out_index);
@@ -188,7 +188,7 @@ mlpv_status mlpv_lpv_channels_parse(const mlpv_plant *p, const char *const *inpu
     ch->yname = calloc((size_t)ny, MLPV_NAME_LEN);
     if (!ch->in_kind || !ch->in_contact || !ch->uname || !ch->out_kind || !ch->out_index ||
         !ch->out_x || !ch->yname) {
-        mlpv_lpv_channels_free(ch);
+        mlpv_lpv_channels_clear(ch);
         return MLPV_FAIL(err, MLPV_ENOMEM, "channel tables");
     }
     ch->nu = nu, ch->ny = ny;

@@ -133,8 +133,8 @@ mlpv_status mlpv_lpv_frozen(const mlpv_plant *p, const mlpv_lpv_channels *ch, co
     }
     mlpv__lpv_name_states(p, sys);
 done:
-    if (s) mlpv_ss_free(sys);
+    if (s) mlpv_ss_clear(sys);
     free(buf);
-    mlpv_mat_free(&A), mlpv_mat_free(&Bd), mlpv_mat_free(&Br);
+    mlpv_mat_clear(&A), mlpv_mat_clear(&Bd), mlpv_mat_clear(&Br);
     return s;
 }

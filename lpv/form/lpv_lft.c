@@ -126,17 +126,17 @@ mlpv_status mlpv_lpv_outer(const mlpv_plant *p, const mlpv_lpv_channels *ch, mlp
         snprintf(P->yname[ny + j], MLPV_NAME_LEN, "Wt%d", j + 1);
     }
 done:
-    if (s) mlpv_ss_free(P);
+    if (s) mlpv_ss_clear(P);
     free(yrow);
     free(cw);
     return s;
 }
 
-void mlpv_lpv_gamma_free(mlpv_lpv_gamma *g)
+void mlpv_lpv_gamma_clear(mlpv_lpv_gamma *g)
 {
     if (!g) return;
-    mlpv_mat_free(&g->Gb), mlpv_mat_free(&g->Gv), mlpv_mat_free(&g->Gx);
-    mlpv_mat_free(&g->Delta), mlpv_mat_free(&g->Gamma), mlpv_mat_free(&g->Gammap);
+    mlpv_mat_clear(&g->Gb), mlpv_mat_clear(&g->Gv), mlpv_mat_clear(&g->Gx);
+    mlpv_mat_clear(&g->Delta), mlpv_mat_clear(&g->Gamma), mlpv_mat_clear(&g->Gammap);
     memset(g, 0, sizeof *g);
 }
 
@@ -160,7 +160,7 @@ mlpv_status mlpv_lpv_gamma_eval(const mlpv_plant *p, const double *zeta, const d
         (s = mlpv_mat_alloc(&g->Delta, ns + m, m + ns, err)) ||
         (s = mlpv_mat_alloc(&g->Gamma, real ? N : 0, real ? m : 0, err)) ||
         (s = mlpv_mat_alloc(&g->Gammap, real ? N : 0, real ? m : 0, err))) {
-        mlpv_lpv_gamma_free(g);
+        mlpv_lpv_gamma_clear(g);
         return s;
     }
     g->ns = ns, g->m = m, g->real_modes = real;
@@ -231,7 +231,7 @@ mlpv_status mlpv_ss_lft(const mlpv_ss *P, const mlpv_mat *Delta, mlpv_ss *cl, ml
     memcpy(cl->uname, P->uname, (size_t)nw * MLPV_NAME_LEN);
     memcpy(cl->yname, P->yname, (size_t)nz * MLPV_NAME_LEN);
 done:
-    if (s) mlpv_ss_free(cl);
-    mlpv_mat_free(&E), mlpv_mat_free(&M), mlpv_mat_free(&MC), mlpv_mat_free(&MD);
+    if (s) mlpv_ss_clear(cl);
+    mlpv_mat_clear(&E), mlpv_mat_clear(&M), mlpv_mat_clear(&MC), mlpv_mat_clear(&MD);
     return s;
 }

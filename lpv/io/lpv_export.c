@@ -14,7 +14,7 @@
 #include <string.h>
 #include <strings.h>
 
-void mlpv_lpv_table_free(mlpv_lpv_table *t)
+void mlpv_lpv_table_clear(mlpv_lpv_table *t)
 {
     if (!t) return;
     free(t->positions), free(t->speeds), free(t->position), free(t->speed), free(t->time);
@@ -108,11 +108,11 @@ mlpv_status mlpv_lpv_sample(const mlpv_plant *p, const mlpv_lpv_channels *ch,
             memcpy(t->uname, sys.uname, (size_t)nu * sizeof *t->uname);
             memcpy(t->yname, sys.yname, (size_t)ny * sizeof *t->yname);
         }
-        mlpv_ss_free(&sys);
+        mlpv_ss_clear(&sys);
     }
 done:
-    mlpv_ss_free(&sys);
-    if (s) mlpv_lpv_table_free(t);
+    mlpv_ss_clear(&sys);
+    if (s) mlpv_lpv_table_clear(t);
     return s;
 }
 
@@ -278,6 +278,6 @@ mlpv_status mlpv_lpv_export(const mlpv_plant *p, const mlpv_lpv_channels *ch,
     if (!s)
         s = fmt == 1 ? mlpv_lpv_write_json(&t, name, path, err)
                      : mlpv_lpv_write_mat(&t, name, path, err);
-    mlpv_lpv_table_free(&t);
+    mlpv_lpv_table_clear(&t);
     return s;
 }

@@ -94,8 +94,8 @@ mlpv_status mlpv_h2_norm(const mlpv_ss *sys, double *norm, mlpv_error *err)
     *norm = sqrt(fmax(t, 0.0));
 done:
     free(ev);
-    mlpv_mat_free(&BB);
-    mlpv_mat_free(&W);
-    mlpv_mat_free(&CW);
+    mlpv_mat_clear(&BB);
+    mlpv_mat_clear(&W);
+    mlpv_mat_clear(&CW);
     return s;
 }

@@ -144,7 +144,7 @@ done:
     free(tau);
     free(work);
     free(Q);
-    mlpv_ss_free(&bal);
+    mlpv_ss_clear(&bal);
     if (s)
         mlpv_freqresp_free(fr);
     else
@@ -244,13 +244,13 @@ typedef struct {
 
 static void level_set_free(level_set *ls)
 {
-    mlpv_mat_free(&ls->Bs);
-    mlpv_mat_free(&ls->Cs);
-    mlpv_mat_free(&ls->Ds);
-    mlpv_mat_free(&ls->R);
-    mlpv_mat_free(&ls->X);
-    mlpv_mat_free(&ls->Hm);
-    mlpv_mat_free(&ls->CD);
+    mlpv_mat_clear(&ls->Bs);
+    mlpv_mat_clear(&ls->Cs);
+    mlpv_mat_clear(&ls->Ds);
+    mlpv_mat_clear(&ls->R);
+    mlpv_mat_clear(&ls->X);
+    mlpv_mat_clear(&ls->Hm);
+    mlpv_mat_clear(&ls->CD);
     free(ls->ev);
     free(ls->w);
 }
@@ -456,7 +456,7 @@ finish:;
 done:
     free(pole);
     level_set_free(&ls);
-    mlpv_ss_free(&bal);
+    mlpv_ss_clear(&bal);
     mlpv_freqresp_free(fr);
     return s;
 }

@@ -125,10 +125,10 @@ done:
     free(d);
     free(bwork);
     free(work);
-    mlpv_mat_free(&T);
-    mlpv_mat_free(&U);
-    mlpv_mat_free(&W);
-    mlpv_mat_free(&Qb);
+    mlpv_mat_clear(&T);
+    mlpv_mat_clear(&U);
+    mlpv_mat_clear(&W);
+    mlpv_mat_clear(&Qb);
     return s;
 }
 
@@ -199,7 +199,7 @@ mlpv_status mlpv_lyap_check(const mlpv_mat *A, int *is_pd, double *min_eig, mlpv
 done:
     free(w);
     free(work);
-    mlpv_mat_free(&I);
-    mlpv_mat_free(&P);
+    mlpv_mat_clear(&I);
+    mlpv_mat_clear(&P);
     return s;
 }

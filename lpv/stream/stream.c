@@ -15,7 +15,7 @@ void mlpv_stream_opts_default(mlpv_stream_opts *o)
     o->max_steps = 1 << 20;
 }
 
-void mlpv_stream_result_free(mlpv_stream_result *r)
+void mlpv_stream_result_clear(mlpv_stream_result *r)
 {
     if (!r) return;
     free(r->speed), free(r->period), free(r->max_multiplier), free(r->change), free(r->steps);
@@ -81,13 +81,13 @@ mlpv_status mlpv_stream_analyze(const mlpv_plant *p, const mlpv_stream_opts *o,
             r->t_peak[(size_t)i * np + k] = per.t_peak[k];
         }
         if (i == 0) memcpy(r->points, per.points, (size_t)np * sizeof(double));
-        mlpv_stream_period_free(&per);
+        mlpv_stream_period_clear(&per);
         if (o->progress) o->progress(o->progress_ctx, (double)(i + 1) / ns);
     }
 done:
-    mlpv_stream_period_free(&per);
+    mlpv_stream_period_clear(&per);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     r->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-    if (s) mlpv_stream_result_free(r);
+    if (s) mlpv_stream_result_clear(r);
     return s;
 }

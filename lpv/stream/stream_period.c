@@ -233,7 +233,7 @@ static mlpv_status finish(prop *c, mlpv_stream_period *r, double *work, int lwor
     return MLPV_OK;
 }
 
-void mlpv_stream_period_free(mlpv_stream_period *r)
+void mlpv_stream_period_clear(mlpv_stream_period *r)
 {
     if (!r) return;
     free(r->M), free(r->psi), free(r->mult_re), free(r->mult_im), free(r->xstar);
@@ -405,8 +405,8 @@ mlpv_status mlpv_stream_period_compute(const mlpv_plant *p, double speed, const 
         coarse = *out, *out = sw;
     }
 done:
-    mlpv_stream_period_free(&coarse);
-    if (s) mlpv_stream_period_free(out);
+    mlpv_stream_period_clear(&coarse);
+    if (s) mlpv_stream_period_clear(out);
     prop_free(&c);
     mlpv_plant_free(q);
     free(Mc), free(work), free(wr), free(wi), free(ipiv);

@@ -23,7 +23,7 @@ void mlpv_analyze_opts_default(mlpv_analyze_opts *o)
     o->threads = 1;
 }
 
-void mlpv_analysis_free(mlpv_analysis *r)
+void mlpv_analysis_clear(mlpv_analysis *r)
 {
     if (!r) return;
     free(r->position), free(r->speed), free(r->time), free(r->zeta), free(r->zetadot);
@@ -112,7 +112,7 @@ static mlpv_status compute_point(sweep *sw, int k, double warm, mlpv_error *err)
 fatal:
     *err = e;
 done:
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
     return s;
 }
 

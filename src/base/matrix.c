@@ -21,7 +21,7 @@ mlpv_status mlpv_mat_alloc(mlpv_mat *m, int rows, int cols, mlpv_error *err)
     return MLPV_OK;
 }
 
-void mlpv_mat_free(mlpv_mat *m)
+void mlpv_mat_clear(mlpv_mat *m)
 {
     if (!m) return;
     free(m->data);
@@ -86,7 +86,7 @@ mlpv_status mlpv_mat_eig(const mlpv_mat *a, double *re, double *im, mlpv_error *
     if (info != 0) s = MLPV_FAIL(err, MLPV_ENUMERIC, "dgeev failed (info %d)", info);
 done:
     free(work);
-    mlpv_mat_free(&w);
+    mlpv_mat_clear(&w);
     return s;
 }
 
@@ -109,7 +109,7 @@ mlpv_status mlpv_mat_solve(const mlpv_mat *a, mlpv_mat *b, mlpv_error *err)
     else if (info < 0) s = MLPV_FAIL(err, MLPV_EINVAL, "dgesv argument %d is invalid", -info);
 done:
     free(ipiv);
-    mlpv_mat_free(&w);
+    mlpv_mat_clear(&w);
     return s;
 }
 

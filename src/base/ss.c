@@ -30,17 +30,17 @@ mlpv_status mlpv_ss_alloc(mlpv_ss *sys, int nx, int nu, int ny, mlpv_error *err)
     for (int i = 0; i < ny; i++) snprintf(sys->yname[i], MLPV_NAME_LEN, "y%d", i + 1);
     return MLPV_OK;
 fail:
-    mlpv_ss_free(sys);
+    mlpv_ss_clear(sys);
     return s;
 }
 
-void mlpv_ss_free(mlpv_ss *sys)
+void mlpv_ss_clear(mlpv_ss *sys)
 {
     if (!sys) return;
-    mlpv_mat_free(&sys->A);
-    mlpv_mat_free(&sys->B);
-    mlpv_mat_free(&sys->C);
-    mlpv_mat_free(&sys->D);
+    mlpv_mat_clear(&sys->A);
+    mlpv_mat_clear(&sys->B);
+    mlpv_mat_clear(&sys->C);
+    mlpv_mat_clear(&sys->D);
     free(sys->xname);
     free(sys->uname);
     free(sys->yname);

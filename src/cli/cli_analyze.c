@@ -83,7 +83,7 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
                          const mlpv_lpv_channels *ch, const cli_analyze_summary *s, int threads,
                          const char *dir, int plotted)
 {
-    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_scenario_analyze *a = &sc->analyze;
     printf("%s: analyzed %d position%s", sc->name, r->npos, r->npos == 1 ? "" : "s");
     if (r->nspeeds) printf(" x %d speed%s", r->nspeeds, r->nspeeds == 1 ? "" : "s");
     printf(" (%d states, %d input%s, %d output%s, %d thread%s, %.3f s)\n", r->nx, ch->nu,
@@ -115,7 +115,7 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
 int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
                     const char *label, cli_analyze_summary *sum)
 {
-    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_scenario_analyze *a = &sc->analyze;
     const mlpv_plant *p = sc->plant;
     mlpv_error err;
     mlpv_error_clear(&err);
@@ -192,8 +192,8 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
     rc = CLI_OK;
 done:
     free(pos);
-    mlpv_analysis_free(&r);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_analysis_clear(&r);
+    mlpv_lpv_channels_clear(&ch);
     return rc;
 }
 

@@ -15,7 +15,7 @@
 int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const double *pos,
                     int npos, const char *dir, int quiet, cli_cert_summary *sum)
 {
-    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_scenario_analyze *a = &sc->analyze;
     const mlpv_plant *p = sc->plant;
     mlpv_error err;
     mlpv_error_clear(&err);
@@ -91,8 +91,8 @@ int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const 
     if (sum) *sum = su;
     rc = CLI_OK;
 done:
-    for (int i = 0; i < 3; i++) mlpv_cert_result_free(&res[i]);
-    mlpv_cert_grid_free(&g);
+    for (int i = 0; i < 3; i++) mlpv_cert_result_clear(&res[i]);
+    mlpv_cert_grid_clear(&g);
     free(zeta), free(zd);
     return rc;
 }

@@ -257,7 +257,7 @@ int cli_demo(int argc, char **argv)
     }
     if (rc == CLI_OK) rc = cli_demo_tune(base, a.sets, a.nsets, a.quiet); /* a tuned platoon */
     for (int k = 0; k < NCASE; k++) {
-        if (cs[k].ok) mlpv_sim_summary_free(&cs[k].sum);
+        if (cs[k].ok) mlpv_sim_summary_clear(&cs[k].sum);
         mlpv_scenario_free(cs[k].sc);
     }
     return rc;

@@ -55,7 +55,7 @@ int cli_export_lpv(const char *scenario, const char *file, const char *const *se
         return cli_load_status(s);
     }
     int rc = CLI_FAILED;
-    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_scenario_analyze *a = &sc->analyze;
     const char *in[MLPV_MAX_CHANNELS], *out[MLPV_MAX_CHANNELS];
     for (int i = 0; i < a->ninputs; i++)
         in[i] = a->inputs[i];
@@ -93,7 +93,7 @@ int cli_export_lpv(const char *scenario, const char *file, const char *const *se
     rc = CLI_OK;
 done:
     free(pos);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_scenario_free(sc);
     return rc;
 }

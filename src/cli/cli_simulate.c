@@ -104,11 +104,11 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
     }
     rc = CLI_OK;
 done:
-    mlpv_sim_result_free(&res);
+    mlpv_sim_result_clear(&res);
     if (rc == CLI_OK && sum_out)
         *sum_out = sum;
     else if (have_sum)
-        mlpv_sim_summary_free(&sum);
+        mlpv_sim_summary_clear(&sum);
     return rc;
 }
 

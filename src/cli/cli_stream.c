@@ -66,7 +66,7 @@ int cli_write_stream(const mlpv_scenario *sc, const char *dir, int quiet)
         cli_error("stream: no scenario or output folder");
         return CLI_FAILED;
     }
-    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_scenario_analyze *a = &sc->analyze;
     if (!(a->stream_spacing > 0)) {
         cli_error("%s: no analyze.stream.spacing: nothing to do for the stream analysis", sc->name);
         return CLI_FAILED;
@@ -109,6 +109,6 @@ int cli_write_stream(const mlpv_scenario *sc, const char *dir, int quiet)
     if (!quiet) print_report(sc, &r, labels, dir, plotted);
     rc = CLI_OK;
 done:
-    mlpv_stream_result_free(&r);
+    mlpv_stream_result_clear(&r);
     return rc;
 }

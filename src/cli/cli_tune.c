@@ -96,7 +96,7 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_tune_spec *spec, c
 static int certify_closed_loop(const mlpv_scenario *sc, const mlpv_controller *k, const char *dir,
                                int quiet)
 {
-    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_scenario_analyze *a = &sc->analyze;
     if (!(a->cqlf || a->pdlf || a->l2gain)) return CLI_OK;
     mlpv_error err;
     mlpv_error_clear(&err);
@@ -123,7 +123,7 @@ static int certify_closed_loop(const mlpv_scenario *sc, const mlpv_controller *k
     if (!quiet) printf("closed loop:\n");
     rc = cli_run_certify(&csc, &ch, pos, n, dir, quiet, NULL);
 done:
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_synth_closed_free(closed);
     free(pos);
     return rc;
@@ -177,7 +177,7 @@ int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int thread
     if (out) *out = *r;
     rc = CLI_OK;
 done:
-    mlpv_tune_verification_free(&v);
+    mlpv_tune_verification_clear(&v);
     free(spec), free(r);
     return rc;
 }

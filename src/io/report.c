@@ -112,7 +112,7 @@ void mlpv__report_point_label(char *buf, size_t size, const char *prefix, double
     snprintf(buf, size, "%s@%g", prefix, x);
 }
 
-void mlpv_sim_summary_free(mlpv_sim_summary *sum)
+void mlpv_sim_summary_clear(mlpv_sim_summary *sum)
 {
     if (!sum) return;
     free(sum->max_w), free(sum->min_w), free(sum->max_W), free(sum->min_W);
@@ -182,7 +182,7 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
     }
     sum->DAF = sum->max_w_static_mid > 0 ? sum->max_w_mid / sum->max_w_static_mid : NAN;
 done:
-    if (s) mlpv_sim_summary_free(sum);
+    if (s) mlpv_sim_summary_clear(sum);
     return s;
 }
 

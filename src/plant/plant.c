@@ -359,9 +359,9 @@ mlpv_status mlpv_plant_frozen(const mlpv_plant *p, const double *zeta, const dou
     }
 done:
     if (s) {
-        mlpv_mat_free(A);
-        if (Bd) mlpv_mat_free(Bd);
-        if (Br) mlpv_mat_free(Br);
+        mlpv_mat_clear(A);
+        if (Bd) mlpv_mat_clear(Bd);
+        if (Br) mlpv_mat_clear(Br);
     }
     mlpv_plant_work_free(w);
     return s;

@@ -24,6 +24,6 @@ typedef struct {
  * the first x not 0, fewer than 4 rows. */
 mlpv_status mlpv__complex_modes_read_csv(const char *path, mlpv_complex_modes_csv *out,
                                         mlpv_error *err);
-void mlpv__complex_modes_csv_free(mlpv_complex_modes_csv *t);
+void mlpv__complex_modes_csv_clear(mlpv_complex_modes_csv *t);
 
 #endif

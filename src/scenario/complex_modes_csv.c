@@ -14,7 +14,7 @@
 
 #define MAX_MODES MLPV_COMPLEX_MODES_MAX
 
-void mlpv__complex_modes_csv_free(mlpv_complex_modes_csv *t)
+void mlpv__complex_modes_csv_clear(mlpv_complex_modes_csv *t)
 {
     if (!t) return;
     free(t->lre), free(t->lim), free(t->x);
@@ -312,7 +312,7 @@ mlpv_status mlpv__complex_modes_read_csv(const char *path, mlpv_complex_modes_cs
 nomem:
     st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
 done:
-    if (st) mlpv__complex_modes_csv_free(out);
+    if (st) mlpv__complex_modes_csv_clear(out);
     fclose(fp);
     free(line), free(f), free(col);
     free(lre), free(lim), free(x), free(rows), free(row);

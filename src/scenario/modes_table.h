@@ -17,6 +17,6 @@ typedef struct {
  * cannot be read): a missing or extra column, a field that is not a number or not
  * finite, x not strictly increasing, the first x not 0, fewer than 4 rows. */
 mlpv_status mlpv__modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlpv_error *err);
-void mlpv__modes_csv_free(mlpv_modes_csv *t);
+void mlpv__modes_csv_clear(mlpv_modes_csv *t);
 
 #endif

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void mlpv__modes_csv_free(mlpv_modes_csv *t)
+void mlpv__modes_csv_clear(mlpv_modes_csv *t)
 {
     if (!t) return;
     free(t->x);
@@ -173,7 +173,7 @@ mlpv_status mlpv__modes_table_read_csv(const char *path, mlpv_modes_csv *out, ml
 nomem:
     st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
 done:
-    if (st) mlpv__modes_csv_free(out);
+    if (st) mlpv__modes_csv_clear(out);
     fclose(f);
     free(line);
     free(x);

@@ -177,7 +177,7 @@ static mlpv_status parse_channels(mlpv__scn_ctx *c, const cJSON *sec, const char
     return MLPV_OK;
 }
 
-static mlpv_status parse_compute(mlpv__scn_ctx *c, const cJSON *sec, mlpv_analyze_options *a)
+static mlpv_status parse_compute(mlpv__scn_ctx *c, const cJSON *sec, mlpv_scenario_analyze *a)
 {
     static const char *const NAMES[] = {"eig",  "h2",   "hinf",   "lyap",
                                         "cqlf", "pdlf", "l2gain", NULL};
@@ -236,7 +236,7 @@ static mlpv_status parse_analyze(mlpv__scn_ctx *c, const cJSON *root, mlpv_scena
     static const char *const GRID_KEYS[] = {"from", "to", "count", NULL};
     static const char *const STREAM_KEYS[] = {"spacing", NULL};
     const char *P = "analyze";
-    mlpv_analyze_options *a = &s->analyze;
+    mlpv_scenario_analyze *a = &s->analyze;
     const mlpv_plant *p = s->plant;
     mlpv_status st;
     memset(a, 0, sizeof *a);

@@ -317,7 +317,7 @@ static mlpv_status build_table(mlpv__scn_ctx *c, const cJSON *b, mlpv_continuum 
         st = mlpv__scn_fail(c, fn, "bridge.file", "%s: %s", full, msg);
     }
 done:
-    mlpv__modes_csv_free(&t);
+    mlpv__modes_csv_clear(&t);
     free(fr), free(damp);
     return st;
 }
@@ -356,7 +356,7 @@ static mlpv_status build_complex(mlpv__scn_ctx *c, const cJSON *b, mlpv_continuu
         st = mlpv__scn_fail(c, fn, "bridge.file", "%s: %s", full, msg);
     }
 done:
-    mlpv__complex_modes_csv_free(&t);
+    mlpv__complex_modes_csv_clear(&t);
     return st;
 }
 

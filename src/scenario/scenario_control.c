@@ -206,7 +206,7 @@ static mlpv_status objective(mlpv__scn_ctx *c, const cJSON *tu, const mlpv_plant
     mlpv_lpv_channels ch;
     memset(&ch, 0, sizeof ch);
     st = mlpv_lpv_channels_parse(p, in, s->ninputs, out, s->noutputs, &ch, c->err);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     return st ? mlpv__scn_wrap(c, o, P, st) : MLPV_OK;
 }
 
@@ -330,7 +330,7 @@ static mlpv_status tune_section(mlpv__scn_ctx *c, const cJSON *tu, const mlpv_pl
 static void spec_defaults(mlpv_tune_spec *s, const mlpv_scenario *sc)
 {
     mlpv_tune_spec_default(s, sc->plant);
-    const mlpv_analyze_options *a = &sc->analyze;
+    const mlpv_scenario_analyze *a = &sc->analyze;
     s->ninputs = a->ninputs, s->noutputs = a->noutputs;
     memcpy(s->inputs, a->inputs, sizeof a->inputs);
     memcpy(s->outputs, a->outputs, sizeof a->outputs);

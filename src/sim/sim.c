@@ -23,7 +23,7 @@ void mlpv_sim_options_default(mlpv_sim_options *o)
     o->output_step = 0.001;
 }
 
-void mlpv_sim_result_free(mlpv_sim_result *r)
+void mlpv_sim_result_clear(mlpv_sim_result *r)
 {
     if (!r) return;
     free(r->t), free(r->points), free(r->w), free(r->v), free(r->a), free(r->W);
@@ -492,6 +492,6 @@ done:
     free(c.in_contact), free(c.root_contact), free(c.rootdir), free(c.zetadot), free(stops);
     free(c.kink_elem), free(c.kink_rate), free(c.kink_at), free(c.delta0);
     free(xdot);
-    if (s) mlpv_sim_result_free(res);
+    if (s) mlpv_sim_result_clear(res);
     return s;
 }

@@ -117,11 +117,11 @@ mlpv_status mlpv_tune_write_json(const char *dir, const char *name, const mlpv_t
 
 /* ---- verification -------------------------------------------------------------------- */
 
-void mlpv_tune_verification_free(mlpv_tune_verification *v)
+void mlpv_tune_verification_clear(mlpv_tune_verification *v)
 {
     if (!v) return;
-    mlpv_sim_result_free(&v->passive);
-    mlpv_sim_result_free(&v->tuned);
+    mlpv_sim_result_clear(&v->passive);
+    mlpv_sim_result_clear(&v->tuned);
     free(v->force);
     memset(v, 0, sizeof *v);
 }
@@ -143,7 +143,7 @@ mlpv_status mlpv_tune_verify(const mlpv_plant *open, const mlpv_controller *k, c
     for (int j = 0; j < open->ncontacts && j < MLPV_MAX_VERIFY; j++) v->d[j] = open->d[j];
 done:
     mlpv_synth_closed_free(closed);
-    if (s) mlpv_tune_verification_free(v);
+    if (s) mlpv_tune_verification_clear(v);
     return s;
 }
 

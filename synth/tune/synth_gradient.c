@@ -62,7 +62,7 @@ static mlpv_status h2_prep(const mlpv_ss *s, double J, point *pt, mlpv_error *er
         goto done;
     pt->ok = 1;
 done:
-    mlpv_mat_free(&BB), mlpv_mat_free(&CC), mlpv_mat_free(&P), mlpv_mat_free(&Q);
+    mlpv_mat_clear(&BB), mlpv_mat_clear(&CC), mlpv_mat_clear(&P), mlpv_mat_clear(&Q);
     return st;
 }
 
@@ -263,15 +263,15 @@ mlpv_status mlpv__synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_sp
             if (!(s = frozen_at(cm, &ch, zt, zv, &sm, err)))
                 grad[(size_t)p * n + j] = (h2 ? dj(&pts[p], &sp, &sm, b - a) : dsigma(&pts[p], &sp, &sm, b - a)) *
                                           (hi - lo); /* d/dz */
-            mlpv_ss_free(&sp), mlpv_ss_free(&sm);
+            mlpv_ss_clear(&sp), mlpv_ss_clear(&sm);
         }
         mlpv_synth_closed_free(cp), mlpv_synth_closed_free(cm);
     }
 done:
-    for (int p = 0; sys && p < np; p++) mlpv_ss_free(&sys[p]);
-    for (int p = 0; pts && p < np; p++) mlpv_mat_free(&pts[p].PC), mlpv_mat_free(&pts[p].PQ), mlpv_mat_free(&pts[p].QB);
+    for (int p = 0; sys && p < np; p++) mlpv_ss_clear(&sys[p]);
+    for (int p = 0; pts && p < np; p++) mlpv_mat_clear(&pts[p].PC), mlpv_mat_clear(&pts[p].PQ), mlpv_mat_clear(&pts[p].QB);
     mlpv_synth_closed_free(closed);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     free(k), free(pts), free(sys), free(zeta), free(zd), free(xx), free(store);
     return s;
 }

@@ -89,7 +89,7 @@ static mlpv_status frozen_terms(const mlpv_plant *closed, const mlpv_tune_spec *
         if (!(ab < 0)) val->objective = INFINITY; /* unstable somewhere: no finite norm */
         val->evals_analysis++;
     }
-    mlpv_analysis_free(&r);
+    mlpv_analysis_clear(&r);
     free(pos);
     return s;
 }
@@ -161,7 +161,7 @@ static mlpv_status crossing_terms(const mlpv_plant *open, const mlpv_plant *clos
     val->force = fmx, val->stroke = smx;
 done:
     free(f);
-    mlpv_sim_result_free(&res);
+    mlpv_sim_result_clear(&res);
     return s;
 }
 
@@ -202,7 +202,7 @@ mlpv_status mlpv__synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_
     if (spec->has_force) val->feasible &= val->force <= spec->force_max;
     if (spec->has_stroke) val->feasible &= val->stroke <= spec->stroke_max;
 done:
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_synth_closed_free(closed);
     free(k);
     return s;

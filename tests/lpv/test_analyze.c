@@ -82,8 +82,8 @@ static void test_single_mode_closed_form(void **state)
         assert_true(fabs(r.hinf[k] / hi - 1) < 1e-8);
         assert_true(fabs(r.hinf_freq[k] / wp - 1) < 1e-4);
     }
-    mlpv_analysis_free(&r);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_analysis_clear(&r);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -142,8 +142,8 @@ static void test_off_span_eigenvalues(void **state)
             assert_true(r.zeta[k * p->ncontacts + j] < 0 || r.zeta[k * p->ncontacts + j] > 20);
     }
     free(ref), free(got), free(re), free(im);
-    mlpv_analysis_free(&r);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_analysis_clear(&r);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -182,8 +182,8 @@ static void test_unstable_inf(void **state)
         assert_int_equal(r.lyap[i], 0);
     }
     assert_int_equal(r.nfailed, 0);
-    mlpv_analysis_free(&r);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_analysis_clear(&r);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -226,8 +226,8 @@ static void test_threads_identical(void **state)
     for (int k = 0; k < r[0].npoints; k++)
         assert_true(isinf(r[0].h2[k]));
     for (int t = 0; t < 4; t++)
-        mlpv_analysis_free(&r[t]);
-    mlpv_lpv_channels_free(&ch);
+        mlpv_analysis_clear(&r[t]);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -275,8 +275,8 @@ static void test_bad_options(void **state)
     assert_int_equal(mlpv_analyze(p, &ch, &o, &r, &e), MLPV_EINVAL);
     o.npos = 1, o.nspeeds = 1, o.speeds = sp;
     assert_int_equal(mlpv_analyze(p, &ch, &o, &r, &e), MLPV_EINVAL);
-    mlpv_analysis_free(&r);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_analysis_clear(&r);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 

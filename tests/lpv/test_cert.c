@@ -125,8 +125,8 @@ static void test_cqlf_triangular(void **state)
     assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
     assert_true(r.margin > 0);
     recheck(&g, &r);
-    mlpv_cert_result_free(&r);
-    mlpv_cert_grid_free(&g);
+    mlpv_cert_result_clear(&r);
+    mlpv_cert_grid_clear(&g);
 }
 
 /* A1, A2 are Hurwitz (eigenvalues -1 +- i) but (A1 + A2)/2 is not, so no common P exists:
@@ -147,15 +147,15 @@ static void test_cqlf_none(void **state)
         print_message("weight %.1f: abscissa %g\n", w, ab);
         assert_true(s < 2 ? ab < 0 : ab > 0);
     }
-    mlpv_mat_free(&Am);
+    mlpv_mat_clear(&Am);
     mlpv_cert_grid g;
     grid_of(&g, 2, 2, A);
     mlpv_cert_result r;
     assert_int_equal(mlpv_cert_cqlf(&g, NULL, &r, &e), 0);
     print_message("%s: %s\n", mlpv_cert_status_name(r.status), r.message);
     assert_int_equal(r.status, MLPV_CERT_NOT_CERTIFIED);
-    mlpv_cert_result_free(&r);
-    mlpv_cert_grid_free(&g);
+    mlpv_cert_result_clear(&r);
+    mlpv_cert_grid_clear(&g);
 }
 
 /* The paper's bridge (20 m, 2 Hz, 5 %, 1e4 kg/m, nmodes) with one sprung mass. */
@@ -185,7 +185,7 @@ static void bridge_at_rest(mlpv_plant *p, int ng, mlpv_cert_grid *g)
         assert_int_equal(mlpv_plant_frozen(p, &zeta, &zd, &A, NULL, NULL, &e), 0);
         g->theta[k] = zeta;
         memcpy(g->A[k].data, A.data, (size_t)p->nx * p->nx * sizeof(double));
-        mlpv_mat_free(&A);
+        mlpv_mat_clear(&A);
     }
 }
 
@@ -223,8 +223,8 @@ static void test_bridge_at_rest(void **state)
     print_message("%s: %s (%.3f s)\n", mlpv_cert_status_name(r.status), r.message, r.seconds);
     assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
     recheck(&g, &r);
-    mlpv_cert_result_free(&r);
-    mlpv_cert_grid_free(&g);
+    mlpv_cert_result_clear(&r);
+    mlpv_cert_grid_clear(&g);
     mlpv_plant_free(p);
 }
 
@@ -251,12 +251,12 @@ static void test_unstable_never(void **state)
     assert_int_equal(mlpv_cert_cqlf(&g, NULL, &r, &e), 0);
     print_message("cqlf %s: %s\n", mlpv_cert_status_name(r.status), r.message);
     assert_int_not_equal(r.status, MLPV_CERT_CERTIFIED);
-    mlpv_cert_result_free(&r);
+    mlpv_cert_result_clear(&r);
     assert_int_equal(mlpv_cert_pdlf(&g, NULL, &r, &e), 0);
     print_message("pdlf %s: %s\n", mlpv_cert_status_name(r.status), r.message);
     assert_int_not_equal(r.status, MLPV_CERT_CERTIFIED);
-    mlpv_cert_result_free(&r);
-    mlpv_cert_grid_free(&g);
+    mlpv_cert_result_clear(&r);
+    mlpv_cert_grid_clear(&g);
     mlpv_plant_free(p);
 }
 
@@ -280,7 +280,7 @@ static void test_l2gain_lti(void **state)
     memcpy(sys.C.data, C, sizeof C), sys.D.data[0] = 0.1;
     double hinf;
     assert_int_equal(mlpv_hinf_norm(&sys, 1e-10, 0, &hinf, NULL, &e), 0);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
     mlpv_cert_result r;
     assert_int_equal(mlpv_cert_l2gain(&g, NULL, &r, &e), 0);
     print_message("%s: %s; gamma %.10g, hinf %.10g (%.2e)\n", mlpv_cert_status_name(r.status),
@@ -289,8 +289,8 @@ static void test_l2gain_lti(void **state)
     assert_true(r.gamma >= hinf * (1 - 1e-9));
     assert_true(r.gamma <= hinf * (1 + 1e-4));
     recheck(&g, &r);
-    mlpv_cert_result_free(&r);
-    mlpv_cert_grid_free(&g);
+    mlpv_cert_result_clear(&r);
+    mlpv_cert_grid_clear(&g);
 }
 
 /* The bridge at 30 m/s (3 modes), rate interval [0, 30] m/s, d -> w@10: thetadot = 0 is in the
@@ -314,7 +314,7 @@ static void test_bridge_moving(void **state)
     for (int k = 0; k < NG; k++) { /* frozen at rest: the grid's vertex 0 */
         mlpv_ss sys;
         assert_int_equal(mlpv_ss_alloc(&sys, g.nx, 1, 1, &e), 0);
-        mlpv_mat_free(&sys.A), mlpv_mat_free(&sys.B), mlpv_mat_free(&sys.C), mlpv_mat_free(&sys.D);
+        mlpv_mat_clear(&sys.A), mlpv_mat_clear(&sys.B), mlpv_mat_clear(&sys.C), mlpv_mat_clear(&sys.D);
         assert_int_equal(mlpv_mat_copy(&sys.A, &g.A[2 * k], &e), 0);
         assert_int_equal(mlpv_mat_copy(&sys.B, &g.B[2 * k], &e), 0);
         assert_int_equal(mlpv_mat_copy(&sys.C, &g.C[2 * k], &e), 0);
@@ -322,7 +322,7 @@ static void test_bridge_moving(void **state)
         double h;
         assert_int_equal(mlpv_hinf_norm(&sys, 1e-9, 0, &h, NULL, &e), 0);
         floor = fmax(floor, h);
-        mlpv_ss_free(&sys);
+        mlpv_ss_clear(&sys);
     }
     mlpv_cert_result r;
     assert_int_equal(mlpv_cert_l2gain(&g, NULL, &r, &e), 0);
@@ -331,14 +331,14 @@ static void test_bridge_moving(void **state)
     assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
     assert_true(r.gamma >= floor * (1 - 1e-8));
     recheck(&g, &r);
-    mlpv_cert_result_free(&r);
+    mlpv_cert_result_clear(&r);
     assert_int_equal(mlpv_cert_pdlf(&g, NULL, &r, &e), 0);
     print_message("pdlf %s: %s\n", mlpv_cert_status_name(r.status), r.message);
     assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
     recheck(&g, &r);
-    mlpv_cert_result_free(&r);
-    mlpv_cert_grid_free(&g);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_cert_result_clear(&r);
+    mlpv_cert_grid_clear(&g);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -353,21 +353,21 @@ static void test_bad_input(void **state)
     mlpv_error e;
     assert_int_equal(mlpv_cert_l2gain(&g, NULL, &r, &e), MLPV_EINVAL); /* no B, C */
     assert_int_equal(r.status, MLPV_CERT_FAILED);
-    mlpv_cert_result_free(&r);
+    mlpv_cert_result_clear(&r);
     g.theta[1] = g.theta[0];
     assert_int_equal(mlpv_cert_cqlf(&g, NULL, &r, &e), MLPV_EINVAL);
-    mlpv_cert_result_free(&r);
+    mlpv_cert_result_clear(&r);
     g.theta[1] = 1;
     mlpv_cert_options o;
     mlpv_cert_options_default(&o);
     o.knots = 1;
     assert_int_equal(mlpv_cert_pdlf(&g, &o, &r, &e), MLPV_EINVAL);
-    mlpv_cert_result_free(&r);
+    mlpv_cert_result_clear(&r);
     assert_int_equal(mlpv_cert_cqlf(NULL, NULL, &r, &e), MLPV_EINVAL);
-    mlpv_cert_result_free(&r);
-    mlpv_cert_grid_free(&g);
-    mlpv_cert_grid_free(NULL);
-    mlpv_cert_result_free(NULL);
+    mlpv_cert_result_clear(&r);
+    mlpv_cert_grid_clear(&g);
+    mlpv_cert_grid_clear(NULL);
+    mlpv_cert_result_clear(NULL);
 
     mlpv_plant *p = bridge(6, 30);
     int keep[32], nk;

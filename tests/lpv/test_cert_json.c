@@ -88,8 +88,8 @@ static void test_json(void **state)
     assert_string_equal(back, t2);
     free(back), free(t2);
     r[1].nx = 3;
-    for (int i = 0; i < 3; i++) mlpv_cert_result_free(&r[i]);
-    mlpv_cert_grid_free(&g);
+    for (int i = 0; i < 3; i++) mlpv_cert_result_clear(&r[i]);
+    mlpv_cert_grid_clear(&g);
 }
 
 int main(void)

@@ -33,7 +33,7 @@ static void test_first_order(void **state)
         double r = rel(h2, 1.0 / sqrt(2.0 * as[k])); /* 1/(s+a) */
         assert_true(r < 1e-8);
         worst = fmax(worst, r);
-        mlpv_ss_free(&sys);
+        mlpv_ss_clear(&sys);
     }
     printf("# h2 first order: worst relative error %.3g\n", worst);
 }
@@ -59,7 +59,7 @@ static void test_second_order(void **state)
             double r = rel(h2 * h2, w / (4 * z));
             assert_true(r < 1e-8);
             worst = fmax(worst, r);
-            mlpv_ss_free(&sys);
+            mlpv_ss_clear(&sys);
         }
     printf("# h2 second order: worst relative error of H2^2 %.3g\n", worst);
 }
@@ -77,7 +77,7 @@ static void test_mimo_sum(void **state)
     MLPV_AT(&sys.C, 0, 0) = MLPV_AT(&sys.C, 1, 1) = 1.0;
     assert_int_equal(mlpv_h2_norm(&sys, &h2, NULL), MLPV_OK);
     assert_true(rel(h2 * h2, 0.5 + 0.125) < 1e-12);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 /* 100 decoupled modes w_k^2/(s^2 + 2 z w_k s + w_k^2), one input and output each, w_k up to
@@ -101,7 +101,7 @@ static void test_modal_spread(void **state)
     assert_int_equal(mlpv_h2_norm(&sys, &h2, NULL), MLPV_OK);
     printf("# h2 modal spread: relative error of H2^2 %.3g\n", rel(h2 * h2, ref));
     assert_true(rel(h2 * h2, ref) < 1e-8);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 static void test_infinite(void **state)
@@ -122,12 +122,12 @@ static void test_infinite(void **state)
     MLPV_AT(&sys.A, 0, 0) = 0.0; /* integrator */
     assert_int_equal(mlpv_h2_norm(&sys, &h2, NULL), MLPV_OK);
     assert_true(isinf(h2) && h2 > 0);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
     /* No states, D = 0: zero. */
     assert_int_equal(mlpv_ss_alloc(&sys, 0, 1, 1, NULL), MLPV_OK);
     assert_int_equal(mlpv_h2_norm(&sys, &h2, NULL), MLPV_OK);
     assert_true(h2 == 0);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 static void test_bad_args(void **state)
@@ -151,7 +151,7 @@ static void test_bad_args(void **state)
     sys.nu = 2; /* B does not match nu */
     assert_int_equal(mlpv_h2_norm(&sys, &h2, &e), MLPV_EINVAL);
     sys.nu = 1;
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 int main(void)

@@ -63,7 +63,7 @@ static void test_ab13dd_example(void **state)
     assert_true(rel(r.norm, 5.000000001e5) < 1e-8);
     assert_true(fabs(r.peak_freq - 1.414213562) < 1e-9);
     assert_true(r.converged);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 static void test_second_order_closed_form(void **state)
@@ -86,7 +86,7 @@ static void test_second_order_closed_form(void **state)
             assert_true(rel(r.peak_freq, wref) < 1e-3); /* flat top: w is good to ~sqrt(tol) */
             assert_int_equal(mlpv_hinf_norm(&sys, 1e-8, wref, &norm, &wp, NULL), MLPV_OK);
             assert_true(rel(norm, ref) < 2e-8);
-            mlpv_ss_free(&sys);
+            mlpv_ss_clear(&sys);
         }
 }
 
@@ -144,11 +144,11 @@ static int imaginary_eigs(const mlpv_ss *s, double g)
     assert_int_equal(mlpv_mat_eig(&H, re, im, NULL), MLPV_OK);
     for (int k = 0; k < N; k++)
         count += fabs(re[k]) <= 1e-9 * hn;
-    mlpv_mat_free(&R);
-    mlpv_mat_free(&S);
-    mlpv_mat_free(&RB);
-    mlpv_mat_free(&SC);
-    mlpv_mat_free(&H);
+    mlpv_mat_clear(&R);
+    mlpv_mat_clear(&S);
+    mlpv_mat_clear(&RB);
+    mlpv_mat_clear(&SC);
+    mlpv_mat_clear(&H);
     return count;
 }
 
@@ -209,7 +209,7 @@ static void test_random_systems(void **state)
         if (isfinite(r.peak_freq)) assert_true(imaginary_eigs(&sys, r.norm * (1 - 1e-4)) > 0);
         maxit = r.iterations > maxit ? r.iterations : maxit;
         totit += r.iterations;
-        mlpv_ss_free(&sys);
+        mlpv_ss_clear(&sys);
     }
     printf("# random: %d systems, iterations mean %.1f max %d, norm above sweep by <= %.2g\n",
            trials, (double)totit / trials, maxit, worst_gap);
@@ -266,7 +266,7 @@ static void test_switching_peaks(void **state)
                p1, p2, rel(r.norm, ref), r.peak_freq, wref, r.iterations);
         assert_true(rel(r.norm, ref) < 2e-8);
         assert_true(fabs(r.peak_freq - wref) < 1e-2);
-        mlpv_ss_free(&sys);
+        mlpv_ss_clear(&sys);
     }
 }
 
@@ -284,7 +284,7 @@ static void test_feedthrough(void **state)
     MLPV_AT(&sys.D, 0, 0) = -2.0; /* 1/(s+1) - 2: sup 2 at infinite frequency */
     assert_int_equal(mlpv_hinf_compute(&sys, 1e-8, 0, &r, NULL), MLPV_OK);
     assert_true(rel(r.norm, 2.0) < 1e-12 && isinf(r.peak_freq));
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 static void test_unstable(void **state)
@@ -299,7 +299,7 @@ static void test_unstable(void **state)
     put_mode(&sys, 0, 0.0, 2.0, 1.0); /* undamped: poles on the axis */
     assert_int_equal(mlpv_hinf_norm(&sys, 1e-8, 0, &norm, &wp, NULL), MLPV_OK);
     assert_true(isinf(norm) && norm > 0);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 static void test_bad_args(void **state)
@@ -329,7 +329,7 @@ static void test_bad_args(void **state)
     sys.A.rows = 2;
     assert_int_equal(mlpv_freqresp_create(&sys, NULL, &e), MLPV_EINVAL);
     mlpv_freqresp_free(NULL);
-    mlpv_ss_free(&sys);
+    mlpv_ss_clear(&sys);
 }
 
 int main(void)

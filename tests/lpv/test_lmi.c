@@ -49,7 +49,7 @@ static void test_lambda_max(void **state)
     double lm = max_eig(&M);
     print_message("t = %.12g, lambda_max = %.12g, %.3f ms\n", y[0], lm, 1e3 * info.seconds);
     assert_true(fabs(y[0] - lm) < 1e-6 * fabs(lm));
-    mlpv_mat_free(&M);
+    mlpv_mat_clear(&M);
     mlpv_lmi_free(L);
 }
 
@@ -83,7 +83,7 @@ static void build_lyap(mlpv_lmi **out, mlpv_lmi_sym *P, int *t, const double *a4
     assert_int_equal(mlpv_lmi_add_var(L, b2, 0, *P, 1.0, &e), 0);
     assert_int_equal(mlpv_lmi_add_const(L, b2, 0, 0, &I, -kappa, &e), 0);
     assert_int_equal(mlpv_lmi_objective(L, *t, 1.0, &e), 0);
-    mlpv_mat_free(&A), mlpv_mat_free(&At), mlpv_mat_free(&I);
+    mlpv_mat_clear(&A), mlpv_mat_clear(&At), mlpv_mat_clear(&I);
     *out = L;
 }
 
@@ -117,7 +117,7 @@ static void test_lyapunov(void **state)
     assert_int_equal(mlpv_lmi_eval(L, 0, y, &F, &e), 0);
     for (int i = 0; i < 4; i++)
         assert_true(fabs(F.data[i] - (M.data[i] - (i % 3 == 0 ? y[t] : 0))) < 1e-9);
-    mlpv_mat_free(&Pv), mlpv_mat_free(&F), mlpv_mat_free(&M);
+    mlpv_mat_clear(&Pv), mlpv_mat_clear(&F), mlpv_mat_clear(&M);
     mlpv_lmi_free(L);
 }
 
@@ -145,7 +145,7 @@ static void test_infeasible(void **state)
     assert_int_equal(mlpv_lmi_solve(L, NULL, y, &info, &e), 0);
     print_message("outcome %s (CSDP %d)\n", mlpv_sdp_outcome_name(info.outcome), info.code);
     assert_int_equal(info.outcome, MLPV_SDP_INFEASIBLE);
-    mlpv_mat_free(&I);
+    mlpv_mat_clear(&I);
     mlpv_lmi_free(L);
 }
 

@@ -359,9 +359,9 @@ static void export_and_check(const double *pos, int npos, const double *speeds, 
     print_message("%s: %d points, %d states, %d inputs, %d outputs: JSON and MAT bit-exact\n", tag,
                   np, r[0].sys.nx, r[0].sys.nu, r[0].sys.ny);
     for (int k = 0; k < np; k++)
-        mlpv_ss_free(&r[k].sys);
+        mlpv_ss_clear(&r[k].sys);
     free(r);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -445,9 +445,9 @@ static void test_errors(void **state)
     expect_fail(p, &ch, &empty, path, MLPV_EINVAL, "no position");
     mlpv_lpv_table t;
     assert_int_equal(mlpv_lpv_sample(NULL, &ch, &g, &t, &e), MLPV_EINVAL);
-    mlpv_lpv_table_free(&t);
-    mlpv_lpv_table_free(NULL);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_table_clear(&t);
+    mlpv_lpv_table_clear(NULL);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 

@@ -68,7 +68,7 @@ static void test_channels_expand(void **state)
     /* quarter car: e_s is its state 1; sprung mass: e is its state 0 */
     assert_int_equal(ch.out_index[6], p->veh_offset[0] + 1);
     assert_int_equal(ch.out_index[7], p->veh_offset[1] + 0);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -104,10 +104,10 @@ static void test_lft_equals_frozen(void **state)
             assert_string_equal(fz.yname[i], cl.yname[i]);
         for (int i = 0; i < ch.nu; i++)
             assert_string_equal(fz.uname[i], cl.uname[i]);
-        mlpv_ss_free(&fz), mlpv_ss_free(&cl), mlpv_lpv_gamma_free(&g);
+        mlpv_ss_clear(&fz), mlpv_ss_clear(&cl), mlpv_lpv_gamma_clear(&g);
     }
-    mlpv_ss_free(&outer);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_ss_clear(&outer);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 
@@ -135,7 +135,7 @@ static void test_gamma_blocks(void **state)
             assert_true(fabs(MLPV_AT(&g.Delta, g.ns + j, 3 + n) - zd[j] * dphi) <
                         1e-12 * amp * k * zd[j]);
         }
-    mlpv_lpv_gamma_free(&g);
+    mlpv_lpv_gamma_clear(&g);
     mlpv_plant_free(p);
 }
 
@@ -186,9 +186,9 @@ static void test_rows_match_rhs(void **state)
         assert_true(fabs(y - ref) <= 1e-12 * fmax(scale, 1e-300));
     }
     free(x), free(xd);
-    mlpv_ss_free(&fz);
+    mlpv_ss_clear(&fz);
     mlpv_plant_work_free(w);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     mlpv_plant_free(p);
 }
 

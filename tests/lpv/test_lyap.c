@@ -58,7 +58,7 @@ static double rel_residual(char trans, const mlpv_mat *A, const mlpv_mat *X, con
     assert_int_equal(mlpv_mat_gemm('N', t2, 1.0, X, A, 1.0, &R, NULL), MLPV_OK);
     double r = frob(&R) / (2 * frob(A) * frob(X) + frob(Q));
     (void)n;
-    mlpv_mat_free(&R);
+    mlpv_mat_clear(&R);
     return r;
 }
 
@@ -90,11 +90,11 @@ static void test_residual_random(void **state)
             for (int j = 0; j < n; j++)
                 for (int i = 0; i < n; i++)
                     assert_true(MLPV_AT(&X, i, j) == MLPV_AT(&X, j, i));
-            mlpv_mat_free(&X);
+            mlpv_mat_clear(&X);
         }
-        mlpv_mat_free(&A);
-        mlpv_mat_free(&Q);
-        mlpv_mat_free(&G);
+        mlpv_mat_clear(&A);
+        mlpv_mat_clear(&Q);
+        mlpv_mat_clear(&G);
     }
     printf("# lyap: worst relative residual %.3g (bound 10 n eps)\n", worst);
 }
@@ -110,9 +110,9 @@ static void test_scalar_closed_form(void **state)
     Q.data[0] = 2.0;
     assert_int_equal(mlpv_lyap_solve('N', &A, &Q, &X, NULL), MLPV_OK);
     assert_true(fabs(X.data[0] - 1.0 / 3.0) < 1e-15);
-    mlpv_mat_free(&A);
-    mlpv_mat_free(&Q);
-    mlpv_mat_free(&X);
+    mlpv_mat_clear(&A);
+    mlpv_mat_clear(&Q);
+    mlpv_mat_clear(&X);
 }
 
 static void test_singular(void **state)
@@ -129,9 +129,9 @@ static void test_singular(void **state)
     mlpv_error_clear(&e);
     assert_int_equal(mlpv_lyap_solve('N', &A, &Q, &X, &e), MLPV_ENUMERIC);
     assert_non_null(strstr(e.message, "singular"));
-    mlpv_mat_free(&X);
-    mlpv_mat_free(&A);
-    mlpv_mat_free(&Q);
+    mlpv_mat_clear(&X);
+    mlpv_mat_clear(&A);
+    mlpv_mat_clear(&Q);
 }
 
 static void test_check(void **state)
@@ -157,7 +157,7 @@ static void test_check(void **state)
     assert_int_equal(mlpv_lyap_check(&A, &pd, &mn, NULL), MLPV_OK);
     assert_int_equal(pd, 0);
     assert_true(mn < 0);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
 }
 
 /* A frozen bridge: 100 modes w_k = 4 pi k^2 (up to 1.3e5 rad/s), 2% damping, states (q, q').
@@ -186,9 +186,9 @@ static void test_modal_badly_scaled(void **state)
     double r = rel_residual('T', &A, &X, &Q);
     printf("# lyap: modal n = %d, relative residual %.3g\n", N, r);
     assert_true(r <= 10.0 * N * DBL_EPSILON);
-    mlpv_mat_free(&A);
-    mlpv_mat_free(&Q);
-    mlpv_mat_free(&X);
+    mlpv_mat_clear(&A);
+    mlpv_mat_clear(&Q);
+    mlpv_mat_clear(&X);
 }
 
 static void test_bad_args(void **state)
@@ -217,10 +217,10 @@ static void test_bad_args(void **state)
     assert_non_null(strstr(e.message, "finite"));
     assert_int_equal(mlpv_lyap_check(&A, &pd, NULL, &e), MLPV_EINVAL);
     assert_int_equal(mlpv_lyap_check(&A, NULL, NULL, &e), MLPV_EINVAL);
-    mlpv_mat_free(&X);
-    mlpv_mat_free(&A);
-    mlpv_mat_free(&Q);
-    mlpv_mat_free(&R);
+    mlpv_mat_clear(&X);
+    mlpv_mat_clear(&A);
+    mlpv_mat_clear(&Q);
+    mlpv_mat_clear(&R);
 }
 
 int main(void)

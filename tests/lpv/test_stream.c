@@ -168,7 +168,7 @@ static void test_force_stream_closed_form(void **state)
         printf("  force stream v = %g m/s: peaks within %.2e of the closed form, max |mu| %.9f "
                "(exp(-zeta w1 T) %.9f), %d steps, change %.1e\n",
                v, worst, r.max_multiplier, want[0], r.steps, r.change);
-        mlpv_stream_period_free(&r);
+        mlpv_stream_period_clear(&r);
     }
     mlpv_plant_free(p);
 }
@@ -240,9 +240,9 @@ static void test_long_platoon_settles(void **state)
                count, v, first, last, pts[i], worst, r.peak[i], r.max_multiplier);
         assert_true(worst <= 1e-6);
     }
-    mlpv_sim_result_free(&res);
+    mlpv_sim_result_clear(&res);
     mlpv_plant_free(q);
-    mlpv_stream_period_free(&r);
+    mlpv_stream_period_clear(&r);
     mlpv_plant_free(p);
 }
 
@@ -274,7 +274,7 @@ static void test_resonance_at_passing_frequency(void **state)
            "%.3f s for 21 speeds\n",
            r.peak[best], r.speed[best], r.speed[best] / S, r.peak[0], r.seconds);
     assert_true(r.speed[best] == 30);
-    mlpv_stream_result_free(&r);
+    mlpv_stream_result_clear(&r);
     mlpv_plant_free(p);
 }
 

@@ -125,7 +125,7 @@ static void test_direction_mirror(void **state)
     assert_true(fabs(a.max_multiplier - b.max_multiplier) <= 1e-8 * a.max_multiplier);
     for (int i = 0; i < 2; i++)
         assert_true(fabs(a.peak[i] - b.peak[i]) <= 1e-8 * a.peak[i]);
-    mlpv_stream_period_free(&a), mlpv_stream_period_free(&b);
+    mlpv_stream_period_clear(&a), mlpv_stream_period_clear(&b);
     mlpv_plant_free(r), mlpv_plant_free(l);
 }
 
@@ -179,8 +179,8 @@ static void test_half_car_platoon(void **state)
            "%.4f\n",
            r.nveh, r.nx, r.peak[0], worst, r.max_multiplier);
     assert_true(worst <= 1e-6);
-    mlpv_sim_result_free(&res);
-    mlpv_stream_period_free(&r);
+    mlpv_sim_result_clear(&res);
+    mlpv_stream_period_clear(&r);
     mlpv_plant_free(q), mlpv_plant_free(h);
 }
 
@@ -200,7 +200,7 @@ static void test_unstable_stream(void **state)
     assert_true(r.max_multiplier > 1);
     assert_true(isinf(r.peak[0]) && isnan(r.xstar[0]));
     assert_true(r.points[0] == L / 2);
-    mlpv_stream_period_free(&r);
+    mlpv_stream_period_clear(&r);
     mlpv_plant_free(p);
 }
 
@@ -243,7 +243,7 @@ static void test_csv_and_plot(void **state)
     snprintf(path, sizeof path, "%s/stream.gp", dir);
     assert_int_equal(remove(path), 0);
     assert_int_equal(rmdir(dir), 0);
-    mlpv_stream_result_free(&r);
+    mlpv_stream_result_clear(&r);
     mlpv_plant_free(p);
 }
 
@@ -280,8 +280,8 @@ static void test_bad_input(void **state)
     assert_int_equal(mlpv_stream_plant(p, 15, 30, 0, 1, &q, &e), MLPV_EINVAL);
     assert_null(q);
     assert_int_equal(mlpv_stream_analyze(NULL, &o, &res, &e), MLPV_EINVAL);
-    mlpv_stream_period_free(NULL);
-    mlpv_stream_result_free(NULL);
+    mlpv_stream_period_clear(NULL);
+    mlpv_stream_result_clear(NULL);
     mlpv_plant_free(p);
 }
 

@@ -73,7 +73,7 @@ static mlpv_continuum *read_file(const char *path)
                                       t.psi_im, &c, &e);
     if (st) print_error("%s\n", e.message);
     assert_int_equal(st, MLPV_OK);
-    mlpv__complex_modes_csv_free(&t);
+    mlpv__complex_modes_csv_clear(&t);
     return c;
 }
 
@@ -127,7 +127,7 @@ static void sorted_eig(const mlpv_plant *p, double zeta1, double *out)
         out[2 * i] = re[i], out[2 * i + 1] = im[i];
     qsort(out, (size_t)n, 2 * sizeof(double), cmp_c);
     free(re), free(im);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
 }
 
 /* Largest relative difference of the frozen eigenvalues of two plants at the positions. */
@@ -304,7 +304,7 @@ static void test_damped_plant_and_crossing(void **state)
     assert_true(rd.nt > 1000 && peak > 0.01);
     assert_true(dev < 1e-6 * peak);
     assert_true(Wdev < 1e-6 * Wpk);
-    mlpv_sim_result_free(&rd), mlpv_sim_result_free(&rf);
+    mlpv_sim_result_clear(&rd), mlpv_sim_result_clear(&rf);
     mlpv_plant_free(pd), mlpv_plant_free(pf);
 }
 
@@ -464,7 +464,7 @@ static void test_bad_files(void **state)
                                                   t.psi_re, t.psi_im, &c, &e),
                      MLPV_OK);
     mlpv_continuum_free(c);
-    mlpv__complex_modes_csv_free(&t);
+    mlpv__complex_modes_csv_clear(&t);
     int failures = 0;
     for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
         const bad_file *b = &BAD[i];

@@ -374,8 +374,8 @@ static void test_daf_point(void **state)
                   1e3 * sum.max_w_mid, 1e3 * sum.max_w_static_mid);
     assert_true(sum.mid == 27.5);
     assert_true(sum.max_w_static_mid > 0 && fabs(sum.DAF - 1) < 0.01);
-    mlpv_sim_summary_free(&sum);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_summary_clear(&sum);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
 }
 

@@ -55,7 +55,7 @@ static void sorted_eig(const mlpv_plant *p, double zeta1, double *out)
     for (int i = 0; i < n; i++) out[2 * i] = re[i], out[2 * i + 1] = im[i];
     qsort(out, (size_t)n, 2 * sizeof(double), cmp_c);
     free(re), free(im);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
 }
 
 /* Proportional damping (no dampers): the complex-mode form must reproduce the real-mode
@@ -96,7 +96,7 @@ static void test_proportional_matches_real_modes(void **state)
     for (int i = 0; i < rr.nt; i++) peak = fmax(peak, fabs(rr.w[i])), dev = fmax(dev, fabs(rr.w[i] - rc.w[i]));
     print_message("proportional: crossing histories differ by %.2e of the peak\n", dev / peak);
     assert_true(dev < 1e-6 * peak);
-    mlpv_sim_result_free(&rr), mlpv_sim_result_free(&rc);
+    mlpv_sim_result_clear(&rr), mlpv_sim_result_clear(&rc);
     free(er), free(ec);
     mlpv_plant_free(pr), mlpv_plant_free(pc);
 }
@@ -158,7 +158,7 @@ static void test_strong_damper_against_galerkin(void **state)
         assert_true(best < 2e-6);
     }
     free(gr), free(gi);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
     /* the plant builds and a crossing runs on it */
     mlpv_plant *p = plant_with(c);
     mlpv_sim_options o;
@@ -168,7 +168,7 @@ static void test_strong_damper_against_galerkin(void **state)
     mlpv_sim_result r;
     assert_int_equal(mlpv_simulate(p, &o, &r, &e), 0);
     assert_true(r.nt > 100 && isfinite(r.w[r.nt / 2]));
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
 }
 

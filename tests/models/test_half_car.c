@@ -68,7 +68,7 @@ static void second_order_eig(int n, const double *M, const double *C, const doub
         }
     }
     assert_int_equal(mlpv_mat_eig(&A, re, im, &e), 0);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
 }
 
 /* Worst relative distance from each wanted eigenvalue to its nearest unused one in got. */
@@ -124,7 +124,7 @@ static void test_off_span_eigenvalues(void **state)
     print_message("half car off the span: worst relative eigenvalue difference %.2e\n", worst);
     assert_true(worst < 1e-9);
     free(gre), free(gim), free(wre), free(wim);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
     mlpv_plant_free(p);
     mlpv_vehicle_clear(&hc);
 }
@@ -155,7 +155,7 @@ static void test_lever_rule(void **state)
     /* moments about the front contact: rear tyre x L = body at a + rear axle at L */
     assert_true(fabs(p->d[1] * LS / ((MB * A_CG + REAR.axle_mass * LS) * G) - 1) < 1e-12);
     assert_true(fabs(hc.static_share[0] + hc.static_share[1] - 1) < 1e-15);
-    mlpv_mat_free(&f);
+    mlpv_mat_clear(&f);
     mlpv_plant_free(p);
     mlpv_vehicle_clear(&hc);
 }
@@ -186,7 +186,7 @@ static void test_parked_off_span(void **state)
     assert_true(worst_x == 0);
     assert_true(worst_W == 0);
     assert_int_equal(r.stats.liftoffs, 0);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
     mlpv_vehicle_clear(&hc);
 }
@@ -218,7 +218,7 @@ static void test_parked_on_span(void **state)
     }
     for (int j = 0; j < 2; j++)
         assert_true(fabs(r.W[(size_t)(r.nt - 1) * 2 + j] / p->d[j] - 1) < 1e-6);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
     mlpv_vehicle_clear(&hc);
 }
@@ -333,7 +333,7 @@ static void test_pothole_liftoff(void **state)
     assert_true(res.stats.liftoffs >= 2 && res.stats.touchdowns >= 2);
     assert_true(flown[0] && flown[1]);
     assert_true(Wmin >= 0);
-    mlpv_sim_result_free(&res);
+    mlpv_sim_result_clear(&res);
     mlpv_plant_free(p);
     mlpv_vehicle_clear(&hc);
 }

@@ -65,7 +65,7 @@ static mlpv_continuum *from_csv(const char *path, const double *f_hz)
     st = mlpv_continuum_modes_table(t.n, t.x, t.phi, t.N, f_hz, &ZETA, 1, MU, &c, &e);
     if (st) print_error("%s\n", e.message);
     assert_int_equal(st, MLPV_OK);
-    mlpv__modes_csv_free(&t);
+    mlpv__modes_csv_clear(&t);
     return c;
 }
 
@@ -175,7 +175,7 @@ static double peak_mid(mlpv_continuum *c)
     double wmax = 0;
     for (int i = 0; i < r.nt; i++)
         wmax = fmax(wmax, r.w[i]);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
     return wmax;
 }

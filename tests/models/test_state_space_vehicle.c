@@ -69,8 +69,8 @@ static void frozen_identical(const mlpv_plant *p, const mlpv_plant *q)
         assert_int_equal(mlpv_plant_frozen(p, zeta, zd, &A, &Bd, &Br, &e), 0);
         assert_int_equal(mlpv_plant_frozen(q, zeta, zd, &A2, &Bd2, &Br2, &e), 0);
         assert_same_mat(&A, &A2), assert_same_mat(&Bd, &Bd2), assert_same_mat(&Br, &Br2);
-        mlpv_mat_free(&A), mlpv_mat_free(&Bd), mlpv_mat_free(&Br);
-        mlpv_mat_free(&A2), mlpv_mat_free(&Bd2), mlpv_mat_free(&Br2);
+        mlpv_mat_clear(&A), mlpv_mat_clear(&Bd), mlpv_mat_clear(&Br);
+        mlpv_mat_clear(&A2), mlpv_mat_clear(&Bd2), mlpv_mat_clear(&Br2);
     }
 }
 
@@ -131,13 +131,13 @@ static void test_copy_of_sprung_mass(void **state)
     assert_memory_equal(a.W, b.W, (size_t)a.nt * sizeof(double));
     assert_true(a.stats.steps == b.stats.steps);
     print_message("same atol: bit-identical over %d rows, %ld steps\n", a.nt, a.stats.steps);
-    mlpv_sim_result_free(&a), mlpv_sim_result_free(&b);
+    mlpv_sim_result_clear(&a), mlpv_sim_result_clear(&b);
     simulate(p, 0, &a);
     simulate(q, 0, &b);
     double d = run_difference(&a, &b);
     print_message("default atol: relative difference %.2e\n", d);
     assert_true(d < 1e-4);
-    mlpv_sim_result_free(&a), mlpv_sim_result_free(&b);
+    mlpv_sim_result_clear(&a), mlpv_sim_result_clear(&b);
     mlpv_plant_free(p), mlpv_plant_free(q);
 }
 
@@ -182,7 +182,7 @@ static void test_two_contacts(void **state)
     print_message("two contacts: d %.17g / %.17g N, relative run difference %.2e\n", p->d[1],
                   q->d[1], d);
     assert_true(d < 1e-12);
-    mlpv_sim_result_free(&a), mlpv_sim_result_free(&b);
+    mlpv_sim_result_clear(&a), mlpv_sim_result_clear(&b);
     mlpv_plant_free(p), mlpv_plant_free(q);
 }
 
@@ -217,7 +217,7 @@ static void test_no_liftoff(void **state)
     assert_int_equal(ru.stats.liftoffs, 0);
     assert_true(Wmin < 0);
     assert_memory_equal(ru.W, rb.W, (size_t)ru.nt * sizeof(double));
-    mlpv_sim_result_free(&ru), mlpv_sim_result_free(&rb), mlpv_sim_result_free(&rs);
+    mlpv_sim_result_clear(&ru), mlpv_sim_result_clear(&rb), mlpv_sim_result_clear(&rs);
     mlpv_plant_free(pu), mlpv_plant_free(pb), mlpv_plant_free(ps);
 }
 

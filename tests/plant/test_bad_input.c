@@ -103,7 +103,7 @@ static void test_plant_and_sim_bad(void **state)
     o.duration = 1e9, o.output_step = 1e-3, o.points = NULL, o.npoints = 0;
     EXPECT_FAIL(mlpv_simulate(p, &o, &r, err));
     EXPECT_FAIL(mlpv_simulate(NULL, &o, &r, err));
-    mlpv_sim_result_free(NULL);
+    mlpv_sim_result_clear(NULL);
     mlpv_plant_free(p);
     mlpv_plant_free(NULL);
 }
@@ -127,10 +127,10 @@ static void test_matrix_bad(void **state)
     EXPECT_FAIL(mlpv_ss_set_name(&sys, 'q', 0, "a", err));
     EXPECT_FAIL(mlpv_ss_set_name(&sys, 'x', 5, "a", err));
     assert_int_equal(mlpv_ss_find(&sys, 'x', "x2"), 1);
-    mlpv_ss_free(&sys);
-    mlpv_mat_free(&a);
-    mlpv_mat_free(&b);
-    mlpv_mat_free(NULL);
+    mlpv_ss_clear(&sys);
+    mlpv_mat_clear(&a);
+    mlpv_mat_clear(&b);
+    mlpv_mat_clear(NULL);
     char buf[64];
     mlpv_error_format(NULL, buf, sizeof buf);
     assert_true(strlen(buf) > 0);

@@ -72,7 +72,7 @@ static void test_zero_gain_is_open_loop(void **state)
     assert_int_equal(Ao.rows, Ac.rows);
     for (int j = 0; j < Ao.cols; j++)
         for (int i = 0; i < Ao.rows; i++) assert_true(MLPV_AT(&Ao, i, j) == MLPV_AT(&Ac, i, j));
-    mlpv_mat_free(&Ao), mlpv_mat_free(&Ac);
+    mlpv_mat_clear(&Ao), mlpv_mat_clear(&Ac);
     mlpv_plant_free(po), mlpv_plant_free(pc);
 }
 
@@ -99,7 +99,7 @@ static void test_velocity_feedback_structure(void **state)
     print_message("velocity feedback: frozen A off the rank-1 construction by %.2e\n", worst);
     assert_true(worst < 1e-12);
     free(bw), free(cv);
-    mlpv_mat_free(&Ao), mlpv_mat_free(&Ac);
+    mlpv_mat_clear(&Ao), mlpv_mat_clear(&Ac);
     mlpv_plant_free(po), mlpv_plant_free(pc);
     /* collocated at midspan: mode 1's decay rate grows (the vehicle is off the span) */
     mlpv_plant *p0 = make(0, 1, 0, 10, 10), *p1 = make(0, 1, g, 10, 10);
@@ -124,7 +124,7 @@ static void test_velocity_feedback_structure(void **state)
     print_message("mode 1 decay %.6f -> %.6f 1/s (first-order extra %.6f)\n", -re0[0], -re1, extra);
     assert_true(-re1 > -re0[0] + 0.9 * extra && -re1 < -re0[0] + 1.1 * extra);
     free(r0), free(i0), free(r1), free(i1);
-    mlpv_mat_free(&A0), mlpv_mat_free(&A1);
+    mlpv_mat_clear(&A0), mlpv_mat_clear(&A1);
     mlpv_plant_free(p0), mlpv_plant_free(p1);
 }
 
@@ -149,11 +149,11 @@ static void test_schedule_interpolates(void **state)
             worst = fmax(worst, fabs(MLPV_AT(&As, i, j) - MLPV_AT(&Am, i, j)) / scale);
     print_message("schedule at midpoint: off the interpolated vehicle by %.2e\n", worst);
     assert_true(worst < 1e-13);
-    mlpv_mat_free(&As);
+    mlpv_mat_clear(&As);
     frozen_at(ps, -50, &As); /* clamped to the first knot: c_s = 0.5e4 */
     int off = ps->veh_offset[0];
     assert_true(fabs(MLPV_AT(&As, off + 2, off + 2) - (-0.5e4 / 4000)) < 1e-15);
-    mlpv_mat_free(&As), mlpv_mat_free(&Am);
+    mlpv_mat_clear(&As), mlpv_mat_clear(&Am);
     mlpv_plant_free(ps), mlpv_plant_free(pm);
 }
 
@@ -200,7 +200,7 @@ static void test_jacobian_and_solver_with_control(void **state)
     print_message("with control: Woodbury vs dense %.2e\n", dn / dd);
     assert_true(dn < 1e-10 * dd);
     free(x), free(f1), free(f2), free(J);
-    mlpv_mat_free(&M), mlpv_mat_free(&X);
+    mlpv_mat_clear(&M), mlpv_mat_clear(&X);
     mlpv__woodbury_free(wb);
     mlpv_plant_work_free(w);
     mlpv_plant_free(p);

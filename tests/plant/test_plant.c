@@ -119,7 +119,7 @@ static void test_frozen_off_span(void **state)
     print_message("off-span eigenvalues: worst relative difference %.2e (%d contacts)\n", worst, m);
     assert_true(worst < 1e-9);
     free(re), free(im), free(got), free(want);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
     mlpv_plant_free(p);
 }
 
@@ -140,7 +140,7 @@ static void test_frozen_equals_jacobian(void **state)
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) assert_true(MLPV_AT(&A, i, j) == J[i + (size_t)j * n]);
     free(J);
-    mlpv_mat_free(&A);
+    mlpv_mat_clear(&A);
     mlpv_plant_work_free(w);
     mlpv_plant_free(p);
 }
@@ -177,7 +177,7 @@ static void parked_run(double rtol, double tol)
         assert_true(fabs(got / ws - 1) < tol);
     }
     assert_true(fabs(r.W[r.nt - 1] / (3e4 * 9.81) - 1) < tol);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
 }
 
@@ -224,7 +224,7 @@ static void test_woodbury_solve(void **state)
     print_message("Woodbury against dense LU: worst relative difference %.2e\n", worst);
     assert_true(worst < 1e-10);
     free(b), free(x);
-    mlpv_mat_free(&M), mlpv_mat_free(&X);
+    mlpv_mat_clear(&M), mlpv_mat_clear(&X);
     mlpv__woodbury_free(wb);
     mlpv_plant_work_free(w);
     mlpv_plant_free(p);

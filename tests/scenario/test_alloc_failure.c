@@ -114,12 +114,12 @@ static mlpv_status pipeline(mlpv_error *err)
         (s = mlpv_tune_write_scenario(dir, sc, &tr->k, err)))
         goto done;
 done:
-    if (have_ver) mlpv_tune_verification_free(&ver);
+    if (have_ver) mlpv_tune_verification_clear(&ver);
     free(spec), free(tr);
-    mlpv_analysis_free(&an);
-    mlpv_lpv_channels_free(&ch);
-    if (have_sum) mlpv_sim_summary_free(&sum);
-    if (have_res) mlpv_sim_result_free(&res);
+    mlpv_analysis_clear(&an);
+    mlpv_lpv_channels_clear(&ch);
+    if (have_sum) mlpv_sim_summary_clear(&sum);
+    if (have_res) mlpv_sim_result_clear(&res);
     mlpv_scenario_free(sc);
     return s;
 }

@@ -137,7 +137,7 @@ static void test_linearize_at(void **state)
     assert_true(fabs(MLPV_AT(&A0, vb, vb) + 2e3 / 400) < 1e-12);
     assert_true(fabs(MLPV_AT(&A1, vb, vb) + 3e3 / 400) < 1e-12);
     assert_true(fabs(MLPV_AT(&A1, vb, va) - 3e3 / 400) < 1e-12);
-    mlpv_mat_free(&A0), mlpv_mat_free(&A1);
+    mlpv_mat_clear(&A0), mlpv_mat_clear(&A1);
     node = cJSON_Parse("[{\"vehicle\": 1, \"element\": \"tyre\", \"deflection\": 0, \"rate\": 0}]");
     assert_int_equal(mlpv__scn_linearize_at(&c, node, "analyze.linearize_at", p), MLPV_ESCENARIO);
     assert_string_equal(e.path, "analyze.linearize_at[0].element");

@@ -97,7 +97,7 @@ static void test_full(void **state)
     assert_ptr_equal(s->sim.points, s->points);
     NEAR(s->points[0], 5);
     NEAR(s->points[1], 10);
-    const mlpv_analyze_options *a = &s->analyze;
+    const mlpv_scenario_analyze *a = &s->analyze;
     assert_int_equal(a->present, 1);
     assert_int_equal(a->grid_given, 1);
     assert_int_equal(a->count, 11);
@@ -153,7 +153,7 @@ static void test_defaults(void **state)
     assert_int_equal(s->duration_given, 0);
     assert_true(s->sim.duration <= 0);
     NEAR(s->sim.output_step, 0.001);
-    const mlpv_analyze_options *a = &s->analyze;
+    const mlpv_scenario_analyze *a = &s->analyze;
     assert_int_equal(a->present, 0);
     assert_int_equal(a->count, 201);
     NEAR(a->from, 0);

@@ -87,7 +87,7 @@ static void test_pothole_liftoff_energy(void **state)
     }
     assert_true(Wmin >= 0.0);
     assert_true(flight_rows > 0);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
 }
 
@@ -105,8 +105,8 @@ static void test_shallow_pothole_stays_in_contact(void **state)
     p->contact = MLPV_CONTACT_BILATERAL;
     assert_int_equal(mlpv_simulate(p, &o, &rb, &e), 0);
     for (int i = 0; i < r.nt; i++) assert_true(r.W[i] == rb.W[i]);
-    mlpv_sim_result_free(&r);
-    mlpv_sim_result_free(&rb);
+    mlpv_sim_result_clear(&r);
+    mlpv_sim_result_clear(&rb);
     mlpv_plant_free(p);
 }
 

@@ -71,7 +71,7 @@ static double sim_peak_mid(double alpha, int modes, double rtol, int ref_terms, 
         while (i + 1 < r.nt && r.zeta[i + 1] <= L / 2) i++;
         *at_mid = r.w[i] + (r.w[i + 1] - r.w[i]) * (L / 2 - r.zeta[i]) / (r.zeta[i + 1] - r.zeta[i]);
     }
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
     return peak;
 }
@@ -162,7 +162,7 @@ static void test_crawling_influence_line(void **state)
     print_message("crawl: worst deviation from the influence line %.2e of the peak; %ld steps\n",
                   worst, r.stats.steps);
     assert_true(worst < 1e-3);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
 }
 

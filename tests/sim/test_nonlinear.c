@@ -161,9 +161,9 @@ static void test_straight_laws_are_linear(void **state)
     assert_true(dA < 1e-13 && dB < 1e-13 && dA2 < 1e-13);
     assert_true(df < 1e-12);
     assert_true(dr < 1e-7);
-    mlpv_sim_result_free(&rl), mlpv_sim_result_free(&rn);
-    mlpv_mat_free(&Al), mlpv_mat_free(&An), mlpv_mat_free(&Bl), mlpv_mat_free(&Bn);
-    mlpv_mat_free(&A2);
+    mlpv_sim_result_clear(&rl), mlpv_sim_result_clear(&rn);
+    mlpv_mat_clear(&Al), mlpv_mat_clear(&An), mlpv_mat_clear(&Bl), mlpv_mat_clear(&Bn);
+    mlpv_mat_clear(&A2);
     mlpv_plant_free(pl), mlpv_plant_free(pn);
     for (int i = 0; i < 2; i++)
         mlpv_law_clear(&nl[i]);
@@ -184,7 +184,7 @@ static void test_bilinear_equal_rates(void **state)
     double dr = run_difference(&rl, &rn);
     print_message("bilinear, equal rates: runs differ by %.1e\n", dr);
     assert_true(dr == 0);
-    mlpv_sim_result_free(&rl), mlpv_sim_result_free(&rn);
+    mlpv_sim_result_clear(&rl), mlpv_sim_result_clear(&rn);
     mlpv_plant_free(pl), mlpv_plant_free(pn);
 }
 
@@ -321,7 +321,7 @@ static void test_bump_stop_engages_at_gap(void **state)
     assert_true(ev.n >= 2); /* in and out at least once */
     assert_true(worst < 1e-9);
     assert_true(emax > gap);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
 }
 
@@ -370,7 +370,7 @@ static void test_bilinear_energy(void **state)
                   diss, E - E0, -work, imbalance / scale, r.stats.events);
     assert_true(r.stats.events > 2); /* bump and rebound alternate: kinks found as roots */
     assert_true(fabs(imbalance) < 1e-4 * scale);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_plant_free(p);
 }
 
@@ -445,7 +445,7 @@ static void test_platoon_piecewise_spring(void **state)
     assert_true(rhs_worst < 1e-12);
     assert_true(d < 1e-6);
     for (int i = 0; i < 2; i++)
-        mlpv_sim_result_free(&r[i]), mlpv_plant_free(pp[i]);
+        mlpv_sim_result_clear(&r[i]), mlpv_plant_free(pp[i]);
 }
 
 /* The element rows (a, r, q, F, h) of every model: with laws that are two straight lines

@@ -52,7 +52,7 @@ static void peaks(const mlpv_plant *p, double rtol, mlpv_sim_method method, doub
             *fmax_ = fmax(*fmax_, fabs(r.W[(size_t)i * r.ncontacts + j] - p->d[j]));
     }
     *steps = r.stats.steps;
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
 }
 
 /* Errors against rtol 1e-10 must shrink with rtol, and the default (rtol 1e-6) must give

@@ -45,7 +45,7 @@ static void test_zero_gains_are_open_loop(void **state)
         frozen(closed, t, &Ac);
         for (int j = 0; j < Ao.cols; j++)
             for (int i = 0; i < Ao.rows; i++) assert_true(MLPV_AT(&Ao, i, j) == MLPV_AT(&Ac, i, j));
-        mlpv_mat_free(&Ao), mlpv_mat_free(&Ac);
+        mlpv_mat_clear(&Ao), mlpv_mat_clear(&Ac);
     }
     mlpv_sim_options o;
     mlpv_sim_options_default(&o);
@@ -59,7 +59,7 @@ static void test_zero_gains_are_open_loop(void **state)
     for (int i = 0; i < ro.nt; i++) worst = fmax(worst, fabs(ro.w[i] - rc.w[i]));
     print_message("zero gains: simulated w@10 differs by %.3g m\n", worst);
     assert_true(worst == 0);
-    mlpv_sim_result_free(&ro), mlpv_sim_result_free(&rc);
+    mlpv_sim_result_clear(&ro), mlpv_sim_result_clear(&rc);
     mlpv_synth_closed_free(closed);
     mlpv_plant_free(open);
 }
@@ -161,7 +161,7 @@ static void test_skyhook_and_schedule(void **state)
     double gm;
     mlpv_controller_gains_at(&ks, 0, 10, &gm);
     assert_true(fabs(gm - 8e3) < 1e-9);
-    mlpv_mat_free(&A1), mlpv_mat_free(&A2);
+    mlpv_mat_clear(&A1), mlpv_mat_clear(&A2);
     mlpv_synth_closed_free(c1), mlpv_synth_closed_free(c2);
     mlpv_plant_free(open);
 }

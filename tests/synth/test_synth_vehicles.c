@@ -129,7 +129,7 @@ static void test_half_car_zero_gains(void **state)
     assert_string_equal(ch.yname[0], "susp1f");
     assert_string_equal(ch.yname[1], "susp1r");
     assert_int_equal(ch.out_index[1], open->veh_offset[0] + SR);
-    mlpv_lpv_channels_free(&ch);
+    mlpv_lpv_channels_clear(&ch);
     /* a key on both axles exists only when they are equal (its own value is then one
      * number): not on this car; on a symmetric one it does, and the two forms together are
      * refused */
@@ -211,7 +211,7 @@ static void test_half_car_laws_against_constructor(void **state)
     print_message("skyhook actuator forces: peak %.4g N, recomputed to %.3g N\n", big, worst);
     assert_true(big > 10 && worst <= 1e-12 * big);
     free(f);
-    mlpv_sim_result_free(&r);
+    mlpv_sim_result_clear(&r);
     mlpv_synth_closed_free(cl), mlpv_synth_closed_free(s1), mlpv_synth_closed_free(s2);
     mlpv_plant_free(open);
 }
@@ -278,7 +278,7 @@ static void test_bilinear_parameters(void **state)
     mlpv_controller_init(&k);
     assert_int_equal(mlpv_controller_set_suspension(&k, open, MLPV_SUSP_PASSIVE, 1, 2, g, 2, knots, &e),
                      MLPV_EINVAL);
-    mlpv_sim_result_free(&r1), mlpv_sim_result_free(&r2);
+    mlpv_sim_result_clear(&r1), mlpv_sim_result_clear(&r2);
     mlpv_synth_closed_free(cl);
     mlpv_plant_free(ref), mlpv_plant_free(open);
 }
