@@ -56,6 +56,11 @@ MLPV_API mlpv_status mlpv_lpv_channels_parse(const mlpv_plant *p, const char *co
                                     const char *const *outputs, int noutputs, mlpv_lpv_channels *ch,
                                     mlpv_error *err);
 MLPV_API void mlpv_lpv_channels_clear(mlpv_lpv_channels *ch); /* NULL and a zeroed struct accepted */
+/* One channel name for plant p (input = 1: an input), checked as mlpv_lpv_channels_parse
+ * checks it, with the same messages: the one parser of channel names (the scenario's
+ * analyze and tune sections use it too). */
+MLPV_API mlpv_status mlpv_lpv_channel_check(const mlpv_plant *p, const char *name, int input,
+                                            mlpv_error *err);
 
 /* The frozen generalized plant at contact positions zeta and speeds zetadot (m each):
  * A from mlpv_plant_frozen, B, C, D for the channels; sys is allocated here, with the

@@ -122,6 +122,14 @@ static mlpv_status count_outputs(const mlpv_plant *p, const char *const *out, in
     return MLPV_OK;
 }
 
+mlpv_status mlpv_lpv_channel_check(const mlpv_plant *p, const char *name, int input, mlpv_error *err)
+{
+    if (!p || !name) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    const char *one[1] = {name};
+    int n;
+    return input ? count_inputs(p, one, 1, &n, err) : count_outputs(p, one, 1, &n, err);
+}
+
 static void fill_inputs(const mlpv_plant *p, const char *const *in, int n, mlpv_lpv_channels *ch)
 {
     int c = 0, m = p->ncontacts;

@@ -2,7 +2,7 @@
  * tabulated right and left eigenfunctions, with file:line:column errors. The continuum
  * itself (src/bridge/continuum_complex_modes.c) takes arrays. */
 #include "complex_modes.h"
-#include "input_file.h"
+#include "csv_table.h"
 
 #include "mlpv/continuum.h"
 
@@ -20,53 +20,6 @@ void mlpv__complex_modes_csv_clear(mlpv_complex_modes_csv *t)
     free(t->lre), free(t->lim), free(t->x);
     free(t->phi_re), free(t->phi_im), free(t->psi_re), free(t->psi_im);
     memset(t, 0, sizeof *t);
-}
-
-static int is_blank(int ch)
-{
-    return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n';
-}
-
-/* Split line at its commas, in place: field k's trimmed text in (*f)[k], its 1-based
- * column in (*col)[k]; *endcol is the column just past the text. Returns the number of
- * fields, -1 when out of memory. */
-static int split(char *line, char ***f, int **col, int *cap, int *endcol)
-{
-    size_t len = strcspn(line, "\r\n");
-    line[len] = 0;
-    *endcol = (int)len + 1;
-    int nf = 1;
-    for (const char *p = line; *p; p++)
-        nf += *p == ',';
-    if (nf > *cap) {
-        char **nfp = realloc(*f, sizeof **f * (size_t)nf);
-        if (nfp) *f = nfp;
-        int *nc = nfp ? realloc(*col, sizeof **col * (size_t)nf) : NULL;
-        if (nc) *col = nc;
-        if (!nfp || !nc) return -1;
-        *cap = nf;
-    }
-    char *p = line;
-    for (int k = 0; k < nf; k++) {
-        char *end = strchr(p, ',');
-        if (end) *end = 0;
-        while (*p == ' ' || *p == '\t')
-            p++;
-        size_t l = strlen(p);
-        while (l && is_blank(p[l - 1]))
-            p[--l] = 0;
-        (*f)[k] = p, (*col)[k] = (int)(p - line) + 1;
-        if (end) p = end + 1;
-    }
-    return nf;
-}
-
-/* The whole field is one number. */
-static int number(const char *s, double *v)
-{
-    char *e;
-    *v = strtod(s, &e);
-    return e != s && !*e;
 }
 
 /* Column k's name: the eigenvalue table (N = 0) or the function table of N modes. */
@@ -97,7 +50,7 @@ static int header_like(const char *t)
     return 1;
 }
 
-static mlpv_status check_header(const char *path, int lineno, char **f, const int *col, int nf,
+static mlpv_status check_header(const char *path, int lineno, char *const *f, const int *col, int nf,
                                 int endcol, int N, int ncol, mlpv_error *err)
 {
     char want[32];
@@ -130,7 +83,7 @@ static mlpv_status check_header(const char *path, int lineno, char **f, const in
 }
 
 /* A row of ncol finite numbers into row. */
-static mlpv_status parse_row(const char *path, int lineno, char **f, const int *col, int nf,
+static mlpv_status parse_row(const char *path, int lineno, char *const *f, const int *col, int nf,
                              int endcol, int N, int ncol, double *row, mlpv_error *err)
 {
     char nm[32];
@@ -139,7 +92,7 @@ static mlpv_status parse_row(const char *path, int lineno, char **f, const int *
                          lineno, col[ncol], ncol);
     for (int k = 0; k < nf; k++) {
         col_name(N, k, nm, sizeof nm);
-        if (!number(f[k], &row[k]))
+        if (!mlpv__csv_number(f[k], &row[k]))
             return MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number", path,
                              lineno, col[k], k + 1, nm); /* unquoted: it may be no table */
         if (!isfinite(row[k]))
@@ -159,27 +112,19 @@ mlpv_status mlpv__complex_modes_read_csv(const char *path, mlpv_complex_modes_cs
 {
     if (!path || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(out, 0, sizeof *out);
-    FILE *fp;
-    mlpv_status ost = mlpv__input_open(path, "complex modes table", &fp, err);
-    if (ost) return ost;
+    mlpv__csv r;
+    mlpv_status st = mlpv__csv_open(&r, path, "complex modes table", err);
+    if (st) return st;
     enum { EIG_HEADER, EIG_ROWS, FUN_ROWS } stage = EIG_HEADER;
-    mlpv_status st = MLPV_OK;
-    char *line = NULL, **f = NULL;
-    size_t cap = 0, n = 0, alloc = 0;
-    int *col = NULL, fcap = 0, lineno = 0, N = 0, ncol = 3, endcol;
+    size_t n = 0, alloc = 0;
+    int N = 0, ncol = 3, got;
     double *lre = NULL, *lim = NULL, *x = NULL, *rows = NULL, *row = NULL, eig[3];
-    size_t total = 0;
-    long got;
-    while ((got = mlpv__input_getline(&line, &cap, fp, &total, path, err)) >= 0) {
-        lineno++;
-        const char *q = line;
-        while (*q == ' ' || *q == '\t')
-            q++;
-        if (!*q || *q == '\n' || *q == '\r' || *q == '#') continue;
-        int nf = split(line, &f, &col, &fcap, &endcol);
-        if (nf < 0) goto nomem;
+    while ((got = mlpv__csv_next(&r, err)) > 0) {
+        char **f = r.field;
+        const int *col = r.col;
+        int nf = r.nf, endcol = r.endcol, lineno = r.lineno;
         double v;
-        int numeric = number(f[0], &v);
+        int numeric = mlpv__csv_number(f[0], &v);
         if (stage == EIG_HEADER) {
             if (numeric) {
                 st = MLPV_FAIL(err, MLPV_EINVAL,
@@ -268,8 +213,8 @@ mlpv_status mlpv__complex_modes_read_csv(const char *path, mlpv_complex_modes_cs
         memcpy(&rows[n * (size_t)ncol], row, sizeof(double) * (size_t)ncol);
         n++;
     }
-    if (got == -2) {
-        st = err && err->status ? err->status : MLPV_EIO;
+    if (got < 0) {
+        st = got;
         goto done;
     }
     if (stage == EIG_HEADER) {
@@ -313,8 +258,7 @@ nomem:
     st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
 done:
     if (st) mlpv__complex_modes_csv_clear(out);
-    fclose(fp);
-    free(line), free(f), free(col);
+    mlpv__csv_close(&r);
     free(lre), free(lim), free(x), free(rows), free(row);
     return st;
 }

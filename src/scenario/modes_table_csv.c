@@ -2,7 +2,7 @@
  * finite-element programs, with file:line:column errors. Reading files is the scenario
  * layer's job; the continuum itself (src/bridge/modes_table.c) takes arrays. */
 #include "modes_table.h"
-#include "input_file.h"
+#include "csv_table.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -20,53 +20,33 @@ void mlpv__modes_csv_clear(mlpv_modes_csv *t)
     t->n = t->N = 0;
 }
 
-static int is_blank(int ch)
-{
-    return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n';
-}
-
 mlpv_status mlpv__modes_table_read_csv(const char *path, mlpv_modes_csv *out, mlpv_error *err)
 {
     if (!path || !out) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(out, 0, sizeof *out);
-    FILE *f;
-    mlpv_status ost = mlpv__input_open(path, "modes table", &f, err);
-    if (ost) return ost;
-    mlpv_status st = MLPV_OK;
-    char *line = NULL, names[64][24];
-    size_t cap = 0, n = 0, alloc = 0;
+    mlpv__csv r;
+    mlpv_status st = mlpv__csv_open(&r, path, "modes table", err);
+    if (st) return st;
+    char names[64][24];
+    size_t n = 0, alloc = 0;
     double *x = NULL, *rows = NULL, *row = NULL; /* rows: row-major while reading */
-    int lineno = 0, ncol = 0;
-    size_t total = 0;
-    long got;
-    while ((got = mlpv__input_getline(&line, &cap, f, &total, path, err)) >= 0) {
-        lineno++;
-        char *q = line;
-        while (*q == ' ' || *q == '\t')
-            q++;
-        if (!*q || *q == '\n' || *q == '\r' || *q == '#') continue;
+    int ncol = 0, got;
+    while ((got = mlpv__csv_next(&r, err)) > 0) {
+        int lineno = r.lineno, nf = r.nf;
+        double v;
         if (!ncol) { /* the header: count and remember the names */
             char *e;
-            (void)strtod(q, &e);
-            if (e != q) {
+            (void)strtod(r.field[0], &e);
+            if (e != r.field[0]) { /* it starts with a number */
                 st = MLPV_FAIL(err, MLPV_EINVAL,
                                "%s:%d:%d: expected a header row (x,phi1,...,phiN)"
                                " before the numbers",
-                               path, lineno, (int)(q - line) + 1);
+                               path, lineno, r.col[0]);
                 goto done;
             }
-            for (char *p = q;; ncol++) {
-                char *end = strchr(p, ',');
-                size_t len = end ? (size_t)(end - p) : strlen(p);
-                while (len && is_blank(p[len - 1]))
-                    len--;
-                while (len && is_blank(*p))
-                    p++, len--;
-                if (ncol < 64) snprintf(names[ncol], sizeof names[ncol], "%.*s", (int)len, p);
-                if (!end) break;
-                p = end + 1;
-            }
-            ncol++;
+            ncol = nf;
+            for (int k = 0; k < nf && k < 64; k++)
+                snprintf(names[k], sizeof names[k], "%.*s", (int)sizeof names[k] - 1, r.field[k]);
             if (ncol < 2) {
                 st = MLPV_FAIL(err, MLPV_EINVAL,
                                "%s:%d:1: the header needs x and at least one "
@@ -77,62 +57,39 @@ mlpv_status mlpv__modes_table_read_csv(const char *path, mlpv_modes_csv *out, ml
             if (!(row = malloc(sizeof(double) * (size_t)ncol))) goto nomem;
             continue;
         }
-        char *p = q;
-        int k = 0;
-        for (;; k++) {
-            char *e;
+        if (nf > ncol) {
+            st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: more than the %d columns of the header",
+                           path, lineno, r.col[ncol], ncol);
+            goto done;
+        }
+        for (int k = 0; k < nf; k++) {
             const char *nm = k < 64 ? names[k] : "column";
-            int col = (int)(p - line) + 1;
-            if (k >= ncol) {
-                st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: more than the %d columns of the header",
-                               path, lineno, col, ncol);
-                goto done;
-            }
-            double v = strtod(p, &e);
-            if (e == p) { /* the cell is not quoted: the file may not be a table at all */
+            if (!mlpv__csv_number(r.field[k], &v)) { /* not quoted: perhaps no table at all */
                 st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) is not a number", path,
-                               lineno, col, k + 1, nm);
+                               lineno, r.col[k], k + 1, nm);
                 goto done;
             }
             if (!isfinite(v)) {
                 st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: column %d (%s) must be finite (got %g)",
-                               path, lineno, col, k + 1, nm, v);
+                               path, lineno, r.col[k], k + 1, nm, v);
                 goto done;
             }
             row[k] = v;
-            while (*e == ' ' || *e == '\t')
-                e++;
-            if (*e == ',') {
-                p = e + 1;
-                continue;
-            }
-            while (is_blank(*e))
-                e++;
-            if (*e) {
-                st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: unexpected '%c' after column %d (%s)",
-                               path, lineno, (int)(e - line) + 1, *e, k + 1, nm);
-                goto done;
-            }
-            break;
         }
-        if (k + 1 < ncol) {
-            st = MLPV_FAIL(err, MLPV_EINVAL,
-                           "%s:%d:%d: %d columns, the header has %d (%s "
-                           "missing)",
-                           path, lineno, (int)strcspn(line, "\r\n") + 1, k + 1, ncol,
-                           names[k + 1 < 64 ? k + 1 : 63]);
+        if (nf < ncol) {
+            st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: %d columns, the header has %d (%s missing)",
+                           path, lineno, r.endcol, nf, ncol, names[nf < 64 ? nf : 63]);
             goto done;
         }
         if (n == 0 && row[0] != 0) {
             st = MLPV_FAIL(err, MLPV_EINVAL,
-                           "%s:%d:%d: the first x must be 0 (the left "
-                           "support), got %g",
-                           path, lineno, (int)(q - line) + 1, row[0]);
+                           "%s:%d:%d: the first x must be 0 (the left support), got %g", path,
+                           lineno, r.col[0], row[0]);
             goto done;
         }
         if (n && !(row[0] > x[n - 1])) {
             st = MLPV_FAIL(err, MLPV_EINVAL, "%s:%d:%d: x must increase (got %g after %g)", path,
-                           lineno, (int)(q - line) + 1, row[0], x[n - 1]);
+                           lineno, r.col[0], row[0], x[n - 1]);
             goto done;
         }
         if (n == alloc) {
@@ -148,8 +105,8 @@ mlpv_status mlpv__modes_table_read_csv(const char *path, mlpv_modes_csv *out, ml
         memcpy(&rows[n * (size_t)ncol], row, sizeof(double) * (size_t)ncol);
         n++;
     }
-    if (got == -2) {
-        st = err && err->status ? err->status : MLPV_EIO;
+    if (got < 0) {
+        st = got;
         goto done;
     }
     if (!ncol) {
@@ -174,8 +131,7 @@ nomem:
     st = MLPV_FAIL(err, MLPV_ENOMEM, "reading '%s'", path);
 done:
     if (st) mlpv__modes_csv_clear(out);
-    fclose(f);
-    free(line);
+    mlpv__csv_close(&r);
     free(x);
     free(rows);
     free(row);

@@ -1,6 +1,7 @@
 /* Scenario files: the document, top-level keys, simulate, analyze and tune sections. */
 #include "scenario_control.h"
 #include "scenario_impl.h"
+#include "mlpv/lpv.h"
 #include "input_file.h"
 
 #include <errno.h>
@@ -110,31 +111,6 @@ static void default_grid(const mlpv_plant *p, double *from, double *to)
     }
 }
 
-static int parse_input(const char *s, int m)
-{
-    if (!strcmp(s, "d") || !strcmp(s, "road")) return 1;
-    if (s[0] != 'd' || !s[1]) return 0;
-    long k = 0;
-    for (const char *q = s + 1; *q; q++) {
-        if (*q < '0' || *q > '9' || k > 100000) return 0;
-        k = 10 * k + (*q - '0');
-    }
-    return k >= 1 && k <= m;
-}
-
-/* 1 ok, 0 unknown name, -1 point outside the span (*x set). */
-static int parse_output(const char *s, double L, double *x)
-{
-    if (!strcmp(s, "W") || !strcmp(s, "susp")) return 1;
-    if ((s[0] != 'w' && s[0] != 'v' && s[0] != 'a') || s[1] != '@' || !strchr("0123456789+-.", s[2]) ||
-        !s[2])
-        return 0; /* a number right after '@': strtod would skip a newline or a tab */
-    char *e;
-    *x = strtod(s + 2, &e);
-    if (*e || !isfinite(*x)) return 0;
-    return (*x >= 0 && *x <= L) ? 1 : -1;
-}
-
 static mlpv_status parse_channels(mlpv__scn_ctx *c, const cJSON *sec, const char *key, int input,
                                   const mlpv_plant *p, char (*out)[32], int *n)
 {
@@ -148,7 +124,6 @@ static mlpv_status parse_channels(mlpv__scn_ctx *c, const cJSON *sec, const char
     if (k < 1) return mlpv__scn_fail(c, a, P, "must list at least one channel");
     if (k > MLPV_MAX_CHANNELS)
         return mlpv__scn_fail(c, a, P, "too many channels (%d, at most %d)", k, MLPV_MAX_CHANNELS);
-    double L = p->cont->length;
     int i = 0;
     for (const cJSON *e = a->child; e; e = e->next, i++) {
         char pi[160];
@@ -156,21 +131,10 @@ static mlpv_status parse_channels(mlpv__scn_ctx *c, const cJSON *sec, const char
         if (!cJSON_IsString(e) || !e->valuestring)
             return mlpv__scn_fail(c, e, pi, "must be a string (got %s)", mlpv__scn_type_name(e));
         const char *s = e->valuestring;
-        double x = 0;
-        int ok = input ? parse_input(s, p->ncontacts) : parse_output(s, L, &x);
-        if (ok > 0 && strlen(s) >= 32) ok = 0;
-        if (ok < 0)
-            return mlpv__scn_fail(c, e, pi, "point %g of \"%s\" is outside the span [0, %g]", x, s,
-                                 L);
-        if (!ok && input)
-            return mlpv__scn_fail(c, e, pi,
-                                 "unknown input \"%.40s\" (allowed: d, dK with K in 1..%d, road)",
-                                 s, p->ncontacts);
-        if (!ok)
-            return mlpv__scn_fail(c, e, pi,
-                                 "unknown output \"%.40s\" (allowed: w@X, v@X, a@X with X in "
-                                 "[0, %g], W, susp)",
-                                 s, L);
+        if (strlen(s) >= 32) return mlpv__scn_fail(c, e, pi, "is too long (at most 31 characters)");
+        mlpv_error ce;
+        mlpv_error_clear(&ce);
+        if (mlpv_lpv_channel_check(p, s, input, &ce)) return mlpv__scn_fail(c, e, pi, "%s", ce.message);
         snprintf(out[i], 32, "%s", s);
     }
     *n = k;

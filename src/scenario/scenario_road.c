@@ -1,6 +1,6 @@
 /* Scenario road section: profiles, features, the tyre patch and table files. */
 #include "scenario_impl.h"
-#include "input_file.h"
+#include "csv_table.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -44,37 +44,24 @@ static mlpv_status read_table(mlpv__scn_ctx *c, const cJSON *node, const char *P
     char full[2048];
     if ((st = mlpv__scn_full_path(c, node, P, file, full, sizeof full))) return st;
     double *x = NULL, *h = NULL;
-    char *line = NULL;
-    size_t cap = 0, n = 0, alloc = 0;
-    int lineno = 0, header_ok = 1;
-    FILE *f;
+    size_t n = 0, alloc = 0;
+    int lineno = 0, header_ok = 1, got;
+    mlpv__csv t;
     mlpv_error oe;
     mlpv_error_clear(&oe);
-    if (mlpv__input_open(full, "road table", &f, &oe)) return mlpv__scn_fail(c, node, P, "%s", oe.message);
-    size_t total = 0;
-    long got;
-    while ((got = mlpv__input_getline(&line, &cap, f, &total, full, &oe)) >= 0) {
-        lineno++;
-        char *q = line;
-        while (*q == ' ' || *q == '\t')
-            q++;
-        if (!*q || *q == '\n' || *q == '\r' || *q == '#') continue;
+    if (mlpv__csv_open(&t, full, "road table", &oe)) return mlpv__scn_fail(c, node, P, "%s", oe.message);
+    while ((got = mlpv__csv_next(&t, &oe)) > 0) {
+        lineno = t.lineno;
         char *e;
-        double xv = strtod(q, &e);
-        if (e == q && header_ok) {
+        (void)strtod(t.field[0], &e);
+        if (e == t.field[0] && header_ok) { /* one header row allowed before the numbers */
             header_ok = 0;
             continue;
         }
         header_ok = 0;
-        while (e != q && (*e == ' ' || *e == '\t'))
-            e++;
-        if (e == q || *e != ',') goto bad_row;
-        char *hs = e + 1, *e2;
-        double hv = strtod(hs, &e2);
-        if (e2 == hs) goto bad_row;
-        while (*e2 == ' ' || *e2 == '\t' || *e2 == '\r' || *e2 == '\n')
-            e2++;
-        if (*e2) goto bad_row;
+        double xv, hv;
+        if (t.nf != 2 || !mlpv__csv_number(t.field[0], &xv) || !mlpv__csv_number(t.field[1], &hv))
+            goto bad_row;
         if (!isfinite(xv) || !isfinite(hv)) {
             st = mlpv__scn_fail(c, node, P, "%s:%d: x and h must be finite", full, lineno);
             goto done;
@@ -104,7 +91,7 @@ static mlpv_status read_table(mlpv__scn_ctx *c, const cJSON *node, const char *P
         st = mlpv__scn_fail(c, node, P, "%s:%d: expected two numbers x,h", full, lineno);
         goto done;
     }
-    if (got == -2) {
+    if (got < 0) {
         st = mlpv__scn_fail(c, node, P, "%s", oe.message);
         goto done;
     }
@@ -118,8 +105,7 @@ static mlpv_status read_table(mlpv__scn_ctx *c, const cJSON *node, const char *P
     }
     st = mlpv__scn_wrap(c, node, P, mlpv_road_add_table(r, (int)n, x, h, c->err));
 done:
-    fclose(f);
-    free(line);
+    mlpv__csv_close(&t);
     free(x);
     free(h);
     return st;

@@ -236,7 +236,7 @@ static void test_bad_tables(void **state)
     expect_bad_csv("extra.csv", "x,phi1,phi2\n0,0,0\n5,0.004,1,2\n10,0,0\n15,0,0\n",
                    "3:11: more than the 3 columns of the header");
     expect_bad_csv("nan.csv", "# a comment\nx, phi1, phi2\n0,0,0\n5, nan,0.004\n10,0,0\n15,0,0\n",
-                   "4:3: column 2 (phi1) must be finite (got nan)");
+                   "4:4: column 2 (phi1) must be finite (got nan)"); /* the column of the cell, not of the blank before it */
     expect_bad_csv("word.csv", "x,phi1,phi2\n0,0,0\n5,0.004,abc\n10,0,0\n15,0,0\n",
                    "3:9: column 3 (phi2) is not a number");
     expect_bad_csv("noheader.csv", "0,0,0\n5,1,1\n", "1:1: expected a header row");
