@@ -1,4 +1,4 @@
-# Tests are grouped in folders by layer (models, plant, sim, lpv, synth, scenario, cli,
+# Tests are grouped in folders by layer (base, models, plant, sim, lpv, synth, scenario, cli,
 # security, package). Every tests/*/test_*.c is one CTest test linked against mlpv and
 # cmocka; tests/support/ holds what several share.
 pkg_check_modules(CMOCKA IMPORTED_TARGET cmocka)

@@ -104,10 +104,6 @@ typedef struct mlpv_element {
 /* Fill the element's preload and tangents from its laws: delta0 solves
  * spring(delta0) = static_force, k0 = spring'(delta0), c0 = damper'(0) (> 0 and >= 0). */
 MLPV_API mlpv_status mlpv_element_prepare(mlpv_element *e, mlpv_error *err);
-/* The correction dF at dynamic deflection `delta` and rate `rate`, and its derivatives
- * ka = d dF / d delta, ca = d dF / d rate (all exactly 0 for linear laws). */
-MLPV_API void mlpv_element_correction(const mlpv_element *e, double delta, double rate, double *dF,
-                             double *ka, double *ca);
 
 /* Vehicles with laws: like the linear constructors, with each stiffness and damping given as
  * a law; the linear model is built from the laws' tangents at static equilibrium under

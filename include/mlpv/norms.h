@@ -66,10 +66,6 @@ MLPV_API mlpv_status mlpv_hinf_compute(const mlpv_ss *sys, double tol, double wa
 MLPV_API mlpv_status mlpv_hinf_norm(const mlpv_ss *sys, double tol, double warm_freq, double *norm,
                            double *peak_freq, mlpv_error *err);
 
-/* Check a system before a norm: non-NULL, A square, B, C, D shapes consistent with nx, nu, ny,
- * entries finite (MLPV_EINVAL otherwise). Every norm above calls it. */
-MLPV_API mlpv_status mlpv_norms_check(const mlpv_ss *sys, mlpv_error *err);
-
 /* Move a warm-start frequency w0 (rad/s) onto the nearby local maximum of sigma_max(G(jw))
  * (Brent's method on log w within [w0 / 1.25, 1.25 w0], resolution 3e-6 relative): *w_out,
  * *s_out the frequency and sigma there, evals (may be NULL) the sigma evaluations. w0 <= 0 or

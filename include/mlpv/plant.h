@@ -79,12 +79,6 @@ MLPV_API void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, 
 MLPV_API void mlpv_plant_jacobian(const mlpv_plant *p, mlpv_plant_work *w, double t, const int *in_contact,
                          double *J, int ld);
 
-/* Contact element state for lift-off: geometric compression delta_j (m, > 0 when pressed)
- * and the force k delta + c delta' the element would carry. Returns 0 if contact j has
- * no contact element (a force vehicle never lifts off). */
-MLPV_API int mlpv_plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
-                           int j, double *delta, double *force);
-
 /* Bridge response at x: deflection, velocity, acceleration (any may be NULL); xdot must
  * be the right-hand side at (t, x) when acc is wanted. */
 MLPV_API void mlpv_plant_bridge(const mlpv_plant *p, const double *x, const double *xdot, double pos,

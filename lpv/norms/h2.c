@@ -1,6 +1,7 @@
 /* H2 norm from the controllability Gramian; the system check shared by the norms. */
 #include "mlpv/lyap.h"
 #include "mlpv/norms.h"
+#include "norms_impl.h"
 
 #include <float.h>
 #include <math.h>
@@ -20,7 +21,7 @@ static mlpv_status check_mat(const mlpv_mat *m, int rows, int cols, const char *
     return MLPV_OK;
 }
 
-mlpv_status mlpv_norms_check(const mlpv_ss *sys, mlpv_error *err)
+mlpv_status mlpv__norms_check(const mlpv_ss *sys, mlpv_error *err)
 {
     if (!sys) return MLPV_FAIL(err, MLPV_EINVAL, "system is NULL");
     if (sys->nx < 0 || sys->nu < 0 || sys->ny < 0)
@@ -41,7 +42,7 @@ mlpv_status mlpv_h2_norm(const mlpv_ss *sys, double *norm, mlpv_error *err)
 {
     if (!norm) return MLPV_FAIL(err, MLPV_EINVAL, "norm is NULL");
     *norm = NAN;
-    mlpv_status s = mlpv_norms_check(sys, err);
+    mlpv_status s = mlpv__norms_check(sys, err);
     if (s) return s;
     int n = sys->nx;
     if (mlpv_mat_maxabs(&sys->D) > 0) { /* direct feedthrough: not square integrable */

@@ -1,5 +1,6 @@
 /* H-infinity norm (Boyd-Balakrishnan / Bruinsma-Steinbuch level sets) and frequency response. */
 #include "mlpv/norms.h"
+#include "norms_impl.h"
 
 #include "lapack_lpv.h"
 
@@ -72,7 +73,7 @@ mlpv_status mlpv_freqresp_create(const mlpv_ss *sys, mlpv_freqresp **out, mlpv_e
 {
     if (!out) return MLPV_FAIL(err, MLPV_EINVAL, "output pointer is NULL");
     *out = NULL;
-    mlpv_status s = mlpv_norms_check(sys, err);
+    mlpv_status s = mlpv__norms_check(sys, err);
     if (s) return s;
     int n = sys->nx, m = sys->nu, p = sys->ny, fail = 0, info = 0, ilo = 1, lwork = -1;
     size_t nn = (size_t)n;
@@ -365,7 +366,7 @@ mlpv_status mlpv_hinf_compute(const mlpv_ss *sys, double tol, double warm_freq,
     if (!res) return MLPV_FAIL(err, MLPV_EINVAL, "result is NULL");
     memset(res, 0, sizeof *res);
     res->norm = res->lower = res->upper = res->peak_freq = NAN;
-    mlpv_status s = mlpv_norms_check(sys, err);
+    mlpv_status s = mlpv__norms_check(sys, err);
     if (s) return s;
     if (!(tol > 0 && tol <= 0.1))
         return MLPV_FAIL(err, MLPV_EINVAL, "tolerance must be in (0, 0.1] (got %g)", tol);

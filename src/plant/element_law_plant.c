@@ -3,6 +3,7 @@
  * matrices with the elements linearised at a state (Jacobian, Newton solver) or at the
  * stated points of a frozen analysis. See mlpv/element.h for the model. */
 #include "mlpv/element.h"
+#include "element_impl.h"
 #include "plant_impl.h"
 
 #include <string.h>
@@ -32,7 +33,7 @@ void mlpv__plant_eval_elements(const mlpv_plant *p, mlpv_plant_work *w, int v, c
         if (el->contact >= 0 && in_contact && !in_contact[j0 + el->contact])
             w->edF[i] = w->eka[i] = w->eca[i] = 0;
         else
-            mlpv_element_correction(el, delta, rate, &w->edF[i], &w->eka[i], &w->eca[i]);
+            mlpv__element_correction(el, delta, rate, &w->edF[i], &w->eka[i], &w->eca[i]);
     }
 }
 
@@ -104,7 +105,7 @@ void mlpv__plant_tangent_stated(const mlpv_plant *p, mlpv_plant_work *w)
             int i = w->eoff[v] + e;
             w->eka[i] = w->eca[i] = 0;
             if (el->lin_set)
-                mlpv_element_correction(el, el->lin_delta, el->lin_rate, NULL, &w->eka[i],
+                mlpv__element_correction(el, el->lin_delta, el->lin_rate, NULL, &w->eka[i],
                                         &w->eca[i]);
         }
         add_tangents(p, w, v);

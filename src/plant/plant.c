@@ -367,7 +367,7 @@ done:
     return s;
 }
 
-int mlpv_plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
+int mlpv__plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
                            int j, double *delta, double *force)
 {
     const mlpv_vehicle *veh = &p->veh[p->contact_veh[j]];

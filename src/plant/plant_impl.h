@@ -57,4 +57,10 @@ static inline double mlpv__dot(int n, const double *a, const double *b)
     return s;
 }
 
+/* Contact element state for lift-off: geometric compression delta_j (m, > 0 when pressed)
+ * and the force k delta + c delta' the element would carry. Returns 0 if contact j has
+ * no contact element (a force vehicle never lifts off). */
+int mlpv__plant_contact_gap(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x, int j,
+                            double *delta, double *force);
+
 #endif

@@ -86,7 +86,7 @@ static int root_fn(realtype t, N_Vector y, realtype *g, void *ud)
     for (int r = 0; r < c->nlift; r++) {
         int j = c->root_contact[r];
         double delta, force;
-        mlpv_plant_contact_gap(c->p, c->w, t, N_VGetArrayPointer(y), j, &delta, &force);
+        mlpv__plant_contact_gap(c->p, c->w, t, N_VGetArrayPointer(y), j, &delta, &force);
         g[r] = c->in_contact[j] ? force : fmin(delta, force);
     }
     if (c->nroot > c->nlift) {

@@ -1,6 +1,7 @@
 /* A vehicle's nonlinear elements: preload and tangents from the laws, the correction
  * the plant adds to the linear model, and the element list of a vehicle (mlpv/element.h). */
 #include "mlpv/element.h"
+#include "element_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -48,7 +49,7 @@ static void law_correction(const mlpv_law *l, double x0, double t0, double dx, d
     *c = f - f0 - t0 * dx, *dc = d - t0;
 }
 
-void mlpv_element_correction(const mlpv_element *e, double delta, double rate, double *dF,
+void mlpv__element_correction(const mlpv_element *e, double delta, double rate, double *dF,
                              double *ka, double *ca)
 {
     double cs, dks, cd, dcd;
