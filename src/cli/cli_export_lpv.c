@@ -50,6 +50,12 @@ int cli_export_lpv(const char *scenario, const char *file, const char *const *se
     memset(&ch, 0, sizeof ch);
     double *pos = NULL;
     mlpv_status s = mlpv_scenario_load(scenario, sets, nsets, &sc, &err);
+    if (s && !strcmp(err.path, "parameters")) { /* a tune.json: say what is needed instead */
+        cli_error("export: %s is a tuning result (tune.json), not a scenario: --lpv needs a "
+                  "scenario, e.g. the tuned.json beside it",
+                  scenario);
+        return CLI_USAGE;
+    }
     if (s) {
         cli_report_error(scenario, &err);
         return cli_load_status(s);

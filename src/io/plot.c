@@ -185,6 +185,7 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
     if (!dir || !p || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     int np = res->npoints, m = res->ncontacts;
     double T = res->t[res->nt - 1], L = p->cont->length;
+    if (!(T > 0)) T = 1; /* one output row (a tiny duration): a range gnuplot accepts */
     mlpv_gpbuf b = {0};
     mlpv_status s = MLPV_OK;
 

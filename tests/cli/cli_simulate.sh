@@ -128,6 +128,14 @@ assert d["solver"]["liftoffs"] >= 1 and d["solver"]["touchdowns"] >= 1, d["solve
 assert d["min_W"]["W1"] == 0, d["min_W"]
 EOF
 
+# A one-row run (a duration below the output step) is a result: its plots are drawn, exit 0.
+"$MLPV" simulate "$SRC/examples/moving_force.json" -o onerow -q --set simulate.duration=1e-6 ||
+    fail "one-row run: exit $?"
+[ "$(wc -l <onerow/simulate.csv)" -eq 2 ] || fail "one-row run: $(wc -l <onerow/simulate.csv) lines in simulate.csv"
+if command -v gnuplot >/dev/null; then
+    [ -s onerow/simulate.png ] && [ -s onerow/positions.png ] || fail "one-row run: no plots"
+fi
+
 # --set changes the run: three points become one, speed changes the duration.
 out="$TMP/set"
 "$MLPV" simulate "$SRC/examples/paper_soft.json" -o "$out" -q --set 'simulate.points=[10]' \

@@ -156,6 +156,7 @@ check retune 2 'already tuned' "$MLPV" tune P/tuned.json -q --set 'tune={}'
 check bad_param 2 'controller.parameters.freq' "$MLPV" simulate P/tuned.json -q \
     --set controller.parameters.freq=2
 check export_ext 2 'must end in .csv, .json or .h' "$MLPV" export S/tune.json --schedule x.txt
+check export_lpv_tune 2 'is a tuning result \(tune.json\), not a scenario' "$MLPV" export S/tune.json --lpv x.json
 check export_bad 2 'neither a tune.json' "$MLPV" export "$T" --schedule x.csv
 check export_usage 2 'missing --schedule' "$MLPV" export S/tune.json
 
