@@ -128,6 +128,12 @@ assert d["solver"]["liftoffs"] >= 1 and d["solver"]["touchdowns"] >= 1, d["solve
 assert d["min_W"]["W1"] == 0, d["min_W"]
 EOF
 
+# "-" reads the scenario from standard input; the result equals the file's.
+"$MLPV" simulate - -o stdin_run -q --set name=moving_force <"$SRC/examples/moving_force.json" ||
+    fail "simulate -: exit $?"
+"$MLPV" simulate "$SRC/examples/moving_force.json" -o file_run -q || fail "simulate file: exit $?"
+cmp -s stdin_run/simulate.csv file_run/simulate.csv || fail "simulate - and the file differ"
+
 # A one-row run (a duration below the output step) is a result: its plots are drawn, exit 0.
 "$MLPV" simulate "$SRC/examples/moving_force.json" -o onerow -q --set simulate.duration=1e-6 ||
     fail "one-row run: exit $?"
