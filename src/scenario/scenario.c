@@ -1,6 +1,7 @@
 /* Scenario files: the document, top-level keys, simulate, analyze and tune sections. */
 #include "scenario_control.h"
 #include "scenario_impl.h"
+#include "defaults.h"
 #include "mlpv/lpv.h"
 #include "input_file.h"
 
@@ -38,7 +39,7 @@ static mlpv_status parse_points(mlpv__scn_ctx *c, const cJSON *a, const char *P,
 }
 
 /* simulate: duration (<= 0 or absent: the library's default), output_step (default
- * 0.001), points (default L/4, L/2, 3L/4), rtol, atol (absent: library defaults). */
+ * MLPV_SIM_OUTPUT_STEP), points (default L/4, L/2, 3L/4), rtol, atol (absent: library defaults). */
 static mlpv_status parse_simulate(mlpv__scn_ctx *c, const cJSON *root, mlpv_scenario *s)
 {
     static const char *const KEYS[] = {"duration", "output_step", "points", "rtol", "atol", NULL};
@@ -47,7 +48,7 @@ static mlpv_status parse_simulate(mlpv__scn_ctx *c, const cJSON *root, mlpv_scen
     double L = s->plant->cont->length;
     mlpv_sim_options_default(&s->sim);
     s->sim.duration = 0;
-    s->sim.output_step = 0.001;
+    s->sim.output_step = MLPV_SIM_OUTPUT_STEP;
     s->npoints = 3;
     s->points[0] = L / 4;
     s->points[1] = L / 2;
@@ -59,8 +60,8 @@ static mlpv_status parse_simulate(mlpv__scn_ctx *c, const cJSON *root, mlpv_scen
         if ((st = mlpv__scn_check_object(c, sec, P)) ||
             (st = mlpv__scn_check_keys(c, sec, P, KEYS, NULL, "simulate")) ||
             (st = mlpv__scn_get_number(c, sec, P, "duration", 0, 0, &dur, NULL)) ||
-            (st = mlpv__scn_get_number(c, sec, P, "output_step", MLPV_SCN_POSITIVE, 0.001,
-                                      &s->sim.output_step, NULL)) ||
+            (st = mlpv__scn_get_number(c, sec, P, "output_step", MLPV_SCN_POSITIVE,
+                                      MLPV_SIM_OUTPUT_STEP, &s->sim.output_step, NULL)) ||
             (st = mlpv__scn_get_number(c, sec, P, "rtol", MLPV_SCN_POSITIVE, 0, &rtol, &has_rtol)) ||
             (st = mlpv__scn_get_number(c, sec, P, "atol", MLPV_SCN_POSITIVE, 0, &atol, &has_atol)))
             return st;

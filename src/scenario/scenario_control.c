@@ -2,6 +2,7 @@
  * and `controller` (a tuned controller, closed around the plant as it is built). */
 #include "scenario_control.h"
 #include "scenario_impl.h"
+#include "defaults.h"
 
 #include "mlpv/synth.h"
 
@@ -287,7 +288,8 @@ static mlpv_status tune_section(mlpv__scn_ctx *c, const cJSON *tu, const mlpv_pl
         if ((st = mlpv__scn_check_object(c, g, GP)) || (st = mlpv__scn_check_keys(c, g, GP, GK, NULL, GP)) ||
             (st = mlpv__scn_get_number(c, g, GP, "from", 0, s->from, &s->from, NULL)) ||
             (st = mlpv__scn_get_number(c, g, GP, "to", 0, s->to, &s->to, NULL)) ||
-            (st = mlpv__scn_get_int(c, g, GP, "count", 0, 1, 100000, 33, &v)))
+            (st = mlpv__scn_get_int(c, g, GP, "count", 0, 1, MLPV_TUNE_GRID_COUNT_LIMIT,
+                                    MLPV_TUNE_GRID_COUNT, &v)))
             return st;
         s->npos = (int)v, s->grid_given = 1;
     }
@@ -313,10 +315,12 @@ static mlpv_status tune_section(mlpv__scn_ctx *c, const cJSON *tu, const mlpv_pl
     const char *gr;
     if ((st = mlpv__scn_get_string(c, tu, P, "gradient", 0, "analytic", GRADS, NULL, &gr))) return st;
     s->gradient = strcmp(gr, "analytic") ? MLPV_GRADIENT_FD : MLPV_GRADIENT_ANALYTIC;
-    if ((st = mlpv__scn_get_int(c, tu, P, "max_evals", 0, 1, 10000000, 300, &v))) return st;
+    if ((st = mlpv__scn_get_int(c, tu, P, "max_evals", 0, 1, MLPV_TUNE_MAX_EVALS_LIMIT,
+                                MLPV_TUNE_MAX_EVALS, &v)))
+        return st;
     s->max_evals = (int)v;
     if ((st = mlpv__scn_get_number(c, tu, P, "max_time", MLPV_SCN_POSITIVE, 0, &s->max_time, NULL)) ||
-        (st = mlpv__scn_get_int(c, tu, P, "seed", 0, 0, 4294967295L, 1, &v)))
+        (st = mlpv__scn_get_int(c, tu, P, "seed", 0, 0, 4294967295L, MLPV_TUNE_SEED, &v)))
         return st;
     s->seed = (unsigned long)v;
     if ((st = mlpv__scn_get_int(c, tu, P, "threads", 0, 1, 256, 0, &v))) return st;
@@ -334,7 +338,7 @@ static void spec_defaults(mlpv_tune_spec *s, const mlpv_scenario *sc)
     s->ninputs = a->ninputs, s->noutputs = a->noutputs;
     memcpy(s->inputs, a->inputs, sizeof a->inputs);
     memcpy(s->outputs, a->outputs, sizeof a->outputs);
-    s->from = a->from, s->to = a->to, s->npos = 33;
+    s->from = a->from, s->to = a->to, s->npos = MLPV_TUNE_GRID_COUNT;
     s->sim = sc->sim;
 }
 

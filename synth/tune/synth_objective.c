@@ -3,6 +3,8 @@
  * (mlpv_simulate on the closed loop). */
 #include "synth_impl.h"
 
+#include "defaults.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,9 +33,9 @@ void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open)
     s->ninputs = s->noutputs = 1;
     snprintf(s->inputs[0], sizeof s->inputs[0], "d");
     snprintf(s->outputs[0], sizeof s->outputs[0], "w@%g", open ? mlpv_continuum_midspan(open->cont) : 0);
-    s->npos = 33, s->from = 0, s->to = L;
-    s->max_evals = 300;
-    s->seed = 1;
+    s->npos = MLPV_TUNE_GRID_COUNT, s->from = 0, s->to = L;
+    s->max_evals = MLPV_TUNE_MAX_EVALS;
+    s->seed = MLPV_TUNE_SEED;
     s->threads = 1;
     mlpv_sim_options_default(&s->sim);
 }

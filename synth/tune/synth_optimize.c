@@ -7,6 +7,8 @@
  * best feasible point, and that point is re-evaluated from scratch at the end. */
 #include "synth_impl.h"
 
+#include "defaults.h"
+
 #include <math.h>
 #include <nlopt.h>
 #include <stdio.h>
@@ -64,7 +66,7 @@ static int constraints(const tctx *c, const mlpv_tune_value *v, double *g)
 {
     const mlpv_tune_spec *s = c->spec;
     int m = 0;
-    if (s->has_abscissa) g[m++] = isfinite(v->abscissa) ? v->abscissa - s->abscissa_max : 1e3;
+    if (s->has_abscissa) g[m++] = isfinite(v->abscissa) ? v->abscissa - s->abscissa_max : MLPV_TUNE_UNSTABLE;
     if (s->has_force) g[m++] = v->force / s->force_max - 1;
     if (s->has_stroke) g[m++] = v->stroke / s->stroke_max - 1;
     return m;
@@ -76,7 +78,8 @@ static double merit(const tctx *c, const mlpv_tune_value *v)
     int m = constraints(c, v, g);
     for (int i = 0; i < m; i++) pen += fmax(0, g[i]);
     if (!isfinite(v->objective)) /* unstable: large, but ordered by how unstable */
-        return 1e3 + 10 * pen + (isfinite(v->abscissa) ? 10 * fmax(0, v->abscissa) : 1e3);
+        return MLPV_TUNE_UNSTABLE + 10 * pen +
+               (isfinite(v->abscissa) ? 10 * fmax(0, v->abscissa) : MLPV_TUNE_UNSTABLE);
     return v->objective / c->scale + 10 * pen;
 }
 
@@ -112,20 +115,23 @@ static const mlpv_tune_value *eval_z(tctx *c, const double *z)
 }
 
 /* A grid point's value in the minimax form: its norm over the scale; an unstable point
- * (+INFINITY) counts as 1e3, i.e. 1000 times the passive worst case. */
+ * (+INFINITY) counts as MLPV_TUNE_UNSTABLE, 1000 times the passive worst case. */
 static double point_value(const tctx *c, const double *fk, int k)
 {
-    return fk && isfinite(fk[k]) ? fk[k] / c->scale : 1e3;
+    return fk && isfinite(fk[k]) ? fk[k] / c->scale : MLPV_TUNE_UNSTABLE;
 }
 
-/* Forward differences in the scaled variables (step 1e-6 of the box) of fn(z). */
+/* Forward differences in the scaled variables (step MLPV_TUNE_FD_STEP of the box) of fn(z). */
 typedef double (*zfun)(tctx *c, const double *z, int which);
 
 static double f_merit(tctx *c, const double *z, int which)
 {
     const mlpv_tune_value *v = eval_z(c, z);
     if (!v) return HUGE_VAL;
-    if (which < 0) return c->penalty ? merit(c, v) : isfinite(v->objective) ? v->objective / c->scale : 1e3;
+    if (which < 0)
+        return c->penalty                ? merit(c, v)
+               : isfinite(v->objective) ? v->objective / c->scale
+                                        : MLPV_TUNE_UNSTABLE;
     if (which < c->spec->npos) return c->fk[which] / c->scale;
     double g[3];
     constraints(c, v, g);
@@ -137,7 +143,7 @@ static void fd_grad(tctx *c, const double *z, double f0, double *grad, int which
     double zz[NMAX];
     memcpy(zz, z, (size_t)c->n * sizeof *z);
     for (int j = 0; j < c->n; j++) {
-        double h = zz[j] > 0.5 ? -1e-6 : 1e-6;
+        double h = zz[j] > 0.5 ? -MLPV_TUNE_FD_STEP : MLPV_TUNE_FD_STEP;
         zz[j] = z[j] + h;
         grad[j] = (f_merit(c, zz, which) - f0) / h;
         zz[j] = z[j];
@@ -159,7 +165,7 @@ static int norm_rows(tctx *c, const double *z)
     mlpv_error e;
     if (mlpv__synth_norm_gradient(c->open, c->spec, x, c->fk, c->wk, c->n, c->idx, c->gk, &e)) return 0;
     for (int k = 0; k < c->spec->npos; k++)
-        for (int j = 0; j < c->n; j++) /* unstable points (a constant 1e3) are flat */
+        for (int j = 0; j < c->n; j++) /* unstable points (a constant) are flat */
             c->gk[(size_t)k * c->n + j] = isfinite(c->fk[k]) ? c->gk[(size_t)k * c->n + j] / c->scale : 0;
     c->ngrad++;
     if (c->cur && c->max_time > 0 && now() - c->t0 > c->max_time) nlopt_force_stop(c->cur); /* max_time counts gradients too */
@@ -196,7 +202,7 @@ static void cons_cb(unsigned m, double *res, unsigned n, const double *z, double
 {
     tctx *c = data;
     const mlpv_tune_value *v = eval_z(c, z);
-    double g[3] = {1e3, 1e3, 1e3};
+    double g[3] = {MLPV_TUNE_UNSTABLE, MLPV_TUNE_UNSTABLE, MLPV_TUNE_UNSTABLE};
     if (v) constraints(c, v, g);
     for (unsigned i = 0; i < m; i++) res[i] = g[i];
     if (grad)
@@ -216,7 +222,7 @@ static void minimax_cb(unsigned m, double *res, unsigned n, const double *zt, do
     tctx *c = data;
     int np = c->spec->npos;
     const mlpv_tune_value *v = eval_z(c, zt);
-    double g[3] = {1e3, 1e3, 1e3};
+    double g[3] = {MLPV_TUNE_UNSTABLE, MLPV_TUNE_UNSTABLE, MLPV_TUNE_UNSTABLE};
     if (v) constraints(c, v, g);
     for (int k = 0; k < np; k++) res[k] = point_value(c, v ? c->fk : NULL, k) - zt[n - 1];
     for (unsigned i = (unsigned)np; i < m; i++) res[i] = g[i - np];
@@ -231,10 +237,10 @@ static void minimax_cb(unsigned m, double *res, unsigned n, const double *zt, do
         for (int k = 0; k < np; k++) memcpy(grad + (size_t)k * n, c->gk + (size_t)k * c->n, (size_t)c->n * sizeof *grad);
     for (int j = 0; j < c->n && (!analytic || m > (unsigned)np); j++) {
         /* one evaluation per direction gives every row (only the constraints' if analytic) */
-        double h = zz[j] > 0.5 ? -1e-6 : 1e-6;
+        double h = zz[j] > 0.5 ? -MLPV_TUNE_FD_STEP : MLPV_TUNE_FD_STEP;
         zz[j] = zt[j] + h;
         const double *fk = eval_z(c, zz) ? c->fk : NULL;
-        double gg[3] = {1e3, 1e3, 1e3};
+        double gg[3] = {MLPV_TUNE_UNSTABLE, MLPV_TUNE_UNSTABLE, MLPV_TUNE_UNSTABLE};
         if (fk) constraints(c, &c->last, gg);
         for (int k = 0; k < np && !analytic; k++)
             grad[(size_t)k * n + j] = (point_value(c, fk, k) - (f0[k] + zt[n - 1])) / h;
@@ -275,7 +281,7 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
     if (!opt) return MLPV_FAIL(err, MLPV_ESOLVER, "NLopt cannot create %s for %u variables", name, n);
     double lo[NMAX + 1], hi[NMAX + 1], zt[NMAX + 1], *tol = c->tol; /* npos + 3 */
     for (int j = 0; j < c->n; j++) lo[j] = 0, hi[j] = 1, zt[j] = z[j];
-    for (int i = 0; i < s->npos + 3; i++) tol[i] = 1e-9;
+    for (int i = 0; i < s->npos + 3; i++) tol[i] = MLPV_TUNE_CONSTRAINT_TOL;
     c->penalty = !takes_constraints(name) && c->ncons > 0;
     if (minimax) {
         const mlpv_tune_value *v = eval_z(c, z);
@@ -287,7 +293,7 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
     nlopt_set_upper_bounds(opt, hi);
     if (!strncmp(name, "AUGLAG", 6) || strstr(name, "MLSL")) {
         loc = nlopt_create(grad ? NLOPT_LD_LBFGS : NLOPT_LN_BOBYQA, n);
-        if (loc) nlopt_set_ftol_rel(loc, 1e-8), nlopt_set_local_optimizer(opt, loc);
+        if (loc) nlopt_set_ftol_rel(loc, MLPV_TUNE_FTOL_REL), nlopt_set_local_optimizer(opt, loc);
     }
     nlopt_result r;
     if (minimax) {
@@ -304,8 +310,8 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
         goto done;
     }
     nlopt_set_maxeval(opt, budget > 1 ? budget : 1);
-    nlopt_set_ftol_rel(opt, 1e-8);
-    nlopt_set_xtol_rel(opt, 1e-7);
+    nlopt_set_ftol_rel(opt, MLPV_TUNE_FTOL_REL);
+    nlopt_set_xtol_rel(opt, MLPV_TUNE_XTOL_REL);
     if (c->max_time > 0) nlopt_set_maxtime(opt, fmax(1e-3, c->max_time - (now() - c->t0)));
     if (step > 0 && !grad) nlopt_set_initial_step1(opt, step);
     if (step > 0 && minimax) { /* the t step must not be scaled like z */
@@ -341,7 +347,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     if (!c) return MLPV_FAIL(err, MLPV_ENOMEM, "tuning");
     mlpv_status s = MLPV_OK;
     c->open = open, c->spec = spec, c->o = o, c->err = err;
-    c->max_evals = spec->max_evals > 0 ? spec->max_evals : 300;
+    c->max_evals = spec->max_evals > 0 ? spec->max_evals : MLPV_TUNE_MAX_EVALS;
     c->max_time = spec->max_time;
     c->ncons = spec->has_abscissa + spec->has_force + spec->has_stroke;
     c->best = c->best_merit = HUGE_VAL;
@@ -387,7 +393,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
                             : c->n >= 2                                 ? "LN_BOBYQA"
                                                                         : "LN_COBYLA";
         eval_z(c, z);
-        int global = (int)(0.6 * c->max_evals);
+        int global = (int)(MLPV_TUNE_GLOBAL_SHARE * c->max_evals);
         s = stage(c, "GN_DIRECT_L", global - c->evals, 0, z, &rc, err);
         if (!s && c->evals < c->max_evals && !(c->max_time > 0 && now() - c->t0 > c->max_time)) {
             /* polish from the best point seen (DIRECT's returned point is its best, but keep
@@ -396,7 +402,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
                 int i = c->idx[j];
                 z[j] = (c->best_x[i] - spec->lo[i]) / (spec->hi[i] - spec->lo[i]);
             }
-            s = stage(c, local, c->max_evals - c->evals, 0.05, z, &rc, err);
+            s = stage(c, local, c->max_evals - c->evals, MLPV_TUNE_POLISH_STEP, z, &rc, err);
         }
         snprintf(res->algorithm, sizeof res->algorithm, "GN_DIRECT_L+%s", local);
     }
