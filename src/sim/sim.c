@@ -12,6 +12,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "defaults.h"
 #include "mlpv/element.h"
 #include "sim_linsol.h"
 #include "sim_nvector.h"
@@ -20,7 +21,7 @@ void mlpv_sim_options_default(mlpv_sim_options *o)
 {
     if (!o) return;
     memset(o, 0, sizeof *o);
-    o->output_step = 0.001;
+    o->output_step = MLPV_SIM_OUTPUT_STEP;
 }
 
 void mlpv_sim_result_clear(mlpv_sim_result *r)
@@ -48,12 +49,12 @@ double mlpv_sim_default_duration(const mlpv_plant *p)
         const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
         double dir = v->speed != 0 ? v->speed : v->acceleration;
         double te = contact_time_at(p, j, dir >= 0 ? L : 0);
-        if (te < 0) { /* never leaves: it stops; simulate until it is at rest, plus 1 s */
+        if (te < 0) { /* never leaves: it stops; simulate until it is at rest, plus the tail */
             te = (v->acceleration != 0) ? fabs(v->speed / v->acceleration) : 0;
         }
         if (te > tmax) tmax = te;
     }
-    return tmax + 1.0;
+    return tmax + MLPV_SIM_DURATION_TAIL;
 }
 
 typedef struct {
@@ -195,7 +196,7 @@ static void set_atol(const mlpv_plant *p, double rtol, double atol_user, int acc
     }
     if (S1 <= 0) S1 = 1e-3;
     S2 = fmax(S2, w1 * S1);
-    double Sv = fmax(fmax(s0max, 1e-6), 1e-3 * S1);
+    double Sv = fmax(fmax(s0max, MLPV_SIM_ATOL_VEHICLE_MIN), MLPV_SIM_ATOL_VEHICLE_SHARE * S1);
     for (int i = 0; i < N; i++) { /* mode n's share of an acceleration error ~ w_n^2 q_n */
         const mlpv_continuum *c = p->cont;
         double wn = sqrt(fabs(c->a11[i] * c->a22[i] - c->a12[i] * c->a21[i]));
@@ -215,7 +216,7 @@ static void set_atol(const mlpv_plant *p, double rtol, double atol_user, int acc
  * Adams to order 12 collapses at tight tolerances: 8.8e5 steps at 1e-10). With a wide
  * spread the A-stable BDF 2 wins (100 modes: 7e3 steps against 2.8e4 for BDF 5) but its
  * error falls only as rtol^1/2, so its default rtol is 1e-7 (peaks within 1e-5 of a
- * 1e-10 run, against 3e-5 at 1e-6). */
+ * 1e-10 run, against 3e-5 at 1e-6). The spread, orders and tolerances: defaults.h. */
 static int choose_method(const mlpv_plant *p, int *maxord, double *rtol)
 {
     const mlpv_continuum *c = p->cont;
@@ -224,23 +225,12 @@ static int choose_method(const mlpv_plant *p, int *maxord, double *rtol)
         double r = sqrt(fabs(c->a11[n] * c->a22[n] - c->a12[n] * c->a21[n])); /* |lambda_n| */
         lo = fmin(lo, r), hi = fmax(hi, r);
     }
-    if (hi <= 200 * lo) {
-        *maxord = 5, *rtol = 1e-6;
+    if (hi <= MLPV_SIM_ADAMS_SPREAD * lo) {
+        *maxord = MLPV_SIM_ADAMS_ORDER, *rtol = MLPV_SIM_ADAMS_RTOL;
         return CV_ADAMS;
     }
-    *maxord = 2, *rtol = 1e-7;
+    *maxord = MLPV_SIM_BDF_ORDER, *rtol = MLPV_SIM_BDF_RTOL;
     return CV_BDF;
-}
-
-/* CVODE's counters restart with each re-initialisation: add them up. */
-static void add_stats(void *cv, mlpv_sim_stats *st)
-{
-    long n[7] = {0};
-    CVodeGetNumSteps(cv, &n[0]), CVodeGetNumRhsEvals(cv, &n[1]), CVodeGetNumJacEvals(cv, &n[2]);
-    CVodeGetNumLinSolvSetups(cv, &n[3]), CVodeGetNumNonlinSolvIters(cv, &n[4]);
-    CVodeGetNumErrTestFails(cv, &n[5]), CVodeGetNumNonlinSolvConvFails(cv, &n[6]);
-    st->steps += n[0], st->rhs_evals += n[1], st->jac_evals += n[2], st->lin_setups += n[3];
-    st->nonlin_iters += n[4], st->err_test_fails += n[5], st->conv_fails += n[6];
 }
 
 static mlpv_status record(const mlpv_plant *p, sim_ctx *c, mlpv_sim_result *r, int k, double t,
@@ -293,6 +283,310 @@ static mlpv_status collect_kinks(const mlpv_plant *p, sim_ctx *c, mlpv_error *er
     return MLPV_OK;
 }
 
+/* One run of mlpv_simulate_events: its options, the outputs, CVODE and its vectors. Every
+ * step below fills its part or fails; mlpv_simulate_events frees it all in one place. */
+typedef struct {
+    const mlpv_plant *p;
+    const mlpv_sim_options *o;
+    mlpv_sim_event_fn event;
+    void *event_ctx;
+    mlpv_sim_result *res;
+    mlpv_error *err;
+    double T, dt, rtol;  /* duration, output step, relative tolerance */
+    int nt, lmm, maxord; /* output rows; CVODE's method and its highest order */
+    sim_ctx c;
+    SUNContext sun;
+    void *cv;
+    N_Vector y, av, yk; /* the state, the absolute tolerances, the state at an output row */
+    mlpv_woodbury *wb;
+    SUNLinearSolver LS;
+    double *stops, *xdot;
+    int nstops;
+    int *found;         /* nroot: the roots of an event */
+} sim_run;
+
+/* A CVODE call's flag: nonzero fails the run, naming the function and CVODE's message. */
+static mlpv_status cv_check(sim_run *r, int flag, const char *fn)
+{
+    if (flag == 0) return MLPV_OK;
+    return MLPV_FAIL(r->err, MLPV_ESOLVER, "%s failed (flag %d)%s%s", fn, flag,
+                     r->c.cvmsg[0] ? ": " : "", r->c.cvmsg);
+}
+#define CV_CHECK(r, fn, ...) cv_check((r), fn(__VA_ARGS__), #fn)
+
+/* The options, and the duration and output step they give. */
+static mlpv_status check_options(const mlpv_plant *p, const mlpv_sim_options *o, double *T_out,
+                                 double *dt_out, mlpv_error *err)
+{
+    if (!isfinite(o->duration)) return MLPV_FAIL(err, MLPV_EINVAL, "duration must be finite");
+    double T = o->duration > 0 ? o->duration : mlpv_sim_default_duration(p);
+    double dt = o->output_step;
+    if (!(isfinite(T) && T > 0))
+        return MLPV_FAIL(err, MLPV_EINVAL, "duration must be > 0 (got %g)", T);
+    if (!(isfinite(dt) && dt > 0))
+        return MLPV_FAIL(err, MLPV_EINVAL, "output_step must be > 0 (got %g)", dt);
+    if (T / dt > MLPV_SIM_MAX_ROWS)
+        return MLPV_FAIL(err, MLPV_EINVAL, "duration / output_step = %g rows is too many", T / dt);
+    if (o->npoints < 0 || (o->npoints > 0 && !o->points))
+        return MLPV_FAIL(err, MLPV_EINVAL, "output points are missing");
+    for (int i = 0; i < o->npoints; i++)
+        if (!isfinite(o->points[i]))
+            return MLPV_FAIL(err, MLPV_EINVAL, "output point %d is not finite", i + 1);
+    int top = o->method == MLPV_SIM_ADAMS ? MLPV_SIM_ADAMS_MAX_ORDER : MLPV_SIM_BDF_MAX_ORDER;
+    if (o->method < MLPV_SIM_AUTO || o->method > MLPV_SIM_BDF || o->max_order < 0 ||
+        o->max_order > top)
+        return MLPV_FAIL(err, MLPV_EINVAL, "unknown method %d or max_order %d", (int)o->method,
+                         o->max_order);
+    if (!(o->rtol >= 0 && o->rtol < 1) || !(o->atol >= 0) || !isfinite(o->atol))
+        return MLPV_FAIL(err, MLPV_EINVAL, "tolerances must be rtol in [0, 1) and atol >= 0");
+    *T_out = T, *dt_out = dt;
+    return MLPV_OK;
+}
+
+/* The output rows, the run's scratch and the plant's work space. */
+static mlpv_status alloc_run(sim_run *r)
+{
+    const mlpv_plant *p = r->p;
+    mlpv_sim_result *res = r->res;
+    sim_ctx *c = &r->c;
+    int nx = p->nx, m = p->ncontacts, np = r->o->npoints, nt = r->nt;
+    res->nt = nt, res->npoints = np, res->ncontacts = m, res->nx = nx;
+    res->t = malloc((size_t)nt * sizeof(double));
+    res->points = malloc((size_t)(np ? np : 1) * sizeof(double));
+    res->w = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
+    res->v = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
+    res->a = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
+    res->W = malloc((size_t)nt * (m ? m : 1) * sizeof(double));
+    res->zeta = malloc((size_t)nt * (m ? m : 1) * sizeof(double));
+    res->contact = malloc((size_t)nt * (m ? m : 1) * sizeof(int));
+    res->x = malloc((size_t)nt * nx * sizeof(double));
+    c->in_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
+    c->root_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
+    c->rootdir = malloc((size_t)(m ? m : 1) * sizeof(int));
+    c->zetadot = malloc((size_t)(m ? m : 1) * sizeof(double));
+    r->xdot = malloc((size_t)nx * sizeof(double));
+    if (!res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
+        !res->contact || !res->x || !c->in_contact || !c->root_contact || !c->rootdir ||
+        !c->zetadot || !r->xdot)
+        return MLPV_FAIL(r->err, MLPV_ENOMEM, "cannot allocate %d output rows", nt);
+    if (np) memcpy(res->points, r->o->points, (size_t)np * sizeof(double));
+    return mlpv_plant_work_create(p, &c->w, r->err);
+}
+
+/* Where the run must stop or look for roots: every contact starts in contact, those with
+ * an element can lift off; the kinks of the elements' laws; the stop times. */
+static mlpv_status find_events(sim_run *r)
+{
+    const mlpv_plant *p = r->p;
+    sim_ctx *c = &r->c;
+    for (int j = 0; j < p->ncontacts; j++) {
+        c->in_contact[j] = 1;
+        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
+        int kk = p->contact_local[j];
+        /* only contacts with an element can lift off */
+        if (p->contact == MLPV_CONTACT_UNILATERAL && v->contact_state[kk] >= 0 &&
+            v->contact_k[kk] > 0)
+            c->root_contact[c->nroot++] = j;
+    }
+    c->nlift = c->nroot;
+    mlpv_status s = collect_kinks(p, c, r->err);
+    if (s) return s;
+    r->nstops = collect_stops(p, r->T, &r->stops);
+    return r->nstops < 0 ? MLPV_FAIL(r->err, MLPV_ENOMEM, "stop times") : MLPV_OK;
+}
+
+/* The structured Newton solver given to CVODE (sim_linsol.c). */
+static mlpv_status attach_solver(sim_run *r)
+{
+    const char *fn = "mlpv__woodbury_attach";
+    int flag = mlpv__woodbury_attach(r->cv, r->LS, &fn);
+    return cv_check(r, flag, fn);
+}
+
+/* CVODE with the method, the tolerances, the structured linear solver and the root
+ * functions, from x = 0 at t = 0. */
+static mlpv_status setup_cvode(sim_run *r)
+{
+    const mlpv_sim_options *o = r->o;
+    sim_ctx *c = &r->c;
+    int nx = r->p->nx;
+    if (SUNContext_Create(NULL, &r->sun) != 0)
+        return MLPV_FAIL(r->err, MLPV_ESOLVER, "cannot create the SUNDIALS context");
+    r->y = N_VNew_Serial(nx, r->sun);
+    r->av = N_VNew_Serial(nx, r->sun);
+    r->yk = N_VNew_Serial(nx, r->sun);
+    if (o->method != MLPV_SIM_AUTO) {
+        r->lmm = o->method == MLPV_SIM_ADAMS ? CV_ADAMS : CV_BDF;
+        r->maxord = r->lmm == CV_ADAMS ? MLPV_SIM_ADAMS_MAX_ORDER : MLPV_SIM_BDF_MAX_ORDER;
+    }
+    if (o->max_order > 0) r->maxord = o->max_order;
+    r->cv = CVodeCreate(r->lmm, r->sun);
+    if (!r->y || !r->av || !r->yk || !r->cv) return MLPV_FAIL(r->err, MLPV_ENOMEM, "CVODE memory");
+    /* the fast vector kernels, for the vectors and their clones */
+    mlpv__nvector_fast_ops(r->y), mlpv__nvector_fast_ops(r->av), mlpv__nvector_fast_ops(r->yk);
+    N_VConst(0.0, r->y);
+    set_atol(r->p, r->rtol, o->atol, r->lmm == CV_ADAMS, N_VGetArrayPointer(r->av));
+    mlpv_status s = mlpv__woodbury_create(r->p, &r->wb, r->err);
+    if (s) return s;
+    r->LS = mlpv__woodbury_sunlinsol(r->wb, r->cv, c->in_contact, r->sun);
+    if (!r->LS) return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE set-up failed: no linear solver");
+    if ((s = CV_CHECK(r, CVodeSetErrHandlerFn, r->cv, err_fn, c)) ||
+        (s = CV_CHECK(r, CVodeInit, r->cv, rhs_fn, 0.0, r->y)) ||
+        (s = CV_CHECK(r, CVodeSVtolerances, r->cv, r->rtol, r->av)) ||
+        (s = CV_CHECK(r, CVodeSetUserData, r->cv, c)) ||
+        (s = attach_solver(r)) ||
+        (s = CV_CHECK(r, CVodeSetMaxNumSteps, r->cv, MLPV_SIM_MAX_STEPS)) ||
+        (s = CV_CHECK(r, CVodeSetMaxOrd, r->cv, r->maxord)))
+        return s;
+    if (o->max_step > 0 && (s = CV_CHECK(r, CVodeSetMaxStep, r->cv, o->max_step))) return s;
+    if (!c->nroot) return MLPV_OK;
+    for (int q = 0; q < c->nroot; q++) c->rootdir[q] = q < c->nlift ? -1 : 0;
+    if ((s = CV_CHECK(r, CVodeRootInit, r->cv, c->nroot, root_fn)) ||
+        (s = CV_CHECK(r, CVodeSetNoInactiveRootWarn, r->cv)))
+        return s;
+    return CV_CHECK(r, CVodeSetRootDirection, r->cv, c->rootdir);
+}
+
+/* CVODE's counters restart with each re-initialisation: add them up. */
+static mlpv_status add_stats(sim_run *r)
+{
+    mlpv_sim_stats *st = &r->res->stats;
+    long n[7] = {0};
+    mlpv_status s;
+    if ((s = CV_CHECK(r, CVodeGetNumSteps, r->cv, &n[0])) ||
+        (s = CV_CHECK(r, CVodeGetNumRhsEvals, r->cv, &n[1])) ||
+        (s = CV_CHECK(r, CVodeGetNumJacEvals, r->cv, &n[2])) ||
+        (s = CV_CHECK(r, CVodeGetNumLinSolvSetups, r->cv, &n[3])) ||
+        (s = CV_CHECK(r, CVodeGetNumNonlinSolvIters, r->cv, &n[4])) ||
+        (s = CV_CHECK(r, CVodeGetNumErrTestFails, r->cv, &n[5])) ||
+        (s = CV_CHECK(r, CVodeGetNumNonlinSolvConvFails, r->cv, &n[6])))
+        return s;
+    st->steps += n[0], st->rhs_evals += n[1], st->jac_evals += n[2], st->lin_setups += n[3];
+    st->nonlin_iters += n[4], st->err_test_fails += n[5], st->conv_fails += n[6];
+    return MLPV_OK;
+}
+
+/* One CVODE step towards tstop, never past it: *tret where it ended, *flag CVode's flag. */
+static mlpv_status one_step(sim_run *r, double tstop, double *tret, int *flag)
+{
+    mlpv_status s = CV_CHECK(r, CVodeSetStopTime, r->cv, tstop);
+    if (s) return s;
+    *flag = CVode(r->cv, tstop, r->y, tret, CV_ONE_STEP);
+    if (*flag < 0)
+        return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE failed at t = %.6g s (flag %d)%s%s", *tret,
+                         *flag, r->c.cvmsg[0] ? ": " : "", r->c.cvmsg);
+    return MLPV_OK;
+}
+
+/* The output rows from *k up to tret, from CVODE's interpolant; *k is the next row. */
+static mlpv_status output_rows(sim_run *r, double tret, int *k)
+{
+    int nt = r->nt;
+    double dt = r->dt, T = r->T;
+    for (; *k < nt; (*k)++) {
+        int i = *k;
+        double tk = i == nt - 1 && fabs(i * dt - T) < 1e-9 * T ? T : i * dt;
+        if (tk > tret + 1e-12 * (1 + tret)) break;
+        if (CVodeGetDky(r->cv, fmin(tk, tret), 0, r->yk) != 0)
+            return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE interpolation failed at t = %.6g s", tk);
+        mlpv_status s = record(r->p, &r->c, r->res, i, tk, N_VGetArrayPointer(r->yk), r->xdot);
+        if (s) return s;
+        if (r->o->progress && (i * 100) / nt != ((i - 1) * 100) / nt)
+            r->o->progress(r->o->progress_ctx, (double)i / nt);
+    }
+    return MLPV_OK;
+}
+
+/* A root event at t: a lift-off or a touchdown switches its contact and the direction of
+ * its root; at a kink nothing switches. The hook hears of each. */
+static mlpv_status handle_roots(sim_run *r, double t)
+{
+    sim_ctx *c = &r->c;
+    mlpv_sim_stats *st = &r->res->stats;
+    const double *x = N_VGetArrayPointer(r->y);
+    mlpv_status s = CV_CHECK(r, CVodeGetRootInfo, r->cv, r->found);
+    if (s) return s;
+    for (int q = 0; q < c->nroot; q++) {
+        if (!r->found[q]) continue;
+        if (q >= c->nlift) { /* a kink: nothing switches, CVODE only restarts */
+            if (r->event) r->event(r->event_ctx, t, x, 2, c->kink_elem[q - c->nlift]);
+            continue;
+        }
+        int j = c->root_contact[q];
+        c->in_contact[j] = !c->in_contact[j];
+        c->rootdir[q] = c->in_contact[j] ? -1 : 1;
+        if (c->in_contact[j]) st->touchdowns++;
+        else st->liftoffs++;
+        if (r->event) r->event(r->event_ctx, t, x, c->in_contact[j] ? 1 : 0, j);
+    }
+    st->events++;
+    return MLPV_OK;
+}
+
+/* Restart CVODE at t, where the right-hand side jumps (its counters added up first). */
+static mlpv_status restart(sim_run *r, double t)
+{
+    mlpv_status s = add_stats(r);
+    if (s) return s;
+    if (CVodeReInit(r->cv, t, r->y) != 0)
+        return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE restart failed at t = %.6g s", t);
+    return r->c.nroot ? CV_CHECK(r, CVodeSetRootDirection, r->cv, r->c.rootdir) : MLPV_OK;
+}
+
+/* From t = 0 to T, one CVODE step at a time, segment by segment between the stop times;
+ * CVODE restarts at each stop time and root event. */
+static mlpv_status integrate(sim_run *r)
+{
+    mlpv_status s = record(r->p, &r->c, r->res, 0, 0.0, N_VGetArrayPointer(r->y), r->xdot);
+    if (s) return s;
+    r->found = malloc((size_t)(r->c.nroot ? r->c.nroot : 1) * sizeof(int));
+    if (!r->found) return MLPV_FAIL(r->err, MLPV_ENOMEM, "root flags");
+    double t = 0;
+    int k = 1, ev = 0, flag = 0;
+    while (k < r->nt) {
+        while (ev < r->nstops && r->stops[ev] <= t + 1e-12 * (1 + t)) ev++;
+        double tstop = ev < r->nstops ? r->stops[ev] : r->T, tret = t;
+        if ((s = one_step(r, tstop, &tret, &flag)) || (s = output_rows(r, tret, &k))) return s;
+        t = tret;
+        int reinit = t >= tstop - 1e-12 * (1 + tstop);
+        if (flag == CV_ROOT_RETURN) { /* lift-off, touchdown or a kink */
+            if ((s = handle_roots(r, t))) return s;
+            reinit = 1;
+        }
+        if (reinit && k < r->nt && (s = restart(r, t))) return s;
+    }
+    return MLPV_OK;
+}
+
+/* The last counters, and the response checked finite. */
+static mlpv_status finish(sim_run *r)
+{
+    mlpv_status s = add_stats(r);
+    if (s) return s;
+    const mlpv_sim_result *res = r->res;
+    for (size_t i = 0; i < (size_t)res->nt * (size_t)res->npoints; i++)
+        if (!isfinite(res->w[i]))
+            return MLPV_FAIL(r->err, MLPV_ENUMERIC, "the response became non-finite");
+    return MLPV_OK;
+}
+
+/* Everything a run holds (its result is the caller's); a run stopped anywhere is accepted. */
+static void free_run(sim_run *r)
+{
+    sim_ctx *c = &r->c;
+    if (r->cv) CVodeFree(&r->cv);
+    if (r->LS) SUNLinSolFree(r->LS);
+    mlpv__woodbury_free(r->wb);
+    if (r->y) N_VDestroy(r->y);
+    if (r->av) N_VDestroy(r->av);
+    if (r->yk) N_VDestroy(r->yk);
+    if (r->sun) SUNContext_Free(&r->sun);
+    mlpv_plant_work_free(c->w);
+    free(c->in_contact), free(c->root_contact), free(c->rootdir), free(c->zetadot), free(r->stops);
+    free(c->kink_elem), free(c->kink_rate), free(c->kink_at), free(c->delta0);
+    free(r->xdot), free(r->found);
+}
+
 mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
                           mlpv_error *err)
 {
@@ -305,193 +599,24 @@ mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
 {
     if (!p || !o || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(res, 0, sizeof *res);
-    if (!isfinite(o->duration)) return MLPV_FAIL(err, MLPV_EINVAL, "duration must be finite");
-    double T = o->duration > 0 ? o->duration : mlpv_sim_default_duration(p);
-    double dt = o->output_step;
-    if (!(isfinite(T) && T > 0)) return MLPV_FAIL(err, MLPV_EINVAL, "duration must be > 0 (got %g)", T);
-    if (!(isfinite(dt) && dt > 0)) return MLPV_FAIL(err, MLPV_EINVAL, "output_step must be > 0 (got %g)", dt);
-    if (T / dt > 5e7) return MLPV_FAIL(err, MLPV_EINVAL, "duration / output_step = %g rows is too many", T / dt);
-    if (o->npoints < 0 || (o->npoints > 0 && !o->points))
-        return MLPV_FAIL(err, MLPV_EINVAL, "output points are missing");
-    for (int i = 0; i < o->npoints; i++)
-        if (!isfinite(o->points[i])) return MLPV_FAIL(err, MLPV_EINVAL, "output point %d is not finite", i + 1);
-    if (o->method < MLPV_SIM_AUTO || o->method > MLPV_SIM_BDF || o->max_order < 0 ||
-        o->max_order > (o->method == MLPV_SIM_ADAMS ? 12 : 5))
-        return MLPV_FAIL(err, MLPV_EINVAL, "unknown method %d or max_order %d", (int)o->method,
-                         o->max_order);
-    if (!(o->rtol >= 0 && o->rtol < 1) || !(o->atol >= 0) || !isfinite(o->atol))
-        return MLPV_FAIL(err, MLPV_EINVAL, "tolerances must be rtol in [0, 1) and atol >= 0");
-    double rtol;
-    int maxord, lmm = choose_method(p, &maxord, &rtol);
-    if (o->rtol > 0) rtol = o->rtol;
+    sim_run r = {.p = p, .o = o, .event = event, .event_ctx = event_ctx, .res = res, .err = err,
+                 .c = {.p = p, .err = err}};
+    mlpv_status s = check_options(p, o, &r.T, &r.dt, err);
+    if (s) return s;
+    r.lmm = choose_method(p, &r.maxord, &r.rtol);
+    if (o->rtol > 0) r.rtol = o->rtol;
+    r.nt = (int)floor(r.T / r.dt + 1e-9) + 1;
 
     struct timespec c0, c1;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
-    mlpv_status s = MLPV_OK;
-    int nx = p->nx, m = p->ncontacts, np = o->npoints;
-    int nt = (int)floor(T / dt + 1e-9) + 1;
-    sim_ctx c = {.p = p, .err = err};
-    void *cv = NULL;
-    SUNContext sun = NULL;
-    N_Vector y = NULL, av = NULL, yk = NULL;
-    mlpv_woodbury *wb = NULL;
-    SUNLinearSolver LS = NULL;
-    double *stops = NULL, *xdot = NULL;
-    int nstops = 0;
-
-    res->nt = nt, res->npoints = np, res->ncontacts = m, res->nx = nx;
-    res->t = malloc((size_t)nt * sizeof(double));
-    res->points = malloc((size_t)(np ? np : 1) * sizeof(double));
-    res->w = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
-    res->v = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
-    res->a = malloc((size_t)nt * (np ? np : 1) * sizeof(double));
-    res->W = malloc((size_t)nt * (m ? m : 1) * sizeof(double));
-    res->zeta = malloc((size_t)nt * (m ? m : 1) * sizeof(double));
-    res->contact = malloc((size_t)nt * (m ? m : 1) * sizeof(int));
-    res->x = malloc((size_t)nt * nx * sizeof(double));
-    c.in_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
-    c.root_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
-    c.rootdir = malloc((size_t)(m ? m : 1) * sizeof(int));
-    c.zetadot = malloc((size_t)(m ? m : 1) * sizeof(double));
-    xdot = malloc((size_t)nx * sizeof(double));
-    if (!res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
-        !res->contact || !res->x || !c.in_contact || !c.root_contact || !c.rootdir || !c.zetadot || !xdot) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "cannot allocate %d output rows", nt);
-        goto done;
-    }
-    if (np) memcpy(res->points, o->points, (size_t)np * sizeof(double));
-    if ((s = mlpv_plant_work_create(p, &c.w, err))) goto done;
-    for (int j = 0; j < m; j++) {
-        c.in_contact[j] = 1;
-        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
-        int kk = p->contact_local[j];
-        if (p->contact == MLPV_CONTACT_UNILATERAL && v->contact_state[kk] >= 0 && v->contact_k[kk] > 0)
-            c.root_contact[c.nroot++] = j; /* only contacts with an element can lift off */
-    }
-    c.nlift = c.nroot;
-    if ((s = collect_kinks(p, &c, err))) goto done;
-    nstops = collect_stops(p, T, &stops);
-    if (nstops < 0) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "stop times");
-        goto done;
-    }
-
-    if (SUNContext_Create(NULL, &sun) != 0) {
-        s = MLPV_FAIL(err, MLPV_ESOLVER, "cannot create the SUNDIALS context");
-        goto done;
-    }
-    y = N_VNew_Serial(nx, sun);
-    av = N_VNew_Serial(nx, sun);
-    yk = N_VNew_Serial(nx, sun);
-    if (o->method != MLPV_SIM_AUTO) {
-        lmm = o->method == MLPV_SIM_ADAMS ? CV_ADAMS : CV_BDF;
-        maxord = lmm == CV_ADAMS ? 12 : 5;
-    }
-    if (o->max_order > 0) maxord = o->max_order;
-    cv = CVodeCreate(lmm, sun);
-    if (!y || !av || !yk || !cv) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "CVODE memory");
-        goto done;
-    }
-    mlpv__nvector_fast_ops(y), mlpv__nvector_fast_ops(av), mlpv__nvector_fast_ops(yk); /* clones too */
-    N_VConst(0.0, y);
-    set_atol(p, rtol, o->atol, lmm == CV_ADAMS, N_VGetArrayPointer(av));
-    if ((s = mlpv__woodbury_create(p, &wb, err))) goto done;
-    LS = mlpv__woodbury_sunlinsol(wb, cv, c.in_contact, sun);
-    if (!LS || CVodeSetErrHandlerFn(cv, err_fn, &c) || CVodeInit(cv, rhs_fn, 0.0, y) ||
-        CVodeSVtolerances(cv, rtol, av) || CVodeSetUserData(cv, &c) ||
-        mlpv__woodbury_attach(cv, LS) ||
-        CVodeSetMaxNumSteps(cv, 10000000) || CVodeSetMaxOrd(cv, maxord) ||
-        (o->max_step > 0 && CVodeSetMaxStep(cv, o->max_step)) ||
-        (c.nroot && (CVodeRootInit(cv, c.nroot, root_fn) || CVodeSetNoInactiveRootWarn(cv)))) {
-        s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE set-up failed%s%s", c.cvmsg[0] ? ": " : "", c.cvmsg);
-        goto done;
-    }
-    for (int r = 0; r < c.nroot; r++) c.rootdir[r] = r < c.nlift ? -1 : 0;
-    if (c.nroot) CVodeSetRootDirection(cv, c.rootdir);
-
-    if ((s = record(p, &c, res, 0, 0.0, N_VGetArrayPointer(y), xdot))) goto done;
-    double t = 0;
-    int k = 1, ev = 0;
-    int *found = malloc((size_t)(c.nroot ? c.nroot : 1) * sizeof(int));
-    if (!found) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "root flags");
-        goto done;
-    }
-    /* One step at a time; outputs inside each step come from CVODE's interpolant. */
-    while (k < nt) {
-        while (ev < nstops && stops[ev] <= t + 1e-12 * (1 + t)) ev++;
-        double tstop = ev < nstops ? stops[ev] : T;
-        CVodeSetStopTime(cv, tstop);
-        double tret = t;
-        int flag = CVode(cv, tstop, y, &tret, CV_ONE_STEP);
-        if (flag < 0) {
-            s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE failed at t = %.6g s (flag %d)%s%s", tret, flag,
-                          c.cvmsg[0] ? ": " : "", c.cvmsg);
-            break;
-        }
-        for (; k < nt; k++) {
-            double tk = k == nt - 1 && fabs(k * dt - T) < 1e-9 * T ? T : k * dt;
-            if (tk > tret + 1e-12 * (1 + tret)) break;
-            if (CVodeGetDky(cv, fmin(tk, tret), 0, yk) != 0) {
-                s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE interpolation failed at t = %.6g s", tk);
-                break;
-            }
-            if ((s = record(p, &c, res, k, tk, N_VGetArrayPointer(yk), xdot))) break;
-            if (o->progress && (k * 100) / nt != ((k - 1) * 100) / nt)
-                o->progress(o->progress_ctx, (double)k / nt);
-        }
-        if (s) break;
-        t = tret;
-        int reinit = t >= tstop - 1e-12 * (1 + tstop);
-        if (flag == CV_ROOT_RETURN) { /* lift-off or touchdown: switch the contact */
-            CVodeGetRootInfo(cv, found);
-            for (int r = 0; r < c.nroot; r++) {
-                if (!found[r]) continue;
-                if (r >= c.nlift) { /* a kink: nothing switches, CVODE only restarts */
-                    if (event) event(event_ctx, t, N_VGetArrayPointer(y), 2, c.kink_elem[r - c.nlift]);
-                    continue;
-                }
-                int j = c.root_contact[r];
-                c.in_contact[j] = !c.in_contact[j];
-                c.rootdir[r] = c.in_contact[j] ? -1 : 1;
-                if (c.in_contact[j]) res->stats.touchdowns++;
-                else res->stats.liftoffs++;
-                if (event) event(event_ctx, t, N_VGetArrayPointer(y), c.in_contact[j] ? 1 : 0, j);
-            }
-            res->stats.events++;
-            reinit = 1;
-        }
-        if (!reinit || k >= nt) continue;
-        add_stats(cv, &res->stats); /* restart: the right-hand side jumps here */
-        if (CVodeReInit(cv, t, y) != 0) {
-            s = MLPV_FAIL(err, MLPV_ESOLVER, "CVODE restart failed at t = %.6g s", t);
-            break;
-        }
-        if (c.nroot) CVodeSetRootDirection(cv, c.rootdir);
-    }
-    free(found);
-    if (s) goto done;
-    add_stats(cv, &res->stats);
-    for (size_t i = 0; i < (size_t)nt * (size_t)(np ? np : 0); i++)
-        if (!isfinite(res->w[i])) {
-            s = MLPV_FAIL(err, MLPV_ENUMERIC, "the response became non-finite");
-            goto done;
-        }
-done:
+    if (!(s = alloc_run(&r)) && !(s = find_events(&r)) && !(s = setup_cvode(&r)) &&
+        !(s = integrate(&r)))
+        s = finish(&r);
+    /* one clean-up, whichever step failed */
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
-    res->stats.cpu_seconds = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
-    if (cv) CVodeFree(&cv);
-    if (LS) SUNLinSolFree(LS);
-    mlpv__woodbury_free(wb);
-    if (y) N_VDestroy(y);
-    if (av) N_VDestroy(av);
-    if (yk) N_VDestroy(yk);
-    if (sun) SUNContext_Free(&sun);
-    mlpv_plant_work_free(c.w);
-    free(c.in_contact), free(c.root_contact), free(c.rootdir), free(c.zetadot), free(stops);
-    free(c.kink_elem), free(c.kink_rate), free(c.kink_at), free(c.delta0);
-    free(xdot);
+    res->stats.cpu_seconds =
+        (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
+    free_run(&r);
     if (s) mlpv_sim_result_clear(res);
     return s;
 }

@@ -259,10 +259,16 @@ static int noop_psolve(realtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector
     return 0;
 }
 
-int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S)
+int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S, const char **failed)
 {
-    if (CVodeSetLinearSolver(cvode_mem, S, NULL)) return -1;
-    return CVodeSetPreconditioner(cvode_mem, noop_psetup, noop_psolve) ? -1 : 0;
+    int flag = CVodeSetLinearSolver(cvode_mem, S, NULL);
+    if (flag) {
+        *failed = "CVodeSetLinearSolver";
+        return flag;
+    }
+    flag = CVodeSetPreconditioner(cvode_mem, noop_psetup, noop_psolve);
+    if (flag) *failed = "CVodeSetPreconditioner";
+    return flag;
 }
 
 static int ls_free(SUNLinearSolver S)

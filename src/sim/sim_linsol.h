@@ -28,7 +28,7 @@ SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, con
                                         SUNContext sun);
 
 /* Give CVODE the solver (CVodeSetLinearSolver plus the hook that makes CVODE call its
- * setup). Returns 0 or -1. */
-int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S);
+ * setup). Returns 0, or the flag of the CVODE function that failed and its name in *failed. */
+int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S, const char **failed);
 
 #endif
