@@ -160,12 +160,30 @@ static mlpv_status balance(const mlpv_cert_grid *g, const mlpv_cert_options *o, 
     return MLPV_OK;
 }
 
+/* One certificate problem, shared by every pass: the grid and options, the balanced data, the
+ * knot variables, and the LMI being built (L, set by solve) with its objective variable. */
+typedef struct {
+    const mlpv_cert_grid *g;
+    const mlpv_cert_options *o;
+    const balanced *b;
+    int l2;          /* l2gain: B, C, D blocks and the size variable s */
+    int nk;          /* knots of P */
+    mlpv_lmi_sym *P; /* nk knot variables, set by build */
+    mlpv_lmi *L;     /* the SDP of the current pass (NULL between passes) */
+    int obj;         /* index of the objective variable, set by build */
+} cert_lmi_ctx;
+
 /* One grid LMI: grid point k, rate vertex r, segment sg. gfix NAN: obj is gamma~ (l2gain) or
  * t (cqlf, pdlf); else (l2gain, second pass) gamma~ = gfix and obj is t on the whole block. */
-static mlpv_status add_lmi(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced *b, int l2,
-                           double gfix, const mlpv_lmi_sym *P, int obj, int k, int r,
-                           mlpv_cert_seg sg, double eps, mlpv_error *err)
+static mlpv_status add_lmi(const cert_lmi_ctx *c, double gfix, int k, int r, mlpv_cert_seg sg,
+                           mlpv_error *err)
 {
+    mlpv_lmi *L = c->L;
+    const mlpv_cert_grid *g = c->g;
+    const balanced *b = c->b;
+    const mlpv_lmi_sym *P = c->P;
+    int l2 = c->l2, obj = c->obj;
+    double eps = c->o->eps;
     int n = g->nx, nu = l2 ? g->nu : 0, ny = l2 ? g->ny : 0, N = n + nu + ny, blk;
     int x = k * g->nrate + r;
     double rate = mlpv__cert_rate(g, r), w[2] = {1 - sg.lambda, sg.lambda};
@@ -199,10 +217,13 @@ static mlpv_status add_lmi(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced 
     return s ? s : mlpv_lmi_add_scalar(L, blk, 0, 0, obj, NULL, N, -1.0, err);
 }
 
-static mlpv_status build(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced *b, int l2,
-                         double gfix, const mlpv_cert_options *o, int nk, mlpv_lmi_sym *P,
-                         int *obj, mlpv_error *err)
+static mlpv_status build(cert_lmi_ctx *c, double gfix, mlpv_error *err)
 {
+    mlpv_lmi *L = c->L;
+    const mlpv_cert_grid *g = c->g;
+    const mlpv_cert_options *o = c->o;
+    mlpv_lmi_sym *P = c->P;
+    int l2 = c->l2, nk = c->nk, *obj = &c->obj;
     int n = g->nx, blk;
     mlpv_mat In = {0};
     mlpv_status s = mlpv_mat_alloc(&In, n, n, err);
@@ -237,22 +258,22 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_cert_grid *g, const balanced *b
         int ns = mlpv__cert_segments(g->theta[k], t0, t1, nk, seg);
         for (int r = 0; r < g->nrate && !s; r++)
             for (int q = 0; q < ns && !s; q++)
-                s = add_lmi(L, g, b, l2, gfix, P, *obj, k, r, seg[q], o->eps, err);
+                s = add_lmi(c, gfix, k, r, seg[q], err);
     }
     mlpv_mat_clear(&In);
     return s;
 }
 
-/* Build and solve one SDP; on MLPV_OK, *y (allocated) holds CSDP's answer, *obj the index of
- * the objective variable and P[] the knot variables. A refused size is reported in res. */
-static mlpv_status solve(const mlpv_cert_grid *g, const balanced *b, int l2, double gfix,
-                         const mlpv_cert_options *o, int nk, mlpv_lmi_sym *P, int *obj,
-                         double **y, mlpv_sdp_info *info, mlpv_cert_result *res, mlpv_error *err)
+/* Build and solve one SDP; on MLPV_OK, *y (allocated) holds CSDP's answer, c->obj the index
+ * of the objective variable and c->P[] the knot variables. A refused size is reported in res. */
+static mlpv_status solve(cert_lmi_ctx *c, double gfix, double **y, mlpv_sdp_info *info,
+                         mlpv_cert_result *res, mlpv_error *err)
 {
     mlpv_lmi *L = NULL;
     *y = NULL;
     mlpv_status s = mlpv_lmi_create(&L, err);
-    if (!s) s = build(L, g, b, l2, gfix, o, nk, P, obj, err);
+    c->L = L;
+    if (!s) s = build(c, gfix, err);
     if (s) goto done;
     res->sdp_vars = mlpv_lmi_nvars(L), res->sdp_blocks = mlpv_lmi_nblocks(L);
     res->sdp_size = mlpv_lmi_total_size(L);
@@ -263,7 +284,7 @@ static mlpv_status solve(const mlpv_cert_grid *g, const balanced *b, int l2, dou
     }
     mlpv_error serr;
     mlpv_error_clear(&serr);
-    s = mlpv_lmi_solve(L, &o->sdp, *y, info, &serr);
+    s = mlpv_lmi_solve(L, &c->o->sdp, *y, info, &serr);
     res->sdp_seconds += info->seconds, res->csdp_code = info->code;
     if (s == MLPV_EINVAL) { /* too large: a failure to decide, not a bad input */
         mlpv__cert_result_msg(res, MLPV_CERT_FAILED, "%s", serr.message);
@@ -274,26 +295,27 @@ static mlpv_status solve(const mlpv_cert_grid *g, const balanced *b, int l2, dou
     }
 done:
     mlpv_lmi_free(L);
+    c->L = NULL;
     if (s) free(*y), *y = NULL;
     return s;
 }
 
 /* CSDP's answer back in the original coordinates, then our check. */
-static mlpv_status candidate(const mlpv_cert_grid *g, const balanced *b, int l2, double gamma,
-                             const mlpv_cert_options *o, int nk, const mlpv_lmi_sym *P,
-                             const double *y, mlpv_cert_result *res, mlpv_error *err)
+static mlpv_status candidate(const cert_lmi_ctx *c, double gamma, const double *y,
+                             mlpv_cert_result *res, mlpv_error *err)
 {
-    int n = g->nx;
+    const balanced *b = c->b;
+    int n = c->g->nx;
     mlpv_status s = MLPV_OK;
-    for (int j = 0; j < nk && !s; j++) {
+    for (int j = 0; j < c->nk && !s; j++) {
         mlpv_mat_clear(&res->P[j]);
-        if ((s = mlpv_lmi_sym_value(P[j], y, &res->P[j], err))) break;
-        for (int c = 0; c < n; c++)
+        if ((s = mlpv_lmi_sym_value(c->P[j], y, &res->P[j], err))) break;
+        for (int col = 0; col < n; col++)
             for (int i = 0; i < n; i++)
-                MLPV_AT(&res->P[j], i, c) *= b->pscale / (b->t[i] * b->t[c]);
+                MLPV_AT(&res->P[j], i, col) *= b->pscale / (b->t[i] * b->t[col]);
     }
-    if (l2) res->gamma = gamma;
-    return s ? s : mlpv_cert_verify(g, o, res, err);
+    if (c->l2) res->gamma = gamma;
+    return s ? s : mlpv_cert_verify(c->g, c->o, res, err);
 }
 
 /* A copy of a certified l2gain result while a later pass tries for more room. */
@@ -334,7 +356,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
         mlpv__cert_result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
         return s;
     }
-    int nm = g->ngrid * g->nrate, obj = -1;
+    int nm = g->ngrid * g->nrate;
     int nk = kind == MLPV_CERT_CQLF || g->ngrid < 2 ? 1 : o.knots;
     balanced b;
     memset(&b, 0, sizeof b);
@@ -343,6 +365,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
     mlpv_lmi_sym *P = calloc((size_t)nk, sizeof *P);
     double *y = NULL;
     mlpv_sdp_info info;
+    cert_lmi_ctx c = {.g = g, .o = &o, .b = &b, .l2 = l2, .nk = nk, .P = P, .L = NULL, .obj = -1};
     res->nknots = nk;
     res->P = calloc((size_t)nk, sizeof *res->P);
     if (kind != MLPV_CERT_CQLF) res->knots = malloc((size_t)nk * sizeof *res->knots);
@@ -354,7 +377,7 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
         res->knots[j] = nk == 1 ? g->theta[0]
                                 : g->theta[0] + j * (g->theta[g->ngrid - 1] - g->theta[0]) / (nk - 1);
     if ((s = balance(g, &o, l2, &b, err)) ||
-        (s = solve(g, &b, l2, NAN, &o, nk, P, &obj, &y, &info, res, err)))
+        (s = solve(&c, NAN, &y, &info, res, err)))
         goto done;
     if (info.outcome == MLPV_SDP_INFEASIBLE || info.outcome == MLPV_SDP_UNBOUNDED) {
         mlpv__cert_result_msg(res, info.outcome == MLPV_SDP_INFEASIBLE ? MLPV_CERT_NOT_CERTIFIED
@@ -365,9 +388,9 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
         goto done;
     }
     if (!y) goto done; /* refused: res says why */
-    double best = y[obj];
+    double best = y[c.obj];
     res->sdp_objective = best;
-    if ((s = candidate(g, &b, l2, b.g0 * best, &o, nk, P, y, res, err))) goto done;
+    if ((s = candidate(&c, b.g0 * best, y, res, err))) goto done;
     /* l2gain: CSDP's optimum sits on the boundary of the LMIs, so it may miss our strict check;
      * then fix gamma a little above it and centre P (min t with the LMI <= t I) */
     for (int pass = 0; pass < 3 && l2 && info.outcome != MLPV_SDP_FAILED &&
@@ -376,10 +399,10 @@ static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opt
         if (res->status == MLPV_CERT_CERTIFIED && (s = keep_result(res, &kept, err))) goto done;
         double gfix = best * (1 + o.gamma_backoff * pow(10, pass));
         free(y);
-        if ((s = solve(g, &b, l2, gfix, &o, nk, P, &obj, &y, &info, res, err))) goto done;
+        if ((s = solve(&c, gfix, &y, &info, res, err))) goto done;
         if (!y || info.outcome == MLPV_SDP_INFEASIBLE || info.outcome == MLPV_SDP_UNBOUNDED)
             continue;
-        if ((s = candidate(g, &b, l2, b.g0 * gfix, &o, nk, P, y, res, err))) goto done;
+        if ((s = candidate(&c, b.g0 * gfix, y, res, err))) goto done;
     }
     if (kept.P && res->status != MLPV_CERT_CERTIFIED) { /* the thin pass it was, then */
         mlpv_mat *tmp = res->P;
