@@ -16,22 +16,15 @@
 #include "cert_impl.h"
 
 #include "mlpv/norms.h"
+#include "util.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define SIZE_WEIGHT 1e-6 /* l2gain: objective weight of the bound on P */
 #define COMFORT 1e-8     /* l2gain: a check this far below 0 needs no further pass */
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static mlpv_status check_input(const mlpv_cert_grid *g, const mlpv_cert_options *o, int l2,
                                mlpv_error *err)
@@ -341,7 +334,7 @@ static mlpv_status keep_result(const mlpv_cert_result *res, mlpv_cert_result *ke
 static mlpv_status certify(const mlpv_cert_grid *g, const mlpv_cert_options *opts,
                            mlpv_cert_kind kind, mlpv_cert_result *res, mlpv_error *err)
 {
-    double start = now();
+    double start = mlpv__now();
     if (!res) return MLPV_FAIL(err, MLPV_EINVAL, "result is NULL");
     mlpv__cert_result_init(res, kind, g);
     mlpv_cert_options o;
@@ -431,7 +424,7 @@ done:
     balanced_free(&b, b.At ? nm : 0);
     mlpv_cert_result_clear(&kept);
     free(P), free(y);
-    res->seconds = now() - start;
+    res->seconds = mlpv__now() - start;
     return s;
 }
 

@@ -14,6 +14,7 @@
  * - not thread-safe (sdp.c keeps timing globals): every call runs under one static mutex, the
  *   only global state of the library. */
 #include "lmi_impl.h"
+#include "util.h"
 
 #include <csdp/declarations.h>
 
@@ -21,7 +22,6 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 static pthread_mutex_t csdp_lock = PTHREAD_MUTEX_INITIALIZER;
 
@@ -42,13 +42,6 @@ const char *mlpv_sdp_outcome_name(mlpv_sdp_outcome o)
     case MLPV_SDP_FAILED: return "failed";
     }
     return "unknown";
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* CSDP's constraint data, built by us and freed by us. */
@@ -266,11 +259,11 @@ mlpv_status mlpv_lmi_solve(mlpv_lmi *lmi, const mlpv_sdp_options *opts, double *
         free_prob_data(&p);
         return s;
     }
-    double t0 = now(), pobj = NAN, dobj = NAN;
+    double t0 = mlpv__now(), pobj = NAN, dobj = NAN;
     pthread_mutex_lock(&csdp_lock);
     int ret = run_csdp(&p, &o, y, &pobj, &dobj);
     pthread_mutex_unlock(&csdp_lock);
-    inf.seconds = now() - t0;
+    inf.seconds = mlpv__now() - t0;
     free_prob_data(&p);
     if (ret < 0) return MLPV_FAIL(err, MLPV_ENOMEM, "CSDP workspace");
     inf.code = ret, inf.pobj = pobj, inf.dobj = dobj;

@@ -5,13 +5,13 @@
 #include "mlpv/eigtrack.h"
 #include "mlpv/lyap.h"
 #include "mlpv/norms.h"
+#include "util.h"
 
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 void mlpv_analyze_opts_default(mlpv_analyze_opts *o)
 {
@@ -186,13 +186,6 @@ static mlpv_status track(mlpv_analysis *r, int nsp, mlpv_error *err)
     return MLPV_OK;
 }
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 mlpv_status mlpv_analyze(const mlpv_plant *p, const mlpv_lpv_channels *ch,
                          const mlpv_analyze_opts *o, mlpv_analysis *r, mlpv_error *err)
 {
@@ -233,7 +226,7 @@ mlpv_status mlpv_analyze(const mlpv_plant *p, const mlpv_lpv_channels *ch,
     int nthr = oo.threads < sw.nunits ? oo.threads : sw.nunits;
     if (pthread_mutex_init(&sw.mu, NULL) != 0)
         return MLPV_FAIL(err, MLPV_ESOLVER, "cannot create a mutex");
-    double t0 = now();
+    double t0 = mlpv__now();
     pthread_t *th = nthr > 1 ? calloc((size_t)nthr, sizeof *th) : NULL;
     int started = 0;
     if (nthr > 1 && !th) {
@@ -254,7 +247,7 @@ mlpv_status mlpv_analyze(const mlpv_plant *p, const mlpv_lpv_channels *ch,
         s = sw.status;
     }
     if (!s && oo.eig) s = track(r, nsp, err);
-    r->seconds = now() - t0;
+    r->seconds = mlpv__now() - t0;
     return s;
 }
 

@@ -6,6 +6,7 @@
  * near nonsmooth optima. So every evaluation passes through one callback that keeps the
  * best feasible point, and that point is re-evaluated from scratch at the end. */
 #include "synth_impl.h"
+#include "util.h"
 
 #include "defaults.h"
 
@@ -14,7 +15,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define NMAX (MLPV_SYNTH_MAX_PARAMS + 1)
 
@@ -42,13 +42,6 @@ typedef struct {
     nlopt_opt cur;
     int penalty;      /* constraints folded into the objective */
 } tctx;
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 static void to_params(const tctx *c, const double *z, double *x)
 {
@@ -105,11 +98,11 @@ static const mlpv_tune_value *eval_z(tctx *c, const double *z)
         if (c->last.feasible) c->best = c->last.objective, c->have_feasible = 1;
         c->best_merit = mr;
         memcpy(c->best_x, x, (size_t)c->spec->k.np * sizeof *x);
-        c->t_best = now() - c->t0;
+        c->t_best = mlpv__now() - c->t0;
     }
     if (c->o && c->o->progress)
         c->o->progress(c->o->progress_ctx, c->evals, c->max_evals, c->have_feasible ? c->best : NAN);
-    if (c->cur && (c->evals >= c->max_evals || (c->max_time > 0 && now() - c->t0 > c->max_time)))
+    if (c->cur && (c->evals >= c->max_evals || (c->max_time > 0 && mlpv__now() - c->t0 > c->max_time)))
         nlopt_force_stop(c->cur);
     return &c->last;
 }
@@ -168,7 +161,7 @@ static int norm_rows(tctx *c, const double *z)
         for (int j = 0; j < c->n; j++) /* unstable points (a constant) are flat */
             c->gk[(size_t)k * c->n + j] = isfinite(c->fk[k]) ? c->gk[(size_t)k * c->n + j] / c->scale : 0;
     c->ngrad++;
-    if (c->cur && c->max_time > 0 && now() - c->t0 > c->max_time) nlopt_force_stop(c->cur); /* max_time counts gradients too */
+    if (c->cur && c->max_time > 0 && mlpv__now() - c->t0 > c->max_time) nlopt_force_stop(c->cur); /* max_time counts gradients too */
     return 1;
 }
 
@@ -312,7 +305,7 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
     nlopt_set_maxeval(opt, budget > 1 ? budget : 1);
     nlopt_set_ftol_rel(opt, MLPV_TUNE_FTOL_REL);
     nlopt_set_xtol_rel(opt, MLPV_TUNE_XTOL_REL);
-    if (c->max_time > 0) nlopt_set_maxtime(opt, fmax(1e-3, c->max_time - (now() - c->t0)));
+    if (c->max_time > 0) nlopt_set_maxtime(opt, fmax(1e-3, c->max_time - (mlpv__now() - c->t0)));
     if (step > 0 && !grad) nlopt_set_initial_step1(opt, step);
     if (step > 0 && minimax) { /* the t step must not be scaled like z */
         double dx[NMAX + 1];
@@ -367,7 +360,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
         }
         if (spec->hi[i] > spec->lo[i]) c->idx[c->n++] = i;
     }
-    c->t0 = now();
+    c->t0 = mlpv__now();
     if ((s = mlpv_tune_evaluate(open, spec, NULL, &res->passive, err))) goto done;
     c->scale = isfinite(res->passive.objective) && res->passive.objective > 0 ? res->passive.objective : 1;
     double z[NMAX];
@@ -395,7 +388,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
         eval_z(c, z);
         int global = (int)(MLPV_TUNE_GLOBAL_SHARE * c->max_evals);
         s = stage(c, "GN_DIRECT_L", global - c->evals, 0, z, &rc, err);
-        if (!s && c->evals < c->max_evals && !(c->max_time > 0 && now() - c->t0 > c->max_time)) {
+        if (!s && c->evals < c->max_evals && !(c->max_time > 0 && mlpv__now() - c->t0 > c->max_time)) {
             /* polish from the best point seen (DIRECT's returned point is its best, but keep
              * the constraint-aware choice) */
             for (int j = 0; j < c->n; j++) {
@@ -422,7 +415,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     res->k = *k;
     memcpy(res->k.value, c->best_x, (size_t)k->np * sizeof *xr);
     if ((s = mlpv_tune_evaluate(open, spec, res->k.value, &res->tuned, err))) goto done;
-    res->seconds = now() - c->t0;
+    res->seconds = mlpv__now() - c->t0;
     res->gradients = c->ngrad;
 done:
     free(c->fk), free(c->wk), free(c->gk), free(c->rows), free(c->tol);

@@ -1,0 +1,11 @@
+/* Small helpers shared by every layer (util.h). */
+#include "util.h"
+
+#include <time.h>
+
+double mlpv__now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
