@@ -3,6 +3,7 @@
 #include "norms_impl.h"
 
 #include "lapack_lpv.h"
+#include "util.h"
 
 #include <complex.h>
 #include <float.h>
@@ -227,12 +228,6 @@ mlpv_status mlpv_sigma_max(const mlpv_ss *sys, double w, double *smax, mlpv_erro
     return s;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Level-set iteration state: the system scaled so that the level is ~1 and ||B|| = ||C||. */
 typedef struct {
     int n, m, p;
@@ -344,7 +339,7 @@ static mlpv_status crossings(level_set *ls, double gamma, int *count, mlpv_error
     if ((s = mlpv_mat_eig(H, ls->ev, ls->ev + N, err))) return s;
     for (int k = 0; k < N; k++)
         if (fabs(ls->ev[k]) <= IMAG_TOL * hnorm) ls->w[(*count)++] = ls->ev[N + k];
-    qsort(ls->w, (size_t)*count, sizeof *ls->w, cmp_double);
+    qsort(ls->w, (size_t)*count, sizeof *ls->w, mlpv__cmp_double);
     return MLPV_OK;
 }
 

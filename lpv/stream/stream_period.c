@@ -4,6 +4,7 @@
 #include "mlpv/stream.h"
 
 #include "lapack.h"
+#include "util.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -37,12 +38,6 @@ static void prop_free(prop *c)
     free(c->rv);
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Sub-interval edges: A(t) jumps when a contact crosses 0 or L (the slope term zetadot
  * w_x switches on or off), so no RK4 step may straddle one. */
 static int edges(prop *c, double spacing, double speed)
@@ -59,7 +54,7 @@ static int edges(prop *c, double spacing, double speed)
                 double t = ((e ? L : 0) + v->offset[j] - k * spacing) / speed;
                 if (t > 0 && t < c->T) c->edge[n++] = t;
             }
-    qsort(c->edge + 1, (size_t)(n - 1), sizeof(double), cmp_double);
+    qsort(c->edge + 1, (size_t)(n - 1), sizeof(double), mlpv__cmp_double);
     c->edge[n++] = c->T;
     int m = 1; /* drop edges closer than 1e-9 T: a sub-interval must hold its two nudges */
     for (int i = 1; i < n; i++)

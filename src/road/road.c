@@ -17,6 +17,7 @@
  * Breakpoints are the features' edges (table: its ends), +-p/2 when p > 0: where h jumps or
  * h_p' kinks. Cosine-bump edges, iso taper joins and interior knots only make h'' jump. */
 #include "mlpv/road.h"
+#include "util.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -102,12 +103,6 @@ static double cint(double k, double c, double lo, double hi)
     return (hi - lo) * cos(k * 0.5 * (lo + hi) + c) * sinc(0.5 * k * (hi - lo));
 }
 
-static int cmp_double(const void *pa, const void *pb)
-{
-    double a = *(const double *)pa, b = *(const double *)pb;
-    return (a > b) - (a < b);
-}
-
 /* Append a feature (taking ownership of f->buf) and its edges, shifted by the patch. */
 static mlpv_status push_feature(mlpv_road *r, feature *f, mlpv_error *err)
 {
@@ -139,7 +134,7 @@ static mlpv_status push_feature(mlpv_road *r, feature *f, mlpv_error *err)
     r->f[r->nf++] = *f;
     memcpy(r->bp + r->nbp, e, (size_t)ne * sizeof *e);
     r->nbp += ne;
-    qsort(r->bp, (size_t)r->nbp, sizeof *r->bp, cmp_double);
+    qsort(r->bp, (size_t)r->nbp, sizeof *r->bp, mlpv__cmp_double);
     /* Edges equal to within rounding (e.g. one feature's end, the next one's start) are one. */
     int m = 0;
     for (int i = 0; i < r->nbp; i++)

@@ -16,6 +16,7 @@
 #include "mlpv/element.h"
 #include "sim_linsol.h"
 #include "sim_nvector.h"
+#include "util.h"
 
 void mlpv_sim_options_default(mlpv_sim_options *o)
 {
@@ -107,12 +108,6 @@ static void err_fn(int code, const char *module, const char *function, char *msg
     if (code < 0) snprintf(c->cvmsg, sizeof c->cvmsg, "%s: %s", function, msg);
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Every time in (0, T) at which the right-hand side may jump. */
 static int collect_stops(const mlpv_plant *p, double T, double **out)
 {
@@ -148,7 +143,7 @@ static int collect_stops(const mlpv_plant *p, double T, double **out)
         }
     }
     free(bp);
-    qsort(s, (size_t)n, sizeof *s, cmp_double);
+    qsort(s, (size_t)n, sizeof *s, mlpv__cmp_double);
     int m = 0;
     for (int i = 0; i < n; i++)
         if (m == 0 || s[i] - s[m - 1] > 1e-12 * (1 + T)) s[m++] = s[i];
