@@ -128,6 +128,27 @@ assert d["solver"]["liftoffs"] >= 1 and d["solver"]["touchdowns"] >= 1, d["solve
 assert d["min_W"]["W1"] == 0, d["min_W"]
 EOF
 
+# A gnuplot that exits 0 after writing a truncated PNG (a full disk does that) installs
+# nothing: the old simulate.png stays, and the run says the plot failed.
+rm -rf fakebin trunc && mkdir -p fakebin trunc
+cat >fakebin/gnuplot <<'FAKE'
+#!/bin/sh
+# writes the PNG signature only, then reports success
+for a in "$@"; do
+    case $a in outfile=*) f=${a#outfile=}; f=$(printf '%s' "$f" | tr -d "'") ;; esac
+done
+printf '\211PNG\r\n' >"$f"
+exit 0
+FAKE
+chmod +x fakebin/gnuplot
+echo old >trunc/simulate.png
+PATH="$PWD/fakebin:$PATH" "$MLPV" simulate "$SRC/examples/moving_force.json" -o trunc -q 2>trunc.err
+rc=$?
+[ $rc -ne 0 ] || fail "a truncated PNG was accepted (exit 0)"
+grep -q 'incomplete' trunc.err || fail "truncated PNG: message $(cat trunc.err)"
+[ "$(cat trunc/simulate.png)" = old ] || fail "a truncated PNG replaced simulate.png"
+ls -a trunc | grep -q '\.tmp\.' && fail "a temporary PNG was left: $(ls -a trunc)"
+
 # "-" reads the scenario from standard input; the result equals the file's.
 "$MLPV" simulate - -o stdin_run -q --set name=moving_force <"$SRC/examples/moving_force.json" ||
     fail "simulate -: exit $?"
