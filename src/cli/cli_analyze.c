@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define DEFAULT_THREADS 2
 
@@ -112,6 +113,24 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
                dir);
 }
 
+/* Files an earlier run may have left that this one did not write (analyze without "eig"
+ * after one with it, ...): removed, so DIR holds one run's results. */
+static void remove_stale(const char *dir, const mlpv_scenario_analyze *a)
+{
+    const char *eig[] = {"eig.csv", "rootloci.png", "rootloci.gp", NULL};
+    const char *speed[] = {"heatmap.png", "heatmap.gp", NULL};
+    const char *stream[] = {"stream.csv", "stream.png", "stream.gp", NULL};
+    const char *cert[] = {"certificate.json", NULL};
+    const char *const *sets[4] = {a->eig ? NULL : eig, a->nspeeds > 0 ? NULL : speed,
+                                  a->stream_spacing > 0 ? NULL : stream,
+                                  (a->cqlf || a->pdlf || a->l2gain) ? NULL : cert};
+    for (int k = 0; k < 4; k++)
+        for (const char *const *n = sets[k]; n && *n; n++) {
+            char path[1100];
+            if (snprintf(path, sizeof path, "%s/%s", dir, *n) < (int)sizeof path) unlink(path);
+        }
+}
+
 int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
                     const char *label, cli_analyze_summary *sum)
 {
@@ -188,6 +207,7 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
         if ((rc = cli_run_certify(sc, &ch, pos, a->count, dir, quiet, &cs))) goto done;
         su.certified = cs.computed[1] ? cs.certified[1] : cs.computed[0] ? cs.certified[0] : -1;
     }
+    remove_stale(dir, a);
     if (sum) *sum = su;
     rc = CLI_OK;
 done:

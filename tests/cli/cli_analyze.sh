@@ -105,6 +105,12 @@ awk -F, 'NR > 1 && $1 > 0 && $1 < 20 && ($5 != "inf" || $6 == "inf") { bad = 1 }
 [ -f out4/eig.csv ] && fail "eig.csv written although compute lacks eig"
 awk -F, 'NR > 1 && $5 != "nan" { bad = 1 } END { exit bad }' out4/analyze.csv ||
     fail "h2 not computed should be nan"
+# the same folder, first with eig, then without: no stale eig.csv or root loci are left
+"$MLPV" analyze nospeed.json -o out5 -q || fail "analyze with eig"
+[ -f out5/eig.csv ] || fail "out5: no eig.csv with eig (the check below would prove nothing)"
+"$MLPV" analyze nospeed.json -o out5 -q --set 'analyze.compute=["hinf"]' || fail "compute hinf again"
+[ -e out5/eig.csv ] || [ -e out5/rootloci.png ] || [ -e out5/rootloci.gp ] &&
+    fail "a stale eig.csv or root locus of the earlier run is left: $(ls out5)"
 
 # --- bad usage and bad channels: exit 2, nothing written ---
 check2() {
