@@ -27,6 +27,8 @@ typedef struct {
     double max_step;    /* s; <= 0: no limit */
     mlpv_sim_method method; /* AUTO: chosen from the modes' frequency spread (sim.c) */
     int max_order;      /* 0: the method's default for AUTO, else 1..5 (BDF), 1..12 (Adams) */
+    long max_steps;     /* CVODE steps for the whole run; <= 0: 10^7. A run that needs more
+                         * (an extreme mass or stiffness) fails with a message, never hangs */
     /* Optional: called with the fraction of the run done (0..1), at most ~100 times. */
     void (*progress)(void *ctx, double fraction);
     void *progress_ctx;

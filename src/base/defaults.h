@@ -14,6 +14,10 @@
 #define MLPV_SIM_MAX_ROWS 5e7
 /* CVODE's step limit between two restarts (CVodeSetMaxNumSteps) */
 #define MLPV_SIM_MAX_STEPS 10000000
+/* Total CVODE steps of one run unless mlpv_sim_options.max_steps says otherwise: the paper's
+ * platoon takes 1.4e4, a 100-mode platoon about 1e5; a run past it is refused with a message
+ * instead of running for ever (mass_per_length 1e-308 took 0 % progress in minutes). */
+#define MLPV_SIM_TOTAL_STEPS 10000000L
 /* widest spread |lambda_max| / |lambda_min| of the modes integrated by Adams (else BDF) */
 #define MLPV_SIM_ADAMS_SPREAD 200
 /* Adams' default highest order and relative tolerance (narrow spread) */

@@ -42,7 +42,8 @@ static mlpv_status parse_points(mlpv__scn_ctx *c, const cJSON *a, const char *P,
  * MLPV_SIM_OUTPUT_STEP), points (default L/4, L/2, 3L/4), rtol, atol (absent: library defaults). */
 static mlpv_status parse_simulate(mlpv__scn_ctx *c, const cJSON *root, mlpv_scenario *s)
 {
-    static const char *const KEYS[] = {"duration", "output_step", "points", "rtol", "atol", NULL};
+    static const char *const KEYS[] = {"duration", "output_step", "points", "rtol", "atol",
+                                       "max_steps", NULL};
     const char *P = "simulate";
     mlpv_status st;
     double L = s->plant->cont->length;
@@ -63,7 +64,8 @@ static mlpv_status parse_simulate(mlpv__scn_ctx *c, const cJSON *root, mlpv_scen
             (st = mlpv__scn_get_number(c, sec, P, "output_step", MLPV_SCN_POSITIVE,
                                       MLPV_SIM_OUTPUT_STEP, &s->sim.output_step, NULL)) ||
             (st = mlpv__scn_get_number(c, sec, P, "rtol", MLPV_SCN_POSITIVE, 0, &rtol, &has_rtol)) ||
-            (st = mlpv__scn_get_number(c, sec, P, "atol", MLPV_SCN_POSITIVE, 0, &atol, &has_atol)))
+            (st = mlpv__scn_get_number(c, sec, P, "atol", MLPV_SCN_POSITIVE, 0, &atol, &has_atol)) ||
+            (st = mlpv__scn_get_int(c, sec, P, "max_steps", 0, 1000, 2000000000L, 0, &s->sim.max_steps)))
             return st;
         if (dur > 0) {
             s->sim.duration = dur;

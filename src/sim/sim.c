@@ -298,6 +298,7 @@ typedef struct {
     double *stops, *xdot;
     int nstops;
     int *found;         /* nroot: the roots of an event */
+    long steps, budget; /* CVODE steps taken, and the most the run may take */
 } sim_run;
 
 /* A CVODE call's flag: nonzero fails the run, naming the function and CVODE's message. */
@@ -538,9 +539,16 @@ static mlpv_status integrate(sim_run *r)
     if (!r->found) return MLPV_FAIL(r->err, MLPV_ENOMEM, "root flags");
     double t = 0;
     int k = 1, ev = 0, flag = 0;
+    r->budget = r->o->max_steps > 0 ? r->o->max_steps : MLPV_SIM_TOTAL_STEPS;
     while (k < r->nt) {
         while (ev < r->nstops && r->stops[ev] <= t + 1e-12 * (1 + t)) ev++;
         double tstop = ev < r->nstops ? r->stops[ev] : r->T, tret = t;
+        if (++r->steps > r->budget)
+            return MLPV_FAIL(r->err, MLPV_ESOLVER,
+                             "the run took %ld CVODE steps by t = %.6g s of %g s, its budget "
+                             "(simulate.max_steps): an extreme mass, stiffness or damping makes "
+                             "the steps tiny; check the scenario, or raise the budget",
+                             r->budget, t, r->T);
         if ((s = one_step(r, tstop, &tret, &flag)) || (s = output_rows(r, tret, &k))) return s;
         t = tret;
         int reinit = t >= tstop - 1e-12 * (1 + tstop);

@@ -121,6 +121,10 @@ check directory_as_scenario 2 '.' out_u7 -- "$MLPV" simulate "$TMP" -o out_u7
 # --- the work fails: exit 1 ---
 echo file >not_a_dir
 check output_under_a_file 2 'not a directory' "" -- "$MLPV" simulate good.json -o not_a_dir/sub -q
+check step_budget 1 'CVODE steps by t = .*simulate.max_steps' "" -- "$MLPV" simulate good.json -o out_budget -q \
+    --set bridge.mass_per_length=1e-308 --set simulate.max_steps=20000 \
+    --set 'vehicles[0]={"model": "force", "mass": 1000, "position": 0, "speed": 20}'
+check step_budget_bad 2 'simulate.max_steps' "" -- "$MLPV" simulate good.json -q --set simulate.max_steps=5
 check analyze_bad_threads 2 '--threads' "" -- "$MLPV" analyze good.json --threads 0
 check tune_no_section 2 'has no tune section' "" -- "$MLPV" tune good.json
 
