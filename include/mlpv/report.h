@@ -28,7 +28,12 @@ MLPV_API mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err);
 MLPV_API mlpv_status mlpv_report_write_text(const char *dir, const char *name, const char *text,
                                    mlpv_error *err);
 
-/* What a simulation amounts to (SPEC simulate.json). Arrays are malloc'd. */
+#define MLPV_SIM_MAX_WARNINGS 8
+
+/* What a simulation amounts to (SPEC simulate.json). Arrays are malloc'd. Warnings, for
+ * moving vehicles: one never on the span during the run (its DAF share is nothing), one
+ * still on the span at the end (the peaks and the DAF are of a truncated run), a speed
+ * above 150 m/s (km/h given as m/s?), two vehicles overlapping at t = 0. */
 typedef struct {
     int npoints, ncontacts;
     double *max_w, *min_w;         /* npoints: extreme deflection at each output point (m) */
@@ -42,6 +47,8 @@ typedef struct {
     double *w_mid, *w_static_mid; /* nt: midspan deflection, dynamic and static */
     int nt;
     double t_end; /* time of the last output row (s) */
+    int nwarnings; /* implausible input that still gave a result (simulate.json "warnings") */
+    char warnings[MLPV_SIM_MAX_WARNINGS][200];
 } mlpv_sim_summary;
 
 /* Summarise res (from mlpv_simulate on p). The static midspan deflection at each output

@@ -95,6 +95,7 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
             if (sum.max_dynamic_force[j] > fmax) fmax = sum.max_dynamic_force[j], jmax = j;
         if (sum.ncontacts)
             printf("  peak dynamic contact force %.4g kN (W%d)\n", 1e-3 * fmax, jmax + 1);
+        for (int k = 0; k < sum.nwarnings; k++) printf("  warning: %s\n", sum.warnings[k]);
         printf("  wrote %s/simulate.csv, simulate.json%s\n", dir,
                plotted ? ", simulate.png, positions.png (and their .gp scripts)" : "");
         if (!plotted)

@@ -8,6 +8,8 @@
 #include <cjson/cJSON.h>
 #include <errno.h>
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -121,6 +123,64 @@ void mlpv_sim_summary_clear(mlpv_sim_summary *sum)
     memset(sum, 0, sizeof *sum);
 }
 
+static void warn(mlpv_sim_summary *sum, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+static void warn(mlpv_sim_summary *sum, const char *fmt, ...)
+{
+    if (sum->nwarnings >= MLPV_SIM_MAX_WARNINGS) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(sum->warnings[sum->nwarnings++], sizeof sum->warnings[0], fmt, ap);
+    va_end(ap);
+}
+
+/* The warnings of mlpv_sim_summary (report.h), from the contact positions of the rows. */
+static void find_warnings(const mlpv_plant *p, const mlpv_sim_result *res, mlpv_sim_summary *sum)
+{
+    int m = res->ncontacts, nt = res->nt;
+    double L = p->cont->length, lo[64], hi[64];
+    int nv = p->nveh < 64 ? p->nveh : 64;
+    for (int v = 0; v < nv; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        if (veh->speed == 0 && veh->acceleration == 0) continue; /* parked: an actuator */
+        if (fabs(veh->speed) > 150)
+            warn(sum, "vehicle %d: speed %g m/s is above 150 m/s (%g km/h): was it given in km/h?",
+                 v + 1, veh->speed, 3.6 * veh->speed);
+        int on = 0, at_end = 0;
+        lo[v] = INFINITY, hi[v] = -INFINITY;
+        for (int j = 0; j < m; j++) {
+            if (p->contact_veh[j] != v) continue;
+            lo[v] = fmin(lo[v], res->zeta[j]), hi[v] = fmax(hi[v], res->zeta[j]);
+            for (int r = 0; r < nt && !on; r++) {
+                double z = res->zeta[(size_t)r * m + j];
+                on = z >= 0 && z <= L;
+            }
+            double ze = res->zeta[(size_t)(nt - 1) * m + j];
+            at_end |= ze > 0 && ze < L;
+        }
+        if (!on)
+            warn(sum, "vehicle %d never reaches the span [0, %g] m during the run: check its "
+                      "position and the direction of its speed", v + 1, L);
+        if (at_end)
+            warn(sum, "vehicle %d is still on the span at the end (t = %g s): the peaks and the "
+                      "DAF are of a truncated run (give a longer simulate.duration)", v + 1,
+                 res->t[nt - 1]);
+    }
+    for (int v = 0; v < nv; v++)
+        for (int u = v + 1; u < nv; u++) {
+            const mlpv_vehicle *a = &p->veh[v], *b = &p->veh[u];
+            if ((a->speed == 0 && a->acceleration == 0) || (b->speed == 0 && b->acceleration == 0))
+                continue;
+            if (lo[v] <= hi[u] && lo[u] <= hi[v])
+                warn(sum, "vehicles %d and %d overlap at t = 0 (contacts in [%g, %g] m and [%g, %g] "
+                          "m): is the platoon spacing shorter than a vehicle?",
+                     v + 1, u + 1, lo[v], hi[v], lo[u], hi[u]);
+        }
+}
+
 mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
                                mlpv_sim_summary *sum, mlpv_error *err)
 {
@@ -181,6 +241,7 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
         if (ws > sum->max_w_static_mid) sum->max_w_static_mid = ws, sum->t_max_static = res->t[k];
     }
     sum->DAF = sum->max_w_static_mid > 0 ? sum->max_w_mid / sum->max_w_static_mid : NAN;
+    find_warnings(p, res, sum);
 done:
     if (s) mlpv_sim_summary_clear(sum);
     return s;
@@ -279,6 +340,12 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
     int np = res->npoints, m = res->ncontacts, ok = root && daf && st;
     const mlpv_sim_stats *ss = &res->stats;
     ok = ok && cJSON_AddStringToObject(root, "name", name ? name : "");
+    cJSON *wa = ok ? cJSON_AddArrayToObject(root, "warnings") : NULL;
+    ok = ok && wa;
+    for (int k = 0; ok && k < sum->nwarnings; k++) {
+        cJSON *w = cJSON_CreateString(sum->warnings[k]);
+        ok = w && cJSON_AddItemToArray(wa, w);
+    }
     ok = ok && add_num(root, "duration", res->t[res->nt - 1]) &&
          cJSON_AddNumberToObject(root, "rows", res->nt);
     ok = ok && add_obj(root, "max_w", per_point("w", res->points, sum->max_w, np));

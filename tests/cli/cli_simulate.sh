@@ -149,6 +149,26 @@ grep -q 'incomplete' trunc.err || fail "truncated PNG: message $(cat trunc.err)"
 [ "$(cat trunc/simulate.png)" = old ] || fail "a truncated PNG replaced simulate.png"
 ls -a trunc | grep -q '\.tmp\.' && fail "a temporary PNG was left: $(ls -a trunc)"
 
+# Implausible input still runs, with a warning on stdout and in simulate.json: a vehicle
+# that never reaches the span, a run that ends with a vehicle on it, km/h given as m/s,
+# vehicles overlapping at t = 0. A plain crossing has none.
+warn_case() { # NAME PATTERN SCENARIO --set...
+    local name=$1 pattern=$2 scn=$3
+    shift 3
+    "$MLPV" simulate "$scn" -o "w_$name" "$@" >"w_$name.out" || { fail "$name: exit $?"; return; }
+    grep -q "warning: .*$pattern" "w_$name.out" || fail "$name: no warning /$pattern/: $(cat "w_$name.out")"
+    grep -q "\"warnings\":.*$pattern" <(tr -d '\n\t' <"w_$name/simulate.json") ||
+        fail "$name: simulate.json has no warning /$pattern/"
+}
+warn_case never 'never reaches the span' "$SRC/examples/moving_force.json" \
+    --set 'vehicles[0].position=-5' --set 'vehicles[0].speed=-20'
+warn_case truncated 'still on the span at the end' "$SRC/examples/moving_force.json" --set simulate.duration=0.3
+warn_case kmh 'above 150 m/s' "$SRC/examples/moving_force.json" --set 'vehicles[0].speed=200'
+warn_case overlap 'overlap at t = 0' "$SRC/examples/half_car.json" --set 'platoon={"count": 2, "spacing": 1.0}'
+"$MLPV" simulate "$SRC/examples/paper_hard.json" -o w_none >w_none.out || fail "paper_hard: exit $?"
+grep -q warning w_none.out && fail "a plain crossing warns: $(grep warning w_none.out)"
+grep -q '"warnings":[[:space:]]*\[\]' w_none/simulate.json || fail "paper_hard: warnings is not []"
+
 # "-" reads the scenario from standard input; the result equals the file's.
 "$MLPV" simulate - -o stdin_run -q --set name=moving_force <"$SRC/examples/moving_force.json" ||
     fail "simulate -: exit $?"
