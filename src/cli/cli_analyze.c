@@ -59,25 +59,47 @@ static void on_progress(void *ctx, double frac)
     cli_progress_set(ctx, frac, NULL);
 }
 
+static double speed_at(const mlpv_analysis *r, int k)
+{
+    return r->nspeeds > 0 && k >= 0 ? r->speed[k] : NAN;
+}
+
 static void fill_summary(const mlpv_analysis *r, cli_analyze_summary *s)
 {
     memset(s, 0, sizeof *s);
     s->npoints = r->npoints;
     s->worst_abscissa = s->worst_position = s->min_damping = s->min_damping_position = NAN;
     s->max_hinf = s->max_hinf_position = s->max_hinf_freq = NAN;
+    s->worst_speed = s->min_damping_speed = s->max_hinf_speed = NAN;
+    s->max_finite_hinf = s->max_finite_hinf_position = s->max_finite_hinf_speed = NAN;
     for (int k = 0; k < r->npoints; k++) {
         s->stable += r->abscissa[k] < 0;
         s->lyapunov += r->lyap[k] == 1;
         if (!isnan(r->min_damping[k]) && !(r->min_damping[k] >= s->min_damping))
-            s->min_damping = r->min_damping[k], s->min_damping_position = r->position[k];
+            s->min_damping = r->min_damping[k], s->min_damping_position = r->position[k],
+            s->min_damping_speed = speed_at(r, k);
+        if (isinf(r->hinf[k])) s->ninf_hinf++;
+        else if (isfinite(r->hinf[k]) && !(r->hinf[k] <= s->max_finite_hinf))
+            s->max_finite_hinf = r->hinf[k], s->max_finite_hinf_position = r->position[k],
+            s->max_finite_hinf_speed = speed_at(r, k);
     }
     int k = mlpv_analysis_worst_abscissa(r);
-    if (k >= 0) s->worst_abscissa = r->abscissa[k], s->worst_position = r->position[k];
+    if (k >= 0)
+        s->worst_abscissa = r->abscissa[k], s->worst_position = r->position[k],
+        s->worst_speed = speed_at(r, k);
     k = mlpv_analysis_max_hinf(r);
     if (k >= 0)
         s->max_hinf = r->hinf[k], s->max_hinf_position = r->position[k],
-        s->max_hinf_freq = r->hinf_freq[k];
+        s->max_hinf_freq = r->hinf_freq[k], s->max_hinf_speed = speed_at(r, k);
     s->seconds = r->seconds;
+}
+
+/* " and 25 m/s" after a position when there is a speed axis. */
+static const char *at_speed(double v, char *buf, size_t size)
+{
+    if (isnan(v)) return "";
+    snprintf(buf, size, ", speed %g m/s", v);
+    return buf;
 }
 
 static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
@@ -90,14 +112,24 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
     printf(" (%d states, %d input%s, %d output%s, %d thread%s, %.3f s)\n", r->nx, ch->nu,
            ch->nu == 1 ? "" : "s", ch->ny, ch->ny == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
            r->seconds);
-    printf(
-        "  worst frozen spectral abscissa %.4g 1/s at position %g m; stable at %d of %d points\n",
-        s->worst_abscissa, s->worst_position, s->stable, s->npoints);
-    printf("  minimum damping ratio %.4g at position %g m\n", s->min_damping,
-           s->min_damping_position);
-    if (a->hinf && !isnan(s->max_hinf))
-        printf("  max H-infinity norm %.6g at %.4g rad/s, position %g m\n", s->max_hinf,
-               s->max_hinf_freq, s->max_hinf_position);
+    char b1[48], b2[48];
+    printf("  worst frozen spectral abscissa %.4g 1/s at position %g m%s; stable at %d of %d "
+           "points\n",
+           s->worst_abscissa, s->worst_position, at_speed(s->worst_speed, b1, sizeof b1),
+           s->stable, s->npoints);
+    printf("  minimum damping ratio %.4g at position %g m%s\n", s->min_damping,
+           s->min_damping_position, at_speed(s->min_damping_speed, b1, sizeof b1));
+    if (a->hinf && s->ninf_hinf == 0 && !isnan(s->max_hinf))
+        printf("  max H-infinity norm %.6g at %.4g rad/s, position %g m%s\n", s->max_hinf,
+               s->max_hinf_freq, s->max_hinf_position, at_speed(s->max_hinf_speed, b1, sizeof b1));
+    if (a->hinf && s->ninf_hinf > 0) { /* unstable points: say so, and what is finite */
+        printf("  H-infinity norm infinite at %d of %d points (frozen unstable)", s->ninf_hinf,
+               s->npoints);
+        if (!isnan(s->max_finite_hinf))
+            printf("; largest finite %.6g at position %g m%s", s->max_finite_hinf,
+                   s->max_finite_hinf_position, at_speed(s->max_finite_hinf_speed, b2, sizeof b2));
+        printf("\n");
+    }
     if (a->lyap)
         printf("  frozen Lyapunov certificate at %d of %d points\n", s->lyapunov, s->npoints);
     if (r->nfailed)

@@ -10,6 +10,9 @@ typedef struct {
     double worst_abscissa, worst_position; /* largest frozen abscissa (1/s) and where (m) */
     double min_damping, min_damping_position;
     double max_hinf, max_hinf_position, max_hinf_freq;
+    double worst_speed, min_damping_speed, max_hinf_speed; /* m/s, NAN without a speed axis */
+    int ninf_hinf;                             /* points whose H-infinity norm is infinite */
+    double max_finite_hinf, max_finite_hinf_position, max_finite_hinf_speed;
     double seconds;
     int certified; /* pdlf (else cqlf) certificate found: 1, not found: 0, not asked: -1 */
 } cli_analyze_summary;

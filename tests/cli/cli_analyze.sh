@@ -46,6 +46,9 @@ table_check() {
 
 # --- position x speed grid, default threads ---
 "$MLPV" analyze small.json -o out1 >out1.log 2>&1 || fail "analyze small.json: $(cat out1.log)"
+# with a speed axis the summary says at which speed the worst point is
+grep -Eq 'worst frozen spectral abscissa .* at position [-0-9.e+]+ m, speed [0-9.e+]+ m/s' out1.log ||
+    fail "the worst point's speed is not printed: $(grep worst out1.log)"
 table_check out1/analyze.csv "position,speed,time,abscissa,min_damping,h2,hinf,hinf_freq,lyap" 66
 table_check out1/eig.csv "position,speed,re,im,branch" $((66 * NX))
 # rows are position-major: the first three rows are position -2 at 15, 25, 35 m/s

@@ -88,6 +88,11 @@ for e in csv json h; do
     "$MLPV" export S/tune.json --schedule "X/schedule.$e" -q || fail "export .$e: exit $?"
 done
 "$MLPV" export S/tuned.json --schedule X/from_tuned.csv -q || fail "export from tuned.json"
+# a destabilising gain: the summary counts the infinite norms instead of printing "max inf"
+"$MLPV" analyze S/tuned.json -o U --set controller.parameters.gain=-3e5 >U.log 2>&1 ||
+    fail "analyze of a destabilised tuned.json: $(cat U.log)"
+grep -q 'H-infinity norm infinite at [0-9]* of [0-9]* points' U.log || fail "unstable summary: $(cat U.log)"
+grep -q 'max H-infinity norm inf' U.log && fail "the summary prints an infinite max norm"
 cmp -s X/schedule.csv X/from_tuned.csv || fail "tune.json and tuned.json give different schedules"
 if command -v cc >/dev/null 2>&1; then
     cat >eval.c <<'EOF'
