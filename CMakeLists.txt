@@ -10,10 +10,15 @@ endif()
 
 option(MLPV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(MLPV_WERROR "Treat warnings as errors" OFF)
+option(MLPV_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only) instead of the tests" OFF)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
 if(MLPV_WERROR)
   add_compile_options(-Werror)
+endif()
+if(MLPV_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(MLPV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -139,6 +144,16 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/mlpvConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/mlpvConfig.cmake ${CMAKE_BINARY_DIR}/mlpvConfigVersion.cmake
   DESTINATION ${MLPV_CMAKE_DIR})
 install(EXPORT mlpvTargets NAMESPACE mlpv:: DESTINATION ${MLPV_CMAKE_DIR})
+
+if(MLPV_FUZZ) # tests/fuzz/run.sh: the harnesses, linked with libFuzzer's main
+  foreach(name fuzz_scenario fuzz_csv fuzz_set)
+    add_executable(${name} tests/fuzz/${name}.c)
+    target_include_directories(${name} PRIVATE ${MLPV_PRIVATE_INCLUDE_DIRS})
+    target_link_libraries(${name} PRIVATE mlpv)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  return()
+endif()
 
 enable_testing()
 add_subdirectory(tests)

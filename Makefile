@@ -2,6 +2,7 @@
 #   make run   build and run `mlpv demo`
 #   make test  build, then the whole CTest suite: plain, then AddressSanitizer/UBSan
 #   make install PREFIX=/usr/local   the command, libmlpv.a/.so, headers, mlpv.pc, CMake package
+#   make fuzz FUZZ_SECONDS=60        the libFuzzer harnesses of tests/fuzz (clang)
 DEB_PACKAGES := build-essential cmake pkg-config liblapack-dev libopenblas-dev \
   libnlopt-dev libsundials-dev libsdp-dev libcjson-dev gnuplot-nox libmatio-dev libcmocka-dev
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -9,8 +10,9 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 CTEST_FLAGS ?= --output-on-failure -j $(JOBS)
 PREFIX ?= /usr/local
+FUZZ_SECONDS ?= 60
 
-.PHONY: run test install deps build build-asan clean
+.PHONY: run test install fuzz deps build build-asan clean
 run: build
 	./$(BUILD)/mlpv demo
 
@@ -20,6 +22,9 @@ test: build build-asan
 
 install: build
 	cmake --install $(BUILD) --prefix "$(PREFIX)"
+
+fuzz: deps
+	bash tests/fuzz/run.sh $(FUZZ_SECONDS)
 
 deps:
 	@missing=""; for p in $(DEB_PACKAGES); do \
@@ -44,4 +49,4 @@ build-asan: deps
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) build-fuzz
