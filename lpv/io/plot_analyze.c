@@ -76,25 +76,30 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
     mlpv__gp(&b, "unset multiplot\n");
     if ((s = finish(dir, &b, "stability.gp", "stability.png", run, err))) return s;
 
-    head(&b, "norms.png", 1000, 800, "frozen H2 and H-infinity norms");
-    mlpv__gp(&b, "set multiplot layout 2,1 title ");
-    mlpv__gp_string(&b, title);
-    mlpv__gp(&b, "\nset logscale y\nset format x \"\"\nset ylabel \"H2 norm\"\n");
-    if (any_positive(r, r->h2))
-        per_speed(&b, r, c_h2, "H2");
-    else /* D != 0 or unstable everywhere: nothing finite to draw */
-        mlpv__gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H2 norm infinite (or not "
-               "computed) at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n"
-               "unset label 1\nset yrange [*:*]\nset logscale y\n");
-    mlpv__gp(&b, "set format x \"%%g\"\nset xlabel \"position of vehicle 1's front contact (m)\"\n"
-           "set ylabel \"H-infinity norm\"\n");
-    if (any_positive(r, r->hinf))
-        per_speed(&b, r, c_hinf, "H-infinity");
-    else
-        mlpv__gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H-infinity norm infinite, zero "
-               "or not computed at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n");
-    mlpv__gp(&b, "unset multiplot\n");
-    if ((s = finish(dir, &b, "norms.gp", "norms.png", run, err))) return s;
+    int any_norm = 0; /* no norm computed (compute without h2 and hinf): no norms plot */
+    for (int k = 0; k < r->npoints; k++)
+        any_norm |= !isnan(r->h2[k]) || !isnan(r->hinf[k]);
+    if (any_norm) {
+        head(&b, "norms.png", 1000, 800, "frozen H2 and H-infinity norms");
+        mlpv__gp(&b, "set multiplot layout 2,1 title ");
+        mlpv__gp_string(&b, title);
+        mlpv__gp(&b, "\nset logscale y\nset format x \"\"\nset ylabel \"H2 norm\"\n");
+        if (any_positive(r, r->h2))
+            per_speed(&b, r, c_h2, "H2");
+        else /* D != 0 or unstable everywhere: nothing finite to draw */
+            mlpv__gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H2 norm infinite (or not "
+                   "computed) at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n"
+                   "unset label 1\nset yrange [*:*]\nset logscale y\n");
+        mlpv__gp(&b, "set format x \"%%g\"\nset xlabel \"position of vehicle 1's front contact (m)\"\n"
+               "set ylabel \"H-infinity norm\"\n");
+        if (any_positive(r, r->hinf))
+            per_speed(&b, r, c_hinf, "H-infinity");
+        else
+            mlpv__gp(&b, "unset logscale y\nset yrange [0:1]\nset label 1 \"H-infinity norm infinite, zero "
+                   "or not computed at every point\" at graph 0.5, 0.5 center\nplot NaN notitle\n");
+        mlpv__gp(&b, "unset multiplot\n");
+        if ((s = finish(dir, &b, "norms.gp", "norms.png", run, err))) return s;
+    }
 
     if (r->nspeeds > 0) {
         int nsp = r->nspeeds;

@@ -136,7 +136,7 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
         printf("  warning: %d point%s failed numerically (nan in analyze.csv): %s\n", r->nfailed,
                r->nfailed == 1 ? "" : "s", r->first_failure);
     printf("  wrote %s/analyze.csv, %sanalyze.json%s%s%s%s\n", dir, a->eig ? "eig.csv, " : "",
-           plotted ? ", stability.png, norms.png" : "",
+           plotted ? (a->h2 || a->hinf ? ", stability.png, norms.png" : ", stability.png") : "",
            plotted && r->nspeeds ? ", heatmap.png" : "", plotted && a->eig ? ", rootloci.png" : "",
            plotted ? " (and their .gp scripts)" : "");
     if (!plotted)
@@ -153,10 +153,12 @@ static void remove_stale(const char *dir, const mlpv_scenario_analyze *a)
     const char *speed[] = {"heatmap.png", "heatmap.gp", NULL};
     const char *stream[] = {"stream.csv", "stream.png", "stream.gp", NULL};
     const char *cert[] = {"certificate.json", NULL};
-    const char *const *sets[4] = {a->eig ? NULL : eig, a->nspeeds > 0 ? NULL : speed,
+    const char *norms[] = {"norms.png", "norms.gp", NULL};
+    const char *const *sets[5] = {a->eig ? NULL : eig, a->nspeeds > 0 ? NULL : speed,
                                   a->stream_spacing > 0 ? NULL : stream,
-                                  (a->cqlf || a->pdlf || a->l2gain) ? NULL : cert};
-    for (int k = 0; k < 4; k++)
+                                  (a->cqlf || a->pdlf || a->l2gain) ? NULL : cert,
+                                  (a->h2 || a->hinf) ? NULL : norms};
+    for (int k = 0; k < 5; k++)
         for (const char *const *n = sets[k]; n && *n; n++) {
             char path[1100];
             if (snprintf(path, sizeof path, "%s/%s", dir, *n) < (int)sizeof path) unlink(path);

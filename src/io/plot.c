@@ -179,6 +179,22 @@ static int col_pos(int np, int m, int j)
     return 2 + np + m + 2 * np + j;
 }
 
+/* "W3: vehicle 2, rear axle": which vehicle and axle a contact is, for the legends (the
+ * CSV columns keep SPEC's W1..Wm). A parked vehicle is a structural actuator. */
+static void contact_legend(const mlpv_plant *p, int j, char *buf, size_t size)
+{
+    int v = p->contact_veh[j], k = p->contact_local[j], nc = p->veh[v].nc;
+    const mlpv_vehicle *veh = &p->veh[v];
+    if (veh->speed == 0 && veh->acceleration == 0)
+        snprintf(buf, size, "W%d: actuator", j + 1);
+    else if (nc == 1)
+        snprintf(buf, size, "W%d: vehicle %d", j + 1, v + 1);
+    else if (nc == 2)
+        snprintf(buf, size, "W%d: vehicle %d, %s axle", j + 1, v + 1, k == 0 ? "front" : "rear");
+    else
+        snprintf(buf, size, "W%d: vehicle %d, contact %d", j + 1, v + 1, k + 1);
+}
+
 mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err)
 {
@@ -196,7 +212,7 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
     mlpv__gp(&b, "set multiplot layout 2,1 title ");
     mlpv__gp_string(&b, title);
     mlpv__gp(&b,
-              "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 16\n"
+              "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 30\n"
               "set xrange [0:%.10g]\n",
               T);
     mlpv__gp(&b, "set ylabel \"deflection w (mm, down +)\"\nset format x \"\"\n");
@@ -209,12 +225,17 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
         mlpv__gp(&b, "plot 0 notitle\n");
     mlpv__gp(&b,
               "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
-    if (m > 0)
-        mlpv__gp(&b,
-                  "plot for [i=%d:%d] \"simulate.csv\" using 1:(column(i)/1000) with lines lw 1.2 "
-                  "title columnhead(i)\n",
-                  col_W(np, 0), col_W(np, m - 1));
-    else
+    if (m > 0) {
+        mlpv__gp(&b, "plot ");
+        for (int j = 0; j < m; j++) {
+            char leg[80];
+            contact_legend(p, j, leg, sizeof leg);
+            mlpv__gp(&b, "%s\"simulate.csv\" using 1:(column(%d)/1000) with lines lw 1.2 title ",
+                     j ? ", \\\n     " : "", col_W(np, j));
+            mlpv__gp_string(&b, leg);
+        }
+        mlpv__gp(&b, "\n");
+    } else
         mlpv__gp(&b, "plot 0 notitle\n");
     mlpv__gp(&b, "unset multiplot\n");
     if (b.bad) {
@@ -242,12 +263,17 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
                   "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead dashtype 2 "
                   "lc rgb \"#808080\"\n",
                   res->points[i], res->points[i]);
-    if (m > 0)
-        mlpv__gp(
-            &b,
-            "plot for [i=%d:%d] \"simulate.csv\" using 1:i with lines lw 1.5 title columnhead(i)\n",
-            col_pos(np, m, 0), col_pos(np, m, m - 1));
-    else
+    if (m > 0) {
+        mlpv__gp(&b, "plot ");
+        for (int j = 0; j < m; j++) {
+            char leg[80];
+            contact_legend(p, j, leg, sizeof leg);
+            mlpv__gp(&b, "%s\"simulate.csv\" using 1:%d with lines lw 1.5 title ",
+                     j ? ", \\\n     " : "", col_pos(np, m, j));
+            mlpv__gp_string(&b, leg);
+        }
+        mlpv__gp(&b, "\n");
+    } else
         mlpv__gp(&b, "plot 0 notitle\n");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");

@@ -108,6 +108,10 @@ awk -F, 'NR > 1 && $1 > 0 && $1 < 20 && ($5 != "inf" || $6 == "inf") { bad = 1 }
 [ -f out4/eig.csv ] && fail "eig.csv written although compute lacks eig"
 awk -F, 'NR > 1 && $5 != "nan" { bad = 1 } END { exit bad }' out4/analyze.csv ||
     fail "h2 not computed should be nan"
+# no norm computed: no norms plot (it would show nothing), and none left from before
+"$MLPV" analyze nospeed.json -o out5 -q || fail "analyze with norms"
+"$MLPV" analyze nospeed.json -o out5 -q --set 'analyze.compute=["eig"]' || fail "compute eig"
+[ -e out5/norms.png ] || [ -e out5/norms.gp ] && fail "norms plot without norms: $(ls out5)"
 # the same folder, first with eig, then without: no stale eig.csv or root loci are left
 "$MLPV" analyze nospeed.json -o out5 -q || fail "analyze with eig"
 [ -f out5/eig.csv ] || fail "out5: no eig.csv with eig (the check below would prove nothing)"

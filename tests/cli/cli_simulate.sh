@@ -169,6 +169,12 @@ warn_case overlap 'overlap at t = 0' "$SRC/examples/half_car.json" --set 'platoo
 grep -q warning w_none.out && fail "a plain crossing warns: $(grep warning w_none.out)"
 grep -q '"warnings":[[:space:]]*\[\]' w_none/simulate.json || fail "paper_hard: warnings is not []"
 
+# Legends name the vehicle and the axle of each contact (the CSV keeps W1..Wm).
+"$MLPV" simulate "$SRC/examples/half_car.json" -o legends -q --set 'platoon={"count": 2, "spacing": 12.0}' ||
+    fail "half-car platoon: exit $?"
+grep -q "title 'W4: vehicle 2, rear axle'" legends/simulate.gp || fail "no vehicle/axle legend in simulate.gp"
+grep -q "title 'W1: vehicle 1, front axle'" legends/positions.gp || fail "no vehicle/axle legend in positions.gp"
+
 # "-" reads the scenario from standard input; the result equals the file's.
 "$MLPV" simulate - -o stdin_run -q --set name=moving_force <"$SRC/examples/moving_force.json" ||
     fail "simulate -: exit $?"
