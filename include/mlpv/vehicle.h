@@ -118,6 +118,9 @@ MLPV_API void mlpv_vehicle_clear(mlpv_vehicle *v);
 /* Front-contact position and speed at time t: x0 + v t + a t^2/2; a vehicle that
  * decelerates to rest stays at rest (it never reverses). */
 MLPV_API void mlpv_vehicle_motion(const mlpv_vehicle *v, double t, double *pos, double *vel);
+/* 1 if the vehicle never moves (speed and acceleration 0): a structural controller. A
+ * scenario's vehicles always move. */
+MLPV_API int mlpv_vehicle_parked(const mlpv_vehicle *v);
 /* Position of contact k at time t (offsets trail the direction of travel). */
 MLPV_API double mlpv_vehicle_contact_position(const mlpv_vehicle *v, int k, double front);
 /* The times t >= 0 (ascending, at most `max`) at which the front reaches position x. */

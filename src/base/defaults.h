@@ -15,7 +15,7 @@
 /* CVODE's step limit between two restarts (CVodeSetMaxNumSteps) */
 #define MLPV_SIM_MAX_STEPS 10000000
 /* Total CVODE steps of one run unless mlpv_sim_options.max_steps says otherwise: the paper's
- * platoon takes 1.4e4, a 100-mode platoon about 1e5; a run past it is refused with a message
+ * platoon takes 5.3e3 (10 modes), 1.6e4 with 100 modes; a run past it is refused with a message
  * instead of running for ever (mass_per_length 1e-308 took 0 % progress in minutes). */
 #define MLPV_SIM_TOTAL_STEPS 10000000L
 /* widest spread |lambda_max| / |lambda_min| of the modes integrated by Adams (else BDF) */

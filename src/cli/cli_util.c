@@ -1,5 +1,6 @@
 /* Flags, messages, progress and the output folder shared by the subcommands. */
 #include "cli.h"
+#include "input_file.h"
 
 #include "mlpv/plot.h"
 
@@ -237,36 +238,6 @@ void cli_progress_done(cli_progress *p)
     free(p);
 }
 
-/* Standard input as text, bounded like an input file (256 MiB), no NUL byte. */
-static mlpv_status read_stdin(char **text, mlpv_error *err)
-{
-    size_t n = 0, cap = 65536, max = (size_t)256 << 20;
-    char *b = malloc(cap);
-    for (;;) {
-        if (!b) return MLPV_FAIL(err, MLPV_ENOMEM, "reading standard input");
-        size_t r = fread(b + n, 1, cap - n - 1, stdin);
-        n += r;
-        if (n > max) {
-            free(b);
-            return MLPV_FAIL(err, MLPV_EIO, "standard input is more than the 256 MiB a scenario may have");
-        }
-        if (r == 0) break;
-        if (cap - n < 4096) {
-            char *nb = realloc(b, cap * 2);
-            if (!nb) free(b);
-            b = nb, cap *= 2;
-        }
-    }
-    b[n] = '\0';
-    if (ferror(stdin) || strlen(b) != n) {
-        free(b);
-        return MLPV_FAIL(err, MLPV_EIO, "standard input: %s",
-                         ferror(stdin) ? "read error" : "a NUL byte (not a text file)");
-    }
-    *text = b;
-    return MLPV_OK;
-}
-
 int cli_open_scenario(const cli_args *a, mlpv_scenario **sc, char *dir, size_t size)
 {
     mlpv_error err;
@@ -275,7 +246,7 @@ int cli_open_scenario(const cli_args *a, mlpv_scenario **sc, char *dir, size_t s
     mlpv_status s;
     if (!strcmp(a->pos[0], "-")) { /* the scenario on standard input; tables relative to . */
         char *text = NULL;
-        if ((s = read_stdin(&text, &err)) == MLPV_OK)
+        if ((s = mlpv__input_read_stream(stdin, "-", "scenario", &text, NULL, &err)) == MLPV_OK)
             s = mlpv_scenario_parse(text, "<stdin>", a->sets, a->nsets, sc, &err);
         free(text);
     } else {

@@ -185,7 +185,7 @@ static void contact_legend(const mlpv_plant *p, int j, char *buf, size_t size)
 {
     int v = p->contact_veh[j], k = p->contact_local[j], nc = p->veh[v].nc;
     const mlpv_vehicle *veh = &p->veh[v];
-    if (veh->speed == 0 && veh->acceleration == 0)
+    if (mlpv_vehicle_parked(veh))
         snprintf(buf, size, "W%d: actuator", j + 1);
     else if (nc == 1)
         snprintf(buf, size, "W%d: vehicle %d", j + 1, v + 1);
@@ -193,6 +193,27 @@ static void contact_legend(const mlpv_plant *p, int j, char *buf, size_t size)
         snprintf(buf, size, "W%d: vehicle %d, %s axle", j + 1, v + 1, k == 0 ? "front" : "rear");
     else
         snprintf(buf, size, "W%d: vehicle %d, contact %d", j + 1, v + 1, k + 1);
+}
+
+/* One line per contact j, column first + j of simulate.csv through `expr` (a format with
+ * one %d for the column), titled by contact_legend; "plot 0" when there is no contact. */
+static void plot_contacts(mlpv_gpbuf *b, const mlpv_plant *p, const char *expr, int first,
+                          const char *style)
+{
+    if (p->ncontacts == 0) {
+        mlpv__gp(b, "plot 0 notitle\n");
+        return;
+    }
+    mlpv__gp(b, "plot ");
+    for (int j = 0; j < p->ncontacts; j++) {
+        char using[64], leg[80];
+        snprintf(using, sizeof using, expr, first + j);
+        contact_legend(p, j, leg, sizeof leg);
+        mlpv__gp(b, "%s\"simulate.csv\" using 1:%s with lines %s title ", j ? ", \\\n     " : "",
+                 using, style);
+        mlpv__gp_string(b, leg);
+    }
+    mlpv__gp(b, "\n");
 }
 
 mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
@@ -225,18 +246,7 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
         mlpv__gp(&b, "plot 0 notitle\n");
     mlpv__gp(&b,
               "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
-    if (m > 0) {
-        mlpv__gp(&b, "plot ");
-        for (int j = 0; j < m; j++) {
-            char leg[80];
-            contact_legend(p, j, leg, sizeof leg);
-            mlpv__gp(&b, "%s\"simulate.csv\" using 1:(column(%d)/1000) with lines lw 1.2 title ",
-                     j ? ", \\\n     " : "", col_W(np, j));
-            mlpv__gp_string(&b, leg);
-        }
-        mlpv__gp(&b, "\n");
-    } else
-        mlpv__gp(&b, "plot 0 notitle\n");
+    plot_contacts(&b, p, "(column(%d)/1000)", col_W(np, 0), "lw 1.2");
     mlpv__gp(&b, "unset multiplot\n");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");
@@ -263,18 +273,7 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
                   "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead dashtype 2 "
                   "lc rgb \"#808080\"\n",
                   res->points[i], res->points[i]);
-    if (m > 0) {
-        mlpv__gp(&b, "plot ");
-        for (int j = 0; j < m; j++) {
-            char leg[80];
-            contact_legend(p, j, leg, sizeof leg);
-            mlpv__gp(&b, "%s\"simulate.csv\" using 1:%d with lines lw 1.5 title ",
-                     j ? ", \\\n     " : "", col_pos(np, m, j));
-            mlpv__gp_string(&b, leg);
-        }
-        mlpv__gp(&b, "\n");
-    } else
-        mlpv__gp(&b, "plot 0 notitle\n");
+    plot_contacts(&b, p, "%d", col_pos(np, m, 0), "lw 1.5");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");
         goto done;

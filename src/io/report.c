@@ -141,19 +141,16 @@ static void warn(mlpv_sim_summary *sum, const char *fmt, ...)
 static void find_warnings(const mlpv_plant *p, const mlpv_sim_result *res, mlpv_sim_summary *sum)
 {
     int m = res->ncontacts, nt = res->nt;
-    double L = p->cont->length, lo[64], hi[64];
-    int nv = p->nveh < 64 ? p->nveh : 64;
-    for (int v = 0; v < nv; v++) {
+    double L = p->cont->length;
+    for (int v = 0; v < p->nveh; v++) {
         const mlpv_vehicle *veh = &p->veh[v];
-        if (veh->speed == 0 && veh->acceleration == 0) continue; /* parked: an actuator */
+        if (mlpv_vehicle_parked(veh)) continue; /* an actuator */
         if (fabs(veh->speed) > 150)
             warn(sum, "vehicle %d: speed %g m/s is above 150 m/s (%g km/h): was it given in km/h?",
                  v + 1, veh->speed, 3.6 * veh->speed);
         int on = 0, at_end = 0;
-        lo[v] = INFINITY, hi[v] = -INFINITY;
         for (int j = 0; j < m; j++) {
             if (p->contact_veh[j] != v) continue;
-            lo[v] = fmin(lo[v], res->zeta[j]), hi[v] = fmax(hi[v], res->zeta[j]);
             for (int r = 0; r < nt && !on; r++) {
                 double z = res->zeta[(size_t)r * m + j];
                 on = z >= 0 && z <= L;
@@ -169,16 +166,22 @@ static void find_warnings(const mlpv_plant *p, const mlpv_sim_result *res, mlpv_
                       "DAF are of a truncated run (give a longer simulate.duration)", v + 1,
                  res->t[nt - 1]);
     }
-    for (int v = 0; v < nv; v++)
-        for (int u = v + 1; u < nv; u++) {
-            const mlpv_vehicle *a = &p->veh[v], *b = &p->veh[u];
-            if ((a->speed == 0 && a->acceleration == 0) || (b->speed == 0 && b->acceleration == 0))
-                continue;
-            if (lo[v] <= hi[u] && lo[u] <= hi[v])
+    double *lo = malloc(2 * sizeof(double) * (size_t)(p->nveh ? p->nveh : 1));
+    if (!lo) return; /* the overlap warning only: the run's results are complete */
+    double *hi = lo + p->nveh;
+    for (int v = 0; v < p->nveh; v++) lo[v] = INFINITY, hi[v] = -INFINITY;
+    for (int j = 0; j < m; j++) { /* each vehicle's contacts at t = 0 */
+        int v = p->contact_veh[j];
+        lo[v] = fmin(lo[v], res->zeta[j]), hi[v] = fmax(hi[v], res->zeta[j]);
+    }
+    for (int v = 0; v < p->nveh; v++)
+        for (int u = v + 1; u < p->nveh; u++)
+            if (!mlpv_vehicle_parked(&p->veh[v]) && !mlpv_vehicle_parked(&p->veh[u]) &&
+                lo[v] <= hi[u] && lo[u] <= hi[v])
                 warn(sum, "vehicles %d and %d overlap at t = 0 (contacts in [%g, %g] m and [%g, %g] "
                           "m): is the platoon spacing shorter than a vehicle?",
                      v + 1, u + 1, lo[v], hi[v], lo[u], hi[u]);
-        }
+    free(lo);
 }
 
 mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,

@@ -55,18 +55,17 @@ mlpv_status mlpv__input_open(const char *path, const char *what, FILE **out, mlp
     return MLPV_OK;
 }
 
-mlpv_status mlpv__input_read(const char *path, const char *what, char **text, size_t *len,
-                             mlpv_error *err)
+mlpv_status mlpv__input_read_stream(FILE *f, const char *path, const char *what, char **text,
+                                    size_t *len, mlpv_error *err)
 {
     *text = NULL;
     if (len) *len = 0;
-    FILE *f;
-    mlpv_status st = mlpv__input_open(path, what, &f, err);
-    if (st) return st;
+    mlpv_status st = MLPV_OK;
     char *buf = NULL;
     size_t n = 0, cap = 0;
-    struct stat sb;
-    size_t first = fstat(fileno(f), &sb) == 0 ? (size_t)sb.st_size + 4097 : 16384;
+    struct stat sb; /* a regular file: its size, so one allocation does */
+    size_t first =
+        fstat(fileno(f), &sb) == 0 && S_ISREG(sb.st_mode) ? (size_t)sb.st_size + 4097 : 16384;
     for (;;) {
         if (cap - n < 4096) {
             size_t nc = cap ? 2 * cap : first;
@@ -80,7 +79,7 @@ mlpv_status mlpv__input_read(const char *path, const char *what, char **text, si
         }
         size_t r = fread(buf + n, 1, cap - n - 1, f);
         n += r;
-        if (n > MLPV_MAX_INPUT_BYTES) { /* it grew while being read */
+        if (n > MLPV_MAX_INPUT_BYTES) { /* a stream, or a file that grew while being read */
             st = MLPV_FAIL(err, MLPV_EIO, "%s '%s' is more than the %zu MiB an input may have", what,
                            path, MLPV_MAX_INPUT_BYTES >> 20);
             goto done;
@@ -99,8 +98,20 @@ mlpv_status mlpv__input_read(const char *path, const char *what, char **text, si
     *text = buf, buf = NULL;
     if (len) *len = n;
 done:
-    fclose(f);
     free(buf);
+    return st;
+}
+
+mlpv_status mlpv__input_read(const char *path, const char *what, char **text, size_t *len,
+                             mlpv_error *err)
+{
+    *text = NULL;
+    if (len) *len = 0;
+    FILE *f;
+    mlpv_status st = mlpv__input_open(path, what, &f, err);
+    if (st) return st;
+    st = mlpv__input_read_stream(f, path, what, text, len, err);
+    fclose(f);
     return st;
 }
 

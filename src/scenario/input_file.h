@@ -18,8 +18,12 @@
  * MLPV_EIO with a message naming the file on failure. */
 mlpv_status mlpv__input_open(const char *path, const char *what, FILE **out, mlpv_error *err);
 
-/* The whole file as a NUL-terminated malloc'd text (*len bytes); a NUL byte inside is an
- * error (not a text file). */
+/* The rest of stream f (already open: standard input) as a NUL-terminated malloc'd text
+ * (*len bytes, len may be NULL), at most MLPV_MAX_INPUT_BYTES; a NUL byte inside is an
+ * error (not a text file). path and what name it in errors. f stays open. */
+mlpv_status mlpv__input_read_stream(FILE *f, const char *path, const char *what, char **text,
+                                    size_t *len, mlpv_error *err);
+/* The whole file, opened as above, as by mlpv__input_read_stream. */
 mlpv_status mlpv__input_read(const char *path, const char *what, char **text, size_t *len,
                              mlpv_error *err);
 

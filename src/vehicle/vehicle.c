@@ -295,6 +295,11 @@ static double stop_time(const mlpv_vehicle *v)
     return INFINITY;
 }
 
+int mlpv_vehicle_parked(const mlpv_vehicle *v)
+{
+    return v->speed == 0 && v->acceleration == 0;
+}
+
 void mlpv_vehicle_motion(const mlpv_vehicle *v, double t, double *pos, double *vel)
 {
     double ts = stop_time(v), tt = t < ts ? t : ts;
