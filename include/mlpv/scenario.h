@@ -113,6 +113,42 @@ typedef struct {
     long ncases;           /* ngrid * max(1, mc_count) */
 } mlpv_scenario_sweep;
 
+/* The rail section (docs/rail.md, "The EN 1991-2 check as one run"): the trains one
+ * train vehicle of the scenario takes in turn, each over a range of speeds refined near
+ * the resonance speeds v = n0 D / i, and the limits of the check. The scenario runs the
+ * `selected` train (rail.train); its sweep section (mlpv/sweep.h) is made from the rail
+ * section: the zip of rail.train and vehicles[vehicle].speed, train by train, speeds
+ * ascending. */
+#define MLPV_RAIL_MAX_TRAINS 32
+#define MLPV_RAIL_NAME_SIZE 32
+#define MLPV_RAIL_MAX_RESONANCES 16
+
+typedef struct {
+    char name[MLPV_RAIL_NAME_SIZE]; /* "A1".."A10" or the name given with an axle list */
+    int hslm;                       /* 1..10: HSLM-A<hslm>; 0: an axle list */
+    double coach_length;            /* D, m: HSLM's table, or "coach_length" (0: not given,
+                                     * no refinement) */
+    int nresonances;                /* v = n0 D / i (km/h) within the speed range, i = 1.. */
+    double resonance_kmh[MLPV_RAIL_MAX_RESONANCES];
+    int resonance_order[MLPV_RAIL_MAX_RESONANCES];
+} mlpv_rail_train;
+
+typedef struct {
+    int present;
+    int vehicle;                    /* the train vehicle the trains replace (default 0) */
+    int ntrains;
+    mlpv_rail_train trains[MLPV_RAIL_MAX_TRAINS];
+    int selected;                   /* the train this scenario runs */
+    double from_kmh, to_kmh, step_kmh;
+    int refine;                     /* add speeds near v = n0 D / i (default 1) */
+    double first_frequency;         /* n0 of the bridge alone, Hz */
+    int direct_fastening;           /* track: 0 ballasted (3.5 m/s^2), 1 direct fastening (5) */
+    double limit_acceleration;      /* m/s^2 */
+    double limit_deflection;        /* m, 0: not checked */
+    double limit_dynamic_factor;    /* 0: not checked */
+    double line_speed_kmh;          /* 0: not given */
+} mlpv_scenario_rail;
+
 /* The parsed JSON document of a scenario, opaque outside the scenario layer. */
 typedef struct mlpv_scenario_doc mlpv_scenario_doc;
 
@@ -130,7 +166,8 @@ typedef struct {
                                * scenario layer's; tuned.json and the tune spec use it) */
     int has_tune;             /* a "tune" section was given (checked when loaded) */
     int plots;                /* simulate.plots (default 1): draw the PNGs */
-    mlpv_scenario_sweep sweep;
+    mlpv_scenario_sweep sweep; /* given, or made from the rail section */
+    mlpv_scenario_rail rail;
     /* bridge.additional_damping "en1991-2" (docs/rail.md): given, the ratio added to every
      * mode's damping (mlpv_en1991_additional_damping of the span) and that span (m: the
      * length, the longest span of a continuous beam, the length of a modes table) */

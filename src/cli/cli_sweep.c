@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "cli_sweep.h"
 #include "input_file.h"
+#include "rail_io.h"
 #include "sweep_io.h"
 
 #include "mlpv/plot.h"
@@ -182,19 +183,68 @@ static void remove_plots(const char *dir)
     }
 }
 
+/* The rail check's files and its verdict (docs/rail.md). */
+static int finish_rail(const char *dir, const mlpv__sweep_table *t, const mlpv__sweep_run_info *info,
+                       int quiet, int plots, int plotted)
+{
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    mlpv__rail_summary r;
+    if (mlpv__rail_summary_init(&r, t, &err)) {
+        cli_report_error(NULL, &err);
+        return CLI_FAILED;
+    }
+    int rc = CLI_OK;
+    if (mlpv__rail_write_csv(dir, &r, &err) || mlpv__rail_write_json(dir, &r, info, &err) ||
+        (plots && mlpv__rail_plot(dir, &r, plotted, &err))) {
+        cli_report_error(NULL, &err);
+        rc = CLI_FAILED;
+    }
+    if (!rc && !plots) {
+        const char *names[] = {"rail.png", "rail.gp", "rail.dat", "rail_envelope.png",
+                               "rail_envelope.gp", "rail_envelope.dat"};
+        for (int k = 0; k < 6; k++) {
+            char path[1100];
+            if (snprintf(path, sizeof path, "%s/%s", dir, names[k]) < (int)sizeof path) unlink(path);
+        }
+    }
+    if (!rc && !quiet) {
+        mlpv__rail_limit lim[3];
+        int n = mlpv__rail_limits(&r, lim), all = t->nok == t->ncases;
+        for (int i = 0; i < n; i++) {
+            int pass = lim[i].at >= 0 && lim[i].value <= lim[i].limit && all;
+            printf("  %s: %s %.4g %s against %.4g", lim[i].quantity, pass ? "passes," : "FAILS,",
+                   lim[i].value, lim[i].unit, lim[i].limit);
+            if (lim[i].at >= 0)
+                printf(" (%s at %.4g km/h, %.0f %% of the limit)",
+                       r.rail->trains[r.train[lim[i].at]].name, r.speed_kmh[lim[i].at],
+                       100 * lim[i].value / lim[i].limit);
+            printf("\n");
+        }
+        if (!all) printf("  the check is incomplete: %ld case%s failed\n", t->nfailed,
+                         t->nfailed == 1 ? "" : "s");
+        printf("  wrote %s/rail.csv, rail.json%s\n", dir,
+               plotted ? ", rail.png, rail_envelope.png (and their .gp scripts)" : "");
+    }
+    mlpv__rail_summary_clear(&r);
+    return rc;
+}
+
 static int finish(const mlpv_sweep *sw, const char *dir, mlpv__sweep_table *t,
                   const mlpv__sweep_run_info *info, int quiet, int plots)
 {
     mlpv_error err;
     mlpv_error_clear(&err);
     const mlpv_scenario *sc = mlpv_sweep_scenario(sw);
-    int plotted = plots && cli_gnuplot(), map = mlpv__sweep_plot_has_map(sw);
+    int rail = sc->rail.present;
+    int plotted = plots && cli_gnuplot(), map = !rail && mlpv__sweep_plot_has_map(sw);
+    /* a rail check draws its own plots: against speed per train, the envelope */
     if (mlpv__sweep_write_csv(dir, t, &err) || mlpv__sweep_write_json(dir, t, info, &err) ||
-        (plots && mlpv__sweep_plot(dir, t, plotted, &err))) {
+        (plots && !rail && mlpv__sweep_plot(dir, t, plotted, &err))) {
         cli_report_error(NULL, &err);
         return CLI_FAILED;
     }
-    if (!plots) remove_plots(dir);
+    if (!plots || rail) remove_plots(dir);
     if (!quiet) {
         printf("%s: %ld case%s (%ld ok, %ld failed) in %.2f s on ", sc->name, t->ncases,
                t->ncases == 1 ? "" : "s", t->nok, t->nfailed, info->seconds);
@@ -202,14 +252,15 @@ static int finish(const mlpv_sweep *sw, const char *dir, mlpv__sweep_table *t,
         printf("%d thread%s", info->threads, info->threads == 1 ? "" : "s");
         if (info->resumed) printf(", %ld read back from the journal", info->resumed);
         printf("\n  wrote %s/sweep.csv, sweep.json%s\n", dir,
-               !plotted ? ""
-               : map    ? ", sweep.png, sweep_map.png (and their .gp scripts)"
-                        : ", sweep.png (and its .gp script)");
+               !plotted || rail ? ""
+               : map            ? ", sweep.png, sweep_map.png (and their .gp scripts)"
+                                : ", sweep.png (and its .gp script)");
         if (plots && !plotted)
-            printf("  note: gnuplot not found, plots not drawn; run gnuplot on %s/sweep.gp%s once "
-                   "it is installed\n",
-                   dir, map ? " and sweep_map.gp" : "");
+            printf("  note: gnuplot not found, plots not drawn; run gnuplot on %s/%s once it is "
+                   "installed\n",
+                   dir, rail ? "rail.gp and rail_envelope.gp" : map ? "sweep.gp and sweep_map.gp" : "sweep.gp");
     }
+    if (rail && finish_rail(dir, t, info, quiet, plots, plotted)) return CLI_FAILED;
     if (t->nfailed) {
         char m[1024];
         long k = first_failure(t, m, sizeof m);

@@ -12,9 +12,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define MLPV_RAIL_POINTS 21 /* the rail section's default output points, ends included */
+
 static const char *const TOP_KEYS[] = {"name",    "gravity", "bridge",  "vehicles",
                                        "platoon", "road",    "contact", "simulate",
-                                       "analyze", "tune",    "controller", "sweep", NULL};
+                                       "analyze", "tune",    "controller", "sweep",
+                                       "rail",    NULL};
 
 /* ---- simulate ---------------------------------------------------------------------- */
 
@@ -97,6 +100,11 @@ static mlpv_status parse_simulate(mlpv__scn_ctx *c, const cJSON *root, mlpv_scen
     s->points[0] = L / 4;
     s->points[1] = L / 2;
     s->points[2] = 3 * L / 4;
+    if (s->rail.present) { /* the check's envelope: every L / 20 (docs/rail.md) */
+        s->npoints = MLPV_RAIL_POINTS;
+        for (int i = 0; i < s->npoints; i++) s->points[i] = L * i / (s->npoints - 1);
+        s->points[s->npoints - 1] = L;
+    }
     const cJSON *sec = cJSON_GetObjectItemCaseSensitive(root, P);
     if (sec) {
         double dur, rtol, atol;
@@ -402,6 +410,7 @@ static mlpv_status parse_top(mlpv__scn_ctx *c, cJSON *root, const char *origin, 
     }
     if ((st = mlpv__scn_get_number(c, root, "", "gravity", MLPV_SCN_NONNEG, 9.81, &s->gravity,
                                   NULL)) ||
+        (st = mlpv__scn_rail_select(c, root, s)) || /* scenario_rail.c: the train it runs */
         (st = mlpv__scn_build_plant(c, root, s->gravity, &s->plant)) ||
         (st = mlpv__scn_apply_controller(c, root, &s->plant)) || /* synthesis: the closed loop */
         (st = parse_simulate(c, root, s)) || (st = parse_analyze(c, root, s)))
@@ -414,6 +423,7 @@ static mlpv_status parse_top(mlpv__scn_ctx *c, cJSON *root, const char *origin, 
     if (tu && (st = mlpv__scn_check_object(c, tu, "tune"))) return st;
     s->has_tune = tu != NULL;
     if (!c->skip_sweep && (st = mlpv__scn_parse_sweep(c, root, s))) return st; /* scenario_sweep.c */
+    if ((st = mlpv__scn_rail_cases(c, s))) return st;
     return mlpv__scn_check_tune(c, root, s); /* scenario_control.c */
 }
 

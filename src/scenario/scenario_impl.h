@@ -38,6 +38,8 @@ mlpv_status mlpv__scn_check_duplicates(mlpv__scn_ctx *c, const cJSON *node, cons
 /* Apply one "PATH=VALUE" override to the tree. */
 mlpv_status mlpv__scn_apply_set(mlpv__scn_ctx *c, cJSON *root, const char *set);
 void mlpv__scn_ctx_free(mlpv__scn_ctx *c);
+/* Forget the line numbers of a subtree about to be deleted (its addresses may be reused). */
+void mlpv__scn_forget(mlpv__scn_ctx *c, const cJSON *node);
 
 /* Line of a node's value (key = 0) or key (key = 1); 0 if the node came from --set. */
 int mlpv__scn_line(const mlpv__scn_ctx *c, const cJSON *node, int key);
@@ -109,6 +111,16 @@ mlpv_status mlpv__scn_get_bool(mlpv__scn_ctx *c, const cJSON *obj, const char *P
 /* scenario_sweep.c: the sweep section (SPEC "Parametric studies"), absent: present = 0. */
 mlpv_status mlpv__scn_parse_sweep(mlpv__scn_ctx *c, const cJSON *root, mlpv_scenario *s);
 void mlpv__scn_sweep_clear(mlpv_scenario_sweep *sw);
+
+/* scenario_rail.c: the rail section (docs/rail.md). Before the plant is built: read it
+ * and put the selected train's axles into its vehicle; after: the resonance speeds and,
+ * unless c->skip_sweep, the sweep section it makes. Absent: present = 0. */
+mlpv_status mlpv__scn_rail_select(mlpv__scn_ctx *c, cJSON *root, mlpv_scenario *s);
+mlpv_status mlpv__scn_rail_cases(mlpv__scn_ctx *c, mlpv_scenario *s);
+
+/* A train's "axles" of obj ([[offset, load], ...]) into off and load (MLPV_MAX_CONTACTS). */
+mlpv_status mlpv__scn_get_train_axles(mlpv__scn_ctx *c, const cJSON *obj, const char *P,
+                                      double *off, double *load, int *n);
 
 /* element_law_scenario.c: member `key` of obj as an element law (mlpv/element.h): a number
  * (a linear law, checked with `flags` as a plain number) or a law object; spring says

@@ -250,7 +250,7 @@ static void forget_mark(mlpv__scn_ctx *c, const cJSON *node)
         forget_mark(c, ch);
 }
 
-static void forget(mlpv__scn_ctx *c, const cJSON *node)
+void mlpv__scn_forget(mlpv__scn_ctx *c, const cJSON *node)
 {
     forget_mark(c, node);
     size_t k = 0; /* drop the marked entries; the rest stay sorted */
@@ -370,7 +370,7 @@ mlpv_status mlpv__scn_apply_set(mlpv__scn_ctx *c, cJSON *root, const char *set)
             }
             cJSON *item = cJSON_GetArrayItem(cur, (int)idx);
             if (last) {
-                forget(c, item);
+                mlpv__scn_forget(c, item);
                 if (!cJSON_ReplaceItemInArray(cur, (int)idx, val)) {
                     st = MLPV_FAIL(c->err, MLPV_ENOMEM, "--set");
                     goto done;
@@ -388,7 +388,7 @@ mlpv_status mlpv__scn_apply_set(mlpv__scn_ctx *c, cJSON *root, const char *set)
             cJSON *child = cJSON_GetObjectItemCaseSensitive(cur, key);
             if (last) {
                 if (child) {
-                    forget(c, child);
+                    mlpv__scn_forget(c, child);
                     if (!cJSON_ReplaceItemInObjectCaseSensitive(cur, key, val)) {
                         st = MLPV_FAIL(c->err, MLPV_ENOMEM, "--set");
                         goto done;

@@ -350,8 +350,8 @@ done:
 }
 
 /* A train's "axles": [[offset, load], ...], offsets from 0 non-decreasing, loads > 0. */
-static mlpv_status get_train_axles(mlpv__scn_ctx *c, const cJSON *v, const char *P, double *off,
-                                   double *load, int *n)
+mlpv_status mlpv__scn_get_train_axles(mlpv__scn_ctx *c, const cJSON *v, const char *P,
+                                      double *off, double *load, int *n)
 {
     const cJSON *a = cJSON_GetObjectItemCaseSensitive(v, "axles");
     char p[160];
@@ -406,7 +406,7 @@ static mlpv_status build_train(mlpv__scn_ctx *c, const cJSON *v, const char *P, 
     }
     double offs[MLPV_MAX_CONTACTS], loads[MLPV_MAX_CONTACTS];
     if (ax) {
-        if ((st = get_train_axles(c, v, P, offs, loads, &n))) return st;
+        if ((st = mlpv__scn_get_train_axles(c, v, P, offs, loads, &n))) return st;
     } else {
         const char *name;
         if ((st = mlpv__scn_get_string(c, v, P, "hslm", MLPV_SCN_REQUIRED, NULL, HSLM_NAMES, NULL,
