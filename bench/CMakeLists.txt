@@ -11,3 +11,6 @@ endforeach()
 target_compile_definitions(bench_sweep PRIVATE MLPV_BENCH_CLI="$<TARGET_FILE:mlpv_cli>"
   MLPV_BENCH_EXAMPLE="${CMAKE_SOURCE_DIR}/examples/paper_hard.json")
 add_dependencies(bench_sweep mlpv_cli)
+# bench_rail runs the rail check and its baseline through the command of this build.
+target_compile_definitions(bench_rail PRIVATE MLPV_BENCH_CLI="$<TARGET_FILE:mlpv_cli>")
+add_dependencies(bench_rail mlpv_cli)

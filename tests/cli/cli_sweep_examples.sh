@@ -95,18 +95,22 @@ want(all(r["liftoffs"] == 0 for r in rows), "lift-off on a class C road")
 fi
 
 # rail_hslm: HSLM-A10 around its second-order resonance v = n0 D / 2 = 8 x 27 / 2 =
-# 108 m/s (388.8 km/h): the largest midspan acceleration at the 390 km/h of the example's
-# grid, 14.15 m/s^2 (quoted in its comment; 1e-3 relative: the integrator's 4 digits)
-run rail_hslm rail --set 'sweep.axes[0].values=["A10"]' \
-    --set 'sweep.axes[1].from=102.77777777777777' --set 'sweep.axes[1].to=113.88888888888889' \
-    --set 'sweep.axes[1].count=3' &&
+# 108 m/s (388.8 km/h), the rail section's trains and speeds cut to A10 at 380..400 km/h:
+# the grid's 380, 390, 400 and the refinement's 380.8 .. 396.8 every 2 km/h. The largest
+# midspan acceleration: 14.15 m/s^2 at 390 km/h on the grid, 14.23 at 390.8 (docs/rail.md;
+# 1e-3 relative: the integrator's 4 digits)
+run rail_hslm rail --set 'rail.trains=["A10"]' \
+    --set 'rail.speeds_kmh={"from": 380, "to": 400, "step": 10}' &&
     check rail '
-a = [r["max_abs_a@7.5"] for r in rows]
-want(len(rows) == 3 and all(r["status"] == "ok" for r in rows), "rows %s" % len(rows))
-want(a[1] > a[0] and a[1] > a[2], "no peak at 390 km/h: %s" % a)
-want(abs(a[1] - 14.1498) < 1.5e-2, "A10 at 390 km/h: %s m/s^2" % a[1])
-want(a[1] > 3.5, "below the ballasted-track limit")
-' && echo "ok: rail_hslm (A10 peaks at 390 km/h, 14.15 m/s^2)"
+v = [round(r["vehicles[0].speed"] * 3.6, 6) for r in rows]
+a = dict(zip(v, [r["max_abs_a@7.5"] for r in rows]))
+want(len(rows) == 12 and all(r["status"] == "ok" for r in rows), "rows %s" % len(rows))
+want(v == [380, 380.8, 382.8, 384.8, 386.8, 388.8, 390, 390.8, 392.8, 394.8, 396.8, 400], "speeds %s" % v)
+want(abs(a[390] - 14.1498) < 1.5e-2, "A10 at 390 km/h: %s m/s^2" % a[390])
+want(abs(a[390.8] - 14.2281) < 1.5e-2, "A10 at 390.8 km/h: %s m/s^2" % a[390.8])
+want(max(a, key=a.get) == 390.8, "the peak is not at 390.8 km/h: %s" % a)
+want(a[390.8] > 3.5, "below the ballasted-track limit")
+' && echo "ok: rail_hslm (A10 peaks at 390.8 km/h, 14.23 m/s^2)"
 
 if [ "$fails" -ne 0 ]; then
     echo "$fails failure(s)"

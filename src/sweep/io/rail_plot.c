@@ -18,6 +18,15 @@
 #include <string.h>
 #include <unistd.h>
 
+/* Ten distinct colours for the trains (then dashed, so 20 trains stay apart). */
+static const char TAB10[] =
+    "set linetype 1 lc rgb '#1f77b4'\nset linetype 2 lc rgb '#ff7f0e'\n"
+    "set linetype 3 lc rgb '#2ca02c'\nset linetype 4 lc rgb '#d62728'\n"
+    "set linetype 5 lc rgb '#9467bd'\nset linetype 6 lc rgb '#8c564b'\n"
+    "set linetype 7 lc rgb '#e377c2'\nset linetype 8 lc rgb '#7f7f7f'\n"
+    "set linetype 9 lc rgb '#bcbd22'\nset linetype 10 lc rgb '#17becf'\n"
+    "set linetype cycle 10\n";
+
 static const char *cell(char *buf, double x)
 {
     return isfinite(x) ? mlpv__fmt_double(buf, 40, x) : "";
@@ -77,19 +86,22 @@ static mlpv_status write_speed_plot(const char *dir, const mlpv__rail_summary *r
     mlpv__gp(&b, "\nset xlabel 'speed (km/h)'\nset ylabel 'max |deck acceleration| (m/s^2)'\n"
                  "set grid\nset key outside right top\nset yrange [0:*]\n"
                  "set offsets graph 0.01, graph 0.01, graph 0.08, 0\n");
+    mlpv__gp(&b, "%s", TAB10);
     limit_line(&b, r);
     if (r->governing >= 0) {
         char g[160];
         governing_text(r, g, sizeof g);
         mlpv__gp(&b, "set label 2 ");
         mlpv__gp_string(&b, g);
-        mlpv__gp(&b, " at first %.17g, first %.17g offset 1, 0.8 point pt 6 ps 2.5 lc rgb 'black'\n",
-                 r->speed_kmh[r->governing], r->max_a[r->governing]);
+        /* to the left of the point in the right part of the plot: clear of the legend */
+        double v = r->speed_kmh[r->governing], mid = 0.5 * (r->rail->from_kmh + r->rail->to_kmh);
+        mlpv__gp(&b, " at first %.17g, first %.17g %s point pt 6 ps 2.5 lc rgb 'black'\n", v,
+                 r->max_a[r->governing], v > mid ? "right offset -1.5, 0.8" : "offset 1.5, 0.8");
     }
     mlpv__gp(&b, "plot ");
     for (int i = 0; i < r->rail->ntrains; i++) {
-        mlpv__gp(&b, "%s'rail.dat' index %d using 1:2 with linespoints pt 7 ps 0.6 title ",
-                 i ? ", \\\n     " : "", i);
+        mlpv__gp(&b, "%s'rail.dat' index %d using 1:2 with linespoints lt %d dt %d pt 7 ps 0.6 title ",
+                 i ? ", \\\n     " : "", i, i % 10 + 1, i / 10 % 4 + 1);
         mlpv__gp_string(&b, r->rail->trains[i].name);
     }
     mlpv__gp(&b, "\n");
