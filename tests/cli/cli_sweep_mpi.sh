@@ -127,6 +127,26 @@ else
     same_files KT K "48 cases"
 fi
 
+# The rail check (docs/rail.md) under mpirun: the same rail.csv and rail.json (but for
+# seconds, threads and ranks) as one process, and only rank 0 writes and prints them
+cat >rail.json <<'JSON'
+{ "name": "mpi-rail",
+  "bridge": { "model": "simply_supported", "length": 15.0, "mass_per_length": 2.0e4,
+              "first_frequency": 8.0, "damping_ratio": 0.0135, "modes": 4 },
+  "vehicles": [ { "model": "train", "hslm": "A1", "position": 0, "speed": 100 } ],
+  "simulate": { "points": [3.75, 7.5, 11.25] },
+  "rail": { "trains": ["A9", "A10"], "speeds_kmh": { "from": 380, "to": 400, "step": 10 } } }
+JSON
+"$MLPV" sweep rail.json -o RT --threads 2 -q --no-plots || fail "threaded rail check exited $?"
+mpi "$MLPV" sweep rail.json -o RM --threads 1 --no-plots >rm.out 2>rm.err
+rc=$?
+[ $rc -eq 0 ] || fail "mpirun -n 2 rail check exited $rc: $(head -n 5 rm.err)"
+cmp -s RT/rail.csv RM/rail.csv || fail "rail check: rail.csv differs from the threaded run's"
+cmp -s <(norun RT/rail.json) <(norun RM/rail.json) ||
+    fail "rail check: rail.json differs beyond seconds, threads and ranks: $(diff <(norun RT/rail.json) <(norun RM/rail.json) | head -n 6)"
+[ "$(grep -c 'deck_acceleration: FAILS' rm.out)" = 1 ] || fail "not one verdict line (rank 0's): $(cat rm.out)"
+echo "ok: the rail check under 2 ranks writes the threaded run's rail.csv and rail.json"
+
 if [ "$fails" -ne 0 ]; then
     echo "$fails failure(s)"
     exit 1
