@@ -18,7 +18,16 @@
 extern "C" {
 #endif
 
-typedef enum { MLPV_SIM_AUTO = 0, MLPV_SIM_ADAMS = 1, MLPV_SIM_BDF = 2 } mlpv_sim_method;
+/* AUTO: the exact modal solution when no vehicle has states (moving forces: sim_modal.c),
+ * else CVODE's Adams or BDF, chosen from the modes' frequency spread (sim.c). MODAL asks
+ * for the modal solution (MLPV_EINVAL when a vehicle has states); ADAMS and BDF for CVODE
+ * whatever the plant (a second formulation to compare with). */
+typedef enum {
+    MLPV_SIM_AUTO = 0,
+    MLPV_SIM_ADAMS = 1,
+    MLPV_SIM_BDF = 2,
+    MLPV_SIM_MODAL = 3
+} mlpv_sim_method;
 
 typedef struct {
     double duration;    /* s; <= 0: until the last vehicle has left the span, plus 1 s */
@@ -27,7 +36,7 @@ typedef struct {
     const double *points;
     double rtol, atol;  /* <= 0: defaults (peaks right to 4 digits) */
     double max_step;    /* s; <= 0: no limit */
-    mlpv_sim_method method; /* AUTO: chosen from the modes' frequency spread (sim.c) */
+    mlpv_sim_method method; /* default AUTO (above) */
     int max_order;      /* 0: the method's default for AUTO, else 1..5 (BDF), 1..12 (Adams) */
     long max_steps;     /* CVODE steps for the whole run; <= 0: 10^7. A run that needs more
                          * (an extreme mass or stiffness) fails with a message, never hangs */
@@ -42,6 +51,8 @@ typedef struct {
     long steps, rhs_evals, jac_evals, lin_setups, nonlin_iters, err_test_fails, conv_fails;
     long events, liftoffs, touchdowns;
     double cpu_seconds;
+    mlpv_sim_method method; /* the one that ran: ADAMS, BDF or MODAL (steps: its steps of
+                             * exact propagation; rhs_evals: the inputs it evaluated) */
 } mlpv_sim_stats;
 
 /* Time histories, row i at time t[i]. Arrays are nt x (columns), row-major. */

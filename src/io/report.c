@@ -513,7 +513,10 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
          add_num(daf, "t_max_w_static", sum->t_max_static);
     if (ok && (ok = cJSON_AddItemToObject(root, "DAF_detail", daf))) daf = NULL;
     ok = ok && add_rail(root, p, res, sum);
-    ok = ok && cJSON_AddNumberToObject(st, "steps", (double)ss->steps) &&
+    static const char *const METHOD[] = {"auto", "adams", "bdf", "modal"};
+    ok = ok && cJSON_AddStringToObject(st, "method",
+                                       METHOD[ss->method >= 0 && ss->method <= 3 ? ss->method : 0]) &&
+         cJSON_AddNumberToObject(st, "steps", (double)ss->steps) &&
          cJSON_AddNumberToObject(st, "rhs_evals", (double)ss->rhs_evals) &&
          cJSON_AddNumberToObject(st, "jac_evals", (double)ss->jac_evals) &&
          cJSON_AddNumberToObject(st, "lin_setups", (double)ss->lin_setups) &&

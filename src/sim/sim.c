@@ -15,6 +15,7 @@
 #include "defaults.h"
 #include "mlpv/element.h"
 #include "sim_linsol.h"
+#include "sim_modal.h"
 #include "sim_nvector.h"
 #include "util.h"
 
@@ -109,7 +110,7 @@ static void err_fn(int code, const char *module, const char *function, char *msg
 }
 
 /* Every time in (0, T) at which the right-hand side may jump. */
-static int collect_stops(const mlpv_plant *p, double T, double **out)
+int mlpv__sim_stops(const mlpv_plant *p, double T, double **out)
 {
     int nb = p->road ? mlpv_road_breakpoints(p->road, NULL, 0) : 0;
     double *bp = NULL;
@@ -329,7 +330,7 @@ static mlpv_status check_options(const mlpv_plant *p, const mlpv_sim_options *o,
         if (!isfinite(o->points[i]))
             return MLPV_FAIL(err, MLPV_EINVAL, "output point %d is not finite", i + 1);
     int top = o->method == MLPV_SIM_ADAMS ? MLPV_SIM_ADAMS_MAX_ORDER : MLPV_SIM_BDF_MAX_ORDER;
-    if (o->method < MLPV_SIM_AUTO || o->method > MLPV_SIM_BDF || o->max_order < 0 ||
+    if (o->method < MLPV_SIM_AUTO || o->method > MLPV_SIM_MODAL || o->max_order < 0 ||
         o->max_order > top)
         return MLPV_FAIL(err, MLPV_EINVAL, "unknown method %d or max_order %d", (int)o->method,
                          o->max_order);
@@ -341,7 +342,7 @@ static mlpv_status check_options(const mlpv_plant *p, const mlpv_sim_options *o,
 
 /* ptr if it holds need bytes already (a result reused by mlpv_simulate_into), else a new
  * block; *held is what it holds (0 when the allocation failed). */
-static void *hold(void *ptr, size_t need, size_t *held)
+void *mlpv__sim_hold(void *ptr, size_t need, size_t *held)
 {
     if (ptr && *held >= need) return ptr;
     free(ptr);
@@ -359,15 +360,15 @@ static mlpv_status alloc_run(sim_run *r)
     int nx = p->nx, m = p->ncontacts, np = r->o->npoints, nt = r->nt;
     res->nt = nt, res->npoints = np, res->ncontacts = m, res->nx = nx;
     size_t rows = (size_t)nt, pn = (size_t)(np ? np : 1), mn = (size_t)(m ? m : 1);
-    res->t = hold(res->t, rows * sizeof(double), &res->held[0]);
-    res->points = hold(res->points, pn * sizeof(double), &res->held[1]);
-    res->w = hold(res->w, rows * pn * sizeof(double), &res->held[2]);
-    res->v = hold(res->v, rows * pn * sizeof(double), &res->held[3]);
-    res->a = hold(res->a, rows * pn * sizeof(double), &res->held[4]);
-    res->W = hold(res->W, rows * mn * sizeof(double), &res->held[5]);
-    res->zeta = hold(res->zeta, rows * mn * sizeof(double), &res->held[6]);
-    res->contact = hold(res->contact, rows * mn * sizeof(int), &res->held[7]);
-    res->x = hold(res->x, rows * (size_t)nx * sizeof(double), &res->held[8]);
+    res->t = mlpv__sim_hold(res->t, rows * sizeof(double), &res->held[0]);
+    res->points = mlpv__sim_hold(res->points, pn * sizeof(double), &res->held[1]);
+    res->w = mlpv__sim_hold(res->w, rows * pn * sizeof(double), &res->held[2]);
+    res->v = mlpv__sim_hold(res->v, rows * pn * sizeof(double), &res->held[3]);
+    res->a = mlpv__sim_hold(res->a, rows * pn * sizeof(double), &res->held[4]);
+    res->W = mlpv__sim_hold(res->W, rows * mn * sizeof(double), &res->held[5]);
+    res->zeta = mlpv__sim_hold(res->zeta, rows * mn * sizeof(double), &res->held[6]);
+    res->contact = mlpv__sim_hold(res->contact, rows * mn * sizeof(int), &res->held[7]);
+    res->x = mlpv__sim_hold(res->x, rows * (size_t)nx * sizeof(double), &res->held[8]);
     c->in_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
     c->root_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
     c->rootdir = malloc((size_t)(m ? m : 1) * sizeof(int));
@@ -399,7 +400,7 @@ static mlpv_status find_events(sim_run *r)
     c->nlift = c->nroot;
     mlpv_status s = collect_kinks(p, c, r->err);
     if (s) return s;
-    r->nstops = collect_stops(p, r->T, &r->stops);
+    r->nstops = mlpv__sim_stops(p, r->T, &r->stops);
     return r->nstops < 0 ? MLPV_FAIL(r->err, MLPV_ENOMEM, "stop times") : MLPV_OK;
 }
 
@@ -471,6 +472,7 @@ static mlpv_status add_stats(sim_run *r)
         return s;
     st->steps += n[0], st->rhs_evals += n[1], st->jac_evals += n[2], st->lin_setups += n[3];
     st->nonlin_iters += n[4], st->err_test_fails += n[5], st->conv_fails += n[6];
+    st->method = r->lmm == CV_ADAMS ? MLPV_SIM_ADAMS : MLPV_SIM_BDF;
     return MLPV_OK;
 }
 
@@ -635,6 +637,14 @@ static mlpv_status run(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_
                  .c = {.p = p, .err = err}};
     mlpv_status s = check_options(p, o, &r.T, &r.dt, err);
     if (s) return s;
+    if (o->method == MLPV_SIM_MODAL && !mlpv__sim_modal_applies(p))
+        return MLPV_FAIL(err, MLPV_EINVAL, "the modal solution needs vehicles without states "
+                                           "(moving forces)");
+    if (o->method == MLPV_SIM_MODAL || (o->method == MLPV_SIM_AUTO && mlpv__sim_modal_applies(p))) {
+        s = mlpv__sim_modal(p, o, r.T, r.dt, res, err); /* sim_modal.c */
+        if (s) mlpv_sim_result_clear(res);
+        return s;
+    }
     r.lmm = choose_method(p, &r.maxord, &r.rtol);
     if (o->rtol > 0) r.rtol = o->rtol;
     r.nt = (int)floor(r.T / r.dt + 1e-9) + 1;

@@ -122,7 +122,11 @@ check directory_as_scenario 2 '.' out_u7 -- "$MLPV" simulate "$TMP" -o out_u7
 echo file >not_a_dir
 check output_under_a_file 2 'not a directory' "" -- "$MLPV" simulate good.json -o not_a_dir/sub -q
 check step_budget 1 'CVODE steps by t = .*simulate.max_steps' "" -- "$MLPV" simulate good.json -o out_budget -q \
-    --set bridge.mass_per_length=1e-308 --set simulate.max_steps=20000 \
+    --set bridge.mass_per_length=1e-20 --set simulate.max_steps=20000
+# a moving force takes the exact modal solution (guide): on that deck its deflection
+# overflows, said so (a 1e-308 kg/m deck at 2 Hz has EI ~ 1e-305 N m^2)
+check modal_overflow 1 'non-finite' "" -- "$MLPV" simulate good.json -o out_overflow -q \
+    --set bridge.mass_per_length=1e-308 \
     --set 'vehicles[0]={"model": "force", "mass": 1000, "position": 0, "speed": 20}'
 check step_budget_bad 2 'simulate.max_steps' "" -- "$MLPV" simulate good.json -q --set simulate.max_steps=5
 check analyze_bad_threads 2 '--threads' "" -- "$MLPV" analyze good.json --threads 0

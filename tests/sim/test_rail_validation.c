@@ -53,17 +53,28 @@ static mlpv_plant *train_plant(const span *s, int n, const double *off, const do
     return p;
 }
 
-static void run(const mlpv_plant *p, double duration, double step, int np, const double *pts,
-                double rtol, mlpv_sim_result *r)
+static void run_with(const mlpv_plant *p, double duration, double step, int np, const double *pts,
+                     double rtol, mlpv_sim_method method, mlpv_sim_result *r)
 {
     mlpv_sim_options o;
     mlpv_sim_options_default(&o);
+    o.method = method;
     o.points = pts, o.npoints = np;
     o.duration = duration, o.output_step = step, o.rtol = rtol;
     mlpv_error e;
     mlpv_status st = mlpv_simulate(p, &o, r, &e);
     if (st) print_error("simulate: %s\n", e.message);
     assert_int_equal(st, MLPV_OK);
+    assert_int_equal(r->stats.method, method == MLPV_SIM_AUTO ? r->stats.method : method);
+}
+
+/* CVODE (Adams), whatever the plant: the integrator these tests validate; the exact modal
+ * solution of moving forces (sim_modal.c, AUTO's choice for them) is checked against the
+ * same closed form in (a). */
+static void run(const mlpv_plant *p, double duration, double step, int np, const double *pts,
+                double rtol, mlpv_sim_result *r)
+{
+    run_with(p, duration, step, np, pts, rtol, MLPV_SIM_ADAMS, r);
 }
 
 /* ---- the closed form -------------------------------------------------------------- */
@@ -137,10 +148,15 @@ static void test_hslm_acceleration_closed_form(void **state)
     int n = mlpv_hslm_a(1, off, load);
     mlpv_plant *p = train_plant(&s, n, off, load, NULL, X0, V);
     const double pts[2] = {s.L / 4, s.L / 2}, dur = (off[n - 1] + s.L) / V + 0.5;
-    const double rtol[2] = {1e-8, 0}, tol_w[2] = {1e-6, 1e-4}, tol_a[2] = {2e-5, 1e-3};
-    for (int j = 0; j < 2; j++) {
+    /* and the modal solution, AUTO's for moving forces: exact but for the input's
+     * interpolation (sines here, a cubic's error per step of ~(pi h v / 16 L)^4 / 4!), w and
+     * a within 1e-11 of their peaks (measured 5.7e-14 and 1.4e-13: rounding) */
+    const double rtol[3] = {1e-8, 0, 0}, tol_w[3] = {1e-6, 1e-4, 1e-11}, tol_a[3] = {2e-5, 1e-3, 1e-11};
+    const mlpv_sim_method method[3] = {MLPV_SIM_ADAMS, MLPV_SIM_ADAMS, MLPV_SIM_AUTO};
+    for (int j = 0; j < 3; j++) {
         mlpv_sim_result r;
-        run(p, dur, dur / 3000, 2, pts, rtol[j], &r);
+        run_with(p, dur, dur / 3000, 2, pts, rtol[j], method[j], &r);
+        if (j == 2) assert_int_equal(r.stats.method, MLPV_SIM_MODAL);
         for (int ip = 0; ip < 2; ip++) {
             double pw = 0, pa = 0, sa = 0, ew = 0, ea = 0;
             for (int i = 0; i < r.nt; i++) {
@@ -149,9 +165,10 @@ static void test_hslm_acceleration_closed_form(void **state)
                 pw = fmax(pw, fabs(w)), pa = fmax(pa, fabs(a)), sa = fmax(sa, fabs(sacc));
                 ew = fmax(ew, fabs(sw - w)), ea = fmax(ea, fabs(sacc - a));
             }
-            print_message("rtol %-5g x = %4.1f m: peak w %.4g m, error %.2e of it; peak a %.5g "
+            print_message("%s rtol %-5g x = %4.1f m: peak w %.4g m, error %.2e of it; peak a %.5g "
                           "m/s^2, error %.2e of it, peak off by %.2e\n",
-                          rtol[j], pts[ip], pw, ew / pw, pa, ea / pa, fabs(sa - pa) / pa);
+                          j == 2 ? "modal" : "adams", rtol[j], pts[ip], pw, ew / pw, pa, ea / pa,
+                          fabs(sa - pa) / pa);
             assert_true(pa > 5); /* a train that matters: above the 3.5 m/s^2 limit */
             assert_true(ew <= tol_w[j] * pw);
             assert_true(ea <= tol_a[j] * pa);

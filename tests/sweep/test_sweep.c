@@ -241,13 +241,14 @@ static void test_threads_identical(void **state)
     mlpv_sweep_free(sw);
 }
 
-/* A case whose integrator gives up (a step budget of 1000 where 1e4 are needed) is a
- * failed row with the reason; the other cases complete. */
+/* A case whose integrator gives up (a step budget of 1000 where the moving force's modal
+ * solution takes 1e4, a step per 0.2 ms row) is a failed row with the reason; the other
+ * cases complete. */
 static void test_failed_case(void **state)
 {
     (void)state;
     mlpv_sweep *sw = make("{ \"axes\": [ { \"key\": \"simulate.max_steps\", \"values\": [1000000, 1000, 1000000] },"
-                          "{ \"key\": \"simulate.rtol\", \"values\": [1e-12] } ] }");
+                          "{ \"key\": \"simulate.output_step\", \"values\": [0.0002] } ] }");
     mlpv_status st;
     rows g = run(sw, 2, 0, &st);
     assert_int_equal(st, MLPV_OK);
