@@ -28,8 +28,8 @@ static int sym_eig(int n, double *a, double *w)
 
 /* The scale-free value lambda_max(S M S) + ||S E S||_F + 8 n eps (sign = +1), or for P > 0
  * (sign = -1) -lambda_min(S P S) + ... ; +INFINITY if a diagonal entry has the wrong sign. */
-static double definite_value(int n, const double *M, const double *E, int sign, double *wk,
-                             int *fail)
+double mlpv__cert_definite_value(int n, const double *M, const double *E, int sign, double *wk,
+                                 int *fail)
 {
     double *a = wk, *w = wk + (size_t)n * n, fe = 0;
     for (int i = 0; i < n; i++)
@@ -74,9 +74,9 @@ static double gen_max(int n, const double *M, const double *P, double *wk, int *
     return w[n - 1];
 }
 
-/* out = op sum, E += |.| sums: M11 = A'P + P A + rate S and its rounding bound. */
-static void lyap_term(int n, const mlpv_mat *A, const double *P, const double *S, double rate,
-                      double *M, double *E, int ldm)
+/* M11 = A'P + P A + rate S and its rounding bound E (cert_impl.h). */
+void mlpv__cert_lyap_term(int n, const mlpv_mat *A, const double *P, const double *S, double rate,
+                          double *M, double *E, int ldm)
 {
     double c = 4.0 * (n + 4) * DBL_EPSILON;
     for (int j = 0; j < n; j++)
@@ -117,7 +117,7 @@ mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *o
     int fail = 0, bad_k = -1, bad_r = 0, bad_knot = -1, who = 0; /* knot, gamma, LMI */
     for (int j = 0; j < nk; j++) { /* knots: P_j > 0 (then P(theta) > 0 between them) */
         for (size_t e = 0; e < nn; e++) P[e] = res->P[j].data[e % n + (e / n) * res->P[j].ld];
-        double v = definite_value(n, P, NULL, -1, wk, &fail);
+        double v = mlpv__cert_definite_value(n, P, NULL, -1, wk, &fail);
         if (v > worst) worst = v, bad_knot = j;
     }
     if (l2 && !(gam > 0 && isfinite(gam))) worst = INFINITY, who = 1;
@@ -136,7 +136,7 @@ mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *o
                         S[i + (size_t)j * n] = (ph - pl) * seg[q].inv_h;
                     }
                 memset(M, 0, NN * sizeof *M), memset(E, 0, NN * sizeof *E);
-                lyap_term(n, A, P, S, rate, M, E, N);
+                mlpv__cert_lyap_term(n, A, P, S, rate, M, E, N);
                 for (int j = 0; j < n; j++)
                     for (int i = 0; i < n; i++) M11[i + (size_t)j * n] = M[i + (size_t)j * N];
                 if (l2) { /* [M11, PB, C'; B'P, -g I, D'; C, D, -g I] */
@@ -162,9 +162,9 @@ mlpv_status mlpv_cert_verify(const mlpv_cert_grid *g, const mlpv_cert_options *o
                     }
                     for (int i = n; i < N; i++) M[i + (size_t)i * N] = -gam;
                 }
-                double v = definite_value(N, M, E, 1, wk, &fail);
+                double v = mlpv__cert_definite_value(N, M, E, 1, wk, &fail);
                 if (v > worst) worst = v, bad_k = k, bad_r = r, who = 2;
-                if (definite_value(n, P, NULL, -1, wk, &fail) < 0) {
+                if (mlpv__cert_definite_value(n, P, NULL, -1, wk, &fail) < 0) {
                     double lm = gen_max(n, M11, P, wk, &fail);
                     if (-0.5 * lm < alpha) alpha = -0.5 * lm;
                 } else {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The one-way rule of docs/architecture.md, checked on the built objects: no object of a
 # layer references a symbol defined in a later one. Folders, lowest first; within lpv and
-# synth the folders are ordered too (norms < lmi < form < sweep < stream < cert < io).
+# synth the folders are ordered too (norms < lmi < form < sweep < stream < cert < grid < io).
 # Models (bridge, vehicle, road) must not call each other either.
 # Every public header above base carries a guard: compiled in a lower layer it is an error.
 # Usage: bash layers.sh BUILD_DIR SOURCE_DIR
@@ -9,7 +9,7 @@ set -u
 build=$1
 src=${2:-}
 order=(src/base src/bridge src/vehicle src/road src/plant src/sim src/io
-    lpv/norms lpv/lmi lpv/form lpv/sweep lpv/stream lpv/cert lpv/io
+    lpv/norms lpv/lmi lpv/form lpv/sweep lpv/stream lpv/cert lpv/grid lpv/io
     synth synth/law synth/tune synth/io src/scenario src/sweep src/sweep/io)
 declare -A rank
 for i in "${!order[@]}"; do rank[${order[$i]}]=$i; done
