@@ -164,6 +164,24 @@ MLPV_API mlpv_status mlpv_lpvnorm(const mlpv_lpvsys *s, mlpv_lpvnorm_kind kind,
                                   const mlpv_lpvnorm_options *opts, mlpv_lpvnorm_result *res,
                                   mlpv_error *err);
 
+/* ---- Result files (lpv/io), written atomically into the existing folder dir ---- */
+
+/* analyze.csv: one row per grid point: the parameters by name, then abscissa, min_damping,
+ * h2, hinf, hinf_freq, lyap (SPEC "Output files", the position columns replaced by the
+ * parameters); eig.csv: the parameters, re, im of every frozen eigenvalue. Not finite: inf
+ * or nan, as analyze.csv of a scenario. */
+MLPV_API mlpv_status mlpv_lpvsys_write_frozen(const char *dir, const mlpv_lpvsys *s,
+                                              const mlpv_lpvsys_frozen_result *r, mlpv_error *err);
+
+/* certificate.json for a gridded system: {"source": name, "parameters": [{name, values,
+ * rate}], "states": [...], "cqlf": {...}, "pdlf": {...}, "l2gain": {...}} (a NULL result
+ * is left out): status, message, gamma, check, dense_check, the basis and P_b when
+ * certified, SDP sizes and times. Non-finite numbers are null. */
+MLPV_API mlpv_status mlpv_lpvnorm_write_json(const char *dir, const char *name, const mlpv_lpvsys *s,
+                                             const mlpv_lpvnorm_result *cqlf,
+                                             const mlpv_lpvnorm_result *pdlf,
+                                             const mlpv_lpvnorm_result *l2gain, mlpv_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -470,8 +470,9 @@ mlpv_status mlpv_lpvnorm(const mlpv_lpvsys *s, mlpv_lpvnorm_kind kind,
     memset(&b, 0, sizeof b);
     problem p;
     memset(&p, 0, sizeof p);
-    mlpv_lpvnorm_result kept;
+    mlpv_lpvnorm_result kept; /* the last certified pass (status: none yet) */
     memset(&kept, 0, sizeof kept);
+    kept.status = MLPV_CERT_FAILED;
     double *y = NULL;
     char note[200] = "";
     mlpv_status st = mlpv_lpvsys_check(s, err);

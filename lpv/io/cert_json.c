@@ -3,6 +3,7 @@
  * they are written only for a certified result (a failed candidate is no certificate). */
 #include "mlpv/cert.h"
 #include "mlpv/report.h"
+#include "json_out.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -12,7 +13,7 @@
 
 /* %.17g, as raw text: cJSON's own printing may drop the last bit, and a P read back must be
  * the P that was checked. */
-static cJSON *num(double v)
+cJSON *mlpv__json_num(double v)
 {
     char buf[40];
     if (!isfinite(v)) return cJSON_CreateNull();
@@ -20,7 +21,7 @@ static cJSON *num(double v)
     return cJSON_CreateRaw(buf);
 }
 
-static cJSON *matrix(const mlpv_mat *M)
+cJSON *mlpv__json_matrix(const mlpv_mat *M)
 {
     cJSON *rows = cJSON_CreateArray();
     for (int i = 0; rows && i < M->rows; i++) {
@@ -30,7 +31,7 @@ static cJSON *matrix(const mlpv_mat *M)
             return NULL;
         }
         for (int j = 0; j < M->cols; j++)
-            if (!cJSON_AddItemToArray(row, num(MLPV_AT(M, i, j)))) {
+            if (!cJSON_AddItemToArray(row, mlpv__json_num(MLPV_AT(M, i, j)))) {
                 cJSON_Delete(rows);
                 return NULL;
             }
@@ -38,11 +39,11 @@ static cJSON *matrix(const mlpv_mat *M)
     return rows;
 }
 
-static cJSON *vector(const double *v, int n)
+cJSON *mlpv__json_vector(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();
     for (int i = 0; a && i < n; i++)
-        if (!cJSON_AddItemToArray(a, num(v[i]))) {
+        if (!cJSON_AddItemToArray(a, mlpv__json_num(v[i]))) {
             cJSON_Delete(a);
             return NULL;
         }
@@ -50,7 +51,7 @@ static cJSON *vector(const double *v, int n)
 }
 
 /* Adds item to obj under key; returns 0 (and deletes item) on failure. */
-static int add(cJSON *obj, const char *key, cJSON *item)
+int mlpv__json_add(cJSON *obj, const char *key, cJSON *item)
 {
     if (item && cJSON_AddItemToObject(obj, key, item)) return 1;
     cJSON_Delete(item);
@@ -61,35 +62,35 @@ static cJSON *result(const mlpv_cert_result *r)
 {
     cJSON *o = cJSON_CreateObject(), *sdp = cJSON_CreateObject();
     int certified = r->status == MLPV_CERT_CERTIFIED, ok = o && sdp;
-    ok = ok && add(o, "status", cJSON_CreateString(mlpv_cert_status_name(r->status)));
-    ok = ok && add(o, "message", cJSON_CreateString(r->message));
-    ok = ok && add(o, "margin", num(r->margin)) && add(o, "check", num(r->check));
-    ok = ok && add(o, "rate", vector(r->rate, 2));
-    if (r->kind == MLPV_CERT_L2GAIN) ok = ok && add(o, "gamma", num(certified ? r->gamma : NAN));
-    if (r->kind != MLPV_CERT_CQLF && r->knots) ok = ok && add(o, "knots", vector(r->knots, r->nknots));
+    ok = ok && mlpv__json_add(o, "status", cJSON_CreateString(mlpv_cert_status_name(r->status)));
+    ok = ok && mlpv__json_add(o, "message", cJSON_CreateString(r->message));
+    ok = ok && mlpv__json_add(o, "margin", mlpv__json_num(r->margin)) && mlpv__json_add(o, "check", mlpv__json_num(r->check));
+    ok = ok && mlpv__json_add(o, "rate", mlpv__json_vector(r->rate, 2));
+    if (r->kind == MLPV_CERT_L2GAIN) ok = ok && mlpv__json_add(o, "gamma", mlpv__json_num(certified ? r->gamma : NAN));
+    if (r->kind != MLPV_CERT_CQLF && r->knots) ok = ok && mlpv__json_add(o, "knots", mlpv__json_vector(r->knots, r->nknots));
     if (!certified || !r->P) {
-        ok = ok && add(o, "P", cJSON_CreateNull());
+        ok = ok && mlpv__json_add(o, "P", cJSON_CreateNull());
     } else if (r->kind == MLPV_CERT_CQLF) {
-        ok = ok && add(o, "P", matrix(&r->P[0]));
+        ok = ok && mlpv__json_add(o, "P", mlpv__json_matrix(&r->P[0]));
     } else {
         cJSON *Ps = cJSON_CreateArray();
-        ok = ok && add(o, "P", Ps);
+        ok = ok && mlpv__json_add(o, "P", Ps);
         for (int j = 0; ok && j < r->nknots; j++) {
-            cJSON *m = matrix(&r->P[j]);
+            cJSON *m = mlpv__json_matrix(&r->P[j]);
             ok = m && cJSON_AddItemToArray(Ps, m);
             if (!ok) cJSON_Delete(m);
         }
     }
-    ok = ok && add(sdp, "variables", cJSON_CreateNumber(r->sdp_vars)) &&
-         add(sdp, "blocks", cJSON_CreateNumber(r->sdp_blocks)) &&
-         add(sdp, "size", cJSON_CreateNumber(r->sdp_size)) &&
-         add(sdp, "csdp_code", cJSON_CreateNumber(r->csdp_code)) &&
-         add(sdp, "seconds", num(r->sdp_seconds));
+    ok = ok && mlpv__json_add(sdp, "variables", cJSON_CreateNumber(r->sdp_vars)) &&
+         mlpv__json_add(sdp, "blocks", cJSON_CreateNumber(r->sdp_blocks)) &&
+         mlpv__json_add(sdp, "size", cJSON_CreateNumber(r->sdp_size)) &&
+         mlpv__json_add(sdp, "csdp_code", cJSON_CreateNumber(r->csdp_code)) &&
+         mlpv__json_add(sdp, "seconds", mlpv__json_num(r->sdp_seconds));
     if (ok) {
-        ok = add(o, "sdp", sdp);
+        ok = mlpv__json_add(o, "sdp", sdp);
         sdp = NULL;
     }
-    ok = ok && add(o, "seconds", num(r->seconds));
+    ok = ok && mlpv__json_add(o, "seconds", mlpv__json_num(r->seconds));
     cJSON_Delete(sdp);
     if (!ok) cJSON_Delete(o);
     return ok ? o : NULL;
@@ -109,18 +110,18 @@ static mlpv_status to_json(const mlpv_cert_grid *g, const mlpv_cert_result *cqlf
     cJSON *o = cJSON_CreateObject(), *names = cJSON_CreateArray();
     int ok = o && names;
     for (int i = 0; i < 3 && ok; i++)
-        if (res[i]) ok = add(o, mlpv_cert_kind_name((mlpv_cert_kind)i), result(res[i]));
-    ok = ok && add(o, "modes", cJSON_CreateNumber(g->modes));
+        if (res[i]) ok = mlpv__json_add(o, mlpv_cert_kind_name((mlpv_cert_kind)i), result(res[i]));
+    ok = ok && mlpv__json_add(o, "modes", cJSON_CreateNumber(g->modes));
     for (int i = 0; ok && i < g->nx; i++) {
         cJSON *s = cJSON_CreateString(g->xname[i]);
         ok = s && cJSON_AddItemToArray(names, s);
         if (!ok) cJSON_Delete(s);
     }
     if (ok) {
-        ok = add(o, "states", names);
+        ok = mlpv__json_add(o, "states", names);
         names = NULL;
     }
-    ok = ok && add(o, "grid", vector(g->theta, g->ngrid));
+    ok = ok && mlpv__json_add(o, "grid", mlpv__json_vector(g->theta, g->ngrid));
     cJSON_Delete(names);
     if (!ok) {
         cJSON_Delete(o);

@@ -1,10 +1,12 @@
 /* mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
 #include "cli_analyze.h"
 #include "cli.h"
+#include "cli_analyze_lpv.h"
 #include "cli_certify.h"
 #include "cli_stream.h"
 
 #include "mlpv/element.h"
+#include "mlpv/lpv_file.h"
 #include "mlpv/report_analyze.h"
 
 #include <math.h>
@@ -25,6 +27,7 @@ extern void openblas_set_num_threads(int n) __attribute__((weak));
 static void usage(FILE *f)
 {
     fputs("usage: mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q]\n"
+          "       mlpv analyze LPVFILE [-o DIR] [--compute eig,h2,hinf,lyap,cqlf,pdlf,l2gain] [-q]\n"
           "\n"
           "Frozen-parameter analysis of the scenario's LPV plant over a grid of positions of\n"
           "vehicle 1's front contact (analyze.grid; default: from the span entry until the last\n"
@@ -42,11 +45,15 @@ static void usage(FILE *f)
           "  stability.png, norms.png, rootloci.png, heatmap.png (speed axis only), with their\n"
           "                  .gp scripts\n"
           "Frozen results depend on the realization (see the SPEC and analyze.json).\n"
+          "An mlpv-lpv file (.json, .mat) instead of a scenario: the same frozen analysis at its\n"
+          "grid points (analyze.csv and eig.csv with the parameters as columns) and the\n"
+          "certificates with its rate bounds and basis (certificate.json); see docs/guide.md.\n"
           "\n"
           "flags:\n"
           "  -o, --output DIR      output folder (default out/<scenario name>)\n"
           "  --set PATH=VALUE      override a scenario key, e.g. --set analyze.grid.count=401\n"
           "  --threads N           worker threads (default 2); results do not depend on N\n"
+          "  --compute LIST        LPV file only: what to compute (default: all)\n"
           "  -q, --quiet           print nothing but errors\n"
           "  -h, --help            this help\n"
           "\n"
@@ -253,10 +260,10 @@ done:
 
 int cli_analyze(int argc, char **argv)
 {
-    const char *threads_s = NULL;
-    cli_extra_flag extra[] = {{"--threads", 1, &threads_s}};
+    const char *threads_s = NULL, *compute_s = NULL;
+    cli_extra_flag extra[] = {{"--threads", 1, &threads_s}, {"--compute", 1, &compute_s}};
     cli_args a;
-    int rc = cli_parse("analyze", argc, argv, extra, 1, &a);
+    int rc = cli_parse("analyze", argc, argv, extra, 2, &a);
     if (rc) return rc;
     if (a.help) {
         usage(stdout);
@@ -265,6 +272,17 @@ int cli_analyze(int argc, char **argv)
     if (a.npos != 1) {
         cli_error("analyze: %s (see mlpv analyze --help)",
                   a.npos ? "expected one scenario file" : "missing the SCENARIO file");
+        return CLI_USAGE;
+    }
+    if (mlpv_lpv_file_detect(a.pos[0])) { /* SPEC "Generic LPV systems" */
+        if (a.nsets) {
+            cli_error("analyze: --set applies to scenarios, not to the LPV file %s", a.pos[0]);
+            return CLI_USAGE;
+        }
+        return cli_analyze_lpv(a.pos[0], a.outdir, a.quiet, compute_s);
+    }
+    if (compute_s) {
+        cli_error("analyze: --compute is for mlpv-lpv files (a scenario says analyze.compute)");
         return CLI_USAGE;
     }
     int threads = DEFAULT_THREADS;

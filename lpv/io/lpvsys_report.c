@@ -1,0 +1,155 @@
+/* Result files of a gridded LPV system (mlpv/lpvsys.h): analyze.csv, eig.csv and
+ * certificate.json. Parameter names come from a file: in CSV they are quoted (RFC 4180) so a
+ * comma or quote in a name cannot shift the columns. */
+#include "mlpv/lpvsys.h"
+#include "mlpv/report.h"
+
+#include "afile.h"
+#include "json_out.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void csv_name(FILE *f, const char *name)
+{
+    fputc('"', f);
+    for (const char *c = name; *c; c++) {
+        if (*c == '"') fputc('"', f);
+        fputc(*c, f);
+    }
+    fputc('"', f);
+}
+
+static void csv_num(FILE *f, double v)
+{
+    if (isnan(v)) fputs("nan", f);
+    else if (isinf(v)) fputs(v > 0 ? "inf" : "-inf", f);
+    else fprintf(f, "%.10g", v);
+}
+
+static void params(FILE *f, const mlpv_lpvsys *s, int k)
+{
+    double rho[MLPV_LPVSYS_MAX_PARAMS];
+    mlpv_lpvsys_point(s, k, rho);
+    for (int i = 0; i < s->nparams; i++) {
+        csv_num(f, rho[i]);
+        fputc(',', f);
+    }
+}
+
+mlpv_status mlpv_lpvsys_write_frozen(const char *dir, const mlpv_lpvsys *s,
+                                     const mlpv_lpvsys_frozen_result *r, mlpv_error *err)
+{
+    if (!dir || !s || !r || r->npoints != s->npoints) return MLPV_FAIL(err, MLPV_EINVAL, "bad arguments");
+    mlpv__afile a;
+    mlpv_status st = mlpv__afile_open(&a, dir, "analyze.csv", err);
+    if (st) return st;
+    for (int i = 0; i < s->nparams; i++) csv_name(a.f, s->param[i].name), fputc(',', a.f);
+    fputs("abscissa,min_damping,h2,hinf,hinf_freq,lyap\n", a.f);
+    for (int k = 0; k < s->npoints; k++) {
+        params(a.f, s, k);
+        double v[5] = {r->abscissa[k], r->min_damping[k], r->h2[k], r->hinf[k], r->hinf_freq[k]};
+        for (int j = 0; j < 5; j++) csv_num(a.f, v[j]), fputc(',', a.f);
+        fprintf(a.f, "%d\n", r->lyap[k]);
+    }
+    if ((st = mlpv__afile_commit(&a, err))) return st;
+    if ((st = mlpv__afile_open(&a, dir, "eig.csv", err))) return st;
+    for (int i = 0; i < s->nparams; i++) csv_name(a.f, s->param[i].name), fputc(',', a.f);
+    fputs("re,im\n", a.f);
+    for (int k = 0; k < s->npoints; k++)
+        for (int j = 0; j < r->nx; j++) {
+            params(a.f, s, k);
+            csv_num(a.f, r->re[(size_t)k * r->nx + j]), fputc(',', a.f);
+            csv_num(a.f, r->im[(size_t)k * r->nx + j]), fputc('\n', a.f);
+        }
+    return mlpv__afile_commit(&a, err);
+}
+
+static cJSON *strings(char (*names)[MLPV_NAME_LEN], int n)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int i = 0; a && i < n; i++)
+        if (!cJSON_AddItemToArray(a, cJSON_CreateString(names[i]))) {
+            cJSON_Delete(a);
+            return NULL;
+        }
+    return a;
+}
+
+static cJSON *result(const mlpv_lpvsys *s, const mlpv_lpvnorm_result *r)
+{
+    cJSON *o = cJSON_CreateObject(), *sdp = cJSON_CreateObject();
+    int certified = r->status == MLPV_CERT_CERTIFIED, ok = o && sdp;
+    ok = ok && mlpv__json_add(o, "status", cJSON_CreateString(mlpv_cert_status_name(r->status)));
+    ok = ok && mlpv__json_add(o, "message", cJSON_CreateString(r->message));
+    if (r->kind == MLPV_LPVNORM_L2) ok = ok && mlpv__json_add(o, "gamma", mlpv__json_num(certified ? r->gamma : NAN));
+    ok = ok && mlpv__json_add(o, "sdp_objective", mlpv__json_num(r->sdp_objective));
+    ok = ok && mlpv__json_add(o, "check", mlpv__json_num(r->check));
+    ok = ok && mlpv__json_add(o, "dense_check", mlpv__json_num(r->dense_check));
+    ok = ok && mlpv__json_add(o, "dense_points", cJSON_CreateNumber(r->dense_points));
+    if (ok && isfinite(r->dense_check))
+        ok = mlpv__json_add(o, "dense_worst_at", mlpv__json_vector(r->dense_worst_rho, s->nparams));
+    ok = ok && mlpv__json_add(o, "lmis", cJSON_CreateNumber(r->nlmis));
+    if (ok && r->bname) ok = mlpv__json_add(o, "basis", strings(r->bname, r->nbasis));
+    if (!certified || !r->P) {
+        ok = ok && mlpv__json_add(o, "P", cJSON_CreateNull());
+    } else {
+        cJSON *Ps = cJSON_CreateArray();
+        ok = ok && mlpv__json_add(o, "P", Ps);
+        for (int j = 0; ok && j < r->nbasis; j++) {
+            cJSON *m = mlpv__json_matrix(&r->P[j]);
+            ok = m && cJSON_AddItemToArray(Ps, m);
+            if (!ok) cJSON_Delete(m);
+        }
+    }
+    ok = ok && mlpv__json_add(sdp, "variables", cJSON_CreateNumber(r->sdp_vars)) &&
+         mlpv__json_add(sdp, "blocks", cJSON_CreateNumber(r->sdp_blocks)) &&
+         mlpv__json_add(sdp, "size", cJSON_CreateNumber(r->sdp_size)) &&
+         mlpv__json_add(sdp, "csdp_code", cJSON_CreateNumber(r->csdp_code)) &&
+         mlpv__json_add(sdp, "seconds", mlpv__json_num(r->sdp_seconds));
+    if (ok) ok = mlpv__json_add(o, "sdp", sdp), sdp = NULL;
+    ok = ok && mlpv__json_add(o, "seconds", mlpv__json_num(r->seconds));
+    cJSON_Delete(sdp);
+    if (!ok) cJSON_Delete(o);
+    return ok ? o : NULL;
+}
+
+mlpv_status mlpv_lpvnorm_write_json(const char *dir, const char *name, const mlpv_lpvsys *s,
+                                    const mlpv_lpvnorm_result *cqlf, const mlpv_lpvnorm_result *pdlf,
+                                    const mlpv_lpvnorm_result *l2gain, mlpv_error *err)
+{
+    if (!dir || !s) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    cJSON *o = cJSON_CreateObject(), *ps = cJSON_CreateArray();
+    int ok = o && ps && mlpv__json_add(o, "source", cJSON_CreateString(name ? name : ""));
+    for (int i = 0; ok && i < s->nparams; i++) {
+        cJSON *p = cJSON_CreateObject();
+        ok = p && cJSON_AddItemToArray(ps, p);
+        if (!ok) {
+            cJSON_Delete(p);
+            break;
+        }
+        ok = mlpv__json_add(p, "name", cJSON_CreateString(s->param[i].name)) &&
+             mlpv__json_add(p, "values", mlpv__json_vector(s->param[i].values, s->param[i].count)) &&
+             mlpv__json_add(p, "rate", mlpv__json_vector(s->param[i].rate, 2));
+    }
+    if (ok) ok = mlpv__json_add(o, "parameters", ps), ps = NULL;
+    ok = ok && mlpv__json_add(o, "states", strings(s->xname, s->nx));
+    const mlpv_lpvnorm_result *res[3] = {cqlf, pdlf, l2gain};
+    const char *key[3] = {"cqlf", "pdlf", "l2gain"};
+    for (int i = 0; i < 3 && ok; i++)
+        if (res[i]) ok = mlpv__json_add(o, key[i], result(s, res[i]));
+    cJSON_Delete(ps);
+    char *t = ok ? cJSON_Print(o) : NULL;
+    cJSON_Delete(o);
+    if (!t) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON");
+    size_t n = strlen(t);
+    char *text = malloc(n + 2);
+    if (text) memcpy(text, t, n), text[n] = '\n', text[n + 1] = 0;
+    cJSON_free(t);
+    if (!text) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON");
+    mlpv_status st = mlpv_report_write_text(dir, "certificate.json", text, err);
+    free(text);
+    return st;
+}
