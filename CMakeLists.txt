@@ -167,7 +167,7 @@ install(FILES ${CMAKE_BINARY_DIR}/mlpvConfig.cmake ${CMAKE_BINARY_DIR}/mlpvConfi
 install(EXPORT mlpvTargets NAMESPACE mlpv:: DESTINATION ${MLPV_CMAKE_DIR})
 
 if(MLPV_FUZZ) # tests/fuzz/run.sh: the harnesses, linked with libFuzzer's main
-  foreach(name fuzz_scenario fuzz_csv fuzz_set)
+  foreach(name fuzz_scenario fuzz_csv fuzz_set fuzz_lpv_file)
     add_executable(${name} tests/fuzz/${name}.c)
     target_include_directories(${name} PRIVATE ${MLPV_PRIVATE_INCLUDE_DIRS})
     target_link_libraries(${name} PRIVATE mlpv)

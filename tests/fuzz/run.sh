@@ -12,7 +12,7 @@ command -v clang >/dev/null || { echo "fuzz: clang is not installed (apt-get ins
 cmake -S "$src" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Debug -DMLPV_FUZZ=ON -DMLPV_MPI=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)" >/dev/null
 mkdir -p "$build/artifacts"
-for t in scenario csv set; do
+for t in scenario csv set lpv_file; do
     work=$(mktemp -d)
     echo "fuzz_$t: $seconds s"
     ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
