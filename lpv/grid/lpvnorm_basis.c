@@ -184,10 +184,82 @@ static int hats(const double *t, int K, double x, double *h, double *d)
     return 1;
 }
 
+/* The file's basis at rho: cubic Hermite interpolation from the values and gradients at the
+ * corners of rho's cell, per parameter h00, h01 (values) and h10, h11 (slopes), combined as
+ * the tensor product without cross-derivative terms (the file has none). At a grid point it
+ * returns the file's values; along one parameter it is the exact cubic through both ends
+ * (so a polynomial basis of degree <= 3 in each parameter is reproduced), and its gradient
+ * is the interpolant's own, consistent with the values. */
+static void file_basis_hermite(const mlpv__lpvn_basis *b, const double *rho, double *val,
+                               double *grad)
+{
+    const mlpv_lpvsys *s = b->s;
+    int np = b->np, nb = b->nb, lo[MLPV_LPVSYS_MAX_PARAMS];
+    double H0[MLPV_LPVSYS_MAX_PARAMS][2], H1[MLPV_LPVSYS_MAX_PARAMS][2]; /* weights */
+    double dH0[MLPV_LPVSYS_MAX_PARAMS][2], dH1[MLPV_LPVSYS_MAX_PARAMS][2]; /* d/drho */
+    double len[MLPV_LPVSYS_MAX_PARAMS];
+    for (int i = 0; i < np; i++) {
+        const mlpv_lpvsys_param *p = &s->param[i];
+        int c = p->count, j = 0;
+        double t = 0;
+        if (c > 1) {
+            while (j < c - 2 && rho[i] >= p->values[j + 1]) j++;
+            len[i] = p->values[j + 1] - p->values[j];
+            t = (rho[i] - p->values[j]) / len[i];
+            t = t < 0 ? 0 : t > 1 ? 1 : t;
+        } else {
+            len[i] = 1;
+        }
+        lo[i] = j;
+        double t2 = t * t, t3 = t2 * t, L = len[i];
+        H0[i][0] = 2 * t3 - 3 * t2 + 1, H0[i][1] = -2 * t3 + 3 * t2;
+        H1[i][0] = L * (t3 - 2 * t2 + t), H1[i][1] = L * (t3 - t2);
+        dH0[i][0] = (6 * t2 - 6 * t) / L, dH0[i][1] = (-6 * t2 + 6 * t) / L;
+        dH1[i][0] = 3 * t2 - 4 * t + 1, dH1[i][1] = 3 * t2 - 2 * t;
+        if (c == 1) H0[i][1] = H1[i][0] = H1[i][1] = dH0[i][0] = dH0[i][1] = dH1[i][0] = dH1[i][1] = 0;
+    }
+    memset(val, 0, (size_t)nb * sizeof *val);
+    for (int m = 0; m < (1 << np); m++) {
+        int k = 0, skip = 0, cr[MLPV_LPVSYS_MAX_PARAMS];
+        for (int i = 0; i < np; i++) {
+            cr[i] = (m >> i) & 1;
+            if (cr[i] && s->param[i].count == 1) skip = 1;
+            k = k * s->param[i].count + lo[i] + cr[i];
+        }
+        if (skip) continue;
+        const double *f = s->basis + (size_t)k * s->nbasis;
+        const double *g = s->grad + (size_t)k * np * s->nbasis;
+        for (int q = 0; q < nb; q++) {
+            int src = b->keep[q];
+            double pv = 1; /* the value term */
+            for (int i = 0; i < np; i++) pv *= H0[i][cr[i]];
+            val[q] += pv * f[src];
+            for (int i = 0; i < np; i++) { /* the slope terms, one per parameter */
+                double ps = H1[i][cr[i]];
+                for (int j = 0; j < np; j++)
+                    if (j != i) ps *= H0[j][cr[j]];
+                val[q] += ps * g[(size_t)i * s->nbasis + src];
+            }
+            for (int d = 0; d < np; d++) { /* d/drho_d of both */
+                double gv = dH0[d][cr[d]];
+                for (int j = 0; j < np; j++)
+                    if (j != d) gv *= H0[j][cr[j]];
+                double acc = gv * f[src];
+                for (int i = 0; i < np; i++) {
+                    double ps = i == d ? dH1[d][cr[d]] : H1[i][cr[i]] * dH0[d][cr[d]];
+                    for (int j = 0; j < np; j++)
+                        if (j != i && j != d) ps *= H0[j][cr[j]];
+                    acc += ps * g[(size_t)i * s->nbasis + src];
+                }
+                grad[(d * 2) * nb + q] += acc;
+            }
+        }
+    }
+}
+
 void mlpv__lpvn_basis_eval(const mlpv__lpvn_basis *b, const double *rho, double *val, double *grad,
                            int *nsides)
 {
-    const mlpv_lpvsys *s = b->s;
     int np = b->np, nb = b->nb;
     memset(grad, 0, (size_t)np * 2 * nb * sizeof *grad);
     for (int i = 0; i < np; i++) nsides[i] = 1;
@@ -196,18 +268,7 @@ void mlpv__lpvn_basis_eval(const mlpv__lpvn_basis *b, const double *rho, double 
         return;
     }
     if (b->kind == MLPV_LPVNORM_FILE_BASIS) {
-        int pt[1 << MLPV_LPVSYS_MAX_PARAMS];
-        double w[1 << MLPV_LPVSYS_MAX_PARAMS];
-        int nc = mlpv__lpvsys_corners(s, rho, pt, w);
-        for (int f = 0; f < nb; f++) {
-            int src = b->keep[f];
-            val[f] = 0;
-            for (int c = 0; c < nc; c++) val[f] += w[c] * s->basis[(size_t)pt[c] * s->nbasis + src];
-            for (int i = 0; i < np; i++)
-                for (int c = 0; c < nc; c++)
-                    grad[(i * 2) * nb + f] +=
-                        w[c] * s->grad[((size_t)pt[c] * np + i) * s->nbasis + src];
-        }
+        file_basis_hermite(b, rho, val, grad);
         return;
     }
     double h[MLPV_LPVSYS_MAX_PARAMS][MLPV_LPVSYS_MAX_BASIS];

@@ -25,7 +25,7 @@ void mlpv__lpvn_basis_clear(mlpv__lpvn_basis *b);
 
 /* The values val[nb] and gradients grad[(i 2 + side) nb + b] at rho, with nsides[i] one-sided
  * slopes along parameter i (2 at an interior knot of the PWL basis, else 1). Between grid
- * points the file's basis is interpolated multilinearly. */
+ * points the file's basis is interpolated by cubic Hermite from its values and gradients. */
 void mlpv__lpvn_basis_eval(const mlpv__lpvn_basis *b, const double *rho, double *val, double *grad,
                            int *nsides);
 

@@ -25,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lpvnorm_impl.h"
 #include "mlpv/lpvsys.h"
 #include "mlpv/norms.h"
 
@@ -140,6 +141,53 @@ static void test_grid_analysis_rates(void **state)
     }
 }
 
+/* The look between the grid points evaluates the true P(delta) of the cubic basis: the same
+ * check, done here with the exact polynomials on the 4x denser grid (37 points), agrees with
+ * dense_check (which interpolates the file's values and gradients by cubic Hermite). And it
+ * says what gridding hides: at beta = 0.2 the LMI fails slightly between the points (the
+ * bound is certified at the 10 points only), at beta = 0.01 it holds. */
+static void test_between_points(void **state)
+{
+    (void)state;
+    double betas[2] = {0.01, 0.2};
+    for (int q = 0; q < 2; q++) {
+        mlpv_lpvsys s, dz;
+        mlpv_lpvnorm_result r;
+        commutator(&s, 10, betas[q], 1);
+        commutator(&dz, 37, betas[q], 1);
+        bound(&s, MLPV_LPVNORM_FILE_BASIS, &r);
+        mlpv_lpvnorm_options o;
+        mlpv_lpvnorm_options_default(&o);
+        o.basis = MLPV_LPVNORM_FILE_BASIS;
+        mlpv__lpvn_basis b;
+        char note[100];
+        mlpv_error err;
+        assert_int_equal(mlpv__lpvn_basis_make(&dz, &o, &b, note, sizeof note, &err), MLPV_OK);
+        double worst = -INFINITY, coef[4 * 4];
+        int fail = 0;
+        for (int k = 0; k < 37; k++) { /* the exact basis of dz at its own grid points */
+            double val[4], grad[8];
+            int ns[1];
+            mlpv__lpvn_basis_eval(&b, &dz.param[0].values[k], val, grad, ns);
+            int nc = mlpv__lpvn_rate_terms(&b, grad, ns, coef);
+            double v = mlpv__lpvn_check_point(&b, MLPV_LPVNORM_L2, r.P, r.gamma, dz.A + 4 * k,
+                                              dz.B + 2 * k, dz.C + 2 * k, dz.D + k, val, coef,
+                                              nc, &fail);
+            if (v > worst) worst = v;
+        }
+        assert_false(fail);
+        printf("beta %g: between the points, exact %.6g, dense_check %.6g\n", betas[q], worst,
+               r.dense_check);
+        assert_true(fabs(worst - r.dense_check) <= 1e-9 + 1e-6 * fabs(worst));
+        if (q == 0) assert_true(r.dense_check < 0);
+        if (q == 1) assert_true(r.dense_check > 0 && r.dense_check < 1e-3);
+        mlpv__lpvn_basis_clear(&b);
+        mlpv_lpvnorm_result_clear(&r);
+        mlpv_lpvsys_clear(&s);
+        mlpv_lpvsys_clear(&dz);
+    }
+}
+
 /* One grid point: the LPV bound is the LTI H-infinity norm (level-set method, lpv/norms). */
 static void test_single_point_is_hinf(void **state)
 {
@@ -177,6 +225,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_grid_analysis_unbounded),
         cmocka_unit_test(test_grid_analysis_rates),
+        cmocka_unit_test(test_between_points),
         cmocka_unit_test(test_single_point_is_hinf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
