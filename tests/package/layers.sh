@@ -10,7 +10,7 @@ build=$1
 src=${2:-}
 order=(src/base src/bridge src/vehicle src/road src/plant src/sim src/io
     lpv/norms lpv/lmi lpv/form lpv/sweep lpv/stream lpv/cert lpv/grid lpv/io
-    synth synth/law synth/tune synth/io src/scenario src/sweep src/sweep/io)
+    synth synth/law synth/tune synth/lpvsyn synth/io src/scenario src/sweep src/sweep/io)
 declare -A rank
 for i in "${!order[@]}"; do rank[${order[$i]}]=$i; done
 siblings=" src/bridge src/vehicle src/road " # same layer, no calls between them

@@ -1,0 +1,221 @@
+/* Gridded LPV state feedback (mlpv_lpvsyn_state_feedback) against independent computations:
+ *  - one grid point is the LTI H-infinity state-feedback problem: its optimal gamma is found
+ *    here by a gamma iteration on the Riccati equation A'X + XA + X(B1B1'/g^2 - B2B2')X +
+ *    C1'C1 = 0 (D12'C1 = 0, D12'D12 = I, D11 = 0: feasible iff the Hamiltonian has no
+ *    imaginary-axis eigenvalues and its stable subspace gives X >= 0), written in this file;
+ *  - the closed loop with the computed gains: its frozen H-infinity norms (level-set method)
+ *    are at most gamma at every grid point, and for a constant X the closed loop's LPV bound
+ *    computed afresh by mlpv_lpvnorm (a second SDP, on the closed loop) is at most gamma;
+ *  - on a grid with a rate bound, a parameter-dependent X is never worse than a constant one. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lapack_lpv.h"
+#include "mlpv/lpvsyn.h"
+#include "mlpv/norms.h"
+
+static int stable_sel(const double *wr, const double *wi)
+{
+    (void)wi;
+    return *wr < 0;
+}
+
+/* 1 if gamma is achievable by state feedback (Riccati test above) for the n-state plant. */
+static int riccati_feasible(int n, const double *A, const double *B1, int nw, const double *B2,
+                            int nu, const double *C, int nc, double g)
+{
+    int N = 2 * n, sdim, info, lw = 64 * N, ok = 0;
+    double *H = calloc((size_t)N * N, sizeof *H), *wr = malloc(N * sizeof *wr);
+    double *wi = malloc(N * sizeof *wi), *vs = malloc((size_t)N * N * sizeof *vs);
+    double *work = malloc(lw * sizeof *work);
+    int *bw = malloc(N * sizeof *bw);
+    double scale = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double r = 0, q = 0;
+            for (int l = 0; l < nw; l++) r += B1[i + l * n] * B1[j + l * n] / (g * g);
+            for (int l = 0; l < nu; l++) r -= B2[i + l * n] * B2[j + l * n];
+            for (int l = 0; l < nc; l++) q += C[l + i * nc] * C[l + j * nc];
+            H[i + j * N] = A[i + j * n];
+            H[i + (n + j) * N] = r;
+            H[(n + i) + j * N] = -q;
+            H[(n + i) + (n + j) * N] = -A[j + i * n];
+        }
+    for (int e = 0; e < N * N; e++) scale = fmax(scale, fabs(H[e]));
+    dgees_("V", "S", stable_sel, &N, H, &N, &sdim, wr, wi, vs, &N, work, &lw, bw, &info);
+    if (info || sdim != n) goto done;
+    for (int i = 0; i < N; i++)
+        if (fabs(wr[i]) < 1e-9 * scale) goto done; /* on the imaginary axis */
+    /* X = V2 V1^-1 from the stable subspace [V1; V2]: solve V1' X' = V2' */
+    double *V1 = malloc((size_t)n * n * sizeof *V1), *X = malloc((size_t)n * n * sizeof *X);
+    int *piv = malloc(n * sizeof *piv);
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            V1[j + i * n] = vs[i + j * N];     /* V1' */
+            X[j + i * n] = vs[(n + i) + j * N]; /* V2' */
+        }
+    dgesv_(&n, &n, V1, &n, piv, X, &n, &info);
+    if (!info) { /* X' solved: X >= 0 (symmetric up to rounding) */
+        double *w = malloc(n * sizeof *w);
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < j; i++) X[i + j * n] = X[j + i * n] = 0.5 * (X[i + j * n] + X[j + i * n]);
+        dsyev_("N", "U", &n, X, &n, w, work, &lw, &info);
+        ok = !info && w[0] >= -1e-9 * fabs(w[n - 1]);
+        free(w);
+    }
+    free(V1), free(X), free(piv);
+done:
+    free(H), free(wr), free(wi), free(vs), free(work), free(bw);
+    return ok;
+}
+
+/* The plant: x = [q; q'], q'' = -(1 + rho) q - 0.2 q' + w + u, z = [q; u]: inputs [w; u],
+ * outputs [z1; z2] (nz = 2, no measurement), rho on `count` points of [0, 1]. */
+static void plant(mlpv_lpvsys *s, int count, double rate)
+{
+    int c[1] = {count};
+    mlpv_error err;
+    assert_int_equal(mlpv_lpvsys_alloc(s, 1, c, 2, 2, 2, 0, &err), MLPV_OK);
+    snprintf(s->param[0].name, MLPV_NAME_LEN, "rho");
+    if (rate >= 0) s->param[0].rate[0] = -rate, s->param[0].rate[1] = rate;
+    for (int k = 0; k < count; k++) {
+        double r = count == 1 ? 0.5 : (double)k / (count - 1);
+        s->param[0].values[k] = r;
+        double *A = s->A + 4 * k, *B = s->B + 4 * k, *C = s->C + 4 * k;
+        A[0] = 0, A[1] = -(1 + r), A[2] = 1, A[3] = -0.2;
+        B[0] = 0, B[1] = 1, B[2] = 0, B[3] = 1; /* B1 = B2 = [0; 1] */
+        C[0] = 1, C[1] = 0, C[2] = 0, C[3] = 0; /* C1 = [1 0; 0 0] */
+        double *D = s->D + 4 * k;
+        D[0] = 0, D[1] = 0, D[2] = 0, D[3] = 1; /* D11 = 0, D12 = [0; 1] */
+    }
+    s->partition[0] = 1, s->partition[1] = 1, s->partition[2] = 2, s->partition[3] = 0;
+}
+
+/* The closed loop at each point: x' = (A + B2 K) x + B1 w, z = (C1 + D12 K) x. */
+static void closed_loop(const mlpv_lpvsys *s, const mlpv_lpvsyn_sf_result *r, mlpv_lpvsys *cl)
+{
+    int c[1] = {s->param[0].count};
+    mlpv_error err;
+    assert_int_equal(mlpv_lpvsys_alloc(cl, 1, c, 2, 1, 2, 0, &err), MLPV_OK);
+    memcpy(cl->param[0].values, s->param[0].values, c[0] * sizeof(double));
+    cl->param[0].rate[0] = s->param[0].rate[0], cl->param[0].rate[1] = s->param[0].rate[1];
+    for (int k = 0; k < s->npoints; k++) {
+        const double *A = s->A + 4 * k, *K = r->K[k].data;
+        double *Ac = cl->A + 4 * k, *Bc = cl->B + 2 * k, *Cc = cl->C + 4 * k;
+        for (int j = 0; j < 2; j++) {
+            Ac[0 + 2 * j] = A[0 + 2 * j];
+            Ac[1 + 2 * j] = A[1 + 2 * j] + K[j]; /* B2 = e2 */
+            Cc[0 + 2 * j] = j == 0 ? 1 : 0;
+            Cc[1 + 2 * j] = K[j];
+        }
+        Bc[0] = 0, Bc[1] = 1;
+    }
+}
+
+static double max_frozen_hinf(const mlpv_lpvsys *cl)
+{
+    double worst = 0;
+    for (int k = 0; k < cl->npoints; k++) {
+        mlpv_ss sys = {0};
+        mlpv_error err;
+        double h;
+        assert_int_equal(mlpv_lpvsys_frozen(cl, k, 0, 1, 0, 2, &sys, &err), MLPV_OK);
+        assert_int_equal(mlpv_hinf_norm(&sys, 1e-9, 0, &h, NULL, &err), MLPV_OK);
+        worst = fmax(worst, h);
+        mlpv_ss_clear(&sys);
+    }
+    return worst;
+}
+
+static void design(const mlpv_lpvsys *s, mlpv_lpvnorm_basis basis, mlpv_lpvsyn_sf_result *r)
+{
+    mlpv_lpvsyn_options o;
+    mlpv_lpvsyn_options_default(&o);
+    o.basis = basis;
+    mlpv_error err;
+    assert_int_equal(mlpv_lpvsyn_state_feedback(s, &o, r, &err), MLPV_OK);
+    printf("  gamma %.8g (sdp %.8g): %s: %s\n", r->gamma, r->sdp_objective,
+           mlpv_cert_status_name(r->status), r->message);
+    assert_int_equal(r->status, MLPV_CERT_CERTIFIED);
+}
+
+static void test_single_point_riccati(void **state)
+{
+    (void)state;
+    mlpv_lpvsys s, cl;
+    mlpv_lpvsyn_sf_result r;
+    plant(&s, 1, -1);
+    design(&s, MLPV_LPVNORM_CONSTANT, &r);
+    double A[4] = {0, -1.5, 1, -0.2}, B1[2] = {0, 1}, B2[2] = {0, 1}, C[2] = {1, 0};
+    double lo = 1e-6, hi = 1e3; /* bisection on the Riccati test, to 1e-10 relative */
+    assert_true(riccati_feasible(2, A, B1, 1, B2, 1, C, 1, hi));
+    assert_false(riccati_feasible(2, A, B1, 1, B2, 1, C, 1, lo));
+    while (hi - lo > 1e-10 * hi) {
+        double mid = sqrt(lo * hi);
+        if (riccati_feasible(2, A, B1, 1, B2, 1, C, 1, mid)) hi = mid;
+        else lo = mid;
+    }
+    closed_loop(&s, &r, &cl);
+    double hcl = max_frozen_hinf(&cl);
+    printf("single point: LMI gamma %.8g, Riccati optimum %.8g, closed-loop H-infinity %.8g\n",
+           r.gamma, hi, hcl);
+    /* gamma is certified (>= the optimum) and near it: the SDP keeps its LMIs eps = 1e-7
+     * inside the boundary and bounds X by sigma with weight 1e-6: 2.3e-7 relative measured,
+     * 1e-5 allowed (the SDP tolerance 1e-8 and eps scaled by the size of X, cond(X) 1.55) */
+    assert_true(r.gamma >= hi * (1 - 1e-8));
+    assert_true(r.gamma <= hi * (1 + 1e-5));
+    assert_true(hcl <= r.gamma * (1 + 1e-9));
+    mlpv_lpvsys_clear(&cl);
+    mlpv_lpvsyn_sf_result_clear(&r);
+    mlpv_lpvsys_clear(&s);
+}
+
+static void test_gridded_rate_bounded(void **state)
+{
+    (void)state;
+    mlpv_lpvsys s, cl;
+    mlpv_lpvsyn_sf_result rc, rp;
+    plant(&s, 11, 0.5);
+    design(&s, MLPV_LPVNORM_CONSTANT, &rc);
+    design(&s, MLPV_LPVNORM_PWL, &rp);
+    printf("grid of 11, |rho'| <= 0.5: constant X gamma %.6g, piecewise-linear X gamma %.6g\n",
+           rc.gamma, rp.gamma);
+    assert_true(rp.gamma <= rc.gamma * (1 + 1e-6));
+    /* constant X: the closed loop's own LPV bound (any rate) from a second SDP is <= gamma */
+    closed_loop(&s, &rc, &cl);
+    mlpv_lpvnorm_options o;
+    mlpv_lpvnorm_options_default(&o);
+    mlpv_lpvnorm_result nr;
+    mlpv_error err;
+    assert_int_equal(mlpv_lpvnorm(&cl, MLPV_LPVNORM_L2, &o, &nr, &err), MLPV_OK);
+    printf("closed loop of the constant-X design: lpvnorm %.6g, frozen max %.6g\n", nr.gamma,
+           max_frozen_hinf(&cl));
+    assert_int_equal(nr.status, MLPV_CERT_CERTIFIED);
+    assert_true(nr.gamma <= rc.gamma * (1 + 1e-4));
+    assert_true(max_frozen_hinf(&cl) <= rc.gamma * (1 + 1e-9));
+    mlpv_lpvnorm_result_clear(&nr);
+    mlpv_lpvsys_clear(&cl);
+    /* the parameter-dependent design: frozen closed-loop norms within its gamma */
+    closed_loop(&s, &rp, &cl);
+    assert_true(max_frozen_hinf(&cl) <= rp.gamma * (1 + 1e-9));
+    mlpv_lpvsys_clear(&cl);
+    mlpv_lpvsyn_sf_result_clear(&rc);
+    mlpv_lpvsyn_sf_result_clear(&rp);
+    mlpv_lpvsys_clear(&s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_single_point_riccati),
+        cmocka_unit_test(test_gridded_rate_bounded),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
