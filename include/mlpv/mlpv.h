@@ -31,6 +31,9 @@
 #include "mlpv/lpv_export.h" /* the gridded LPV plant as .json / .mat */
 #include "mlpv/lmi.h"      /* LMIs solved with CSDP */
 #include "mlpv/cert.h"     /* Lyapunov and induced-L2 certificates */
+#include "mlpv/lpvsys.h"   /* generic gridded LPV systems, rate-bounded induced-L2 analysis */
+#include "mlpv/lpv_file.h" /* mlpv-lpv files (.json, .mat) read back */
+#include "mlpv/lpvsyn.h"   /* full-order LPV synthesis: gridded state feedback */
 #include "mlpv/element.h"  /* nonlinear suspension and tyre elements */
 #include "mlpv/synth.h"    /* controller laws, objectives, NLopt tuning, gain schedules */
 

@@ -51,18 +51,14 @@ void mlpv_lpvnorm_result_clear(mlpv_lpvnorm_result *r)
     r->P = NULL, r->bname = NULL, r->nbasis = 0;
 }
 
-static void result_msg(mlpv_lpvnorm_result *r, mlpv_cert_status st, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-static void result_msg(mlpv_lpvnorm_result *r, mlpv_cert_status st, const char *fmt, ...)
+void mlpv__lpvn_message(char *buf, size_t size, mlpv_cert_status *status, mlpv_cert_status st,
+                        const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(r->message, sizeof r->message, fmt, ap);
+    vsnprintf(buf, size, fmt, ap);
     va_end(ap);
-    r->status = st;
+    *status = st;
 }
 
 /* The system restricted to the analysed channels (all parameters, basis as given). */
@@ -333,7 +329,7 @@ static mlpv_status solve(problem *p, double gfix, double **y, mlpv_sdp_info *inf
     st = mlpv_lmi_solve(L, &p->o->sdp, *y, info, &serr);
     res->sdp_seconds += info->seconds, res->csdp_code = info->code;
     if (st == MLPV_EINVAL) { /* too large for CSDP: say so in the result */
-        result_msg(res, MLPV_CERT_FAILED, "%s", serr.message);
+        MLPV__LPVN_MSG(res, MLPV_CERT_FAILED, "%s", serr.message);
         free(*y), *y = NULL;
         st = MLPV_OK;
     } else if (st) {
@@ -373,12 +369,12 @@ static mlpv_status candidate(problem *p, double gamma, const double *y, mlpv_lpv
     if (fail) return MLPV_FAIL(err, MLPV_ENUMERIC, "eigenvalue routine failed in the lpvnorm check");
     res->check = worst;
     if (worst < -p->o->min_margin) {
-        result_msg(res, MLPV_CERT_CERTIFIED, "every LMI holds at the %d grid points (check %.3g)",
+        MLPV__LPVN_MSG(res, MLPV_CERT_CERTIFIED, "every LMI holds at the %d grid points (check %.3g)",
                    w->npoints, worst);
     } else {
         char where[200];
         mlpv_lpvsys_point_label(w, res->bad_point, where, sizeof where);
-        result_msg(res, MLPV_CERT_NOT_CERTIFIED, "the LMI at point %d (%s) fails our check "
+        MLPV__LPVN_MSG(res, MLPV_CERT_NOT_CERTIFIED, "the LMI at point %d (%s) fails our check "
                    "(check %.3g)", res->bad_point + 1, where, worst);
     }
     return MLPV_OK;
@@ -495,7 +491,7 @@ mlpv_status mlpv_lpvnorm(const mlpv_lpvsys *s, mlpv_lpvnorm_kind kind,
     if (!st) st = restrict_channels(s, u0, nu, y0, ny, &w, err);
     if (!st) st = mlpv__lpvn_basis_make(&w, &o, &b, note, sizeof note, err);
     if (st) {
-        result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
+        MLPV__LPVN_MSG(res, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
         goto done;
     }
     res->nx = s->nx, res->nbasis = b.nb;
@@ -512,7 +508,7 @@ mlpv_status mlpv_lpvnorm(const mlpv_lpvsys *s, mlpv_lpvnorm_kind kind,
     mlpv_sdp_info info;
     if ((st = solve(&p, NAN, &y, &info, res, err))) goto done;
     if (info.outcome == MLPV_SDP_INFEASIBLE || info.outcome == MLPV_SDP_UNBOUNDED) {
-        result_msg(res, info.outcome == MLPV_SDP_INFEASIBLE ? MLPV_CERT_NOT_CERTIFIED : MLPV_CERT_FAILED,
+        MLPV__LPVN_MSG(res, info.outcome == MLPV_SDP_INFEASIBLE ? MLPV_CERT_NOT_CERTIFIED : MLPV_CERT_FAILED,
                    "CSDP: the LMIs are %s (code %d)",
                    info.outcome == MLPV_SDP_INFEASIBLE ? "infeasible" : "unbounded", info.code);
         goto done;
@@ -537,9 +533,9 @@ mlpv_status mlpv_lpvnorm(const mlpv_lpvsys *s, mlpv_lpvnorm_kind kind,
     if (res->status != MLPV_CERT_CERTIFIED && info.outcome == MLPV_SDP_FAILED) {
         char m[sizeof res->message];
         memcpy(m, res->message, sizeof m);
-        result_msg(res, MLPV_CERT_FAILED, "CSDP failed (code %d): %.200s", info.code, m);
+        MLPV__LPVN_MSG(res, MLPV_CERT_FAILED, "CSDP failed (code %d): %.200s", info.code, m);
     } else if (!l2 && res->status != MLPV_CERT_CERTIFIED && best >= 0) {
-        result_msg(res, MLPV_CERT_NOT_CERTIFIED, "no such P on this grid with cond(P) <= kappa = "
+        MLPV__LPVN_MSG(res, MLPV_CERT_NOT_CERTIFIED, "no such P on this grid with cond(P) <= kappa = "
                    "%g in balanced coordinates (SDP optimum t = %.3g >= 0)", o.kappa, best);
     }
     if (res->status == MLPV_CERT_CERTIFIED && o.dense > 1 && (st = dense_look(&p, res, err))) goto done;
@@ -549,7 +545,7 @@ mlpv_status mlpv_lpvnorm(const mlpv_lpvsys *s, mlpv_lpvnorm_kind kind,
         snprintf(res->message + used, sizeof res->message - used, "; %s", note);
     }
 done:
-    if (st) result_msg(res, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
+    if (st) MLPV__LPVN_MSG(res, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
     problem_free(&p);
     mlpv_lpvnorm_result_clear(&kept);
     mlpv__lpvn_basis_clear(&b);

@@ -51,4 +51,14 @@ double mlpv__lpvn_check_point(const mlpv__lpvn_basis *b, mlpv_lpvnorm_kind kind,
                               const double *D, const double *val, const double *coef, int ncombo,
                               int *fail);
 
+/* Set a result's message (printf-style) and status. */
+void mlpv__lpvn_message(char *buf, size_t size, mlpv_cert_status *status, mlpv_cert_status st,
+                        const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+#define MLPV__LPVN_MSG(r, st, ...)                                                                 \
+    mlpv__lpvn_message((r)->message, sizeof (r)->message, &(r)->status, (st), __VA_ARGS__)
+
 #endif

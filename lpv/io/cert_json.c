@@ -50,7 +50,6 @@ cJSON *mlpv__json_vector(const double *v, int n)
     return a;
 }
 
-/* Adds item to obj under key; returns 0 (and deletes item) on failure. */
 int mlpv__json_add(cJSON *obj, const char *key, cJSON *item)
 {
     if (item && cJSON_AddItemToObject(obj, key, item)) return 1;
@@ -58,10 +57,35 @@ int mlpv__json_add(cJSON *obj, const char *key, cJSON *item)
     return 0;
 }
 
+cJSON *mlpv__json_matrices(const mlpv_mat *P, int n)
+{
+    cJSON *a = cJSON_CreateArray();
+    for (int j = 0; a && j < n; j++) {
+        cJSON *m = mlpv__json_matrix(&P[j]);
+        if (!m || !cJSON_AddItemToArray(a, m)) {
+            cJSON_Delete(m), cJSON_Delete(a);
+            return NULL;
+        }
+    }
+    return a;
+}
+
+cJSON *mlpv__json_sdp(int vars, int blocks, int size, int code, double seconds)
+{
+    cJSON *o = cJSON_CreateObject();
+    int ok = o && mlpv__json_add(o, "variables", cJSON_CreateNumber(vars)) &&
+             mlpv__json_add(o, "blocks", cJSON_CreateNumber(blocks)) &&
+             mlpv__json_add(o, "size", cJSON_CreateNumber(size)) &&
+             mlpv__json_add(o, "csdp_code", cJSON_CreateNumber(code)) &&
+             mlpv__json_add(o, "seconds", mlpv__json_num(seconds));
+    if (!ok) cJSON_Delete(o);
+    return ok ? o : NULL;
+}
+
 static cJSON *result(const mlpv_cert_result *r)
 {
-    cJSON *o = cJSON_CreateObject(), *sdp = cJSON_CreateObject();
-    int certified = r->status == MLPV_CERT_CERTIFIED, ok = o && sdp;
+    cJSON *o = cJSON_CreateObject();
+    int certified = r->status == MLPV_CERT_CERTIFIED, ok = o != NULL;
     ok = ok && mlpv__json_add(o, "status", cJSON_CreateString(mlpv_cert_status_name(r->status)));
     ok = ok && mlpv__json_add(o, "message", cJSON_CreateString(r->message));
     ok = ok && mlpv__json_add(o, "margin", mlpv__json_num(r->margin)) && mlpv__json_add(o, "check", mlpv__json_num(r->check));
@@ -73,25 +97,11 @@ static cJSON *result(const mlpv_cert_result *r)
     } else if (r->kind == MLPV_CERT_CQLF) {
         ok = ok && mlpv__json_add(o, "P", mlpv__json_matrix(&r->P[0]));
     } else {
-        cJSON *Ps = cJSON_CreateArray();
-        ok = ok && mlpv__json_add(o, "P", Ps);
-        for (int j = 0; ok && j < r->nknots; j++) {
-            cJSON *m = mlpv__json_matrix(&r->P[j]);
-            ok = m && cJSON_AddItemToArray(Ps, m);
-            if (!ok) cJSON_Delete(m);
-        }
+        ok = ok && mlpv__json_add(o, "P", mlpv__json_matrices(r->P, r->nknots));
     }
-    ok = ok && mlpv__json_add(sdp, "variables", cJSON_CreateNumber(r->sdp_vars)) &&
-         mlpv__json_add(sdp, "blocks", cJSON_CreateNumber(r->sdp_blocks)) &&
-         mlpv__json_add(sdp, "size", cJSON_CreateNumber(r->sdp_size)) &&
-         mlpv__json_add(sdp, "csdp_code", cJSON_CreateNumber(r->csdp_code)) &&
-         mlpv__json_add(sdp, "seconds", mlpv__json_num(r->sdp_seconds));
-    if (ok) {
-        ok = mlpv__json_add(o, "sdp", sdp);
-        sdp = NULL;
-    }
+    ok = ok && mlpv__json_add(o, "sdp", mlpv__json_sdp(r->sdp_vars, r->sdp_blocks, r->sdp_size,
+                                                       r->csdp_code, r->sdp_seconds));
     ok = ok && mlpv__json_add(o, "seconds", mlpv__json_num(r->seconds));
-    cJSON_Delete(sdp);
     if (!ok) cJSON_Delete(o);
     return ok ? o : NULL;
 }

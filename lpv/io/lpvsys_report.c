@@ -80,8 +80,8 @@ static cJSON *strings(char (*names)[MLPV_NAME_LEN], int n)
 
 static cJSON *result(const mlpv_lpvsys *s, const mlpv_lpvnorm_result *r)
 {
-    cJSON *o = cJSON_CreateObject(), *sdp = cJSON_CreateObject();
-    int certified = r->status == MLPV_CERT_CERTIFIED, ok = o && sdp;
+    cJSON *o = cJSON_CreateObject();
+    int certified = r->status == MLPV_CERT_CERTIFIED, ok = o != NULL;
     ok = ok && mlpv__json_add(o, "status", cJSON_CreateString(mlpv_cert_status_name(r->status)));
     ok = ok && mlpv__json_add(o, "message", cJSON_CreateString(r->message));
     if (r->kind == MLPV_LPVNORM_L2) ok = ok && mlpv__json_add(o, "gamma", mlpv__json_num(certified ? r->gamma : NAN));
@@ -93,25 +93,11 @@ static cJSON *result(const mlpv_lpvsys *s, const mlpv_lpvnorm_result *r)
         ok = mlpv__json_add(o, "dense_worst_at", mlpv__json_vector(r->dense_worst_rho, s->nparams));
     ok = ok && mlpv__json_add(o, "lmis", cJSON_CreateNumber(r->nlmis));
     if (ok && r->bname) ok = mlpv__json_add(o, "basis", strings(r->bname, r->nbasis));
-    if (!certified || !r->P) {
-        ok = ok && mlpv__json_add(o, "P", cJSON_CreateNull());
-    } else {
-        cJSON *Ps = cJSON_CreateArray();
-        ok = ok && mlpv__json_add(o, "P", Ps);
-        for (int j = 0; ok && j < r->nbasis; j++) {
-            cJSON *m = mlpv__json_matrix(&r->P[j]);
-            ok = m && cJSON_AddItemToArray(Ps, m);
-            if (!ok) cJSON_Delete(m);
-        }
-    }
-    ok = ok && mlpv__json_add(sdp, "variables", cJSON_CreateNumber(r->sdp_vars)) &&
-         mlpv__json_add(sdp, "blocks", cJSON_CreateNumber(r->sdp_blocks)) &&
-         mlpv__json_add(sdp, "size", cJSON_CreateNumber(r->sdp_size)) &&
-         mlpv__json_add(sdp, "csdp_code", cJSON_CreateNumber(r->csdp_code)) &&
-         mlpv__json_add(sdp, "seconds", mlpv__json_num(r->sdp_seconds));
-    if (ok) ok = mlpv__json_add(o, "sdp", sdp), sdp = NULL;
+    ok = ok && mlpv__json_add(o, "P", !certified || !r->P ? cJSON_CreateNull()
+                                                           : mlpv__json_matrices(r->P, r->nbasis));
+    ok = ok && mlpv__json_add(o, "sdp", mlpv__json_sdp(r->sdp_vars, r->sdp_blocks, r->sdp_size,
+                                                       r->csdp_code, r->sdp_seconds));
     ok = ok && mlpv__json_add(o, "seconds", mlpv__json_num(r->seconds));
-    cJSON_Delete(sdp);
     if (!ok) cJSON_Delete(o);
     return ok ? o : NULL;
 }

@@ -36,19 +36,6 @@ void mlpv_lpvsyn_sf_result_clear(mlpv_lpvsyn_sf_result *r)
     r->K = r->X = NULL, r->bname = NULL;
 }
 
-static void msg(mlpv_lpvsyn_sf_result *r, mlpv_cert_status st, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-static void msg(mlpv_lpvsyn_sf_result *r, mlpv_cert_status st, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(r->message, sizeof r->message, fmt, ap);
-    va_end(ap);
-    r->status = st;
-}
 
 /* Views of point k's blocks: A (n x n), B1 (n x nw), B2 (n x nu), C1 (nz x n), D11, D12. */
 typedef struct {
@@ -175,7 +162,7 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     bo.basis = o.basis, bo.knots = o.knots;
     if (!st) st = mlpv__lpvn_basis_make(s, &bo, &b, note, sizeof note, err);
     if (st) {
-        msg(r, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
+        MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
         goto done;
     }
     int n = s->nx, N = s->npoints, nb = b.nb, Nb = n + nw + nz;
@@ -276,7 +263,7 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     st = mlpv_lmi_solve(L, &o.sdp, y, &info, &serr);
     r->sdp_seconds = info.seconds, r->csdp_code = info.code;
     if (st == MLPV_EINVAL) {
-        msg(r, MLPV_CERT_FAILED, "%s", serr.message);
+        MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", serr.message);
         st = MLPV_OK;
         goto done;
     }
@@ -285,7 +272,7 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
         goto done;
     }
     if (info.outcome == MLPV_SDP_INFEASIBLE || info.outcome == MLPV_SDP_UNBOUNDED || info.outcome == MLPV_SDP_FAILED) {
-        msg(r, info.outcome == MLPV_SDP_INFEASIBLE ? MLPV_CERT_NOT_CERTIFIED : MLPV_CERT_FAILED,
+        MLPV__LPVN_MSG(r, info.outcome == MLPV_SDP_INFEASIBLE ? MLPV_CERT_NOT_CERTIFIED : MLPV_CERT_FAILED,
             "CSDP: %s (code %d)", mlpv_sdp_outcome_name(info.outcome), info.code);
         goto done;
     }
@@ -309,7 +296,7 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
         if ((st = mlpv_mat_alloc(&r->K[k], nu, n, err))) break;
         double cond;
         if (gain(n, nu, Xk, Wk, r->K[k].data, &cond)) {
-            msg(r, MLPV_CERT_NOT_CERTIFIED, "X at point %d is not positive definite", k + 1);
+            MLPV__LPVN_MSG(r, MLPV_CERT_NOT_CERTIFIED, "X at point %d is not positive definite", k + 1);
             bad = k, worst = INFINITY;
             break;
         }
@@ -343,16 +330,16 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     if (r->status == MLPV_CERT_NOT_CERTIFIED) goto done;
     if (worst < -o.min_margin && absc < 0) {
         r->gamma = gam;
-        msg(r, MLPV_CERT_CERTIFIED, "closed loop checked at the %d grid points (check %.3g, "
+        MLPV__LPVN_MSG(r, MLPV_CERT_CERTIFIED, "closed loop checked at the %d grid points (check %.3g, "
             "abscissa %.3g, cond(X) <= %.3g)%s%s", N, worst, absc, cmax, note[0] ? "; " : "", note);
     } else {
         char where[200];
         mlpv_lpvsys_point_label(s, bad < 0 ? 0 : bad, where, sizeof where);
-        msg(r, MLPV_CERT_NOT_CERTIFIED, "the closed loop fails our check at point %d (%s): check "
+        MLPV__LPVN_MSG(r, MLPV_CERT_NOT_CERTIFIED, "the closed loop fails our check at point %d (%s): check "
             "%.3g, abscissa %.3g", bad + 1, where, worst, absc);
     }
 done:
-    if (st) msg(r, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
+    if (st) MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
     mlpv_lmi_free(L);
     for (int k = 0; coef && k < s->npoints; k++) free(coef[k]);
     free(coef), free(ncombo), free(val), free(W), free(X), free(y);
