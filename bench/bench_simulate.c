@@ -15,8 +15,8 @@
 #include <time.h>
 
 #include "mlpv/sim.h"
+#include "paper_platoon.h"
 
-#define NVEH 5
 #define TOL_RK4 1e-4   /* RK4 peaks vs mlpv's */
 #define TOL_SCIPY 1e-3 /* SciPy peaks vs mlpv's */
 
@@ -38,17 +38,8 @@ static void die(const char *what, const mlpv_error *e)
 static mlpv_plant *make_platoon(int modes)
 {
     mlpv_error e;
-    mlpv_continuum *c = NULL;
-    double z = 0.05;
-    if (mlpv_continuum_simply_supported(20, 1e4, 0, 2, &z, 1, modes, &c, &e)) die("continuum", &e);
-    mlpv_vehicle *v = calloc(NVEH, sizeof *v);
-    if (!v) die("vehicles", NULL);
-    for (int i = 0; i < NVEH; i++)
-        if (mlpv_vehicle_sprung_mass_freq(&v[i], 3e4, 15.0, 0.10, &e) ||
-            mlpv_vehicle_set_motion(&v[i], -15.0 * i, 30.0, 0, &e))
-            die("vehicle", &e);
-    mlpv_plant *p = NULL;
-    if (mlpv_plant_create(c, v, NVEH, NULL, 9.81, MLPV_CONTACT_BILATERAL, &p, &e)) die("plant", &e);
+    mlpv_plant *p = paper_platoon(modes, &e);
+    if (!p) die("the platoon", &e);
     return p;
 }
 

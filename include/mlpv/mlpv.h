@@ -1,5 +1,9 @@
 /* mlpv: LPV analysis and control of structures interacting with moving loads.
- * One include for the whole public API; each module's header says what it promises. */
+ * One include for the whole public API; each module's header says what it promises.
+ * Threads: loading mlpv sets OpenBLAS to one thread and ends its idle pool (unless
+ * OPENBLAS_NUM_THREADS is set); mlpv's `threads` options are its parallelism. A program
+ * that wants OpenBLAS threads for its own work calls openblas_set_num_threads(n) after
+ * (docs/guide.md, "Threads"). */
 #ifndef MLPV_MLPV_H
 #define MLPV_MLPV_H
 

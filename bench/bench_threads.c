@@ -1,0 +1,136 @@
+/* Independent crossings in one process on 1 and on 2 threads (issue "perf", item 2): does
+ * a second thread double the crossings per second? Each thread builds its own plant of the
+ * paper's hard platoon (10 modes; --modes N for another count) and takes crossings from a
+ * shared counter, reusing its result arrays (mlpv_simulate_into, as a sweep's worker).
+ * Measured in the same run, best of the repetitions: wall clock (CLOCK_MONOTONIC) and the
+ * process's CPU time (CLOCK_PROCESS_CPUTIME_ID, every thread, OpenBLAS's included). The
+ * wall ratio t1 / t2 is the speed-up; the CPU ratio (CPU at 2 threads / CPU at 1) tells
+ * whether the threads added work (locks, spinning, cache fights: > 1) or the machine's
+ * other load took the second core (wall ratio low, CPU ratio ~1). The machine is shared:
+ * read the two together, and the load average printed with them.
+ * Usage: bench_threads [--crossings K] [--reps R] [--modes N] [--threads T] */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "mlpv/sim.h"
+#include "paper_platoon.h"
+
+static const double points[3] = {5.0, 10.0, 15.0};
+
+static double clock_s(clockid_t id)
+{
+    struct timespec ts;
+    clock_gettime(id, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void die(const char *what, const mlpv_error *e)
+{
+    fprintf(stderr, "bench_threads: %s: %s\n", what, e ? e->message : "failed");
+    exit(2);
+}
+
+typedef struct {
+    int modes, crossings;
+    atomic_int next;
+    double wmax[2]; /* the peak midspan deflection of every crossing: min and max */
+    pthread_mutex_t lock;
+} job;
+
+static void *worker(void *arg)
+{
+    job *jb = arg;
+    mlpv_error e;
+    mlpv_plant *p = paper_platoon(jb->modes, &e);
+    if (!p) die("the platoon", &e);
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    o.points = points, o.npoints = 3;
+    mlpv_sim_result r;
+    memset(&r, 0, sizeof r);
+    double lo = INFINITY, hi = -INFINITY;
+    while (atomic_fetch_add(&jb->next, 1) < jb->crossings) {
+        if (mlpv_simulate_into(p, &o, &r, &e)) die("mlpv_simulate_into", &e);
+        double w = -INFINITY;
+        for (int i = 0; i < r.nt; i++) w = fmax(w, r.w[(size_t)i * 3 + 1]);
+        lo = fmin(lo, w), hi = fmax(hi, w);
+    }
+    mlpv_sim_result_clear(&r);
+    mlpv_plant_free(p);
+    pthread_mutex_lock(&jb->lock);
+    jb->wmax[0] = fmin(jb->wmax[0], lo), jb->wmax[1] = fmax(jb->wmax[1], hi);
+    pthread_mutex_unlock(&jb->lock);
+    return NULL;
+}
+
+/* K crossings on T threads: wall and process CPU seconds. */
+static void run(int modes, int K, int T, double *wall, double *cpu, double wmax[2])
+{
+    job jb = {.modes = modes, .crossings = K, .wmax = {INFINITY, -INFINITY}};
+    atomic_init(&jb.next, 0);
+    pthread_mutex_init(&jb.lock, NULL);
+    pthread_t th[16];
+    double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    for (int i = 0; i < T; i++)
+        if (pthread_create(&th[i], NULL, worker, &jb)) die("pthread_create", NULL);
+    for (int i = 0; i < T; i++) pthread_join(th[i], NULL);
+    *wall = clock_s(CLOCK_MONOTONIC) - w0, *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    wmax[0] = jb.wmax[0], wmax[1] = jb.wmax[1];
+    pthread_mutex_destroy(&jb.lock);
+}
+
+static double loadavg(void)
+{
+    double l = NAN;
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%lf", &l) != 1) l = NAN;
+        fclose(f);
+    }
+    return l;
+}
+
+int main(int argc, char **argv)
+{
+    int K = 100, reps = 5, modes = 10, tmax = 2;
+    for (int i = 1; i < argc; i++) {
+        int *dst = !strcmp(argv[i], "--crossings") ? &K
+                   : !strcmp(argv[i], "--reps")    ? &reps
+                   : !strcmp(argv[i], "--modes")   ? &modes
+                   : !strcmp(argv[i], "--threads") ? &tmax
+                                                   : NULL;
+        if (!dst || i + 1 >= argc || (*dst = atoi(argv[++i])) < 1 || tmax > 16) {
+            fprintf(stderr, "usage: %s [--crossings K] [--reps R] [--modes N] [--threads T<=16]\n",
+                    argv[0]);
+            return 2;
+        }
+    }
+    printf("bench_threads: %d crossings of the paper's hard platoon (%d modes) per run, best of "
+           "%d, threads 1..%d, load average %.2f at the start\n",
+           K, modes, reps, tmax, loadavg());
+    double base_wall = 0, base_cpu = 0, ref = NAN;
+    int fails = 0;
+    for (int T = 1; T <= tmax; T++) {
+        double bw = INFINITY, bc = INFINITY, wm[2];
+        for (int r = 0; r < reps; r++) {
+            double w, c;
+            run(modes, K, T, &w, &c, wm);
+            bw = fmin(bw, w), bc = fmin(bc, c);
+            if (isnan(ref)) ref = wm[0];
+            if (wm[0] != ref || wm[1] != ref) fails++; /* every crossing the same, bit for bit */
+        }
+        if (T == 1) base_wall = bw, base_cpu = bc;
+        printf("threads %2d: wall %8.3f s (%7.1f crossings/s), CPU %8.3f s (%6.3f ms/crossing)"
+               "  speed-up %5.2fx, CPU ratio %5.2f, load %.2f\n",
+               T, bw, K / bw, bc, 1e3 * bc / K, base_wall / bw, bc / base_cpu, loadavg());
+    }
+    printf("peak midspan deflection %.9g m in every crossing: %s\n", ref,
+           fails ? "NO (threads changed a result)" : "yes");
+    return fails ? 1 : 0;
+}
