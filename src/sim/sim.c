@@ -68,7 +68,6 @@ typedef struct {
     int *kink_elem, *kink_rate;         /* element (over all vehicles); 1 on its rate */
     double *kink_at;                    /* the kink's total deflection or rate */
     double *delta0;                     /* each element's static compression */
-    double *zetadot; /* m scratch */
     mlpv_error *err;
     char cvmsg[256];
 } sim_ctx;
@@ -229,19 +228,25 @@ static int choose_method(const mlpv_plant *p, int *maxord, double *rtol)
     return CV_BDF;
 }
 
-static mlpv_status record(const mlpv_plant *p, sim_ctx *c, mlpv_sim_result *r, int k, double t,
-                          const double *x, double *xdot)
+/* Output row k at t from the state x: the right-hand side gives the contact forces (and
+ * the contact positions in c->w) and xdot the accelerations; the mode shapes at the fixed
+ * output points are the run's (shapes: cw then cv per point, computed once). */
+static void record(const mlpv_plant *p, sim_ctx *c, const double *shapes, mlpv_sim_result *r,
+                   int k, double t, const double *x, double *xdot)
 {
-    int m = p->ncontacts, np = r->npoints;
+    int m = p->ncontacts, np = r->npoints, ns = p->ns;
     r->t[k] = t;
     mlpv_plant_rhs(p, c->w, t, x, c->in_contact, xdot, r->W + (size_t)k * m);
-    mlpv_plant_contacts(p, t, r->zeta + (size_t)k * m, c->zetadot);
+    memcpy(r->zeta + (size_t)k * m, c->w->zeta, (size_t)m * sizeof(double));
     for (int j = 0; j < m; j++) r->contact[(size_t)k * m + j] = c->in_contact[j];
-    for (int i = 0; i < np; i++)
-        mlpv_plant_bridge(p, x, xdot, r->points[i], &r->w[(size_t)k * np + i],
-                          &r->v[(size_t)k * np + i], &r->a[(size_t)k * np + i]);
+    for (int i = 0; i < np; i++) {
+        const double *cw = shapes + (size_t)2 * i * ns, *cv = cw + ns;
+        size_t at = (size_t)k * np + i;
+        r->w[at] = mlpv__dot(ns, cw, x);
+        r->v[at] = mlpv__dot(ns, cv, x);
+        r->a[at] = mlpv__dot(ns, cv, xdot);
+    }
     memcpy(r->x + (size_t)k * p->nx, x, (size_t)p->nx * sizeof(double));
-    return MLPV_OK;
 }
 
 /* The kinks of every element's laws, as root functions after the nlift lift-off ones. */
@@ -297,6 +302,7 @@ typedef struct {
     mlpv_woodbury *wb;
     SUNLinearSolver LS;
     double *stops, *xdot;
+    double *shapes; /* per output point: its cw and cv (ns each), fixed for the run */
     int nstops;
     int *found;         /* nroot: the roots of an event */
     long steps, budget; /* CVODE steps taken, and the most the run may take */
@@ -372,13 +378,17 @@ static mlpv_status alloc_run(sim_run *r)
     c->in_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
     c->root_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
     c->rootdir = malloc((size_t)(m ? m : 1) * sizeof(int));
-    c->zetadot = malloc((size_t)(m ? m : 1) * sizeof(double));
     r->xdot = malloc((size_t)nx * sizeof(double));
-    if (!res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
+    r->shapes = malloc((size_t)2 * (np ? np : 1) * (size_t)p->ns * sizeof(double));
+    if (!r->shapes || !res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
         !res->contact || !res->x || !c->in_contact || !c->root_contact || !c->rootdir ||
-        !c->zetadot || !r->xdot)
+        !r->xdot)
         return MLPV_FAIL(r->err, MLPV_ENOMEM, "cannot allocate %d output rows", nt);
     if (np) memcpy(res->points, r->o->points, (size_t)np * sizeof(double));
+    for (int i = 0; i < np; i++) {
+        double *cw = r->shapes + (size_t)2 * i * p->ns;
+        p->cont->eval(p->cont, res->points[i], NULL, cw, cw + p->ns, NULL);
+    }
     return mlpv_plant_work_create(p, &c->w, r->err);
 }
 
@@ -499,8 +509,7 @@ static mlpv_status output_rows(sim_run *r, double tret, int *k)
         if (tk > tret + 1e-12 * (1 + tret)) break;
         if (CVodeGetDky(r->cv, fmin(tk, tret), 0, r->yk) != 0)
             return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE interpolation failed at t = %.6g s", tk);
-        mlpv_status s = record(r->p, &r->c, r->res, i, tk, N_VGetArrayPointer(r->yk), r->xdot);
-        if (s) return s;
+        record(r->p, &r->c, r->shapes, r->res, i, tk, N_VGetArrayPointer(r->yk), r->xdot);
         if (r->o->progress && (i * 100) / nt != ((i - 1) * 100) / nt)
             r->o->progress(r->o->progress_ctx, (double)i / nt);
     }
@@ -547,8 +556,8 @@ static mlpv_status restart(sim_run *r, double t)
  * CVODE restarts at each stop time and root event. */
 static mlpv_status integrate(sim_run *r)
 {
-    mlpv_status s = record(r->p, &r->c, r->res, 0, 0.0, N_VGetArrayPointer(r->y), r->xdot);
-    if (s) return s;
+    mlpv_status s;
+    record(r->p, &r->c, r->shapes, r->res, 0, 0.0, N_VGetArrayPointer(r->y), r->xdot);
     r->found = malloc((size_t)(r->c.nroot ? r->c.nroot : 1) * sizeof(int));
     if (!r->found) return MLPV_FAIL(r->err, MLPV_ENOMEM, "root flags");
     double t = 0;
@@ -599,9 +608,9 @@ static void free_run(sim_run *r)
     if (r->yk) N_VDestroy(r->yk);
     if (r->sun) SUNContext_Free(&r->sun);
     mlpv_plant_work_free(c->w);
-    free(c->in_contact), free(c->root_contact), free(c->rootdir), free(c->zetadot), free(r->stops);
+    free(c->in_contact), free(c->root_contact), free(c->rootdir), free(r->stops);
     free(c->kink_elem), free(c->kink_rate), free(c->kink_at), free(c->delta0);
-    free(r->xdot), free(r->found);
+    free(r->xdot), free(r->found), free(r->shapes);
 }
 
 mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_result *res,
