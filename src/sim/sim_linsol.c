@@ -385,6 +385,14 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, real
     return 0;
 }
 
+/* The solve is exact and ignores CVODE's tolerance: accepting scaling vectors spares the
+ * two vector operations per Newton iteration (a constant vector and its weighted norm)
+ * with which CVODE otherwise rescales that tolerance for a solver without them. */
+static int ls_setscaling(SUNLinearSolver S, N_Vector s1, N_Vector s2)
+{
+    return 0;
+}
+
 /* CVODE calls a matrix-free solver's set-up only if a preconditioner set-up is
  * registered: register a no-op one (below) and ignore CVODE's preconditioner hooks. */
 static int ls_setprec(SUNLinearSolver S, void *pdata, SUNPSetupFn pset, SUNPSolveFn psol)
@@ -438,6 +446,7 @@ SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, con
     S->ops->setup = ls_setup;
     S->ops->setpreconditioner = ls_setprec;
     S->ops->setatimes = ls_setatimes;
+    S->ops->setscalingvectors = ls_setscaling;
     S->ops->solve = ls_solve;
     S->ops->free = ls_free;
     return S;
