@@ -139,7 +139,46 @@ void mlpv_plant_work_free(mlpv_plant_work *w)
     free(w->mA), free(w->mB), free(w->mC), free(w->mD), free(w->mbuf), free(w->moff);
     free(w->tbuf), free(w->toff), free(w->eoff), free(w->edF), free(w->eka), free(w->eca);
     free(w->edelta), free(w->erate);
+    for (int v = 0; w->sp && v < w->nveh; v++) free(w->sp[v]);
+    free(w->sp);
     free(w);
+}
+
+/* The nonzero pattern of a rows x cols column-major M into idx: row starts at idx[0..rows]
+ * (relative to idx + rows + 1), then the column indices, row by row; returns the count of
+ * ints written. idx NULL: only counted. */
+static int pattern(const double *M, int rows, int cols, int *idx)
+{
+    int n = 0;
+    for (int i = 0; i < rows; i++) {
+        if (idx) idx[i] = n;
+        for (int k = 0; k < cols; k++)
+            if (M[i + (size_t)k * rows] != 0) {
+                if (idx) idx[rows + 1 + n] = k;
+                n++;
+            }
+    }
+    if (idx) idx[rows] = n;
+    return rows + 1 + n;
+}
+
+/* Vehicle v's sparse index (plant_impl.h), or NULL where the dense loops are used. */
+static int *sparse_index(const mlpv_vehicle *v, int *fail)
+{
+    int ns = v->ns, nc = v->nc;
+    if (v->nknots || ns <= MLPV_PLANT_SPARSE_MIN) return NULL;
+    int na = pattern(v->A, ns, ns, NULL), nb = pattern(v->B, ns, nc, NULL);
+    int ncc = pattern(v->C, nc, ns, NULL), nd = pattern(v->D, nc, nc, NULL);
+    int *idx = malloc((size_t)(na + nb + ncc + nd) * sizeof(int));
+    if (!idx) {
+        *fail = 1;
+        return NULL;
+    }
+    pattern(v->A, ns, ns, idx);
+    pattern(v->B, ns, nc, idx + na);
+    pattern(v->C, nc, ns, idx + na + nb);
+    pattern(v->D, nc, nc, idx + na + nb + ncc);
+    return idx;
 }
 
 mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, mlpv_error *err)
@@ -176,7 +215,11 @@ mlpv_status mlpv_plant_work_create(const mlpv_plant *p, mlpv_plant_work **out, m
     w->edF = calloc(ne, sizeof(double)), w->eka = calloc(ne, sizeof(double));
     w->eca = calloc(ne, sizeof(double)), w->edelta = calloc(ne, sizeof(double));
     w->erate = calloc(ne, sizeof(double));
-    if (!w->zeta || !w->zetadot || !w->bw || !w->cw || !w->cv || !w->cx || !w->g || !w->dy ||
+    int spfail = 0;
+    w->sp = calloc(nv, sizeof *w->sp);
+    w->nveh = p->nveh;
+    for (int v = 0; v < p->nveh && w->sp; v++) w->sp[v] = sparse_index(&p->veh[v], &spfail);
+    if (spfail || !w->sp || !w->zeta || !w->zetadot || !w->bw || !w->cw || !w->cv || !w->cx || !w->g || !w->dy ||
         !w->u || !w->y || !w->on || !w->xdot || !w->mA || !w->mB || !w->mC || !w->mD ||
         !w->moff || !w->mbuf ||
         !w->toff || !w->eoff || !w->tbuf || !w->edF || !w->eka || !w->eca || !w->edelta ||
@@ -213,10 +256,19 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
         const double *xv = x + off, *u = w->u + j0;
         const double *A = w->mA[v], *B = w->mB[v], *C = w->mC[v], *D = w->mD[v];
         double *fv = xdot + off;
+        /* row starts of A, B, C, D, each then its columns; for the vehicle's own matrices */
+        const int *sp = A == veh->A && B == veh->B && C == veh->C && D == veh->D ? w->sp[v] : NULL;
+        const int *ra = sp, *rb = sp ? ra + nv + 1 + ra[nv] : NULL;
+        const int *rc = sp ? rb + nv + 1 + rb[nv] : NULL, *rd = sp ? rc + nc + 1 + rc[nc] : NULL;
         for (int i = 0; i < nv; i++) {
             double s = 0;
-            for (int k = 0; k < nv; k++) s += A[i + k * nv] * xv[k];
-            for (int k = 0; k < nc; k++) s += B[i + k * nv] * u[k];
+            if (sp) { /* the same sums without their zero terms */
+                for (int q = ra[i]; q < ra[i + 1]; q++) s += A[i + ra[nv + 1 + q] * nv] * xv[ra[nv + 1 + q]];
+                for (int q = rb[i]; q < rb[i + 1]; q++) s += B[i + rb[nv + 1 + q] * nv] * u[rb[nv + 1 + q]];
+            } else {
+                for (int k = 0; k < nv; k++) s += A[i + k * nv] * xv[k];
+                for (int k = 0; k < nc; k++) s += B[i + k * nv] * u[k];
+            }
             fv[i] = s;
         }
         if (veh->nelem) { /* nonlinear corrections on top of the linear model */
@@ -229,8 +281,13 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
         }
         for (int k = 0; k < nc; k++) {
             double y = 0;
-            for (int i = 0; i < nv; i++) y += C[k + i * nc] * xv[i];
-            for (int l = 0; l < nc; l++) y += D[k + l * nc] * u[l];
+            if (sp) {
+                for (int q = rc[k]; q < rc[k + 1]; q++) y += C[k + rc[nc + 1 + q] * nc] * xv[rc[nc + 1 + q]];
+                for (int q = rd[k]; q < rd[k + 1]; q++) y += D[k + rd[nc + 1 + q] * nc] * u[rd[nc + 1 + q]];
+            } else {
+                for (int i = 0; i < nv; i++) y += C[k + i * nc] * xv[i];
+                for (int l = 0; l < nc; l++) y += D[k + l * nc] * u[l];
+            }
             for (int e = 0; e < veh->nelem; e++) y += veh->elem[e].h[k] * w->edF[w->eoff[v] + e];
             int j = j0 + k;
             double Wj;

@@ -20,6 +20,13 @@ struct mlpv_plant_work {
     /* each vehicle's A, B, C, D at the current positions (its own, or its schedule's) */
     const double **mA, **mB, **mC, **mD; /* nveh */
     double *mbuf;                        /* scratch for scheduled vehicles */
+    /* per vehicle with fixed matrices (no schedule) and more than MLPV_PLANT_SPARSE_MIN
+     * states, else NULL: where A, B (by row of the state equation) and C, D (by row of
+     * the contact equation) are nonzero, so the right-hand side of a train of sprung
+     * axles (block diagonal) skips its zeros; the products are the dense ones with the
+     * zero terms left out, bit for bit the same. Layout: row starts of A (ns + 1), B
+     * (ns + 1), C (nc + 1), D (nc + 1), each relative to the column indices after them. */
+    int **sp, nveh;
     size_t *moff;                        /* nveh offsets into mbuf */
     /* nonlinear elements: each vehicle's tangent A, B, C, D (vehicles with elements) and
      * each element's correction and its derivatives, elements numbered over all vehicles */
@@ -28,6 +35,8 @@ struct mlpv_plant_work {
     int *eoff, nelem; /* first element of vehicle v; total */
     double *edF, *eka, *eca, *edelta, *erate; /* nelem */
 };
+
+#define MLPV_PLANT_SPARSE_MIN 8
 
 /* Contact positions, speeds and shapes at time t, with g, dy and the vehicles' matrices. */
 /* Mode shapes at the contacts in w (w->zeta, w->zetadot set) and the vehicles' matrices

@@ -23,11 +23,20 @@
 #include "lapack.h"
 
 /* A column of U, V or Z: a continuum part c (ns, if cont) and vehicle veh's part v (its
- * ns states, if veh >= 0); zero elsewhere. */
+ * ns states, if veh >= 0, nonzero only in v[lo..hi): one axle of a train); zero elsewhere. */
 typedef struct {
-    int cont, veh;
+    int cont, veh, lo, hi;
     double *c, *v;
 } column;
+
+/* a->lo, a->hi: the range of a's vehicle part outside which it is zero. */
+static void set_range(column *a, int n)
+{
+    int lo = 0, hi = n;
+    while (lo < n && a->v[lo] == 0) lo++;
+    while (hi > lo && a->v[hi - 1] == 0) hi--;
+    a->lo = lo, a->hi = hi;
+}
 
 struct mlpv_woodbury {
     const mlpv_plant *p;
@@ -35,9 +44,19 @@ struct mlpv_woodbury {
     int n, ns, nv, r, rmax;
     double gamma;
     double *pinv;  /* 4 N: inverse of each mode's 2x2 block of I - gamma A_c */
-    double *Q;     /* each vehicle's LU of I - gamma A_v (flight terms included), at qoff[v] */
+    double *Q;     /* each vehicle's I - gamma A_v (flight terms included), at qoff[v]: its LU,
+                    * or with blocks the matrix as assembled */
     size_t *qoff;  /* nveh */
     int *qpiv;     /* nv: vehicle v's pivots at veh_offset[v] - ns */
+    /* A vehicle whose block splits into independent diagonal blocks (a train's axles) is
+     * factored block by block: nblk[v] > 0 blocks, the states in block order in bperm
+     * (at veh_offset[v] - ns), block b's states bperm[bstart[b] .. bstart[b + 1]) (bstart
+     * at boff[v]), its LU in Qb at qoff[v] + the squares of the blocks before it. */
+    int *nblk, *bperm, *bstart, *boff;
+    int *fixed; /* nveh: 1 if the blocks are found once (the vehicle's matrices are fixed) */
+    double *Qb;
+    int *uf, *flyl; /* scratch: union-find parents (nvv), flying contacts of a row (nc) */
+    double *xb;     /* scratch: one block's part of a vector (nvv) */
     column *Z, *V; /* rmax each */
     double *buf;   /* their parts */
     double *K;     /* rmax x rmax LU */
@@ -53,9 +72,13 @@ void mlpv__woodbury_free(mlpv_woodbury *wb)
     if (!wb) return;
     mlpv_plant_work_free(wb->w);
     free(wb->pinv), free(wb->Q), free(wb->qoff), free(wb->qpiv), free(wb->Z), free(wb->V);
+    free(wb->nblk), free(wb->bperm), free(wb->bstart), free(wb->boff), free(wb->Qb);
+    free(wb->uf), free(wb->flyl), free(wb->xb), free(wb->fixed);
     free(wb->buf), free(wb->K), free(wb->kpiv), free(wb->t);
     free(wb);
 }
+
+static void fixed_blocks(mlpv_woodbury *wb);
 
 mlpv_status mlpv__woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv_error *err)
 {
@@ -70,17 +93,28 @@ mlpv_status mlpv__woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv
     }
     wb->p = p, wb->n = p->nx, wb->ns = p->ns, wb->nv = p->nx - p->ns;
     wb->rmax = 2 * p->ncontacts;
-    size_t nq = 0, nvmax = 0, nveh = (size_t)(p->nveh ? p->nveh : 1);
+    size_t nq = 0, nvmax = 0, ncmax = 1, nveh = (size_t)(p->nveh ? p->nveh : 1);
     wb->qoff = malloc(nveh * sizeof *wb->qoff);
-    for (int v = 0; v < p->nveh && wb->qoff; v++) {
+    wb->boff = malloc(nveh * sizeof *wb->boff);
+    for (int v = 0; v < p->nveh && wb->qoff && wb->boff; v++) {
         size_t nvv = (size_t)p->veh[v].ns;
         wb->qoff[v] = nq, nq += nvv * nvv;
+        wb->boff[v] = p->veh_offset[v] - p->ns + v; /* nvv + 1 block starts at most */
         if (nvv > nvmax) nvmax = nvv;
+        if ((size_t)p->veh[v].nc > ncmax) ncmax = (size_t)p->veh[v].nc;
     }
     size_t nv = (size_t)(wb->nv ? wb->nv : 1), r = (size_t)(wb->rmax ? wb->rmax : 1);
     wb->pinv = malloc(2 * (size_t)p->ns * sizeof(double));
     wb->Q = malloc((nq ? nq : 1) * sizeof(double));
     wb->qpiv = malloc(nv * sizeof(int));
+    wb->nblk = calloc(nveh, sizeof(int));
+    wb->bperm = malloc(nv * sizeof(int));
+    wb->bstart = malloc((nv + nveh) * sizeof(int));
+    wb->Qb = malloc((nq ? nq : 1) * sizeof(double));
+    wb->uf = malloc((nvmax ? nvmax : 1) * sizeof(int));
+    wb->flyl = malloc(2 * ncmax * sizeof(int));
+    wb->fixed = calloc(nveh, sizeof(int));
+    wb->xb = malloc((nvmax ? nvmax : 1) * sizeof(double));
     wb->Z = malloc(r * sizeof(column));
     wb->V = malloc(r * sizeof(column));
     wb->buf = malloc(2 * r * ((size_t)wb->ns + nvmax) * sizeof(double));
@@ -88,15 +122,17 @@ mlpv_status mlpv__woodbury_create(const mlpv_plant *p, mlpv_woodbury **out, mlpv
     wb->kpiv = malloc(r * sizeof(int));
     wb->t = malloc(r * sizeof(double));
     if (!wb->qoff || !wb->pinv || !wb->Q || !wb->qpiv || !wb->Z || !wb->V || !wb->buf || !wb->K ||
-        !wb->kpiv || !wb->t) {
+        !wb->kpiv || !wb->t || !wb->boff || !wb->nblk || !wb->bperm || !wb->bstart || !wb->Qb ||
+        !wb->uf || !wb->flyl || !wb->xb || !wb->fixed) {
         mlpv__woodbury_free(wb);
         return MLPV_FAIL(err, MLPV_ENOMEM, "structured solver");
     }
     for (size_t a = 0; a < r; a++) { /* fixed parts: a column's storage never moves */
         double *z = wb->buf + 2 * a * ((size_t)wb->ns + nvmax), *v = z + wb->ns + nvmax;
-        wb->Z[a] = (column){0, -1, z, z + wb->ns};
-        wb->V[a] = (column){0, -1, v, v + wb->ns};
+        wb->Z[a] = (column){0, -1, 0, 0, z, z + wb->ns};
+        wb->V[a] = (column){0, -1, 0, 0, v, v + wb->ns};
     }
+    fixed_blocks(wb);
     *out = wb;
     return MLPV_OK;
 }
@@ -183,11 +219,24 @@ static void apply_modes(const mlpv_woodbury *wb, double *s)
     }
 }
 
-/* xv = (vehicle v's block of M0)^-1 xv in place. */
+/* xv = (vehicle v's block of M0)^-1 xv in place: one LU, or block by block. */
 static void apply_vehicle(const mlpv_woodbury *wb, int v, double *xv)
 {
     const mlpv_plant *p = wb->p;
-    lu_solve(p->veh[v].ns, wb->Q + wb->qoff[v], wb->qpiv + p->veh_offset[v] - wb->ns, xv);
+    int base = p->veh_offset[v] - wb->ns;
+    if (!wb->nblk[v]) {
+        lu_solve(p->veh[v].ns, wb->Q + wb->qoff[v], wb->qpiv + base, xv);
+        return;
+    }
+    const int *perm = wb->bperm + base, *bs = wb->bstart + wb->boff[v];
+    const double *f = wb->Qb + wb->qoff[v];
+    for (int b = 0; b < wb->nblk[v]; b++) {
+        int s0 = bs[b], nb = bs[b + 1] - s0;
+        for (int r = 0; r < nb; r++) wb->xb[r] = xv[perm[s0 + r]];
+        lu_solve(nb, f, wb->qpiv + base + s0, wb->xb);
+        for (int r = 0; r < nb; r++) xv[perm[s0 + r]] = wb->xb[r];
+        f += (size_t)nb * nb;
+    }
 }
 
 static double dot(int n, const double *a, const double *b)
@@ -201,7 +250,7 @@ static double dot(int n, const double *a, const double *b)
 static double column_dot(const mlpv_woodbury *wb, const column *a, const double *x)
 {
     double s = a->cont ? dot(wb->ns, a->c, x) : 0;
-    if (a->veh >= 0) s += dot(wb->p->veh[a->veh].ns, a->v, x + wb->p->veh_offset[a->veh]);
+    if (a->veh >= 0) s += dot(a->hi - a->lo, a->v + a->lo, x + wb->p->veh_offset[a->veh] + a->lo);
     return s;
 }
 
@@ -209,7 +258,10 @@ static double column_dot(const mlpv_woodbury *wb, const column *a, const double 
 static double column_dot_column(const mlpv_woodbury *wb, const column *a, const column *b)
 {
     double s = a->cont && b->cont ? dot(wb->ns, a->c, b->c) : 0;
-    if (a->veh >= 0 && a->veh == b->veh) s += dot(wb->p->veh[a->veh].ns, a->v, b->v);
+    if (a->veh >= 0 && a->veh == b->veh) { /* over the overlap of their nonzero ranges */
+        int lo = a->lo > b->lo ? a->lo : b->lo, hi = a->hi < b->hi ? a->hi : b->hi;
+        if (hi > lo) s += dot(hi - lo, a->v + lo, b->v + lo);
+    }
     return s;
 }
 
@@ -230,22 +282,134 @@ int mlpv__woodbury_setup(mlpv_woodbury *wb, double t, double gamma, const int *i
     return mlpv__woodbury_setup_at(wb, t, NULL, gamma, in_contact);
 }
 
-/* Vehicle v's block I - gamma A~_v (A~ = A - sum over its flying contacts l of F_l C_l)
- * into Q, factored. Returns 1 if singular. */
-static int factor_vehicle(mlpv_woodbury *wb, int v, int j0, double gamma, const int *in_contact)
+static int uf_root(int *uf, int i)
+{
+    while (uf[i] != i) i = uf[i] = uf[uf[i]];
+    return i;
+}
+
+/* The independent diagonal blocks of vehicle v's nvv states from the pattern nz(i, k)
+ * (nonzeros coupling two states join their blocks): 0 if it is one block, else their
+ * count, the states in block order (each block in increasing state order, the blocks by
+ * their first state). */
+typedef int (*pattern_fn)(const void *ctx, int i, int k);
+
+static int find_blocks(mlpv_woodbury *wb, int v, int nvv, pattern_fn nz, const void *ctx)
+{
+    int *uf = wb->uf, base = wb->p->veh_offset[v] - wb->ns;
+    for (int i = 0; i < nvv; i++) uf[i] = i;
+    for (int k = 0; k < nvv; k++)
+        for (int i = 0; i < nvv; i++)
+            if (i != k && nz(ctx, i, k)) {
+                int a = uf_root(uf, i), b = uf_root(uf, k);
+                if (a != b) uf[a > b ? a : b] = a < b ? a : b; /* the root: the first state */
+            }
+    int nb = 0;
+    for (int i = 0; i < nvv; i++)
+        if (uf_root(uf, i) == i) nb++;
+    if (nb == 1) return 0;
+    int *perm = wb->bperm + base, *bs = wb->bstart + wb->boff[v], n = 0, b = 0;
+    for (int r = 0; r < nvv; r++) { /* roots in increasing order, each block's states after */
+        if (uf_root(uf, r) != r) continue;
+        bs[b++] = n;
+        for (int i = r; i < nvv; i++)
+            if (uf_root(uf, i) == r) perm[n++] = i;
+    }
+    bs[b] = n;
+    return nb;
+}
+
+/* Q's own pattern (a vehicle whose matrices may change: its blocks found at each set-up). */
+static int nz_assembled(const void *ctx, int i, int k)
+{
+    const double *Q = ((const double *const *)ctx)[0];
+    int n = (int)(size_t)((const double *const *)ctx)[1];
+    return Q[i + (size_t)k * n] != 0;
+}
+
+/* What any set-up of a vehicle with fixed matrices can make nonzero: A, and F_l C_l for
+ * every contact l (in flight). */
+static int nz_fixed(const void *ctx, int i, int k)
+{
+    const mlpv_vehicle *veh = ctx;
+    int n = veh->ns;
+    if (veh->A[i + (size_t)k * n] != 0) return 1;
+    for (int l = 0; l < veh->nc; l++)
+        if (veh->F[i + (size_t)l * n] != 0 && veh->C[l + (size_t)k * veh->nc] != 0) return 1;
+    return 0;
+}
+
+/* Vehicles with fixed matrices (no schedule, no nonlinear element) larger than SMALL_LU:
+ * their blocks once, from the pattern every set-up shares. */
+static void fixed_blocks(mlpv_woodbury *wb)
+{
+    const mlpv_plant *p = wb->p;
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *veh = &p->veh[v];
+        wb->fixed[v] = veh->ns > SMALL_LU && !veh->nknots && !veh->nelem;
+        if (wb->fixed[v]) wb->nblk[v] = find_blocks(wb, v, veh->ns, nz_fixed, veh);
+    }
+}
+
+/* Entry (i, k) of vehicle v's I - gamma A~ (A~ = A - sum over its flying contacts l of
+ * F_l C_l; fly: those with F_il != 0, nf of them). */
+static double m0_entry(const mlpv_woodbury *wb, int v, int i, int k, double gamma, const int *fly,
+                       int nf)
 {
     const mlpv_vehicle *veh = &wb->p->veh[v];
     int nvv = veh->ns, nc = veh->nc;
-    const double *A = wb->w->mA[v], *C = wb->w->mC[v];
+    const double *C = wb->w->mC[v];
+    double a = wb->w->mA[v][i + k * nvv];
+    for (int q = 0; q < nf; q++) a -= veh->F[i + fly[q] * nvv] * C[fly[q] + k * nc];
+    return (i == k) - gamma * a;
+}
+
+/* fly: the flying contacts (of the nf0 in fly0) that drive state i; returns their count. */
+static int row_flying(const mlpv_vehicle *veh, int i, const int *fly0, int nf0, int *fly)
+{
+    int nf = 0;
+    for (int q = 0; q < nf0; q++)
+        if (veh->F[i + fly0[q] * veh->ns] != 0) fly[nf++] = fly0[q];
+    return nf;
+}
+
+/* Vehicle v's block I - gamma A~_v factored whole or, when larger than SMALL_LU and split
+ * into independent blocks, block by block. Returns 1 if singular. */
+static int factor_vehicle(mlpv_woodbury *wb, int v, int j0, double gamma, const int *in_contact)
+{
+    const mlpv_vehicle *veh = &wb->p->veh[v];
+    int nvv = veh->ns, nc = veh->nc, base = wb->p->veh_offset[v] - wb->ns, nf0 = 0;
+    int *fly0 = wb->flyl, *fly = wb->flyl + nc;
+    for (int l = 0; l < nc; l++)
+        if (!touching(in_contact, j0 + l)) fly0[nf0++] = l;
     double *Q = wb->Q + wb->qoff[v];
-    for (int i = 0; i < nvv; i++)
-        for (int k = 0; k < nvv; k++) {
-            double a = A[i + k * nvv];
-            for (int l = 0; l < nc; l++) /* flight: xv' -= F_l C_l xv */
-                if (!touching(in_contact, j0 + l)) a -= veh->F[i + l * nvv] * C[l + k * nc];
-            Q[i + (size_t)k * nvv] = (i == k) - gamma * a;
+    if (!wb->fixed[v]) { /* assembled whole, its blocks found in it */
+        for (int i = 0; i < nvv; i++) {
+            int nf = row_flying(veh, i, fly0, nf0, fly);
+            for (int k = 0; k < nvv; k++) Q[i + (size_t)k * nvv] = m0_entry(wb, v, i, k, gamma, fly, nf);
         }
-    return nvv > 0 && lu_factor(nvv, Q, wb->qpiv + wb->p->veh_offset[v] - wb->ns);
+        const void *ctx[2] = {Q, (const void *)(size_t)nvv};
+        wb->nblk[v] = nvv > SMALL_LU ? find_blocks(wb, v, nvv, nz_assembled, ctx) : 0;
+        if (!wb->nblk[v]) return nvv > 0 && lu_factor(nvv, Q, wb->qpiv + base);
+    } else if (!wb->nblk[v]) { /* fixed, one block */
+        for (int i = 0; i < nvv; i++) {
+            int nf = row_flying(veh, i, fly0, nf0, fly);
+            for (int k = 0; k < nvv; k++) Q[i + (size_t)k * nvv] = m0_entry(wb, v, i, k, gamma, fly, nf);
+        }
+        return lu_factor(nvv, Q, wb->qpiv + base);
+    }
+    const int *perm = wb->bperm + base, *bs = wb->bstart + wb->boff[v];
+    double *f = wb->Qb + wb->qoff[v];
+    for (int b = 0; b < wb->nblk[v]; b++) { /* each block from the matrices, then factored */
+        int s0 = bs[b], nb = bs[b + 1] - s0;
+        for (int r = 0; r < nb; r++) {
+            int i = perm[s0 + r], nf = row_flying(veh, i, fly0, nf0, fly);
+            for (int c = 0; c < nb; c++) f[r + (size_t)c * nb] = m0_entry(wb, v, i, perm[s0 + c], gamma, fly, nf);
+        }
+        if (lu_factor(nb, f, wb->qpiv + base + s0)) return 1;
+        f += (size_t)nb * nb;
+    }
+    return 0;
 }
 
 /* Vehicle v's columns (its first contact is j0) appended from wb->r on, U in Z. */
@@ -254,7 +418,9 @@ static void vehicle_columns(mlpv_woodbury *wb, int v, int j0, const int *in_cont
     const mlpv_plant *p = wb->p;
     const mlpv_plant_work *w = wb->w;
     const mlpv_vehicle *veh = &p->veh[v];
-    int ns = wb->ns, nvv = veh->ns, nc = veh->nc;
+    int ns = wb->ns, nvv = veh->ns, nc = veh->nc, nf = 0;
+    for (int l = 0; l < nc; l++) /* the flying contacts, in order */
+        if (!touching(in_contact, j0 + l)) wb->flyl[nf++] = l;
     for (int k = 0; k < nc; k++) {
         int j = j0 + k;
         const double *bw = w->bw + (size_t)j * ns, *g = w->g + (size_t)j * ns;
@@ -265,6 +431,7 @@ static void vehicle_columns(mlpv_woodbury *wb, int v, int j0, const int *in_cont
             Vr->cont = 1, Vr->veh = nvv > 0 ? v : -1;
             memcpy(Vr->c, w->dy + (size_t)j * ns, (size_t)ns * sizeof(double));
             for (int q = 0; q < nvv; q++) Vr->v[q] = w->mC[v][k + q * nc];
+            set_range(Vr, nvv);
             wb->r++;
         }
         if (nvv == 0 || all_zero(ns, g)) continue;
@@ -272,8 +439,10 @@ static void vehicle_columns(mlpv_woodbury *wb, int v, int j0, const int *in_cont
         int nonzero = 0;
         for (int i = 0; i < nvv; i++) {
             double b = w->mB[v][i + k * nvv];
-            for (int l = 0; l < nc; l++)
-                if (!touching(in_contact, j0 + l)) b -= veh->F[i + l * nvv] * w->mD[v][l + k * nc];
+            for (int q = 0; q < nf; q++) {
+                int l = wb->flyl[q];
+                b -= veh->F[i + l * nvv] * w->mD[v][l + k * nc];
+            }
             U->v[i] = b;
             nonzero |= b != 0;
         }
@@ -313,7 +482,10 @@ int mlpv__woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double
     for (int k = 0; k < r; k++) { /* U -> Z = M0^-1 U, part by part */
         column *z = &wb->Z[k];
         if (z->cont) apply_modes(wb, z->c);
-        if (z->veh >= 0) apply_vehicle(wb, z->veh, z->v);
+        if (z->veh >= 0) {
+            apply_vehicle(wb, z->veh, z->v);
+            set_range(z, p->veh[z->veh].ns);
+        }
     }
     for (int b = 0; b < r; b++)
         for (int a = 0; a < r; a++)
@@ -340,7 +512,7 @@ void mlpv__woodbury_solve(mlpv_woodbury *wb, const double *b, double *x)
             for (int i = 0; i < wb->ns; i++) x[i] += ca * z->c[i];
         if (z->veh >= 0) {
             double *xv = x + p->veh_offset[z->veh];
-            for (int i = 0; i < p->veh[z->veh].ns; i++) xv[i] += ca * z->v[i];
+            for (int i = z->lo; i < z->hi; i++) xv[i] += ca * z->v[i];
         }
     }
 }

@@ -2,7 +2,9 @@
  * mixed platoon on a continuous beam: vehicles on the span, off it on either side, one
  * straddling the entry (its rear axle off), a force vehicle with no states, contacts in
  * flight. Off-span contacts give the solver no columns and each vehicle has its own
- * block, so this checks that nothing they carry is lost. */
+ * block, so this checks that nothing they carry is lost. Then trains of sprung axles,
+ * whose vehicle block splits into one block per axle (factored block by block): fixed
+ * matrices (blocks found once) and a schedule (blocks found at each set-up). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -10,6 +12,7 @@
 #include <cmocka.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "lapack.h"
 #include "mlpv/sim.h"
@@ -42,11 +45,44 @@ static mlpv_plant *mixed_platoon(void)
     return p;
 }
 
-static void test_solver_matches_dense(void **state)
+/* Two trains of sprung axles (6 axles, 24 states each, 4 on the span at t = 0.05) on the
+ * same beam: the first with its fixed matrices, the second scheduled on two knots (A
+ * 10 % stiffer at the second), so its blocks are found in each assembled block. */
+static mlpv_plant *trains(void)
 {
-    (void)state;
     mlpv_error e;
-    mlpv_plant *p = mixed_platoon();
+    mlpv_continuum *c = NULL;
+    double spans[3] = {40, 40, 40}, EI = 2e10, mu = 1e4, z = 0.02;
+    assert_int_equal(mlpv_continuum_continuous(3, spans, &EI, 1, &mu, 1, &z, 1, 8, &c, &e), 0);
+    mlpv_vehicle *v = calloc(2, sizeof *v);
+    assert_non_null(v);
+    mlpv_axle ax = {2000, 1.2e6, 3e4, 1.5e9, 0};
+    double off[6] = {0, 2.5, 11, 13.5, 22, 24.5}, load[6] = {1.7e5, 1.7e5, 1.5e5, 1.5e5, 1.7e5, 1.7e5};
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(mlpv_vehicle_train(&v[i], 6, off, load, 9.81, &ax, &e), 0);
+        assert_int_equal(mlpv_vehicle_set_motion(&v[i], i ? 60 : 15, 20, 0, &e), 0);
+    }
+    int ns = v[1].ns, nc = v[1].nc, sz = mlpv_vehicle_mats_size(&v[1]);
+    double *mats = malloc(2 * (size_t)sz * sizeof *mats), knots[2] = {0, 100};
+    assert_non_null(mats);
+    for (int k = 0; k < 2; k++) {
+        double *m = mats + (size_t)k * sz;
+        memcpy(m, v[1].A, (size_t)ns * ns * sizeof *m);
+        memcpy(m + ns * ns, v[1].B, (size_t)ns * nc * sizeof *m);
+        memcpy(m + ns * ns + ns * nc, v[1].C, (size_t)nc * ns * sizeof *m);
+        memcpy(m + ns * ns + 2 * ns * nc, v[1].D, (size_t)nc * nc * sizeof *m);
+        for (int i = 0; k && i < ns * ns; i++) m[i] *= 1.1;
+    }
+    assert_int_equal(mlpv_vehicle_set_schedule(&v[1], 2, knots, mats, &e), 0);
+    free(mats);
+    mlpv_plant *p = NULL;
+    assert_int_equal(mlpv_plant_create(c, v, 2, NULL, 9.81, MLPV_CONTACT_UNILATERAL, &p, &e), 0);
+    return p;
+}
+
+static void check_against_dense(mlpv_plant *p)
+{
+    mlpv_error e;
     int n = p->nx, m = p->ncontacts;
     mlpv_plant_work *w = NULL;
     assert_int_equal(mlpv_plant_work_create(p, &w, &e), 0);
@@ -88,10 +124,23 @@ static void test_solver_matches_dense(void **state)
     mlpv_plant_free(p);
 }
 
+static void test_solver_matches_dense(void **state)
+{
+    (void)state;
+    check_against_dense(mixed_platoon());
+}
+
+static void test_trains_match_dense(void **state)
+{
+    (void)state;
+    check_against_dense(trains());
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_solver_matches_dense),
+        cmocka_unit_test(test_trains_match_dense),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
