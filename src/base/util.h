@@ -10,8 +10,15 @@ double mlpv__now(void);
  * (not an ordering), so the callers sort finite values only. */
 int mlpv__cmp_double(const void *a, const void *b);
 
+/* Number text (number_text.c), without printf for almost every number. */
+#define MLPV_FMT_SIZE 32 /* enough for any of them, with the terminating NUL */
+
 /* x in the shortest of %.15g, %.16g, %.17g that reads back as x (so a number written and
  * read again is the same double); "inf", "-inf", "nan" for the others. Returns buf. */
 char *mlpv__fmt_double(char *buf, unsigned long size, double x);
+
+/* printf's "%.Pg" of x (P in 1..17), byte for byte, into buf (MLPV_FMT_SIZE bytes);
+ * returns its length. */
+int mlpv__fmt_g(char *buf, double x, int P);
 
 #endif

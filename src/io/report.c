@@ -360,21 +360,28 @@ mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
         fprintf(f, ",pos%d", j + 1);
     mlpv__report_point_label(lab, sizeof lab, "w_static", sum->mid);
     fprintf(f, ",%s\n", lab);
-    for (int k = 0; k < res->nt; k++) {
-        size_t kp = (size_t)k * np, km = (size_t)k * m;
-        fprintf(f, "%.10g", res->t[k]);
-        for (int i = 0; i < np; i++)
-            fprintf(f, ",%.10g", res->w[kp + i]);
-        for (int j = 0; j < m; j++)
-            fprintf(f, ",%.10g", res->W[km + j]);
-        for (int i = 0; i < np; i++)
-            fprintf(f, ",%.10g", res->v[kp + i]);
-        for (int i = 0; i < np; i++)
-            fprintf(f, ",%.10g", res->a[kp + i]);
-        for (int j = 0; j < m; j++)
-            fprintf(f, ",%.10g", res->zeta[km + j]);
-        fprintf(f, ",%.10g\n", sum->w_static_mid[k]);
+    /* each row's numbers as printf's %.10g, by mlpv__fmt_g (no printf per number), one write */
+    size_t cols = 2 + 3 * (size_t)np + 2 * (size_t)m;
+    char *line = malloc(cols * (MLPV_FMT_SIZE + 1) + 1);
+    if (!line) {
+        mlpv__afile_abort(&a);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: a row's buffer");
     }
+    for (int k = 0; k < res->nt; k++) {
+        size_t kp = (size_t)k * np, km = (size_t)k * m, n = 0;
+#define CSV_NUM(x) (n += (size_t)mlpv__fmt_g(line + n, (x), 10), line[n++] = ',')
+        CSV_NUM(res->t[k]);
+        for (int i = 0; i < np; i++) CSV_NUM(res->w[kp + i]);
+        for (int j = 0; j < m; j++) CSV_NUM(res->W[km + j]);
+        for (int i = 0; i < np; i++) CSV_NUM(res->v[kp + i]);
+        for (int i = 0; i < np; i++) CSV_NUM(res->a[kp + i]);
+        for (int j = 0; j < m; j++) CSV_NUM(res->zeta[km + j]);
+        CSV_NUM(sum->w_static_mid[k]);
+#undef CSV_NUM
+        line[n - 1] = '\n';
+        fwrite(line, 1, n, f);
+    }
+    free(line);
     return mlpv__afile_commit(&a, err);
 }
 
