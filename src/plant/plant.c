@@ -237,6 +237,31 @@ static int touching(const int *in_contact, int j)
     return !in_contact || in_contact[j];
 }
 
+/* fv = A xv + B u over the nonzeros in the index sp (plant_impl.h), in the dense order. */
+__attribute__((noinline)) static void sparse_state_eq(const int *sp, int nv, int nc, const double *A, const double *B,
+                            const double *xv, const double *u, double *fv)
+{
+    const int *ra = sp, *ca = ra + nv + 1, *rb = ca + ra[nv], *cb = rb + nv + 1;
+    for (int i = 0; i < nv; i++) {
+        double s = 0;
+        for (int q = ra[i]; q < ra[i + 1]; q++) s += A[i + ca[q] * nv] * xv[ca[q]];
+        for (int q = rb[i]; q < rb[i + 1]; q++) s += B[i + cb[q] * nv] * u[cb[q]];
+        fv[i] = s;
+    }
+}
+
+/* Row k of C xv + D u over the nonzeros in sp. */
+__attribute__((noinline)) static double sparse_output(const int *sp, int nv, int nc, int k, const double *C, const double *D,
+                            const double *xv, const double *u)
+{
+    const int *ra = sp, *rb = ra + nv + 1 + ra[nv], *rc = rb + nv + 1 + rb[nv];
+    const int *cc = rc + nc + 1, *rd = cc + rc[nc], *cd = rd + nc + 1;
+    double y = 0;
+    for (int q = rc[k]; q < rc[k + 1]; q++) y += C[k + cc[q] * nc] * xv[cc[q]];
+    for (int q = rd[k]; q < rd[k + 1]; q++) y += D[k + cd[q] * nc] * u[cd[q]];
+    return y;
+}
+
 void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const double *x,
                     const int *in_contact, double *xdot, double *W)
 {
@@ -256,20 +281,18 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
         const double *xv = x + off, *u = w->u + j0;
         const double *A = w->mA[v], *B = w->mB[v], *C = w->mC[v], *D = w->mD[v];
         double *fv = xdot + off;
-        /* row starts of A, B, C, D, each then its columns; for the vehicle's own matrices */
-        const int *sp = A == veh->A && B == veh->B && C == veh->C && D == veh->D ? w->sp[v] : NULL;
-        const int *ra = sp, *rb = sp ? ra + nv + 1 + ra[nv] : NULL;
-        const int *rc = sp ? rb + nv + 1 + rb[nv] : NULL, *rd = sp ? rc + nc + 1 + rc[nc] : NULL;
-        for (int i = 0; i < nv; i++) {
-            double s = 0;
-            if (sp) { /* the same sums without their zero terms */
-                for (int q = ra[i]; q < ra[i + 1]; q++) s += A[i + ra[nv + 1 + q] * nv] * xv[ra[nv + 1 + q]];
-                for (int q = rb[i]; q < rb[i + 1]; q++) s += B[i + rb[nv + 1 + q] * nv] * u[rb[nv + 1 + q]];
-            } else {
+        /* fixed matrices with a sparse index (mlpv__plant_eval_contacts above made A..D the
+         * vehicle's own): the sums without their zero terms */
+        const int *sp = w->sp[v];
+        if (sp) {
+            sparse_state_eq(sp, nv, nc, A, B, xv, u, fv);
+        } else {
+            for (int i = 0; i < nv; i++) {
+                double s = 0;
                 for (int k = 0; k < nv; k++) s += A[i + k * nv] * xv[k];
                 for (int k = 0; k < nc; k++) s += B[i + k * nv] * u[k];
+                fv[i] = s;
             }
-            fv[i] = s;
         }
         if (veh->nelem) { /* nonlinear corrections on top of the linear model */
             mlpv__plant_eval_elements(p, w, v, xv, u, in_contact, j0);
@@ -282,8 +305,7 @@ void mlpv_plant_rhs(const mlpv_plant *p, mlpv_plant_work *w, double t, const dou
         for (int k = 0; k < nc; k++) {
             double y = 0;
             if (sp) {
-                for (int q = rc[k]; q < rc[k + 1]; q++) y += C[k + rc[nc + 1 + q] * nc] * xv[rc[nc + 1 + q]];
-                for (int q = rd[k]; q < rd[k + 1]; q++) y += D[k + rd[nc + 1 + q] * nc] * u[rd[nc + 1 + q]];
+                y = sparse_output(sp, nv, nc, k, C, D, xv, u);
             } else {
                 for (int i = 0; i < nv; i++) y += C[k + i * nc] * xv[i];
                 for (int l = 0; l < nc; l++) y += D[k + l * nc] * u[l];

@@ -219,15 +219,10 @@ static void apply_modes(const mlpv_woodbury *wb, double *s)
     }
 }
 
-/* xv = (vehicle v's block of M0)^-1 xv in place: one LU, or block by block. */
-static void apply_vehicle(const mlpv_woodbury *wb, int v, double *xv)
+/* xv = (vehicle v's block of M0)^-1 xv in place, block by block. */
+static void apply_blocks(const mlpv_woodbury *wb, int v, double *xv)
 {
-    const mlpv_plant *p = wb->p;
-    int base = p->veh_offset[v] - wb->ns;
-    if (!wb->nblk[v]) {
-        lu_solve(p->veh[v].ns, wb->Q + wb->qoff[v], wb->qpiv + base, xv);
-        return;
-    }
+    int base = wb->p->veh_offset[v] - wb->ns;
     const int *perm = wb->bperm + base, *bs = wb->bstart + wb->boff[v];
     const double *f = wb->Qb + wb->qoff[v];
     for (int b = 0; b < wb->nblk[v]; b++) {
@@ -237,6 +232,17 @@ static void apply_vehicle(const mlpv_woodbury *wb, int v, double *xv)
         for (int r = 0; r < nb; r++) xv[perm[s0 + r]] = wb->xb[r];
         f += (size_t)nb * nb;
     }
+}
+
+/* xv = (vehicle v's block of M0)^-1 xv in place: one LU, or block by block. */
+static inline void apply_vehicle(const mlpv_woodbury *wb, int v, double *xv)
+{
+    if (wb->nblk[v]) {
+        apply_blocks(wb, v, xv);
+        return;
+    }
+    const mlpv_plant *p = wb->p;
+    lu_solve(p->veh[v].ns, wb->Q + wb->qoff[v], wb->qpiv + p->veh_offset[v] - wb->ns, xv);
 }
 
 static double dot(int n, const double *a, const double *b)
