@@ -68,6 +68,7 @@ typedef struct {
     int *kink_elem, *kink_rate;         /* element (over all vehicles); 1 on its rate */
     double *kink_at;                    /* the kink's total deflection or rate */
     double *delta0;                     /* each element's static compression */
+    double window[2]; /* the segment between stop times being integrated */
     mlpv_error *err;
     char cvmsg[256];
 } sim_ctx;
@@ -75,8 +76,8 @@ typedef struct {
 static int rhs_fn(realtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     sim_ctx *c = ud;
-    mlpv_plant_rhs(c->p, c->w, t, N_VGetArrayPointer(y), c->in_contact, N_VGetArrayPointer(ydot),
-                   NULL);
+    mlpv_plant_rhs(c->p, c->w, mlpv__sim_inside(t, c->window), N_VGetArrayPointer(y), c->in_contact,
+                   N_VGetArrayPointer(ydot), NULL);
     return 0;
 }
 
@@ -85,6 +86,7 @@ static int rhs_fn(realtype t, N_Vector y, N_Vector ydot, void *ud)
 static int root_fn(realtype t, N_Vector y, realtype *g, void *ud)
 {
     sim_ctx *c = ud;
+    t = mlpv__sim_inside(t, c->window);
     for (int r = 0; r < c->nlift; r++) {
         int j = c->root_contact[r];
         double delta, force;
@@ -448,6 +450,7 @@ static mlpv_status setup_cvode(sim_run *r)
     mlpv_status s = mlpv__woodbury_create(r->p, &r->wb, r->err);
     if (s) return s;
     r->LS = mlpv__woodbury_sunlinsol(r->wb, r->cv, c->in_contact, r->sun);
+    mlpv__woodbury_window(r->wb, c->window);
     if (!r->LS) return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE set-up failed: no linear solver");
     if ((s = CV_CHECK(r, CVodeSetErrHandlerFn, r->cv, err_fn, c)) ||
         (s = CV_CHECK(r, CVodeInit, r->cv, rhs_fn, 0.0, r->y)) ||
@@ -566,6 +569,9 @@ static mlpv_status integrate(sim_run *r)
     while (k < r->nt) {
         while (ev < r->nstops && r->stops[ev] <= t + 1e-12 * (1 + t)) ev++;
         double tstop = ev < r->nstops ? r->stops[ev] : r->T, tret = t;
+        /* the plant seen from inside the segment: one-sided at the stops (mlpv__sim_inside) */
+        r->c.window[0] = ev > 0 ? r->stops[ev - 1] : 0;
+        r->c.window[1] = ev < r->nstops ? r->stops[ev] : INFINITY;
         if (++r->steps > r->budget)
             return MLPV_FAIL(r->err, MLPV_ESOLVER,
                              "the run took %ld CVODE steps by t = %.6g s of %g s, its budget "

@@ -65,6 +65,7 @@ struct mlpv_woodbury {
     /* CVODE glue */
     void *cv;
     const int *in_contact;
+    const double *window; /* the segment between stop times (sim.c) */
 };
 
 void mlpv__woodbury_free(mlpv_woodbury *wb)
@@ -550,7 +551,8 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A)
     if (CVodeGetNonlinearSystemData(wb->cv, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1, &ud))
         return -1;
     /* the Jacobian at the predicted state, as CVODE's own direct solvers do */
-    return mlpv__woodbury_setup_at(wb, tcur, N_VGetArrayPointer(ypred), gamma, wb->in_contact);
+    return mlpv__woodbury_setup_at(wb, mlpv__sim_inside(tcur, wb->window), N_VGetArrayPointer(ypred),
+                                   gamma, wb->in_contact);
 }
 
 static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
@@ -610,6 +612,11 @@ static int ls_free(SUNLinearSolver S)
     S->content = NULL; /* the woodbury object belongs to the caller */
     SUNLinSolFreeEmpty(S);
     return 0;
+}
+
+void mlpv__woodbury_window(mlpv_woodbury *wb, const double *window)
+{
+    wb->window = window;
 }
 
 SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,

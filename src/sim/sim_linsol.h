@@ -6,6 +6,7 @@
 #ifndef MLPV_SIM_LINSOL_H
 #define MLPV_SIM_LINSOL_H
 
+#include <math.h>
 #include <sundials/sundials_linearsolver.h>
 
 #include "plant_impl.h"
@@ -27,6 +28,22 @@ void mlpv__woodbury_solve(mlpv_woodbury *wb, const double *b, double *x);
  * current time and gamma at each setup, `in_contact` the contact flags. */
 SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
                                         SUNContext sun);
+
+/* The time t at which to evaluate the plant for CVODE inside the segment window[0..1]
+ * between two stop times, where the right-hand side jumps (a contact entering or leaving
+ * the span, a road edge): at the segment's ends its one-sided limit from inside, so the
+ * step that lands on a stop never sees the jump (a contact entering at x = 0 is on the
+ * span there, and its slope would drive the vehicle during the step before it). */
+static inline double mlpv__sim_inside(double t, const double *window)
+{
+    if (!window) return t;
+    if (t >= window[1]) return nextafter(window[1], -INFINITY);
+    if (t <= window[0] && window[0] > 0) return nextafter(window[0], INFINITY);
+    return t;
+}
+
+/* The segment window the set-ups evaluate the plant in (NULL: the time as given). */
+void mlpv__woodbury_window(mlpv_woodbury *wb, const double *window);
 
 /* Give CVODE the solver (CVodeSetLinearSolver plus the hook that makes CVODE call its
  * setup). Returns 0, or the flag of the CVODE function that failed and its name in *failed. */
