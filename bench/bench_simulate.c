@@ -6,6 +6,10 @@
  *   (b) SciPy's solve_ivp DOP853 at rtol 1e-6 on an independent numpy model
  *       (simulate_scipy.py), when a python3 with SciPy is found.
  * Wall clock (CLOCK_MONOTONIC), best of several repetitions: other jobs share the cores.
+ * Then a work-precision table per case: mlpv at rtol 1e-4..1e-8 and RK4 at 5 steps from
+ * its stability limit down, CPU time against the errors of the peaks and of the worst
+ * output row from a tight reference (BDF 5 at rtol 1e-11), and the time ratio at equal
+ * achieved accuracy (SciPy is not in the table: its script reports peaks only).
  * Usage: bench_simulate [--no-scipy] [--quick]   (MLPV_PYTHON: the interpreter to try first) */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -87,7 +91,20 @@ static double run_mlpv(const mlpv_plant *p, peaks *pk, mlpv_sim_stats *st)
 /* Plain fixed-step RK4 over the default duration with h = dt / nsub, recording what mlpv
  * records cheaply (deflection at the three points, the contact forces) every dt. Contacts
  * entering and leaving need nothing: the mode shapes are zero off the span. */
+/* The rows of a run for the work-precision table: midspan deflection and contact forces. */
+typedef struct {
+    int nt, m;
+    double *w, *W;
+} trace;
+
+static double run_rk4_rows(const mlpv_plant *p, int nsub, peaks *pk, long *nrhs, trace *keep);
+
 static double run_rk4(const mlpv_plant *p, int nsub, peaks *pk, long *nrhs)
+{
+    return run_rk4_rows(p, nsub, pk, nrhs, NULL);
+}
+
+static double run_rk4_rows(const mlpv_plant *p, int nsub, peaks *pk, long *nrhs, trace *keep)
 {
     const double dt = 0.001, h = dt / nsub;
     int nx = p->nx, m = p->ncontacts, ns = p->ns;
@@ -142,6 +159,12 @@ static double run_rk4(const mlpv_plant *p, int nsub, peaks *pk, long *nrhs)
         if (!isfinite(pk->wmax) || !isfinite(pk->fmax)) pk->wmax = pk->fmax = NAN;
     }
     if (nrhs) *nrhs = nf;
+    if (keep) {
+        *keep = (trace){nt, m, malloc((size_t)nt * sizeof(double)), out_W};
+        if (!keep->w) die("rk4 rows", NULL);
+        for (int k = 0; k < nt; k++) keep->w[k] = out_w[(size_t)k * 3 + 1];
+        out_W = NULL;
+    }
     free(buf), free(out_w), free(out_W);
     mlpv_plant_work_free(w);
     return el;
@@ -199,6 +222,119 @@ static int run_scipy(const char *py, int modes, int repeat, double *secs, peaks 
             ok = 1;
     int rc = pclose(f);
     return ok && rc == 0 ? 0 : -1;
+}
+
+/* One mlpv crossing with the method and rtol given (0: the defaults), its rows kept;
+ * returns the best CPU time of reps runs. */
+static double mlpv_rows(const mlpv_plant *p, mlpv_sim_method method, int max_order, double rtol,
+                        int reps, trace *keep, long *steps)
+{
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    o.points = points, o.npoints = 3, o.method = method, o.max_order = max_order, o.rtol = rtol;
+    double best = INFINITY;
+    for (int r = 0; r < reps; r++) {
+        mlpv_sim_result res;
+        mlpv_error e;
+        if (mlpv_simulate(p, &o, &res, &e)) die("mlpv_simulate", &e);
+        best = fmin(best, res.stats.cpu_seconds);
+        if (r == reps - 1) {
+            int nt = res.nt, m = res.ncontacts;
+            *keep = (trace){nt, m, malloc((size_t)nt * sizeof(double)),
+                           malloc((size_t)nt * m * sizeof(double))};
+            if (!keep->w || !keep->W) die("rows", NULL);
+            for (int k = 0; k < nt; k++) keep->w[k] = res.w[(size_t)k * 3 + 1];
+            memcpy(keep->W, res.W, (size_t)nt * m * sizeof(double));
+            *steps = res.stats.steps;
+        }
+        mlpv_sim_result_clear(&res);
+    }
+    return best;
+}
+
+/* Errors of a run against the reference, relative to the reference's peaks: the peak
+ * deflection and peak dynamic force (e[0], e[1]), the worst row of each (e[2], e[3]). */
+static void errors(const mlpv_plant *p, const trace *a, const trace *ref, double e[4])
+{
+    double wp = 0, fp = 0, wa = 0, fa = 0, hw = 0, hf = 0;
+    for (int k = 0; k < ref->nt && k < a->nt; k++) {
+        wp = fmax(wp, fabs(ref->w[k])), wa = fmax(wa, fabs(a->w[k]));
+        hw = fmax(hw, fabs(a->w[k] - ref->w[k]));
+        for (int j = 0; j < ref->m; j++) {
+            double f = a->W[(size_t)k * ref->m + j] - p->d[j], fr = ref->W[(size_t)k * ref->m + j] - p->d[j];
+            fp = fmax(fp, fabs(fr)), fa = fmax(fa, fabs(f));
+            hf = fmax(hf, fabs(f - fr));
+        }
+    }
+    e[0] = fabs(wa / wp - 1), e[1] = fabs(fa / fp - 1), e[2] = hw / wp, e[3] = hf / fp;
+    if (a->nt != ref->nt) e[0] = e[1] = e[2] = e[3] = NAN;
+}
+
+static void trace_free(trace *r)
+{
+    free(r->w), free(r->W);
+}
+
+/* Work-precision: mlpv at several rtol and fixed-step RK4 at several h, CPU time against
+ * the errors of each (peaks and the worst row) from a tight reference (BDF 5 at rtol
+ * 1e-11); then, for each mlpv run, the cheapest RK4 run at least as accurate in every
+ * error, and the time ratio. */
+static void work_precision(const mlpv_plant *p, int quick)
+{
+    trace ref;
+    long steps;
+    mlpv_rows(p, MLPV_SIM_BDF, 5, 1e-11, 1, &ref, &steps);
+    printf("\nwork-precision against BDF 5 at rtol 1e-11 (%ld steps); errors relative to the "
+           "reference's peaks; CPU time, best of %d\n",
+           steps, quick ? 1 : 3);
+    printf("| run | CPU ms | steps | peak w | peak force | worst row w | worst row force |\n");
+    printf("|:--|--:|--:|--:|--:|--:|--:|\n");
+    enum { NR = 5, NK = 5 };
+    const double rtols[NR] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+    double tm[NR], em[NR][4], tk[NK], ek[NK][4];
+    for (int i = 0; i < NR; i++) {
+        trace a;
+        tm[i] = mlpv_rows(p, MLPV_SIM_AUTO, 0, rtols[i], quick ? 1 : 3, &a, &steps);
+        errors(p, &a, &ref, em[i]);
+        printf("| mlpv rtol %.0e | %.2f | %ld | %.1e | %.1e | %.1e | %.1e |\n", rtols[i], 1e3 * tm[i],
+               steps, em[i][0], em[i][1], em[i][2], em[i][3]);
+        trace_free(&a);
+    }
+    const mlpv_continuum *c = p->cont;
+    double wmax = sqrt(-c->a21[c->nmodes - 1]);
+    int nsub = 1;
+    while (0.001 / nsub * wmax >= 2.8) nsub *= 2; /* RK4's stability limit */
+    int nk = 0;
+    for (int i = 0; i < NK; i++, nsub *= 2, nk++) {
+        if (i > 0 && tk[i - 1] > (quick ? 2 : 8)) break; /* the next would take twice as long */
+        trace a;
+        long nf;
+        struct timespec c0, c1; /* CPU time of this thread, as mlpv's stats.cpu_seconds */
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+        run_rk4_rows(p, nsub, NULL, &nf, &a);
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+        tk[i] = (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
+        errors(p, &a, &ref, ek[i]);
+        printf("| RK4 h = %.3g s | %.2f | %ld | %.1e | %.1e | %.1e | %.1e |\n", 0.001 / nsub,
+               1e3 * tk[i], nf / 4, ek[i][0], ek[i][1], ek[i][2], ek[i][3]);
+        trace_free(&a);
+    }
+    for (int i = 0; i < NR; i++) {
+        int best = -1;
+        for (int k = 0; k < nk; k++) {
+            int ok = 1;
+            for (int q = 0; q < 4; q++) ok &= ek[k][q] <= em[i][q];
+            if (ok && (best < 0 || tk[k] < tk[best])) best = k;
+        }
+        if (best < 0)
+            printf("mlpv rtol %.0e: no RK4 run above is as accurate in all four errors: RK4 needs "
+                   "more than %.1fx the time (its finest run)\n",
+                   rtols[i], tk[nk - 1] / tm[i]);
+        else
+            printf("mlpv rtol %.0e: RK4 at h = %.3g s is as accurate, %.1fx the time\n", rtols[i],
+                   0.001 / (nsub >> (nk - best)), tk[best] / tm[i]);
+    }
+    trace_free(&ref);
 }
 
 typedef struct {
@@ -287,6 +423,7 @@ static int bench_case(int modes, const char *py, int quick, row *out)
         }
     }
     *out = (row){modes, tm, found ? tr : NAN, ts, dt / nsub, pass};
+    work_precision(p, quick);
     mlpv_plant_free(p);
     return fails;
 }
