@@ -42,7 +42,7 @@ void mlpv__plant_eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
             continue;
         }
         w->on[j] = 1;
-        p->cont->eval(p->cont, w->zeta[j], bw, cw, cv, cx);
+        p->cont->eval(p->cont, w->zeta[j], bw, NULL, cv, cx); /* cw: nothing reads it here */
         if (so != 0) p->cont->eval(p->cont, w->zeta[j] + so, NULL, NULL, cv, cx); /* sensor */
         for (int i = 0; i < ns; i++) g[i] = cv[i] + w->zetadot[j] * cx[i];
     }
