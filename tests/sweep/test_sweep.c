@@ -232,11 +232,16 @@ static void test_threads_identical(void **state)
         assert_true(daf > 0.99 && daf < 2.0);
     }
     free(a.metrics), free(a.ok), free(b.metrics), free(b.ok);
-    /* a callback that stops the run: the run says so, no case is run twice */
+    mlpv_sweep_free(sw);
+    /* a callback that stops the run: the run says so, and only the rows already queued or
+     * in flight still come (at most the ring's 16 threads + 64 slots and one per thread):
+     * of 1000 cases (a moving force's modal solution: about a millisecond each, so the
+     * workers are always ahead of the callback) */
+    sw = make("{ \"axes\": [ { \"key\": \"vehicles[0].speed\", \"from\": 5, \"to\": 40, \"count\": 1000 } ] }");
     mlpv_status st;
     rows c = run(sw, 2, 5, &st);
     assert_int_equal(st, MLPV_EINVAL);
-    assert_true(c.calls >= 5 && c.calls < 24);
+    assert_true(c.calls >= 5 && c.calls <= 5 + 16 * 2 + 64 + 2);
     free(c.metrics), free(c.ok);
     mlpv_sweep_free(sw);
 }
