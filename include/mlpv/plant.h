@@ -57,6 +57,12 @@ MLPV_API mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, 
                               mlpv_error *err);
 MLPV_API void mlpv_plant_free(mlpv_plant *p);
 
+/* Contacts with the road: the first m_road of the m contacts. A structural controller
+ * (mlpv_vehicle_controller, appended last by mlpv_synth_close) is a "vehicle" only to
+ * the equations: its contacts are actuators, which no channel, result or plot counts as
+ * contacts (channels d, dK, road and W range over the road contacts). */
+MLPV_API int mlpv_plant_road_contacts(const mlpv_plant *p);
+
 /* Contact positions and speeds at time t (m each). */
 MLPV_API void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot);
 

@@ -37,7 +37,7 @@ MLPV_API mlpv_status mlpv_report_write_text(const char *dir, const char *name, c
  * bridge modes short of the EN 1991-2 cut-off. The DAF is EN 1991-2's 1 + phi'_dyn
  * (deflection based) for a train too: every axle is a contact with its load as d_j. */
 typedef struct {
-    int npoints, ncontacts;
+    int npoints, ncontacts; /* ncontacts: the road contacts (mlpv_plant_road_contacts) */
     double *max_w, *min_w;         /* npoints: extreme deflection at each output point (m) */
     double *max_W, *min_W;         /* ncontacts: extreme total contact force (N) */
     double *max_dynamic_force;     /* ncontacts: max |W_j - d_j| (N) */
@@ -71,6 +71,10 @@ typedef struct {
     double *max_body_acc;          /* nveh, m/s^2 */
     double *t_max_body_acc;        /* nveh, s */
     int *body_state;               /* nveh: the state (within the vehicle) of the max */
+    /* Structural actuators (contacts ncontacts.. of the plant): not contacts, their own
+     * peak force on the bridge (N). */
+    int nactuators;
+    double *max_actuator_force;    /* nactuators: max |F_a| */
 } mlpv_sim_summary;
 
 /* Summarise res (from mlpv_simulate on p). The static midspan deflection at each output
@@ -80,14 +84,16 @@ MLPV_API mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_resu
 MLPV_API void mlpv_sim_summary_clear(mlpv_sim_summary *sum);
 
 
-/* DIR/simulate.csv. Columns: t, w@X (each point), W1..Wm, then v@X, a@X (each point),
- * pos1..posm (contact positions, m), w_static@MID (midspan deflection under the static
- * loads). One row per output time, numbers as %.10g. */
+/* DIR/simulate.csv. Columns: t, w@X (each point), W1..Wm (the road contacts), then v@X,
+ * a@X (each point), pos1..posm (contact positions, m), w_static@MID (midspan deflection
+ * under the static loads), then actuator1.. (the force of each structural actuator on
+ * the bridge, N, downward positive). One row per output time, numbers as %.10g. */
 MLPV_API mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
                                      const mlpv_sim_result *res, const mlpv_sim_summary *sum,
                                      mlpv_error *err);
 /* DIR/simulate.json: name, max_w, min_w, max_W, min_W, max_dynamic_force, static_force,
- * DAF (with the peaks it is the ratio of), solver statistics. */
+ * DAF (with the peaks it is the ratio of), max_actuator_force (with actuators), solver
+ * statistics. */
 MLPV_API mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const mlpv_plant *p,
                                       const mlpv_sim_result *res, const mlpv_sim_summary *sum,
                                       mlpv_error *err);

@@ -200,9 +200,12 @@ MLPV_API mlpv_status mlpv_json_strip_comments(char *text, mlpv_error *err);
  * the crossing to the simulate section. MLPV_EINVAL if there is no tune section. */
 MLPV_API mlpv_status mlpv_scenario_tune_spec(const mlpv_scenario *sc, mlpv_tune_spec *spec, mlpv_error *err);
 /* DIR/tuned.json: the scenario as run (after --set), its tune section replaced by a
- * controller section holding k. */
+ * controller section holding k; with spec (may be NULL) its analyze section gets the
+ * tune's grid, inputs and outputs (no speeds, no stream; compute keeps eig and the
+ * objective's norm), so `mlpv analyze tuned.json` reproduces the tune's frozen numbers. */
 MLPV_API mlpv_status mlpv_tune_write_scenario(const char *dir, const mlpv_scenario *sc,
-                                     const mlpv_controller *k, mlpv_error *err);
+                                     const mlpv_tune_spec *spec, const mlpv_controller *k,
+                                     mlpv_error *err);
 /* Read a schedule from tune.json ("schedule" or "parameters") or a tuned scenario
  * ("controller" section) text. Gain names must be as the laws make them (a letter or '_',
  * then letters, digits, '_', '.'), values finite. A tuned scenario's names are checked

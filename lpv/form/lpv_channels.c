@@ -46,7 +46,7 @@ static long contact_number(const char *s)
 static mlpv_status count_inputs(const mlpv_plant *p, const char *const *in, int n, int *nu,
                                 mlpv_error *err)
 {
-    int m = p->ncontacts;
+    int m = mlpv_plant_road_contacts(p); /* an actuator is not a contact */
     *nu = 0;
     for (int i = 0; i < n; i++) {
         const char *s = in[i];
@@ -91,7 +91,7 @@ static mlpv_status count_outputs(const mlpv_plant *p, const char *const *out, in
                                  mlpv_error *err)
 {
     double L = p->cont->length;
-    int nsusp = 0;
+    int nsusp = 0, m = mlpv_plant_road_contacts(p);
     for (int v = 0; v < p->nveh; v++) {
         int st[2];
         nsusp += susp_states(p, v, st);
@@ -112,9 +112,9 @@ static mlpv_status count_outputs(const mlpv_plant *p, const char *const *out, in
                              "output \"%.40s\": point %g is outside the span [0, %g]", s, x, L);
         if (k == MLPV_OUT_SUSP && nsusp == 0)
             return MLPV_FAIL(err, MLPV_EINVAL, "output \"susp\": no vehicle has a suspension");
-        if (k == MLPV_OUT_FORCE && p->ncontacts == 0)
+        if (k == MLPV_OUT_FORCE && m == 0)
             return MLPV_FAIL(err, MLPV_EINVAL, "output \"W\": there are no contacts");
-        *ny += k == MLPV_OUT_FORCE ? p->ncontacts : k == MLPV_OUT_SUSP ? nsusp : 1;
+        *ny += k == MLPV_OUT_FORCE ? m : k == MLPV_OUT_SUSP ? nsusp : 1;
         if (*ny > MAX_CHANNELS)
             return MLPV_FAIL(err, MLPV_EINVAL, "more than %d output rows", MAX_CHANNELS);
     }
@@ -132,7 +132,7 @@ mlpv_status mlpv_lpv_channel_check(const mlpv_plant *p, const char *name, int in
 
 static void fill_inputs(const mlpv_plant *p, const char *const *in, int n, mlpv_lpv_channels *ch)
 {
-    int c = 0, m = p->ncontacts;
+    int c = 0, m = mlpv_plant_road_contacts(p);
     for (int i = 0; i < n; i++) {
         const char *s = in[i];
         int all = !strcmp(s, "d") || !strcmp(s, "road");
@@ -154,7 +154,7 @@ static void fill_outputs(const mlpv_plant *p, const char *const *out, int n, mlp
         double x = NAN;
         int k = output_kind(out[i], p->cont->length, &x);
         if (k == MLPV_OUT_FORCE) {
-            for (int j = 0; j < p->ncontacts; j++, r++) {
+            for (int j = 0; j < mlpv_plant_road_contacts(p); j++, r++) {
                 ch->out_kind[r] = k, ch->out_index[r] = j, ch->out_x[r] = NAN;
                 snprintf(ch->yname[r], MLPV_NAME_LEN, "W%d", j + 1);
             }

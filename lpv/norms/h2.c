@@ -88,7 +88,17 @@ mlpv_status mlpv_h2_norm(const mlpv_ss *sys, double *norm, mlpv_error *err)
             t += v;
             tabs += fabs(v);
         }
-    if (t < -1e3 * (double)n * DBL_EPSILON * tabs || !isfinite(t)) {
+    /* W itself is right to about n eps max|W| per entry: a transfer that is zero (a load
+     * off the span driven by the road) sums to a tiny negative number below tabs' scale. */
+    double wmax = 0, cc = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) wmax = fmax(wmax, fabs(MLPV_AT(&W, i, j)));
+    for (int i = 0; i < sys->ny; i++) {
+        double row = 0;
+        for (int j = 0; j < n; j++) row += fabs(MLPV_AT(&sys->C, i, j));
+        cc += row * row;
+    }
+    if (t < -1e3 * (double)n * DBL_EPSILON * (tabs + wmax * cc) || !isfinite(t)) {
         s = MLPV_FAIL(err, MLPV_ENUMERIC, "trace(C Wc C') = %g is not a valid squared norm", t);
         goto done;
     }

@@ -55,7 +55,7 @@ static void vehicle_peaks(demo_case *c)
     c->nveh = p->nveh < 64 ? p->nveh : 64;
     for (int v = 0; v < c->nveh; v++)
         c->veh_peak[v] = 0;
-    for (int j = 0; j < p->ncontacts; j++) {
+    for (int j = 0; j < c->sum.ncontacts; j++) { /* the road contacts */
         int v = p->contact_veh[j];
         if (v < c->nveh) c->veh_peak[v] = fmax(c->veh_peak[v], c->sum.max_dynamic_force[j]);
     }
@@ -73,7 +73,7 @@ static double max_peak(const demo_case *c)
 static mlpv_status write_compare(const char *dir, const demo_case *cs, int run, mlpv_error *err)
 {
     const mlpv_plant *p = cs[0].sc->plant;
-    int np = cs[0].sc->npoints, m = p->ncontacts, cmid = -1;
+    int np = cs[0].sc->npoints, m = mlpv_plant_road_contacts(p), cmid = -1;
     for (int i = 0; i < np; i++)
         if (fabs(cs[0].sc->points[i] - 0.5 * p->cont->length) <= 1e-12 * p->cont->length)
             cmid = 2 + i;

@@ -119,6 +119,9 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
             if (sum.max_dynamic_force[j] > fmax) fmax = sum.max_dynamic_force[j], jmax = j;
         if (sum.ncontacts)
             printf("  peak dynamic contact force %.4g kN (W%d)\n", 1e-3 * fmax, jmax + 1);
+        for (int q = 0; q < sum.nactuators; q++)
+            printf("  actuator %d: peak force on the bridge %.4g kN\n", q + 1,
+                   1e-3 * sum.max_actuator_force[q]);
         if (sum.i_max_a >= 0)
             printf("  peak deck acceleration %.4g m/s^2 at x = %g m (t = %.4g s) over %d point%s\n",
                    sum.max_a_deck, sum.x_max_a_deck, sum.t_max_a_deck, sum.npoints,

@@ -167,7 +167,7 @@ int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int thread
     }
     int plotted = cli_gnuplot();
     if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_tune_write_json(dir, sc->name, spec, r, &err)) ||
-        (s = mlpv_tune_write_scenario(dir, sc, &r->k, &err)) || (s = mlpv_tune_write_verify(dir, &v, &err)) ||
+        (s = mlpv_tune_write_scenario(dir, sc, spec, &r->k, &err)) || (s = mlpv_tune_write_verify(dir, &v, &err)) ||
         (s = mlpv_tune_plot_verify(dir, sc->name, &v, plotted, &err))) {
         cli_report_error(NULL, &err);
         goto done;

@@ -180,14 +180,12 @@ static int col_pos(int np, int m, int j)
 }
 
 /* "W3: vehicle 2, rear axle": which vehicle and axle a contact is, for the legends (the
- * CSV columns keep SPEC's W1..Wm). A parked vehicle is a structural actuator. */
+ * CSV columns keep SPEC's W1..Wm). Structural actuators are not contacts: not drawn. */
 static void contact_legend(const mlpv_plant *p, int j, char *buf, size_t size)
 {
     int v = p->contact_veh[j], k = p->contact_local[j], nc = p->veh[v].nc;
     const mlpv_vehicle *veh = &p->veh[v];
-    if (mlpv_vehicle_parked(veh))
-        snprintf(buf, size, "W%d: actuator", j + 1);
-    else if (nc == 1)
+    if (nc == 1)
         snprintf(buf, size, "W%d: vehicle %d", j + 1, v + 1);
     else if (!strcmp(veh->model, "train")) /* a train's contacts are its axles */
         snprintf(buf, size, "W%d: vehicle %d, axle %d", j + 1, v + 1, k + 1);
@@ -202,12 +200,13 @@ static void contact_legend(const mlpv_plant *p, int j, char *buf, size_t size)
 static void plot_contacts(mlpv_gpbuf *b, const mlpv_plant *p, const char *expr, int first,
                           const char *style)
 {
-    if (p->ncontacts == 0) {
+    int m = mlpv_plant_road_contacts(p);
+    if (m == 0) {
         mlpv__gp(b, "plot 0 notitle\n");
         return;
     }
     mlpv__gp(b, "plot ");
-    for (int j = 0; j < p->ncontacts; j++) {
+    for (int j = 0; j < m; j++) {
         char using[64], leg[80];
         snprintf(using, sizeof using, expr, first + j);
         contact_legend(p, j, leg, sizeof leg);
@@ -222,7 +221,7 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
                                const mlpv_sim_result *res, int run, mlpv_error *err)
 {
     if (!dir || !p || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    int np = res->npoints, m = res->ncontacts;
+    int np = res->npoints, m = mlpv_plant_road_contacts(p);
     double T = res->t[res->nt - 1], L = p->cont->length;
     if (!(T > 0)) T = 1; /* one output row (a tiny duration): a range gnuplot accepts */
     mlpv_gpbuf b = {0};

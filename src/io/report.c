@@ -122,7 +122,7 @@ void mlpv_sim_summary_clear(mlpv_sim_summary *sum)
     free(sum->max_dynamic_force), free(sum->static_force), free(sum->w_mid),
         free(sum->w_static_mid);
     free(sum->max_abs_a), free(sum->max_body_acc), free(sum->t_max_body_acc),
-        free(sum->body_state);
+        free(sum->body_state), free(sum->max_actuator_force);
     memset(sum, 0, sizeof *sum);
 }
 
@@ -267,8 +267,11 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
     int np = res->npoints, m = res->ncontacts, nt = res->nt, nx = res->nx;
     if (nt < 1 || m != p->ncontacts || nx != p->nx)
         return MLPV_FAIL(err, MLPV_EINVAL, "the result does not belong to this plant");
+    int mr = mlpv_plant_road_contacts(p), na = m - mr; /* then the actuators */
     size_t pn = (size_t)(np ? np : 1), mn = (size_t)(m ? m : 1);
-    sum->npoints = np, sum->ncontacts = m, sum->nt = nt, sum->t_end = res->t[nt - 1];
+    sum->npoints = np, sum->ncontacts = mr, sum->nt = nt, sum->t_end = res->t[nt - 1];
+    sum->nactuators = na;
+    sum->max_actuator_force = calloc((size_t)(na ? na : 1), sizeof(double));
     sum->max_w = malloc(pn * sizeof(double)), sum->min_w = malloc(pn * sizeof(double));
     sum->max_W = malloc(mn * sizeof(double)), sum->min_W = malloc(mn * sizeof(double));
     sum->max_dynamic_force = malloc(mn * sizeof(double));
@@ -277,14 +280,15 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
     sum->w_static_mid = malloc((size_t)nt * sizeof(double));
     sum->max_abs_a = malloc(pn * sizeof(double));
     if (!sum->max_w || !sum->min_w || !sum->max_W || !sum->min_W || !sum->max_dynamic_force ||
-        !sum->static_force || !sum->w_mid || !sum->w_static_mid || !sum->max_abs_a) {
+        !sum->static_force || !sum->w_mid || !sum->w_static_mid || !sum->max_abs_a ||
+        !sum->max_actuator_force) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary");
         goto done;
     }
     for (int i = 0; i < np; i++)
         sum->max_w[i] = -INFINITY, sum->min_w[i] = INFINITY, sum->max_abs_a[i] = 0;
     sum->i_max_a = -1, sum->max_a_deck = 0, sum->x_max_a_deck = NAN, sum->t_max_a_deck = NAN;
-    for (int j = 0; j < m; j++) {
+    for (int j = 0; j < mr; j++) {
         sum->max_W[j] = -INFINITY, sum->min_W[j] = INFINITY, sum->max_dynamic_force[j] = 0;
         sum->static_force[j] = p->d[j];
     }
@@ -306,12 +310,14 @@ mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
                 sum->max_a_deck = aa, sum->i_max_a = i, sum->x_max_a_deck = res->points[i],
                 sum->t_max_a_deck = res->t[k];
         }
-        for (int j = 0; j < m; j++) {
+        for (int j = 0; j < mr; j++) {
             if (W[j] > sum->max_W[j]) sum->max_W[j] = W[j];
             if (W[j] < sum->min_W[j]) sum->min_W[j] = W[j];
             double dyn = fabs(W[j] - p->d[j]);
             if (dyn > sum->max_dynamic_force[j]) sum->max_dynamic_force[j] = dyn;
         }
+        for (int q = 0; q < na; q++) /* weightless: W is the actuator's force */
+            sum->max_actuator_force[q] = fmax(sum->max_actuator_force[q], fabs(W[mr + q]));
         double wm;
         if (imid >= 0)
             wm = w[imid];
@@ -344,22 +350,25 @@ mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
     mlpv__afile a;
     mlpv_status s = mlpv__afile_open(&a, dir, "simulate.csv", err);
     if (s) return s;
-    int np = res->npoints, m = res->ncontacts;
+    int np = res->npoints, m = res->ncontacts, mr = sum->ncontacts;
     char lab[64];
     FILE *f = a.f;
     fputs("t", f);
     for (int i = 0; i < np; i++)
         mlpv__report_point_label(lab, sizeof lab, "w", res->points[i]), fprintf(f, ",%s", lab);
-    for (int j = 0; j < m; j++)
+    for (int j = 0; j < mr; j++)
         fprintf(f, ",W%d", j + 1);
     for (int i = 0; i < np; i++)
         mlpv__report_point_label(lab, sizeof lab, "v", res->points[i]), fprintf(f, ",%s", lab);
     for (int i = 0; i < np; i++)
         mlpv__report_point_label(lab, sizeof lab, "a", res->points[i]), fprintf(f, ",%s", lab);
-    for (int j = 0; j < m; j++)
+    for (int j = 0; j < mr; j++)
         fprintf(f, ",pos%d", j + 1);
     mlpv__report_point_label(lab, sizeof lab, "w_static", sum->mid);
-    fprintf(f, ",%s\n", lab);
+    fprintf(f, ",%s", lab);
+    for (int j = mr; j < m; j++)
+        fprintf(f, ",actuator%d", j - mr + 1);
+    fputc('\n', f);
     /* each row's numbers as printf's %.10g, by mlpv__fmt_g (no printf per number), one write */
     size_t cols = 2 + 3 * (size_t)np + 2 * (size_t)m;
     char *line = malloc(cols * (MLPV_FMT_SIZE + 1) + 1);
@@ -372,11 +381,12 @@ mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
 #define CSV_NUM(x) (n += (size_t)mlpv__fmt_g(line + n, (x), 10), line[n++] = ',')
         CSV_NUM(res->t[k]);
         for (int i = 0; i < np; i++) CSV_NUM(res->w[kp + i]);
-        for (int j = 0; j < m; j++) CSV_NUM(res->W[km + j]);
+        for (int j = 0; j < mr; j++) CSV_NUM(res->W[km + j]);
         for (int i = 0; i < np; i++) CSV_NUM(res->v[kp + i]);
         for (int i = 0; i < np; i++) CSV_NUM(res->a[kp + i]);
-        for (int j = 0; j < m; j++) CSV_NUM(res->zeta[km + j]);
+        for (int j = 0; j < mr; j++) CSV_NUM(res->zeta[km + j]);
         CSV_NUM(sum->w_static_mid[k]);
+        for (int j = mr; j < m; j++) CSV_NUM(res->W[km + j]); /* the actuators' forces */
 #undef CSV_NUM
         line[n - 1] = '\n';
         fwrite(line, 1, n, f);
@@ -412,12 +422,12 @@ static cJSON *per_point(const char *prefix, const double *pts, const double *v, 
     return o;
 }
 
-static cJSON *per_contact(const double *v, int n)
+static cJSON *per_contact(const char *prefix, const double *v, int n)
 {
     cJSON *o = cJSON_CreateObject();
     char lab[32];
     for (int j = 0; o && j < n; j++) {
-        snprintf(lab, sizeof lab, "W%d", j + 1);
+        snprintf(lab, sizeof lab, "%s%d", prefix, j + 1);
         if (!add_num(o, lab, v[j])) return cJSON_Delete(o), NULL;
     }
     return o;
@@ -496,7 +506,7 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
     mlpv_status s = MLPV_OK;
     char *text = NULL;
     cJSON *root = cJSON_CreateObject(), *daf = cJSON_CreateObject(), *st = cJSON_CreateObject();
-    int np = res->npoints, m = res->ncontacts, ok = root && daf && st;
+    int np = res->npoints, m = sum->ncontacts, ok = root && daf && st;
     const mlpv_sim_stats *ss = &res->stats;
     ok = ok && cJSON_AddStringToObject(root, "name", name ? name : "");
     cJSON *wa = ok ? cJSON_AddArrayToObject(root, "warnings") : NULL;
@@ -509,10 +519,13 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
          cJSON_AddNumberToObject(root, "rows", res->nt);
     ok = ok && add_obj(root, "max_w", per_point("w", res->points, sum->max_w, np));
     ok = ok && add_obj(root, "min_w", per_point("w", res->points, sum->min_w, np));
-    ok = ok && add_obj(root, "max_W", per_contact(sum->max_W, m));
-    ok = ok && add_obj(root, "min_W", per_contact(sum->min_W, m));
-    ok = ok && add_obj(root, "max_dynamic_force", per_contact(sum->max_dynamic_force, m));
-    ok = ok && add_obj(root, "static_force", per_contact(sum->static_force, m));
+    ok = ok && add_obj(root, "max_W", per_contact("W", sum->max_W, m));
+    ok = ok && add_obj(root, "min_W", per_contact("W", sum->min_W, m));
+    ok = ok && add_obj(root, "max_dynamic_force", per_contact("W", sum->max_dynamic_force, m));
+    ok = ok && add_obj(root, "static_force", per_contact("W", sum->static_force, m));
+    if (sum->nactuators)
+        ok = ok && add_obj(root, "max_actuator_force",
+                           per_contact("actuator", sum->max_actuator_force, sum->nactuators));
     ok = ok && add_num(root, "DAF", sum->DAF);
     ok = ok && add_num(daf, "midspan", sum->mid) && add_num(daf, "max_w", sum->max_w_mid) &&
          add_num(daf, "t_max_w", sum->t_max_w_mid) &&

@@ -96,3 +96,11 @@ void mlpv__plant_eval_u(const mlpv_plant *p, mlpv_plant_work *w, const double *x
         w->u[j] = (w->on[j] ? mlpv__dot(ns, w->g + (size_t)j * ns, x) : 0) - w->zetadot[j] * dh;
     }
 }
+
+int mlpv_plant_road_contacts(const mlpv_plant *p)
+{
+    int m = 0;
+    while (m < p->ncontacts && strcmp(p->veh[p->contact_veh[m]].model, "controller") != 0)
+        m++;
+    return m;
+}

@@ -130,7 +130,7 @@ static mlpv_status run_simulate(mlpv__sweep_worker *w, const mlpv_scenario *sc, 
     mlpv_status s = mlpv_simulate_into(sc->plant, &opt, r, err);
     if (!s) s = mlpv_sim_summarize(sc->plant, r, &sum, err);
     if (s) goto done;
-    int np = r->npoints, m = r->ncontacts, q = 0;
+    int np = r->npoints, m = sum.ncontacts, q = 0; /* the road contacts: no actuator */
     for (int i = 0; i < np; i++) w->metrics[q++] = sum.max_w[i];
     for (int i = 0; i < np; i++) w->metrics[q++] = sum.min_w[i];
     for (int i = 0; i < np; i++) {

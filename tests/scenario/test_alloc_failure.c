@@ -111,7 +111,7 @@ static mlpv_status pipeline(mlpv_error *err)
     if ((s = mlpv_tune_verify(sc->plant, &tr->k, &sc->sim, &ver, err))) goto done;
     have_ver = 1;
     if ((s = mlpv_tune_write_json(dir, sc->name, spec, tr, err)) ||
-        (s = mlpv_tune_write_scenario(dir, sc, &tr->k, err)))
+        (s = mlpv_tune_write_scenario(dir, sc, spec, &tr->k, err)))
         goto done;
 done:
     if (have_ver) mlpv_tune_verification_clear(&ver);
