@@ -29,8 +29,8 @@
  * (linear vehicles only: a law's parameters cannot be scheduled).
  * Structure laws add a parked weightless controller vehicle (mlpv_vehicle_controller):
  * velocity_feedback (force -gain x bridge velocity at the sensor) and dynamic (an order
- * 1..4 state space from the sensor velocity to the actuator force, entries A11.., B1..,
- * C1.., D all tuned).
+ * 1..4 state space x' = A x + B v_s from the sensor velocity, force -(C x + D v_s),
+ * entries A11.., B1.., C1.., D all tuned): one sign, positive gain or D = damping.
  * Parameter names: the gain ("c_sky"), then ".V" (vehicle number, 1-based) when not
  * shared, then "@X" (knot X, %g) when scheduled; e.g. "c_sky.2@10". */
 #ifndef MLPV_SYNTH_H
@@ -171,6 +171,12 @@ typedef struct {
 
 enum { MLPV_GRADIENT_ANALYTIC = 0, MLPV_GRADIENT_FD = 1 };
 
+/* Where tuned value x of parameter i sits in its bounds: -1 on the lower, +1 on the upper
+ * (within 1e-9 of the box's width), 2 fixed (lo = hi), 0 inside. */
+MLPV_API int mlpv_tune_at_bound(const mlpv_tune_spec *s, int i, double x);
+/* "lower", "upper", "fixed" or NULL (inside), for messages and tune.json. */
+MLPV_API const char *mlpv_tune_bound_name(int at);
+
 /* Defaults: no laws, hinf_max from "d" to "w@L/2", 33 positions from 0 to L. */
 MLPV_API void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open);
 
@@ -204,6 +210,11 @@ typedef struct {
     int nlopt_result;        /* the last stage's nlopt_result code */
     char algorithm[128];     /* "GN_DIRECT_L+LN_BOBYQA" */
     char note[256];          /* e.g. "the optimiser's returned point was worse than ..." */
+    /* A frozen objective (hinf_max, h2_mean) from a frozen-unstable start: the tuning
+     * first minimises the worst abscissa, then the norm from the stable point found.
+     * stable = 0: no stabilising point was found (the result is the least unstable
+     * point, not a tuned controller); always 1 for time-domain objectives. */
+    int start_unstable, stable;
 } mlpv_tune_result;
 
 /* Tune: NLopt on the parameters scaled to [0, 1] within their bounds; keeps the best

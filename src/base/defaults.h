@@ -49,6 +49,9 @@
 /* the scaled value of an unstable point (1000 times the passive worst case), in the
  * objective, the merit and the minimax form, and of a constraint not evaluated */
 #define MLPV_TUNE_UNSTABLE 1e3
+/* phase 1 of a tuning from a frozen-unstable start stops once the worst frozen abscissa
+ * is below minus this (1/s); then the norm is tuned from there */
+#define MLPV_TUNE_STABLE_MARGIN 1e-3
 /* share of the evaluations the default global stage (GN_DIRECT_L) may use */
 #define MLPV_TUNE_GLOBAL_SHARE 0.6
 /* initial step of the default local polish, in the variables scaled to [0, 1] */

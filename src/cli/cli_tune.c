@@ -70,12 +70,16 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_tune_spec *spec, c
            k->susp && k->structure ? " + " : "", k->structure ? mlpv_struct_law_name(k->structure) : "",
            r->algorithm, r->evals, r->seconds, r->seconds_to_best);
     double po = pct(r->passive.objective, r->tuned.objective);
-    printf("  %s: passive %.6g, tuned %.6g (%.1f%% %s)%s\n", mlpv_objective_name(spec->objective),
-           r->passive.objective, r->tuned.objective, fabs(po), po >= 0 ? "lower" : "higher",
-           r->tuned.feasible ? "" : "  [constraints NOT met]");
-    int show = k->np < 8 ? k->np : 8;
-    for (int i = 0; i < show; i++) printf("  %-24s %.6g\n", k->name[i], k->value[i]);
-    if (show < k->np) printf("  ... (%d more in tune.json)\n", k->np - show);
+    printf("  %s: passive %.6g%s, tuned %.6g", mlpv_objective_name(spec->objective), r->passive.objective,
+           r->start_unstable ? " (frozen-unstable start: stabilised first)" : "", r->tuned.objective);
+    if (isfinite(po)) printf(" (%.1f%% %s)", fabs(po), po >= 0 ? "lower" : "higher");
+    printf("%s\n", r->tuned.feasible ? "" : "  [constraints NOT met]");
+    for (int i = 0; i < k->np; i++) { /* every one, flagged when it ended on a bound */
+        const char *w = mlpv_tune_bound_name(mlpv_tune_at_bound(spec, i, k->value[i]));
+        printf("  %-24s %.6g", k->name[i], k->value[i]);
+        if (w) printf(w[0] == 'f' ? "  (fixed: lo = hi)" : "  (at its %s bound)", w);
+        printf("\n");
+    }
     const mlpv_sim_result *a = &v->passive, *b = &v->tuned;
     for (int i = 0; i < a->npoints; i++) {
         double pa = 0, pb = 0;
@@ -156,6 +160,17 @@ int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int thread
     tune_progress tp = {cli_progress_start("tuning", quiet), ""};
     mlpv_tune_opts o = {progress_cb, &tp};
     s = mlpv_tune(sc->plant, spec, &o, r, &err);
+    if (!s && !r->stable) { /* the least unstable point is no tuned controller: write nothing */
+        cli_progress_done(tp.p);
+        char at[256] = "";
+        for (int i = 0, n = 0; i < r->k.np && n >= 0 && (size_t)n < sizeof at; i++)
+            n += snprintf(at + n, sizeof at - (size_t)n, "%s%s = %g", i ? ", " : "", r->k.name[i], r->k.value[i]);
+        cli_error("%s: tune: no stabilising point found: the closed loop was frozen-unstable at "
+                  "every one of the %d evaluations; the least unstable (%s) has a worst frozen "
+                  "abscissa of %.4g 1/s. Widen the bounds, change the law or give more "
+                  "tune.max_evals. Nothing written.", sc->name, r->evals, at, r->tuned.abscissa);
+        goto done;
+    }
     if (!s) {
         cli_progress_set(tp.p, -1, "verifying (simulating passive and tuned)");
         s = mlpv_tune_verify(sc->plant, &r->k, &spec->sim, &v, &err);

@@ -101,6 +101,13 @@ mlpv_status mlpv_tune_write_json(const char *dir, const char *name, const mlpv_t
     if (spec->has_force) cJSON_AddItemToObject(cs, "force_max", pair(r->passive.force, r->tuned.force, spec->force_max));
     if (spec->has_stroke)
         cJSON_AddItemToObject(cs, "stroke_max", pair(r->passive.stroke, r->tuned.stroke, spec->stroke_max));
+    cJSON *ab = cJSON_AddObjectToObject(root, "at_bound"); /* the parameters that ended on a bound */
+    for (int i = 0; i < k->np; i++) {
+        const char *w = mlpv_tune_bound_name(mlpv_tune_at_bound(spec, i, k->value[i]));
+        if (w) cJSON_AddStringToObject(ab, k->name[i], w);
+    }
+    cJSON_AddBoolToObject(root, "start_unstable", r->start_unstable);
+    cJSON_AddBoolToObject(root, "stable", r->stable);
     cJSON_AddBoolToObject(root, "feasible", r->tuned.feasible);
     cJSON_AddItemToObject(root, "abscissa", pair(r->passive.abscissa, r->tuned.abscissa, NAN));
     cJSON_AddStringToObject(root, "algorithm", r->algorithm);

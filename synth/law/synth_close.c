@@ -112,12 +112,14 @@ static mlpv_status structure_vehicle(const mlpv_controller *k, mlpv_vehicle *out
     const double *p = k->value + k->nsusp;
     if (k->structure == MLPV_STRUCT_VELOCITY_FEEDBACK)
         return mlpv_vehicle_controller(out, 0, NULL, NULL, NULL, -p[0], k->actuator, k->sensor, err);
+    /* One sign for both laws: positive = damping. The force on the bridge is
+     * -(C x_k + D v_s), as velocity feedback's is -gain v_s: D = gain is that damper. */
     int n = k->order;
     double A[16], B[4], C[4];
     for (int r = 0; r < n; r++)
         for (int c = 0; c < n; c++) A[r + c * n] = p[r * n + c]; /* named row-major */
-    for (int r = 0; r < n; r++) B[r] = p[n * n + r], C[r] = p[n * n + n + r];
-    return mlpv_vehicle_controller(out, n, A, B, C, p[n * n + 2 * n], k->actuator, k->sensor, err);
+    for (int r = 0; r < n; r++) B[r] = p[n * n + r], C[r] = -p[n * n + n + r];
+    return mlpv_vehicle_controller(out, n, A, B, C, -p[n * n + 2 * n], k->actuator, k->sensor, err);
 }
 
 static mlpv_status close_parts(const mlpv_plant *open, const mlpv_controller *k, mlpv_continuum *cont,

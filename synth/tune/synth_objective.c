@@ -40,6 +40,18 @@ void mlpv_tune_spec_default(mlpv_tune_spec *s, const mlpv_plant *open)
     mlpv_sim_options_default(&s->sim);
 }
 
+int mlpv_tune_at_bound(const mlpv_tune_spec *s, int i, double x)
+{
+    double lo = s->lo[i], hi = s->hi[i], tol = 1e-9 * (hi - lo);
+    if (hi == lo) return 2;
+    return x <= lo + tol ? -1 : x >= hi - tol ? 1 : 0;
+}
+
+const char *mlpv_tune_bound_name(int at)
+{
+    return at == -1 ? "lower" : at == 1 ? "upper" : at == 2 ? "fixed" : NULL;
+}
+
 double mlpv__synth_grid_position(const mlpv_tune_spec *spec, int i)
 {
     int n = spec->npos;

@@ -41,6 +41,9 @@ typedef struct {
     mlpv_error *err;
     nlopt_opt cur;
     int penalty;      /* constraints folded into the objective */
+    int stabilise;    /* phase 1: minimise the worst frozen abscissa, stop below stop_at */
+    double stop_at;
+    mlpv_tune_value best_v; /* the value at best_x */
 } tctx;
 
 static void to_params(const tctx *c, const double *z, double *x)
@@ -96,7 +99,7 @@ static const mlpv_tune_value *eval_z(tctx *c, const double *z)
     if (c->last.feasible ? (!c->have_feasible || c->last.objective < c->best)
                          : (!c->have_feasible && mr < c->best_merit)) {
         if (c->last.feasible) c->best = c->last.objective, c->have_feasible = 1;
-        c->best_merit = mr;
+        c->best_merit = mr, c->best_v = c->last;
         memcpy(c->best_x, x, (size_t)c->spec->k.np * sizeof *x);
         c->t_best = mlpv__now() - c->t0;
     }
@@ -117,10 +120,13 @@ static double point_value(const tctx *c, const double *fk, int k)
 /* Forward differences in the scaled variables (step MLPV_TUNE_FD_STEP of the box) of fn(z). */
 typedef double (*zfun)(tctx *c, const double *z, int which);
 
+#define WHICH_ABSCISSA (-2) /* f_merit: the worst frozen abscissa (phase 1) */
+
 static double f_merit(tctx *c, const double *z, int which)
 {
     const mlpv_tune_value *v = eval_z(c, z);
     if (!v) return HUGE_VAL;
+    if (which == WHICH_ABSCISSA) return isfinite(v->abscissa) ? v->abscissa : MLPV_TUNE_UNSTABLE;
     if (which < 0)
         return c->penalty                ? merit(c, v)
                : isfinite(v->objective) ? v->objective / c->scale
@@ -168,8 +174,12 @@ static int norm_rows(tctx *c, const double *z)
 static double obj_cb(unsigned n, const double *z, double *grad, void *data)
 {
     tctx *c = data;
-    double f = f_merit(c, z, -1);
+    double f = f_merit(c, z, c->stabilise ? WHICH_ABSCISSA : -1);
     if (!grad) return f;
+    if (c->stabilise) {
+        fd_grad(c, z, f, grad, WHICH_ABSCISSA);
+        return f;
+    }
     if (!c->penalty && isfinite(c->last.objective) && norm_rows(c, z)) {
         int np = c->spec->npos;
         if (c->spec->objective == MLPV_OBJ_HINF_MAX) { /* the max: its largest point's */
@@ -267,7 +277,8 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
         return MLPV_FAIL(err, MLPV_EINVAL, "unknown NLopt algorithm \"%.60s\" (e.g. GN_DIRECT_L, "
                                            "LN_BOBYQA, LN_COBYLA, LD_SLSQP)", name);
     const mlpv_tune_spec *s = c->spec;
-    int grad = name[1] == 'D', minimax = grad && takes_constraints(name) && s->objective == MLPV_OBJ_HINF_MAX;
+    int grad = name[1] == 'D',
+        minimax = !c->stabilise && grad && takes_constraints(name) && s->objective == MLPV_OBJ_HINF_MAX;
     unsigned n = (unsigned)c->n + (minimax ? 1 : 0);
     nlopt_opt opt = nlopt_create(alg, n), loc = NULL;
     mlpv_status st = MLPV_OK;
@@ -275,7 +286,7 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
     double lo[NMAX + 1], hi[NMAX + 1], zt[NMAX + 1], *tol = c->tol; /* npos + 3 */
     for (int j = 0; j < c->n; j++) lo[j] = 0, hi[j] = 1, zt[j] = z[j];
     for (int i = 0; i < s->npos + 3; i++) tol[i] = MLPV_TUNE_CONSTRAINT_TOL;
-    c->penalty = !takes_constraints(name) && c->ncons > 0;
+    c->penalty = !c->stabilise && !takes_constraints(name) && c->ncons > 0;
     if (minimax) {
         const mlpv_tune_value *v = eval_z(c, z);
         double t0 = 0;
@@ -294,7 +305,8 @@ static mlpv_status stage(tctx *c, const char *name, int budget, double step, dou
         if (r > 0) r = nlopt_add_inequality_mconstraint(opt, (unsigned)(s->npos + c->ncons), minimax_cb, c, tol);
     } else {
         r = nlopt_set_min_objective(opt, obj_cb, c);
-        if (r > 0 && !c->penalty && c->ncons > 0)
+        if (c->stabilise) nlopt_set_stopval(opt, c->stop_at);
+        else if (r > 0 && !c->penalty && c->ncons > 0)
             r = nlopt_add_inequality_mconstraint(opt, (unsigned)c->ncons, cons_cb, c, tol);
     }
     if (r < 0) {
@@ -327,6 +339,45 @@ done:
     nlopt_destroy(loc);
     nlopt_destroy(opt);
     return st;
+}
+
+/* z: the scaled box point of parameters x. */
+static void to_z(const tctx *c, const double *x, double *z)
+{
+    const mlpv_tune_spec *s = c->spec;
+    for (int j = 0; j < c->n; j++) {
+        int i = c->idx[j];
+        z[j] = (x[i] - s->lo[i]) / (s->hi[i] - s->lo[i]);
+    }
+}
+
+/* Phase 1, when the start is frozen-unstable (a frozen norm is then infinite and orders
+ * nothing): minimise the worst frozen abscissa, which is finite, until it is below
+ * -MLPV_TUNE_STABLE_MARGIN: a global stage with half the budget, then, if no point is
+ * stable yet, a local one from the best point with the rest.
+ * Then phase 2 tunes the norm from there, normalised by the norm found. 1 if stabilised.
+ * The global stage is a controlled random search (seeded by tune.seed): the abscissa has
+ * local minima on the box's faces, and DIRECT_L, locally biased, sat in one (a moving
+ * sprung mass at 60 m/s, stable only below about 2.3 Hz of [1, 20] Hz: DIRECT_L ended at 20 Hz
+ * after 69 evaluations, CRS2 found 1.48 Hz within 30). */
+#define PHASE1_GLOBAL "GN_CRS2_LM"
+static int stabilise(tctx *c, double *z, int *rc, mlpv_status *st, mlpv_error *err)
+{
+    c->stabilise = 1;
+    c->stop_at = -MLPV_TUNE_STABLE_MARGIN;
+    *st = stage(c, PHASE1_GLOBAL, c->max_evals / 2 - c->evals, 0, z, rc, err);
+    if (!*st && !isfinite(c->best_v.objective) && c->evals < c->max_evals) {
+        to_z(c, c->best_x, z);
+        *st = stage(c, c->n >= 2 ? "LN_BOBYQA" : "LN_COBYLA", c->max_evals - c->evals, MLPV_TUNE_POLISH_STEP, z, rc, err);
+    }
+    c->stabilise = 0;
+    int stable = isfinite(c->best_v.objective);
+    if (stable) { /* phase 2's scale: the norm at the stabilised point */
+        c->scale = c->best_v.objective > 0 ? c->best_v.objective : 1;
+        c->best_merit = merit(c, &c->best_v);
+        to_z(c, c->best_x, z);
+    }
+    return stable;
 }
 
 mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const mlpv_tune_opts *o,
@@ -368,14 +419,26 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
         int i = c->idx[j];
         z[j] = fmin(1, fmax(0, (k->value[i] - spec->lo[i]) / (spec->hi[i] - spec->lo[i])));
     }
-    int rc = 0;
-    if (c->n == 0) {
-        eval_z(c, z);
+    int rc = 0, frozen = spec->objective == MLPV_OBJ_HINF_MAX || spec->objective == MLPV_OBJ_H2_MEAN;
+    const mlpv_tune_value *v0 = eval_z(c, z);
+    if (!v0) {
+        s = c->status;
+        goto done;
+    }
+    res->start_unstable = frozen && !isfinite(v0->objective);
+    const char *phase1 = res->start_unstable ? "abscissa " PHASE1_GLOBAL ", then " : "";
+    if (res->start_unstable && c->n > 0 && !stabilise(c, z, &rc, &s, err)) {
+        if (s) goto done;
+        snprintf(res->algorithm, sizeof res->algorithm, "abscissa " PHASE1_GLOBAL " (no stable point)");
+        snprintf(res->note, sizeof res->note, "no stabilising point found in %d evaluations: the least "
+                 "unstable has a worst frozen abscissa of %.4g 1/s", c->evals, c->best_v.abscissa);
+    } else if (s) {
+        goto done;
+    } else if (c->n == 0) {
         snprintf(res->algorithm, sizeof res->algorithm, "none (every bound is a point)");
     } else if (spec->algorithm[0]) {
-        eval_z(c, z);
         s = stage(c, spec->algorithm, c->max_evals - c->evals, 0, z, &rc, err);
-        snprintf(res->algorithm, sizeof res->algorithm, "%s", spec->algorithm);
+        snprintf(res->algorithm, sizeof res->algorithm, "%s%s", phase1, spec->algorithm);
     } else {
         /* the frozen norms have analytic gradients: polish with them (hinf_max in the
          * minimax form, h2_mean, which is smooth, by L-BFGS) */
@@ -385,8 +448,8 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
                             : c->ncons                                  ? "LN_COBYLA"
                             : c->n >= 2                                 ? "LN_BOBYQA"
                                                                         : "LN_COBYLA";
-        eval_z(c, z);
-        int global = (int)(MLPV_TUNE_GLOBAL_SHARE * c->max_evals);
+        int global = res->start_unstable ? c->evals + (int)(MLPV_TUNE_GLOBAL_SHARE * (c->max_evals - c->evals))
+                                         : (int)(MLPV_TUNE_GLOBAL_SHARE * c->max_evals);
         s = stage(c, "GN_DIRECT_L", global - c->evals, 0, z, &rc, err);
         if (!s && c->evals < c->max_evals && !(c->max_time > 0 && mlpv__now() - c->t0 > c->max_time)) {
             /* polish from the best point seen (DIRECT's returned point is its best, but keep
@@ -397,7 +460,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
             }
             s = stage(c, local, c->max_evals - c->evals, MLPV_TUNE_POLISH_STEP, z, &rc, err);
         }
-        snprintf(res->algorithm, sizeof res->algorithm, "GN_DIRECT_L+%s", local);
+        snprintf(res->algorithm, sizeof res->algorithm, "%sGN_DIRECT_L+%s", phase1, local);
     }
     if (s) goto done;
     res->nlopt_result = rc;
@@ -406,7 +469,9 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     /* the returned point vs the best seen: NLopt's own answer is not trusted */
     double xr[MLPV_SYNTH_MAX_PARAMS];
     to_params(c, z, xr);
-    if (memcmp(xr, c->best_x, (size_t)k->np * sizeof *xr))
+    if (res->note[0])
+        ; /* phase 1 said why */
+    else if (memcmp(xr, c->best_x, (size_t)k->np * sizeof *xr))
         snprintf(res->note, sizeof res->note, "kept the best %s point seen (the optimiser returned "
                  "another point, result %s)", c->have_feasible ? "feasible" : "(least infeasible)",
                  nlopt_result_to_string((nlopt_result)rc));
@@ -415,6 +480,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     res->k = *k;
     memcpy(res->k.value, c->best_x, (size_t)k->np * sizeof *xr);
     if ((s = mlpv_tune_evaluate(open, spec, res->k.value, &res->tuned, err))) goto done;
+    res->stable = !frozen || isfinite(res->tuned.objective);
     res->seconds = mlpv__now() - c->t0;
     res->gradients = c->ngrad;
 done:
