@@ -56,6 +56,9 @@ typedef struct {
 
 MLPV_API void mlpv_analyze_opts_default(mlpv_analyze_opts *o);
 
+#define MLPV_STABILITY_RTOL 1e-8
+enum { MLPV_UNSTABLE = -1, MLPV_MARGINAL = 0, MLPV_STABLE = 1 };
+
 /* Results, point k = i * max(1, nspeeds) + s for position i and speed s (position-major,
  * the row order of analyze.csv). Quantities not computed are NAN (lyap: -1). */
 typedef struct {
@@ -65,6 +68,12 @@ typedef struct {
     double *zeta, *zetadot;   /* npoints x ncontacts (row k at k * ncontacts) */
     double *abscissa, *min_damping, *h2, *hinf, *hinf_freq; /* npoints; inf: +INFINITY */
     int *lyap;                                              /* npoints: 1, 0, or -1 */
+    /* The stability verdict (with eig), npoints: MLPV_STABLE where abscissa <
+     * -MLPV_STABILITY_RTOL max|lambda| (the fastest eigenvalue's modulus sets the scale of
+     * rounding), MLPV_MARGINAL where |abscissa| <= that (an undamped mode: 0 or +-1e-14 by
+     * rounding, the same verdict at every speed), MLPV_UNSTABLE above; -2 not computed.
+     * The H2 and H-infinity norms of a point that is not stable are +INFINITY. */
+    int *stable;
     int *hinf_iterations;                                   /* npoints: Hamiltonians solved */
     /* Eigenvalues, npoints x nx (row k at k * nx): entry b continues branch b from the
      * previous position at the same speed (mlpv_eig_track). */

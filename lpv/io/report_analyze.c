@@ -149,9 +149,10 @@ mlpv_status mlpv_report_analyze_json(const char *dir, const mlpv_analysis *r,
     char *text = NULL;
     mlpv_status s = MLPV_OK;
     int ok = root && grid && chn && cnt;
-    int nsp = r->nspeeds > 0 ? r->nspeeds : 1, stable = 0, certified = 0;
+    int nsp = r->nspeeds > 0 ? r->nspeeds : 1, stable = 0, marginal = 0, certified = 0;
     for (int k = 0; k < r->npoints; k++)
-        stable += r->abscissa[k] < 0, certified += r->lyap[k] == 1;
+        stable += r->stable[k] == MLPV_STABLE, marginal += r->stable[k] == MLPV_MARGINAL,
+            certified += r->lyap[k] == 1;
     ok = ok && cJSON_AddStringToObject(root, "name", in->name ? in->name : "");
     ok = ok && add_num(grid, "from", r->position[0]) &&
          add_num(grid, "to", r->position[(size_t)(r->npos - 1) * nsp]) &&
@@ -181,6 +182,8 @@ mlpv_status mlpv_report_analyze_json(const char *dir, const mlpv_analysis *r,
                         where(r, r->hinf, mlpv_analysis_max_hinf(r), "frequency", r->hinf_freq));
     ok = ok && cJSON_AddNumberToObject(cnt, "stable", stable) &&
          cJSON_AddNumberToObject(cnt, "unstable", r->npoints - stable) &&
+         cJSON_AddNumberToObject(cnt, "marginal", marginal) && /* counted in unstable */
+         add_num(cnt, "stability_rtol", MLPV_STABILITY_RTOL) &&
          cJSON_AddNumberToObject(cnt, "lyapunov", certified) &&
          cJSON_AddNumberToObject(cnt, "failed", r->nfailed);
     if (ok && (ok = cJSON_AddItemToObject(root, "counts", cnt))) cnt = NULL;

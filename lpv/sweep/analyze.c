@@ -28,7 +28,7 @@ void mlpv_analysis_clear(mlpv_analysis *r)
     if (!r) return;
     free(r->position), free(r->speed), free(r->time), free(r->zeta), free(r->zetadot);
     free(r->abscissa), free(r->min_damping), free(r->h2), free(r->hinf), free(r->hinf_freq);
-    free(r->lyap), free(r->hinf_iterations), free(r->eig_re), free(r->eig_im);
+    free(r->lyap), free(r->hinf_iterations), free(r->eig_re), free(r->eig_im), free(r->stable);
     memset(r, 0, sizeof *r);
 }
 
@@ -74,6 +74,10 @@ static mlpv_status compute_point(sweep *sw, int k, double warm, mlpv_error *err)
         if ((s = mlpv_mat_eig(&sys.A, re, im, err))) goto done;
         r->abscissa[k] = mlpv_eig_abscissa(nx, re);
         r->min_damping[k] = mlpv_eig_min_damping(nx, re, im);
+        double scale = 0, tol;
+        for (int i = 0; i < nx; i++) scale = fmax(scale, hypot(re[i], im[i]));
+        tol = MLPV_STABILITY_RTOL * scale;
+        r->stable[k] = r->abscissa[k] < -tol ? MLPV_STABLE : r->abscissa[k] <= tol ? MLPV_MARGINAL : MLPV_UNSTABLE;
     }
     if (o->h2) {
         mlpv_error_clear(&e);
@@ -106,6 +110,10 @@ static mlpv_status compute_point(sweep *sw, int k, double warm, mlpv_error *err)
             pd = -1;
         }
         r->lyap[k] = pd;
+    }
+    if (o->eig && r->stable[k] != MLPV_STABLE) { /* unbounded, whatever rounding gave */
+        if (o->h2) r->h2[k] = INFINITY;
+        if (o->hinf) r->hinf[k] = INFINITY, r->hinf_freq[k] = NAN;
     }
     s = MLPV_OK;
     goto done;
@@ -158,14 +166,15 @@ static mlpv_status alloc_results(mlpv_analysis *r, int npoints, int nx, int m, m
     r->hinf_freq = malloc(n * sizeof(double)), r->lyap = malloc(n * sizeof(int));
     r->hinf_iterations = calloc(n, sizeof(int));
     r->eig_re = calloc(ne, sizeof(double)), r->eig_im = calloc(ne, sizeof(double));
+    r->stable = malloc(n * sizeof(int));
     if (!r->position || !r->speed || !r->time || !r->zeta || !r->zetadot || !r->abscissa ||
         !r->min_damping || !r->h2 || !r->hinf || !r->hinf_freq || !r->lyap || !r->hinf_iterations ||
-        !r->eig_re || !r->eig_im)
+        !r->eig_re || !r->eig_im || !r->stable)
         return MLPV_FAIL(err, MLPV_ENOMEM, "results of %d grid points", npoints);
     for (size_t k = 0; k < n; k++) {
         r->time[k] = r->abscissa[k] = r->min_damping[k] = NAN;
         r->h2[k] = r->hinf[k] = r->hinf_freq[k] = NAN;
-        r->lyap[k] = -1;
+        r->lyap[k] = -1, r->stable[k] = -2;
     }
     return MLPV_OK;
 }

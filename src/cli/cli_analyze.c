@@ -80,7 +80,7 @@ static void fill_summary(const mlpv_analysis *r, cli_analyze_summary *s)
     s->worst_speed = s->min_damping_speed = s->max_hinf_speed = NAN;
     s->max_finite_hinf = s->max_finite_hinf_position = s->max_finite_hinf_speed = NAN;
     for (int k = 0; k < r->npoints; k++) {
-        s->stable += r->abscissa[k] < 0;
+        s->stable += r->stable[k] == MLPV_STABLE, s->marginal += r->stable[k] == MLPV_MARGINAL;
         s->lyapunov += r->lyap[k] == 1;
         if (!isnan(r->min_damping[k]) && !(r->min_damping[k] >= s->min_damping))
             s->min_damping = r->min_damping[k], s->min_damping_position = r->position[k],
@@ -121,16 +121,19 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
            r->seconds);
     char b1[48], b2[48];
     printf("  worst frozen spectral abscissa %.4g 1/s at position %g m%s; stable at %d of %d "
-           "points\n",
+           "points",
            s->worst_abscissa, s->worst_position, at_speed(s->worst_speed, b1, sizeof b1),
            s->stable, s->npoints);
+    if (s->marginal)
+        printf(" (%d marginal: |abscissa| <= %g max|lambda|, not stable)", s->marginal, MLPV_STABILITY_RTOL);
+    printf("\n");
     printf("  minimum damping ratio %.4g at position %g m%s\n", s->min_damping,
            s->min_damping_position, at_speed(s->min_damping_speed, b1, sizeof b1));
     if (a->hinf && s->ninf_hinf == 0 && !isnan(s->max_hinf))
         printf("  max H-infinity norm %.6g at %.4g rad/s, position %g m%s\n", s->max_hinf,
                s->max_hinf_freq, s->max_hinf_position, at_speed(s->max_hinf_speed, b1, sizeof b1));
     if (a->hinf && s->ninf_hinf > 0) { /* unstable points: say so, and what is finite */
-        printf("  H-infinity norm infinite at %d of %d points (frozen unstable)", s->ninf_hinf,
+        printf("  H-infinity norm infinite at %d of %d points (frozen unstable or marginal)", s->ninf_hinf,
                s->npoints);
         if (!isnan(s->max_finite_hinf))
             printf("; largest finite %.6g at position %g m%s", s->max_finite_hinf,

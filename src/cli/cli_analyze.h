@@ -6,7 +6,7 @@
 
 /* What a run found, for callers that print their own report. */
 typedef struct {
-    int npoints, stable, lyapunov;
+    int npoints, stable, marginal, lyapunov; /* marginal: |abscissa| <= MLPV_STABILITY_RTOL max|lambda| */
     double worst_abscissa, worst_position; /* largest frozen abscissa (1/s) and where (m) */
     double min_damping, min_damping_position;
     double max_hinf, max_hinf_position, max_hinf_freq;

@@ -177,7 +177,7 @@ static mlpv_status run_analyze(mlpv__sweep_worker *w, const mlpv_scenario *sc, c
     o.eig = 1, o.h2 = a->h2, o.hinf = a->hinf, o.lyap = a->lyap, o.threads = 1;
     if ((s = mlpv_analyze(sc->plant, &ch, &o, &r, err))) goto done;
     int n = r.npoints, stable = 0;
-    for (int k = 0; k < n; k++) stable += r.abscissa[k] < 0;
+    for (int k = 0; k < n; k++) stable += r.stable[k] == MLPV_STABLE; /* analyze.h's verdict */
     w->metrics[0] = max_of(r.abscissa, n);
     w->metrics[1] = min_of(r.min_damping, n);
     w->metrics[2] = a->h2 ? max_of(r.h2, n) : NAN;

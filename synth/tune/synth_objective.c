@@ -94,13 +94,14 @@ static mlpv_status frozen_terms(const mlpv_plant *closed, const mlpv_tune_spec *
             if (o.hinf) hi = isnan(r.hinf[k]) ? INFINITY : fmax(hi, r.hinf[k]); /* failed: worst */
             if (o.h2) h2 += isnan(r.h2[k]) ? INFINITY : r.h2[k] * r.h2[k];
             if (fk) fk[k] = o.hinf ? r.hinf[k] : o.h2 ? r.h2[k] : NAN;
-            if (fk && (isnan(fk[k]) || !(r.abscissa[k] < 0))) fk[k] = INFINITY;
+            if (fk && (isnan(fk[k]) || r.stable[k] != MLPV_STABLE)) fk[k] = INFINITY;
             if (wk) wk[k] = o.hinf ? r.hinf_freq[k] : NAN;
         }
         val->abscissa = ab;
         if (o.hinf) val->objective = hi;
         if (o.h2) val->objective = sqrt(h2 / r.npoints);
-        if (!(ab < 0)) val->objective = INFINITY; /* unstable somewhere: no finite norm */
+        for (int k = 0; k < r.npoints; k++) /* not stable somewhere (analyze.h): no finite norm */
+            if (r.stable[k] != MLPV_STABLE) val->objective = INFINITY;
         val->evals_analysis++;
     }
     mlpv_analysis_clear(&r);
