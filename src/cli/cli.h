@@ -17,6 +17,7 @@ enum { CLI_OK = 0, CLI_FAILED = 1, CLI_USAGE = 2 };
 typedef struct {
     const char *outdir; /* -o DIR (NULL: the command's default) */
     int quiet;          /* -q */
+    int large;          /* --large: run work above CLI_SIZE_LIMIT */
     int help;           /* --help */
     int nsets;
     const char *sets[CLI_MAX_SETS]; /* --set PATH=VALUE, in order */
@@ -81,6 +82,12 @@ void cli_progress_done(cli_progress *p); /* clears the line; NULL accepted */
  * the caller frees. Prints a short report unless quiet. Returns an exit status. */
 int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const char *label,
                      mlpv_sim_summary *sum);
+
+/* Work above CLI_SIZE_LIMIT bytes of memory or of result files (estimated from the rows,
+ * points and states) is refused with "needs N GB" and CLI_USAGE, unless large. */
+#define CLI_SIZE_LIMIT 4e9
+int cli_check_simulate_size(const mlpv_scenario *sc, int large);
+int cli_check_analyze_size(const mlpv_scenario *sc, int large);
 
 int cli_simulate(int argc, char **argv);
 int cli_demo(int argc, char **argv);

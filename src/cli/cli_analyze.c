@@ -26,7 +26,7 @@ extern void openblas_set_num_threads(int n) __attribute__((weak));
 
 static void usage(FILE *f)
 {
-    fputs("usage: mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q]\n"
+    fputs("usage: mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [--large] [-q]\n"
           "       mlpv analyze LPVFILE [-o DIR] [--compute eig,h2,hinf,lyap,cqlf,pdlf,l2gain] [-q]\n"
           "\n"
           "Frozen-parameter analysis of the scenario's LPV plant over a grid of positions of\n"
@@ -54,6 +54,7 @@ static void usage(FILE *f)
           "  --set PATH=VALUE      override a scenario key, e.g. --set analyze.grid.count=401\n"
           "  --threads N           worker threads (default 2); results do not depend on N\n"
           "  --compute LIST        LPV file only: what to compute (default: all)\n"
+          "  --large               run a grid of more than 4 GB of memory or files (refused without: \"needs N GB\")\n"
           "  -q, --quiet           print nothing but errors\n"
           "  -h, --help            this help\n"
           "\n"
@@ -293,7 +294,7 @@ int cli_analyze(int argc, char **argv)
     mlpv_scenario *sc = NULL;
     char dir[1024];
     if ((rc = cli_open_scenario(&a, &sc, dir, sizeof dir))) return rc;
-    rc = cli_run_analyze(sc, dir, a.quiet, threads, "analyzing", NULL);
+    if (!(rc = cli_check_analyze_size(sc, a.large))) rc = cli_run_analyze(sc, dir, a.quiet, threads, "analyzing", NULL);
     mlpv_scenario_free(sc);
     return rc;
 }

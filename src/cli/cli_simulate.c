@@ -9,7 +9,7 @@
 
 static void usage(FILE *f)
 {
-    fputs("usage: mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [--no-plots] [-q]\n"
+    fputs("usage: mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [--no-plots] [--large] [-q]\n"
           "\n"
           "Time simulation of the scenario's plant from the unloaded bridge at t = 0.\n"
           "Writes into DIR:\n"
@@ -29,6 +29,7 @@ static void usage(FILE *f)
           "                        repeatable, applied in order before the scenario is checked\n"
           "  --no-plots            no PNGs and no .gp scripts (as simulate.plots: false), for\n"
           "                        scripted runs; those of an earlier run in DIR are removed\n"
+          "  --large               run more than 4 GB of memory or of simulate.csv (refused without: \"needs N GB\")\n"
           "  -q, --quiet           print nothing but errors\n"
           "  -h, --help            this help\n"
           "\n"
@@ -177,7 +178,7 @@ int cli_simulate(int argc, char **argv)
     char dir[1024];
     if ((rc = cli_open_scenario(&a, &sc, dir, sizeof dir))) return rc;
     if (no_plots) sc->plots = 0;
-    rc = cli_run_simulate(sc, dir, a.quiet, "simulating", NULL);
+    if (!(rc = cli_check_simulate_size(sc, a.large))) rc = cli_run_simulate(sc, dir, a.quiet, "simulating", NULL);
     mlpv_scenario_free(sc);
     return rc;
 }

@@ -118,6 +118,10 @@ int cli_parse(const char *cmd, int argc, char **argv, const cli_extra_flag *extr
             a->quiet = 1;
             continue;
         }
+        if (!strcmp(arg, "--large")) {
+            a->large = 1;
+            continue;
+        }
         const char *name = NULL, **dest = NULL;
         const char *dummy = NULL;
         int is_set = 0;
