@@ -98,6 +98,17 @@ MLPV_API mlpv_status mlpv_report_simulate_json(const char *dir, const char *name
                                       const mlpv_sim_result *res, const mlpv_sim_summary *sum,
                                       mlpv_error *err);
 
+/* DIR/road.csv: x (m), h (m, the elevation a contact sees there: patch-filtered, as in
+ * mlpv_road_eval) every MLPV_ROAD_CSV_STEP over the stretch the road contacts covered
+ * during res (coarser if that passes MLPV_ROAD_CSV_MAX_ROWS rows), so the profile used
+ * can be checked, e.g. an ISO 8608 class from its PSD. Nothing without a contact. */
+#define MLPV_ROAD_CSV_STEP 0.01
+#define MLPV_ROAD_CSV_MAX_ROWS 2000000
+MLPV_API mlpv_status mlpv_report_road_csv(const char *dir, const mlpv_plant *p, const mlpv_sim_result *res,
+                                 mlpv_error *err);
+/* 1 if p has a road with features (not smooth): simulate writes road.csv for it. */
+MLPV_API int mlpv_report_has_road(const mlpv_plant *p);
+
 #ifdef __cplusplus
 }
 #endif

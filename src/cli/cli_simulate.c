@@ -15,6 +15,7 @@ static void usage(FILE *f)
           "Writes into DIR:\n"
           "  simulate.csv    t, w@X per output point, W1..Wm contact forces, then v@X, a@X,\n"
           "                  pos1..posm (contact positions) and w_static@L/2\n"
+          "  road.csv        x, h: the road the contacts ran over (not for a smooth road)\n"
           "  simulate.json   max_w, max_abs_a, envelope, max_dynamic_force, DAF, modes,\n"
           "                  max_body_acceleration, solver statistics\n"
           "  simulate.png    bridge deflection above, contact forces below (simulate.gp)\n"
@@ -54,6 +55,16 @@ static void remove_plots(const char *dir, int first)
     }
 }
 
+/* road.csv for a road with features; else none, and none left from an earlier run. */
+static mlpv_status write_road(const char *dir, const mlpv_plant *p, const mlpv_sim_result *res,
+                              mlpv_error *err)
+{
+    if (mlpv_report_has_road(p)) return mlpv_report_road_csv(dir, p, res, err);
+    char path[1100];
+    if (snprintf(path, sizeof path, "%s/road.csv", dir) < (int)sizeof path) unlink(path);
+    return MLPV_OK;
+}
+
 static void progress_cb(void *ctx, double fraction)
 {
     cli_progress_set(ctx, fraction, NULL);
@@ -89,7 +100,8 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
     have_sum = 1;
     if ((s = mlpv_report_mkdir(dir, &err)) ||
         (s = mlpv_report_simulate_csv(dir, p, &res, &sum, &err)) ||
-        (s = mlpv_report_simulate_json(dir, sc->name, p, &res, &sum, &err))) {
+        (s = mlpv_report_simulate_json(dir, sc->name, p, &res, &sum, &err)) ||
+        (s = write_road(dir, p, &res, &err))) {
         cli_report_error(NULL, &err);
         goto done;
     }
