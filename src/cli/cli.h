@@ -89,6 +89,9 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
 int cli_check_simulate_size(const mlpv_scenario *sc, int large);
 int cli_check_analyze_size(const mlpv_scenario *sc, int large);
 
+/* SIGINT/SIGTERM/SIGHUP: remove the run's temporary files, then end by the signal. */
+void cli_cleanup_on_signals(void);
+
 int cli_simulate(int argc, char **argv);
 int cli_demo(int argc, char **argv);
 

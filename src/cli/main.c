@@ -66,6 +66,7 @@ int main(int argc, char **argv)
             printf("mlpv %s\n", mlpv_version());
             return CLI_OK;
         }
+    cli_cleanup_on_signals();
     if (!strcmp(cmd, "simulate")) return cli_simulate(argc - 1, argv + 1);
     if (!strcmp(cmd, "demo")) return cli_demo(argc - 1, argv + 1);
     if (!strcmp(cmd, "analyze")) return cli_analyze(argc - 1, argv + 1);

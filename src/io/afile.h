@@ -14,7 +14,14 @@ typedef struct {
     FILE *f;          /* write through this */
     char tmp[1200];   /* DIR/.NAME.tmp.XXXXXX */
     char final[1200]; /* DIR/NAME */
+    int slot;         /* in the registry of temporary files (tmpfiles.c), or -1 */
 } mlpv__afile;
+
+/* The registry of temporary files that mlpv_report_remove_temporaries removes: register
+ * a path right after creating it (returns a slot, -1 when full), release it once it is
+ * renamed or removed. */
+int mlpv__tmp_register(const char *path);
+void mlpv__tmp_release(int slot);
 
 /* Open DIR/.NAME.tmp.XXXXXX for writing (name: a plain file name, no '/'). */
 mlpv_status mlpv__afile_open(mlpv__afile *a, const char *dir, const char *name, mlpv_error *err);

@@ -3,6 +3,7 @@
 
 #include "mlpv/report.h"
 
+#include "afile.h"
 #include "gpbuf.h"
 
 #include <errno.h>
@@ -122,6 +123,7 @@ static mlpv_status run_gnuplot(const char *dir, const char *script, const char *
         return MLPV_FAIL(err, MLPV_EINVAL, "output path is too long");
     int fd = mkstemp(tmp);
     if (fd < 0) return MLPV_FAIL(err, MLPV_EIO, "cannot create %s: %s", final, strerror(errno));
+    int slot = mlpv__tmp_register(tmp);
     (void)fchmod(fd, 0644);
     close(fd);
     const char *base = strrchr(tmp, '/') + 1; /* ".NAME.png.tmp.XXXXXX": no quote inside */
@@ -152,6 +154,7 @@ static mlpv_status run_gnuplot(const char *dir, const char *script, const char *
     tmp[0] = '\0';
 done:
     if (tmp[0]) unlink(tmp);
+    mlpv__tmp_release(slot);
     return s;
 }
 

@@ -47,23 +47,27 @@ mlpv_status mlpv__afile_open(mlpv__afile *a, const char *dir, const char *name, 
     if (!a || !dir || !name || !name[0] || strchr(name, '/'))
         return MLPV_FAIL(err, MLPV_EINVAL, "bad output file name");
     memset(a, 0, sizeof *a);
+    a->slot = -1;
     int n1 = snprintf(a->final, sizeof a->final, "%s/%s", dir, name);
     int n2 = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp.XXXXXX", dir, name);
     if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof a->final || (size_t)n2 >= sizeof a->tmp)
         return MLPV_FAIL(err, MLPV_EINVAL, "output path is too long");
+    a->slot = -1;
     int fd = mkstemp(a->tmp);
     if (fd < 0) {
         mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot create %s: %s", a->final, strerror(errno));
         a->tmp[0] = '\0';
         return s;
     }
+    a->slot = mlpv__tmp_register(a->tmp);
     (void)fchmod(fd, 0644); /* mkstemp makes 0600; results are meant to be shared */
     a->f = fdopen(fd, "w");
     if (!a->f) {
         mlpv_status s = MLPV_FAIL(err, MLPV_EIO, "cannot open %s: %s", a->tmp, strerror(errno));
         close(fd);
         unlink(a->tmp);
-        a->tmp[0] = '\0';
+        mlpv__tmp_release(a->slot);
+        a->tmp[0] = '\0', a->slot = -1;
         return s;
     }
     return MLPV_OK;
@@ -75,7 +79,8 @@ void mlpv__afile_abort(mlpv__afile *a)
     if (a->f) fclose(a->f);
     a->f = NULL;
     if (a->tmp[0]) unlink(a->tmp);
-    a->tmp[0] = '\0';
+    if (a->tmp[0]) mlpv__tmp_release(a->slot);
+    a->tmp[0] = '\0', a->slot = -1;
 }
 
 mlpv_status mlpv__afile_commit(mlpv__afile *a, mlpv_error *err)
@@ -96,7 +101,8 @@ mlpv_status mlpv__afile_commit(mlpv__afile *a, mlpv_error *err)
         mlpv__afile_abort(a);
         return s;
     }
-    a->tmp[0] = '\0';
+    mlpv__tmp_release(a->slot);
+    a->tmp[0] = '\0', a->slot = -1;
     return MLPV_OK;
 }
 
