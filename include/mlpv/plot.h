@@ -37,10 +37,12 @@ MLPV_API int mlpv_plot_gnuplot_available(void);
 MLPV_API mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
                              const char *png_name, int run, mlpv_error *err);
 
-/* simulate.gp -> simulate.png (bridge deflection at the output points above, contact
- * forces below, shared time axis) and positions.gp -> positions.png (contact positions
- * against time, the span 0..L shaded). Both read DIR/simulate.csv as written by
- * mlpv_report_simulate_csv for this result. */
+/* simulate.gp -> simulate.png (bridge deflection at the output points above, the deck
+ * acceleration there in the middle, contact forces below with the times when a contact
+ * is in the air shaded, at most MLPV_PLOT_MAX_LIFTOFFS bands; shared time axis) and
+ * positions.gp -> positions.png (contact positions against time, the span 0..L shaded).
+ * Both read DIR/simulate.csv as written by mlpv_report_simulate_csv for this result. */
+#define MLPV_PLOT_MAX_LIFTOFFS 500
 MLPV_API mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err);
 

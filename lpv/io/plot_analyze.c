@@ -102,21 +102,37 @@ mlpv_status mlpv_plot_analyze(const char *dir, const char *title, const mlpv_ana
     }
 
     if (r->nspeeds > 0) {
+        /* Cells at the real speeds: each speed's band reaches halfway to its neighbours
+         * (the end bands as far out as in), so uneven speeds leave no gap; positions
+         * are evenly spaced. A diverging scale centred on 0: stable blue, unstable red. */
         int nsp = r->nspeeds;
-        double dx = r->npos > 1 ? fabs(r->position[nsp] - r->position[0]) : 1, dy = INFINITY;
-        for (int i = 0; i + 1 < nsp; i++)
-            dy = fmin(dy, fabs(r->speed[i + 1] - r->speed[i]));
-        if (!(dy > 0 && isfinite(dy))) dy = 1;
+        double dx = r->npos > 1 ? fabs(r->position[nsp] - r->position[0]) : 1, amax = 0;
+        for (int k = 0; k < r->npoints; k++)
+            if (isfinite(r->abscissa[k])) amax = fmax(amax, fabs(r->abscissa[k]));
+        if (!(amax > 0)) amax = 1;
         head(&b, "heatmap.png", 1000, 700, "frozen spectral abscissa over position and speed");
         mlpv__gp(&b, "set title ");
         mlpv__gp_string(&b, title);
+        mlpv__gp(&b, "\n# the band of each speed: [ylo, yhi]\n");
+        for (int side = 0; side < 2; side++) {
+            mlpv__gp(&b, "%s(v) = ", side ? "yhi" : "ylo");
+            for (int i = 0; i < nsp; i++) {
+                double v = r->speed[i], lo, hi;
+                double gl = i > 0 ? v - r->speed[i - 1] : nsp > 1 ? r->speed[1] - v : 1;
+                double gh = i + 1 < nsp ? r->speed[i + 1] - v : nsp > 1 ? v - r->speed[i - 1] : 1;
+                lo = v - gl / 2, hi = v + gh / 2;
+                mlpv__gp(&b, "v == %.10g ? %.10g : ", v, side ? hi : lo);
+            }
+            mlpv__gp(&b, "NaN\n");
+        }
         mlpv__gp(&b,
-           "\nset xlabel \"position of vehicle 1's front contact (m)\"\nset ylabel \"speed "
-           "(m/s)\"\nset cblabel \"spectral abscissa (1/s)\"\nset palette defined (0 "
-           "\"#2c7bb6\", 0.5 \"#ffffbf\", 1 \"#d7191c\")\nunset key\n"
-           "plot \"analyze.csv\" skip 1 using 1:2:(%.10g):(%.10g):%d with boxxyerror fs solid "
-           "noborder lc palette\n",
-           dx / 2, dy / 2, c_abs);
+           "set xlabel \"position of vehicle 1's front contact (m)\"\nset ylabel \"speed "
+           "(m/s)\"\nset cblabel \"spectral abscissa (1/s): < 0 stable, > 0 unstable\"\n"
+           "set cbrange [%.10g:%.10g]\nset palette defined (0 \"#2166ac\", 0.5 \"#f7f7f7\", 1 "
+           "\"#b2182b\")\nunset key\n"
+           "plot \"analyze.csv\" skip 1 using 1:2:($1-%.10g):($1+%.10g):(ylo($2)):(yhi($2)):%d "
+           "with boxxyerror fs solid noborder lc palette\n",
+           -amax, amax, dx / 2, dx / 2, c_abs);
         if ((s = finish(dir, &b, "heatmap.gp", "heatmap.png", run, err))) return s;
     }
 

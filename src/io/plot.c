@@ -7,6 +7,7 @@
 #include "gpbuf.h"
 
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -177,6 +178,10 @@ static int col_W(int np, int j)
 {
     return 2 + np + j;
 }
+static int col_a(int np, int m, int i)
+{
+    return 2 + np + m + np + i;
+}
 static int col_pos(int np, int m, int j)
 {
     return 2 + np + m + 2 * np + j;
@@ -220,6 +225,26 @@ static void plot_contacts(mlpv_gpbuf *b, const mlpv_plant *p, const char *expr, 
     mlpv__gp(b, "\n");
 }
 
+/* Shaded bands over the times when some road contact is in the air (res->contact 0),
+ * at most MLPV_PLOT_MAX_LIFTOFFS of them; returns how many. */
+static int liftoff_bands(mlpv_gpbuf *b, const mlpv_plant *p, const mlpv_sim_result *res)
+{
+    int m = mlpv_plant_road_contacts(p), nm = res->ncontacts, n = 0;
+    double t0 = NAN;
+    for (int k = 0; k <= res->nt && n < MLPV_PLOT_MAX_LIFTOFFS; k++) {
+        int air = 0;
+        for (int j = 0; k < res->nt && j < m && !air; j++) air = !res->contact[(size_t)k * nm + j];
+        if (air && isnan(t0)) t0 = res->t[k > 0 ? k - 1 : 0];
+        if (!air && !isnan(t0)) {
+            mlpv__gp(b, "set object %d rectangle from first %.10g, graph 0 to first %.10g, graph 1 "
+                        "fillcolor rgb \"#f4cccc\" fillstyle solid 1.0 noborder behind\n",
+                     100 + n, t0, res->t[k < res->nt ? k : res->nt - 1]);
+            n++, t0 = NAN;
+        }
+    }
+    return n;
+}
+
 mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err)
 {
@@ -234,7 +259,7 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
                 "# Reads simulate.csv in this directory; restyle and rerun with: gnuplot "
                 "simulate.gp\n");
     mlpv__gp_preamble(&b, "simulate.png", 1000, 800);
-    mlpv__gp(&b, "set multiplot layout 2,1 title ");
+    mlpv__gp(&b, "set multiplot layout %d,1 title ", np > 0 ? 3 : 2);
     mlpv__gp_string(&b, title);
     mlpv__gp(&b,
               "\nset grid\nset key outside right top\nset lmargin 12\nset rmargin 30\n"
@@ -248,8 +273,17 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
                   col_w(0), col_w(np - 1));
     else
         mlpv__gp(&b, "plot 0 notitle\n");
+    if (np > 0) /* the deck acceleration at the same points (the a@X columns) */
+        mlpv__gp(&b,
+                  "set ylabel \"deck acceleration a (m/s^2, down +)\"\n"
+                  "plot for [i=%d:%d] \"simulate.csv\" using 1:(column(i)) with lines lw 1.2 "
+                  "title columnhead(i)\n",
+                  col_a(np, m, 0), col_a(np, m, np - 1));
     mlpv__gp(&b,
               "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
+    int nlift = liftoff_bands(&b, p, res);
+    if (nlift) /* a legend entry for the shading */
+        mlpv__gp(&b, "set key title 'shaded: lift-off'\n");
     plot_contacts(&b, p, "(column(%d)/1000)", col_W(np, 0), "lw 1.2");
     mlpv__gp(&b, "unset multiplot\n");
     if (b.bad) {
@@ -306,7 +340,7 @@ mlpv_status mlpv_plot_envelope(const char *dir, const char *title, const mlpv_pl
         mlpv__gp(&b, "%.10g,%.10g,%.10g,%.10g\n", res->points[i], sum->max_abs_a[i],
                  sum->max_w[i], sum->min_w[i]);
     mlpv__gp(&b, "EOD\n");
-    mlpv__gp(&b, "set multiplot layout 2,1 title ");
+    mlpv__gp(&b, "set multiplot layout %d,1 title ", np > 0 ? 3 : 2);
     mlpv__gp_string(&b, title);
     mlpv__gp(&b, "\nset grid\nset key top right\nset lmargin 12\nset xrange [0:%.10g]\n"
                 "set format x \"\"\nset ylabel \"max |deck acceleration| (m/s^2)\"\n"

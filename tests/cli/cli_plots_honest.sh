@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Plots that do not mislead (hardening issue, item 12):
+#  - heatmap.png: a cell per grid point at the real speeds, each speed's band reaching
+#    halfway to its neighbours (uneven speeds leave no white gap), on a colour scale
+#    symmetric about 0 (white = marginal, blue stable, red unstable);
+#  - rootloci.png with a speed axis names the speed it shows;
+#  - simulate.png: the deck acceleration at the output points, and the lift-off
+#    intervals shaded in the contact-force panel, as many as simulate.json counts.
+# Usage: bash cli_plots_honest.sh MLPV_BINARY SOURCE_DIR
+set -u
+MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+SRC=$(cd "$2" && pwd)
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+cd "$TMP" || exit 1
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+"$MLPV" analyze "$SRC/examples/tune_platoon.json" -o H -q --set platoon.count=1 \
+    --set 'analyze={"grid": {"from": 0, "to": 40, "count": 41}, "speeds": [10, 12, 20, 40, 45, 60], "compute": ["eig"]}' ||
+    fail "analyze: exit $?"
+grep -q "root loci at 10 m/s" H/rootloci.gp || fail "rootloci.gp does not say which speed it shows"
+python3 - <<'EOF' || fail "heatmap (above)"
+import csv, re
+gp = open("H/heatmap.gp").read()
+speeds = [10, 12, 20, 40, 45, 60]
+band = {}
+for side in ("ylo", "yhi"):
+    line = re.search(r"^%s\(v\) = (.*)$" % side, gp, re.M).group(1)
+    band[side] = {float(a): float(b) for a, b in re.findall(r"v == ([-0-9.e+]+) \? ([-0-9.e+]+) :", line)}
+for i, v in enumerate(speeds):
+    lo, hi = band["ylo"][v], band["yhi"][v]
+    assert lo < v < hi, (v, lo, hi)
+    if i + 1 < len(speeds):  # no gap, no overlap: the bands tile the speed axis
+        assert hi == band["ylo"][speeds[i + 1]] == (v + speeds[i + 1]) / 2, (v, hi, band["ylo"][speeds[i + 1]])
+ab = [abs(float(r["abscissa"])) for r in csv.DictReader(open("H/analyze.csv"))]
+lo, hi = map(float, re.search(r"set cbrange \[([-0-9.e+]+):([-0-9.e+]+)\]", gp).groups())
+assert lo == -hi and abs(hi - max(ab)) <= 1e-9 * max(ab), (lo, hi, max(ab))
+assert "0.5 \"#f7f7f7\"" in gp, "the middle of the palette (0) is not white"
+print("heatmap: bands", [(band["ylo"][v], band["yhi"][v]) for v in speeds], "cbrange", lo, hi)
+EOF
+
+"$MLPV" simulate "$SRC/examples/quarter_car_pothole.json" -o Q -q --set road.height=0.06 || fail "simulate: exit $?"
+python3 - <<'EOF' || fail "simulate.png (above)"
+import csv, json, re
+gp = open("Q/simulate.gp").read()
+j = json.load(open("Q/simulate.json"))
+rows = list(csv.DictReader(open("Q/simulate.csv")))
+head = list(rows[0].keys())
+assert "deck acceleration" in gp, "no acceleration panel"
+m = re.search(r'plot for \[i=(\d+):(\d+)\] "simulate.csv" using 1:\(column\(i\)\)', gp)
+cols = head[int(m.group(1)) - 1:int(m.group(2))]
+assert cols == ["a@5", "a@10", "a@15"], cols
+bands = [tuple(map(float, b)) for b in re.findall(r"set object 1\d\d rectangle from first ([-0-9.e+]+), graph 0 to first ([-0-9.e+]+)", gp)]
+assert len(bands) == j["solver"]["liftoffs"] >= 1, (bands, j["solver"]["liftoffs"])
+# every row with the tyre in the air (W1 = 0) lies in a band
+air = [float(r["t"]) for r in rows if float(r["W1"]) == 0]
+assert air and all(any(a <= t <= b for a, b in bands) for t in air), (bands, air[:3], air[-3:])
+print("lift-off bands", bands, "rows in the air", len(air))
+EOF
+if command -v gnuplot >/dev/null; then
+    for f in H/heatmap.png H/rootloci.png Q/simulate.png; do [ -s "$f" ] || fail "$f not drawn"; done
+fi
+
+if [ "$fails" -ne 0 ]; then
+    echo "$fails failure(s)"
+    exit 1
+fi
+echo "all passed"
