@@ -17,6 +17,19 @@ EX="$SRC/examples/paper_hard.json"
 "$MLPV" simulate "$EX" -o D -q --set simulate.output_step=0.01 || fail "first run: exit $?"
 before=$(cd D && md5sum simulate.csv simulate.json simulate.png 2>/dev/null)
 
+# stop_and_check SIG STATUS WHEN: send SIG to $pid, then: it ended by the signal, no
+# temporary file is left in D, and the earlier results are byte for byte as they were
+stop_and_check() {
+    kill -"$1" "$pid" 2>/dev/null
+    wait "$pid"
+    local rc=$?
+    echo "SIG$1 $3: exit $rc, left: $(ls -A D | tr '\n' ' ')"
+    [ "$rc" -eq "$2" ] || fail "SIG$1: exit $rc, expected $2 (had the run ended?)"
+    ls -A D | grep -q '\.tmp\.' && fail "SIG$1: temporary files left: $(ls -A D)"
+    [ "$(cd D && md5sum simulate.csv simulate.json simulate.png 2>/dev/null)" = "$before" ] ||
+        fail "SIG$1: the earlier results changed"
+}
+
 set -m # job control: a background job of a script would otherwise ignore SIGINT
 # --- SIGTERM while simulate.csv is being written (3.7e5 rows, ~86 MB) ---
 "$MLPV" simulate "$EX" -o D -q --no-plots --set simulate.output_step=1e-5 2>term.err &
@@ -29,27 +42,13 @@ for _ in $(seq 1 1200); do # up to 120 s for the simulation to end and the writi
 done
 [ "$seen" -eq 1 ] || fail "no temporary simulate.csv seen while the run wrote it"
 sleep 0.1
-kill -TERM "$pid" 2>/dev/null
-wait "$pid"
-rc=$?
-echo "SIGTERM while writing: exit $rc, left: $(ls -A D | tr '\n' ' ')"
-[ "$rc" -eq 143 ] || fail "SIGTERM: exit $rc, expected 143 (the run had ended?)"
-ls -A D | grep -q '\.tmp\.' && fail "SIGTERM: temporary files left: $(ls -A D)"
-[ "$(cd D && md5sum simulate.csv simulate.json simulate.png 2>/dev/null)" = "$before" ] ||
-    fail "SIGTERM: the earlier results changed"
+stop_and_check TERM 143 "while writing"
 
 # --- SIGINT while simulating: nothing written, nothing left ---
 "$MLPV" simulate "$EX" -o D -q --set simulate.output_step=1e-5 2>int.err &
 pid=$!
 sleep 1
-kill -INT "$pid" 2>/dev/null
-wait "$pid"
-rc=$?
-echo "SIGINT while simulating: exit $rc"
-[ "$rc" -eq 130 ] || fail "SIGINT: exit $rc, expected 130"
-ls -A D | grep -q '\.tmp\.' && fail "SIGINT: temporary files left: $(ls -A D)"
-[ "$(cd D && md5sum simulate.csv simulate.json simulate.png 2>/dev/null)" = "$before" ] ||
-    fail "SIGINT: the earlier results changed"
+stop_and_check INT 130 "while simulating"
 
 if [ "$fails" -ne 0 ]; then
     echo "$fails failure(s)"
