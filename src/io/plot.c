@@ -245,6 +245,41 @@ static int liftoff_bands(mlpv_gpbuf *b, const mlpv_plant *p, const mlpv_sim_resu
     return n;
 }
 
+/* Inner supports (piers) of the bridge: the interior points where every mode shape
+ * vanishes, found from the modes themselves (any bridge model): local minima of
+ * sum phi_n(x)^2 on a grid of PIER_GRID points, below 1e-3 of its largest value, refined by
+ * golden-section search and kept when below 1e-12 of it. A simply supported span has
+ * none; inside a span the first mode of that span does not vanish. Returns how many. */
+#define PIER_GRID 4000
+static double shape2(const mlpv_continuum *c, double x, double *cw) /* cw: 2N, [phi; 0] */
+{
+    c->eval(c, x, NULL, cw, NULL, NULL);
+    double f = 0;
+    for (int n = 0; n < c->nmodes; n++) f += cw[n] * cw[n];
+    return f;
+}
+
+static int find_piers(const mlpv_continuum *c, double *pier, int max)
+{
+    int N = c->nmodes, np = 0;
+    double L = c->length, *cw = malloc((size_t)(2 * N + 1) * sizeof *cw); /* a state row: 2N */
+    double *f = malloc((PIER_GRID + 1) * sizeof *f), fmx = 0;
+    if (!cw || !f || N < 2) return free(cw), free(f), 0;
+    for (int i = 0; i <= PIER_GRID; i++) fmx = fmax(fmx, f[i] = shape2(c, L * i / PIER_GRID, cw));
+    for (int i = 1; i < PIER_GRID && np < max; i++) {
+        if (!(f[i] <= f[i - 1] && f[i] <= f[i + 1] && f[i] < 1e-3 * fmx)) continue;
+        double a = L * (i - 1) / PIER_GRID, b = L * (i + 1) / PIER_GRID, g = 0.6180339887498949;
+        for (int it = 0; it < 60; it++) { /* golden section on [a, b] */
+            double x1 = b - g * (b - a), x2 = a + g * (b - a);
+            if (shape2(c, x1, cw) < shape2(c, x2, cw)) b = x2; else a = x1;
+        }
+        double x = 0.5 * (a + b);
+        if (shape2(c, x, cw) < 1e-12 * fmx && (np == 0 || x - pier[np - 1] > L / PIER_GRID)) pier[np++] = x;
+    }
+    free(cw), free(f);
+    return np;
+}
+
 mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err)
 {
@@ -311,6 +346,13 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
                   "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead dashtype 2 "
                   "lc rgb \"#808080\"\n",
                   res->points[i], res->points[i]);
+    double pier[16];
+    int npier = find_piers(p->cont, pier, 16);
+    for (int i = 0; i < npier; i++) /* piers: solid lines across the shaded span */
+        mlpv__gp(&b,
+                  "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead lw 2 "
+                  "lc rgb \"#404040\"\nset label \"pier\" at graph 0.02, first %.10g offset 0,0.6\n",
+                  pier[i], pier[i], pier[i]);
     plot_contacts(&b, p, "%d", col_pos(np, m, 0), "lw 1.5");
     if (b.bad) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");
@@ -349,6 +391,12 @@ mlpv_status mlpv_plot_envelope(const char *dir, const char *title, const mlpv_pl
         mlpv__gp(&b, "set label 1 sprintf(\"%%.4g m/s^2 at x = %%g m\", %.10g, %.10g) at first "
                     "%.10g, first %.10g offset 1,0.6\n",
                  sum->max_a_deck, sum->x_max_a_deck, sum->x_max_a_deck, sum->max_a_deck);
+    double pier[16];
+    int npier = find_piers(p->cont, pier, 16);
+    for (int i = 0; i < npier; i++) /* piers, in both panels */
+        mlpv__gp(&b, "set arrow %d from first %.10g, graph 0 to first %.10g, graph 1 nohead lw 2 "
+                    "lc rgb \"#404040\"\nset label %d \"pier\" at first %.10g, graph 0.95 offset 0.5,0\n",
+                 10 + i, pier[i], pier[i], 10 + i, pier[i]);
     mlpv__gp(&b, "plot $envelope using 1:2 with linespoints lw 1.5 pt 7 ps 0.6 title "
                 "\"max |a|\"\n");
     mlpv__gp(&b, "unset label 1\nset offsets 0, 0, graph 0.05, graph 0.05\nset yrange [*:*]\n"

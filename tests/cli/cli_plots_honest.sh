@@ -5,7 +5,8 @@
 #    symmetric about 0 (white = marginal, blue stable, red unstable);
 #  - rootloci.png with a speed axis names the speed it shows;
 #  - simulate.png: the deck acceleration at the output points, and the lift-off
-#    intervals shaded in the contact-force panel, as many as simulate.json counts.
+#    intervals shaded in the contact-force panel, as many as simulate.json counts;
+#  - piers marked on multi-span plots (positions.png, envelope.png).
 # Usage: bash cli_plots_honest.sh MLPV_BINARY SOURCE_DIR
 set -u
 MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
@@ -58,8 +59,21 @@ air = [float(r["t"]) for r in rows if float(r["W1"]) == 0]
 assert air and all(any(a <= t <= b for a, b in bands) for t in air), (bands, air[:3], air[-3:])
 print("lift-off bands", bands, "rows in the air", len(air))
 EOF
+# piers on a multi-span bridge (three spans 12 + 20 + 15.5 m: piers at 12 and 32 m),
+# found from the mode shapes, marked in positions.png and envelope.png; none on one span
+"$MLPV" simulate "$SRC/examples/two_span_bridge.json" -o P -q --set 'bridge.spans=[12, 20, 15.5]' \
+    --set 'simulate.points={"from": 0, "to": 47.5, "count": 11}' || fail "three spans: exit $?"
+python3 - <<'EOF' || fail "piers (above)"
+import re
+for f, pat in (("P/positions.gp", r'set label "pier" at graph 0.02, first ([-0-9.e+]+)'),
+               ("P/envelope.gp", r'set label \d+ "pier" at first ([-0-9.e+]+),')):
+    x = [float(v) for v in re.findall(pat, open(f).read())]
+    assert len(x) == 2 and abs(x[0] - 12) < 1e-6 and abs(x[1] - 32) < 1e-6, (f, x)
+    print(f, "piers at", x)
+EOF
+grep -q '"pier"' Q/positions.gp && fail "a single span has a pier in positions.gp"
 if command -v gnuplot >/dev/null; then
-    for f in H/heatmap.png H/rootloci.png Q/simulate.png; do [ -s "$f" ] || fail "$f not drawn"; done
+    for f in H/heatmap.png H/rootloci.png Q/simulate.png P/positions.png P/envelope.png; do [ -s "$f" ] || fail "$f not drawn"; done
 fi
 
 if [ "$fails" -ne 0 ]; then
