@@ -53,17 +53,21 @@ if k2 > k1 > 0:
     real_mem = (k2 - k1) * 1024 / (r2 - r1) * rows_big / 1e9
     print("memory: %.1f bytes per row, %.3g GB at %.3g rows; estimated %.3g GB" % ((k2 - k1) * 1024 / (r2 - r1), real_mem, rows_big, mem_gb))
     # the arrays of the result and of the summary; the estimate within 30 % of the slope
-    assert 0.7 * real_mem <= mem_gb <= 1.3 * real_mem, (real_mem, mem_gb)
+    assert 0.7 * real_mem <= mem_gb <= 1.3 * real_mem, (real_mem, mem_gb) # 1.12x under ASan
 else:
     print("memory: /usr/bin/time missing, not compared")
 EOF
 
-# --- --large lets it start (stopped by the step budget at once: the point is only that
-#     it is not refused) ---
-timeout 60 "$MLPV" simulate "$EX" -o L --large --set simulate.output_step=1e-7 \
+# --- --large lets it start: the point is only that it is not refused, so it is stopped
+#     by the step budget or, if slower (a sanitizer build), by timeout's SIGTERM ---
+timeout 20 "$MLPV" simulate "$EX" -o L --large --set simulate.output_step=1e-7 \
     --set simulate.max_steps=1000 >l.out 2>l.err
 rc=$?
-[ "$rc" -eq 1 ] && grep -q "CVODE steps" l.err || fail "--large: exit $rc, expected the step budget's exit 1 ($(cat l.err))"
+{ [ "$rc" -eq 1 ] && grep -q "CVODE steps" l.err; } || [ "$rc" -eq 124 ] ||
+    fail "--large: exit $rc, expected the step budget's exit 1 or the timeout ($(cat l.err))"
+grep -q "needs about" l.err && fail "--large: still refused"
+ls -A L 2>/dev/null | grep -q '\.tmp\.' && fail "--large: temporary files left"
+echo "--large: exit $rc (not refused)"
 
 # --- an analysis grid of 1e6 positions x 64 speeds: refused at once ---
 SP=$(python3 -c 'print(list(range(1, 65)))')
