@@ -36,6 +36,12 @@ typedef struct {
     double eps;               /* LMIs <= -eps I, X(rho_k) >= eps I (default 1e-7) */
     double min_margin;        /* our check (default 1e-10) */
     mlpv_sdp_options sdp;
+    /* Output feedback only: Y(rho)'s basis, CONSTANT (default: the controller does not depend
+     * on rho') or the same as `basis` when that is FILE_BASIS (the controller's A then has a
+     * term linear in rho'); and the back-off: gamma fixed at (1 + backoff) g_opt in a second
+     * SDP that maximises the coupling margin (default 0.02, LPVTools' BackOffFactor 1.02). */
+    mlpv_lpvnorm_basis ybasis;
+    double backoff;
 } mlpv_lpvsyn_options;
 
 MLPV_API void mlpv_lpvsyn_options_default(mlpv_lpvsyn_options *o);
@@ -63,6 +69,49 @@ MLPV_API void mlpv_lpvsyn_sf_result_clear(mlpv_lpvsyn_sf_result *r);
  * options), MLPV_ENOMEM. */
 MLPV_API mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
                                                 mlpv_lpvsyn_sf_result *r, mlpv_error *err);
+
+/* Output feedback x_K' = A_K x_K + B_K y, u = C_K x_K + D_K y (full order, nx states; needs
+ * D22 = 0). With X(rho) = sum_b f_b X_b, Y(rho) (constant or the same basis) and, at each
+ * grid point, free Ah (nx x nx), Bh (nx x ny), Ch (nu x nx), Dh (nu x ny), at every point and
+ * rate vertex (X' = sum_i nu_i dX/drho_i, Y' likewise):
+ *   [X I; I Y] > 0 and
+ *   [ A X + X A' + B2 Ch + (B2 Ch)' - X'   *                                  *     * ]
+ *   [ Ah + (A + B2 Dh C2)'                 A'Y + Y A + Bh C2 + (Bh C2)' + Y'  *     * ]  < 0
+ *   [ (B1 + B2 Dh D21)'                    (Y B1 + Bh D21)'                   -g I  * ]
+ *   [ C1 X + D12 Ch                        C1 + D12 Dh C2             D11 + D12 Dh D21  -g I ]
+ * g minimised; then (optionally) g fixed at (1 + backoff) g_opt and the margin t of
+ * [X I; I Y] >= t I maximised. The controller, with N = I and M' = I - Y X (constant N: the
+ * controller's states mean the same at every grid point, and no N' term):
+ *   D_K = Dh, B_K = Bh - Y B2 D_K, C_K = (Ch - D_K C2 X) M'^-1,
+ *   A_K = (Ah - Y A X - B_K C2 X - Y B2 Ch - Y' X) M'^-1
+ * (right divisions by LU of M', no inverse formed; cond(M') reported). The check: the closed
+ * loop's frozen eigenvalues, and its bounded-real LMI with P = Pi2 Pi1^-1 formed from the
+ * computed A_K .. D_K as Pi1' (.) Pi1 (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 I], so no P is
+ * inverted), in double precision with the certificates' scale-free test, at every point and
+ * rate vertex. */
+typedef struct {
+    mlpv_cert_status status;
+    char message[256];
+    double gamma;        /* certified closed-loop bound (NAN if not certified) */
+    double gamma_opt;    /* the first SDP's minimum */
+    double check;        /* worst closed-loop LMI value at the grid points */
+    double max_abscissa; /* worst frozen closed-loop abscissa (1/s) */
+    double max_cond_m;   /* largest cond(I - Y X) over the points */
+    double coupling_check; /* worst scale-free value of [X I; I Y] > 0 (holds when < 0) */
+    int npoints, nx, nu, ny, nparams, nbasis_x, nbasis_y;
+    int rate_dependent;  /* A_K(rho, rho') = AK + sum_i rho_i' AK_rate[k nparams + i] */
+    mlpv_mat *AK, *BK, *CK, *DK; /* npoints each */
+    mlpv_mat *AK_rate;   /* npoints nparams (NULL unless rate_dependent) */
+    int sdp_vars, sdp_blocks, sdp_size, csdp_code, csdp_code2;
+    double sdp_seconds, seconds;
+} mlpv_lpvsyn_of_result;
+
+MLPV_API void mlpv_lpvsyn_of_result_clear(mlpv_lpvsyn_of_result *r);
+
+/* Output feedback. r is always filled (free it); MLPV_OK whenever r says what happened.
+ * Errors: MLPV_EINVAL (no partition or an empty channel, D22 != 0, bad options), MLPV_ENOMEM. */
+MLPV_API mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
+                                                 mlpv_lpvsyn_of_result *r, mlpv_error *err);
 
 #ifdef __cplusplus
 }

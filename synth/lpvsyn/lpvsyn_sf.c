@@ -25,6 +25,8 @@ void mlpv_lpvsyn_options_default(mlpv_lpvsyn_options *o)
     o->eps = 1e-7;
     o->min_margin = 1e-10;
     mlpv_sdp_options_default(&o->sdp);
+    o->ybasis = MLPV_LPVNORM_CONSTANT;
+    o->backoff = 0.02;
 }
 
 void mlpv_lpvsyn_sf_result_clear(mlpv_lpvsyn_sf_result *r)

@@ -17,64 +17,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "lapack_lpv.h"
+#include "hinf_riccati.h"
 #include "mlpv/lpvsyn.h"
 #include "mlpv/norms.h"
-
-static int stable_sel(const double *wr, const double *wi)
-{
-    (void)wi;
-    return *wr < 0;
-}
-
-/* 1 if gamma is achievable by state feedback (Riccati test above) for the n-state plant. */
-static int riccati_feasible(int n, const double *A, const double *B1, int nw, const double *B2,
-                            int nu, const double *C, int nc, double g)
-{
-    int N = 2 * n, sdim, info, lw = 64 * N, ok = 0;
-    double *H = calloc((size_t)N * N, sizeof *H), *wr = malloc(N * sizeof *wr);
-    double *wi = malloc(N * sizeof *wi), *vs = malloc((size_t)N * N * sizeof *vs);
-    double *work = malloc(lw * sizeof *work);
-    int *bw = malloc(N * sizeof *bw);
-    double scale = 0;
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            double r = 0, q = 0;
-            for (int l = 0; l < nw; l++) r += B1[i + l * n] * B1[j + l * n] / (g * g);
-            for (int l = 0; l < nu; l++) r -= B2[i + l * n] * B2[j + l * n];
-            for (int l = 0; l < nc; l++) q += C[l + i * nc] * C[l + j * nc];
-            H[i + j * N] = A[i + j * n];
-            H[i + (n + j) * N] = r;
-            H[(n + i) + j * N] = -q;
-            H[(n + i) + (n + j) * N] = -A[j + i * n];
-        }
-    for (int e = 0; e < N * N; e++) scale = fmax(scale, fabs(H[e]));
-    dgees_("V", "S", stable_sel, &N, H, &N, &sdim, wr, wi, vs, &N, work, &lw, bw, &info);
-    if (info || sdim != n) goto done;
-    for (int i = 0; i < N; i++)
-        if (fabs(wr[i]) < 1e-9 * scale) goto done; /* on the imaginary axis */
-    /* X = V2 V1^-1 from the stable subspace [V1; V2]: solve V1' X' = V2' */
-    double *V1 = malloc((size_t)n * n * sizeof *V1), *X = malloc((size_t)n * n * sizeof *X);
-    int *piv = malloc(n * sizeof *piv);
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            V1[j + i * n] = vs[i + j * N];     /* V1' */
-            X[j + i * n] = vs[(n + i) + j * N]; /* V2' */
-        }
-    dgesv_(&n, &n, V1, &n, piv, X, &n, &info);
-    if (!info) { /* X' solved: X >= 0 (symmetric up to rounding) */
-        double *w = malloc(n * sizeof *w);
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < j; i++) X[i + j * n] = X[j + i * n] = 0.5 * (X[i + j * n] + X[j + i * n]);
-        dsyev_("N", "U", &n, X, &n, w, work, &lw, &info);
-        ok = !info && w[0] >= -1e-9 * fabs(w[n - 1]);
-        free(w);
-    }
-    free(V1), free(X), free(piv);
-done:
-    free(H), free(wr), free(wi), free(vs), free(work), free(bw);
-    return ok;
-}
 
 /* The plant: x = [q; q'], q'' = -(1 + rho) q - 0.2 q' + w + u, z = [q; u]: inputs [w; u],
  * outputs [z1; z2] (nz = 2, no measurement), rho on `count` points of [0, 1]. */
@@ -155,11 +100,11 @@ static void test_single_point_riccati(void **state)
     design(&s, MLPV_LPVNORM_CONSTANT, &r);
     double A[4] = {0, -1.5, 1, -0.2}, B1[2] = {0, 1}, B2[2] = {0, 1}, C[2] = {1, 0};
     double lo = 1e-6, hi = 1e3; /* bisection on the Riccati test, to 1e-10 relative */
-    assert_true(riccati_feasible(2, A, B1, 1, B2, 1, C, 1, hi));
-    assert_false(riccati_feasible(2, A, B1, 1, B2, 1, C, 1, lo));
+    assert_true(riccati_solve(2, A, B1, 1, B2, 1, C, 1, hi, NULL));
+    assert_false(riccati_solve(2, A, B1, 1, B2, 1, C, 1, lo, NULL));
     while (hi - lo > 1e-10 * hi) {
         double mid = sqrt(lo * hi);
-        if (riccati_feasible(2, A, B1, 1, B2, 1, C, 1, mid)) hi = mid;
+        if (riccati_solve(2, A, B1, 1, B2, 1, C, 1, mid, NULL)) hi = mid;
         else lo = mid;
     }
     closed_loop(&s, &r, &cl);
