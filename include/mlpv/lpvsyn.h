@@ -88,14 +88,16 @@ MLPV_API mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv
  * loop's frozen eigenvalues, and its bounded-real LMI with P = Pi2 Pi1^-1 formed from the
  * computed A_K .. D_K as Pi1' (.) Pi1 (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 I], so no P is
  * inverted), in double precision with the certificates' scale-free test, at every point and
- * rate vertex. */
+ * rate vertex. As solved: the plant's states scaled diagonally by a first solution (x = T x~,
+ * t_i = (X_ii / Y_ii)^1/4), then both SDPs and the check on the scaled plant (the controller
+ * from y to u is the same for both). */
 typedef struct {
     mlpv_cert_status status;
     char message[256];
     double gamma;        /* certified closed-loop bound (NAN if not certified) */
     double gamma_opt;    /* the first SDP's minimum */
     double check;        /* worst closed-loop LMI value at the grid points */
-    double max_abscissa; /* worst frozen closed-loop abscissa (1/s) */
+    double max_abscissa; /* worst frozen closed-loop abscissa at rho' = 0 (1/s) */
     double max_cond_m;   /* largest cond(I - Y X) over the points */
     double coupling_check; /* worst scale-free value of [X I; I Y] > 0 (holds when < 0) */
     int npoints, nx, nu, ny, nparams, nbasis_x, nbasis_y;

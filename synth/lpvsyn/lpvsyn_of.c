@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define SIZE_WEIGHT 1e-6
+#define SIZE_WEIGHT 1e-9 /* small: with 1e-6 the size term moved the Grid_Synthesis minimum by 0.3 % (X, Y ~ 1e5 there) */
 
 void mlpv_lpvsyn_of_result_clear(mlpv_lpvsyn_of_result *r)
 {
@@ -47,10 +47,13 @@ static void outer(mlpv_mat *T, const double *u, int su, const double *v, int sv)
         for (int i = 0; i < T->rows; i++) MLPV_AT(T, i, j) = u[(size_t)i * su] * v[(size_t)j * sv];
 }
 
-/* Stage 1 (gfix NAN): minimise g; stage 2: g <= gfix, maximise the coupling margin t. */
+/* Stage 1 (gfix NAN): minimise g with every LMI <= -eps I and [X I; I Y] >= t I, t >= eps.
+ * Stage 2 (the back-off): g <= gfix, X, Y <= sigcap I, every LMI <= t I and
+ * [X I; I Y] >= -t I, t minimised: the solution is centred, so the controller's
+ * reconstruction (through I - Y X) is better conditioned. */
 static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_basis *b, int ny_b,
                          const double *val, double *const *coef, const int *ncombo, double eps,
-                         double gfix, vars *v, mlpv_error *err)
+                         double gfix, double sigcap, vars *v, mlpv_error *err)
 {
     int n = s->nx, nw = s->partition[0], nu = s->partition[1], nz = s->partition[2], ny = s->partition[3];
     int nb = b->nb, N = s->npoints, Nb = 2 * n + nw + nz, ow = 2 * n, oz = 2 * n + nw, blk;
@@ -64,7 +67,7 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
     if (!st) st = mlpv_lmi_scalar(L, &v->sigma, err);
     if (!st) st = mlpv_lmi_scalar(L, &v->t, err);
     if (!st) st = mlpv_lmi_objective(L, v->sigma, SIZE_WEIGHT, err);
-    if (!st) st = isnan(gfix) ? mlpv_lmi_objective(L, v->g, 1.0, err) : mlpv_lmi_objective(L, v->t, -1.0, err);
+    if (!st) st = isnan(gfix) ? mlpv_lmi_objective(L, v->g, 1.0, err) : mlpv_lmi_objective(L, v->t, 1.0, err);
     mlpv_mat one = {0}, In = {0}, At = {0}, Tnn = {0}, Twn = {0}, Tzn = {0}, Tzw = {0}, IN = {0};
     if (!st) st = mlpv_mat_alloc(&one, 1, 1, err);
     if (!st) st = mlpv_mat_alloc(&In, n, n, err);
@@ -77,14 +80,16 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
     for (int i = 0; i < n && !st; i++) MLPV_AT(&In, i, i) = 1;
     for (int i = 0; i < Nb && !st; i++) MLPV_AT(&IN, i, i) = eps;
     if (!st) MLPV_AT(&one, 0, 0) = 1;
-    /* t >= eps (stage 1) or t <= 1, g <= gfix (stage 2) */
-    if (!st) st = mlpv_lmi_block(L, 1, isnan(gfix) ? MLPV_LMI_PSD : MLPV_LMI_NSD, &blk, err);
-    if (!st) st = mlpv_lmi_add_scalar(L, blk, 0, 0, v->t, NULL, 1, 1.0, err);
-    if (!st) st = mlpv_lmi_add_const(L, blk, 0, 0, &one, isnan(gfix) ? -eps : -1.0, err);
-    if (!st && !isnan(gfix)) {
+    /* t >= eps (stage 1); g <= gfix, sigma <= sigcap (stage 2) */
+    if (!st && isnan(gfix)) {
+        st = mlpv_lmi_block(L, 1, MLPV_LMI_PSD, &blk, err);
+        if (!st) st = mlpv_lmi_add_scalar(L, blk, 0, 0, v->t, NULL, 1, 1.0, err);
+        if (!st) st = mlpv_lmi_add_const(L, blk, 0, 0, &one, -eps, err);
+    }
+    for (int c = 0; c < 2 && !st && !isnan(gfix); c++) {
         st = mlpv_lmi_block(L, 1, MLPV_LMI_NSD, &blk, err);
-        if (!st) st = mlpv_lmi_add_scalar(L, blk, 0, 0, v->g, NULL, 1, 1.0, err);
-        if (!st) st = mlpv_lmi_add_const(L, blk, 0, 0, &one, -gfix, err);
+        if (!st) st = mlpv_lmi_add_scalar(L, blk, 0, 0, c ? v->sigma : v->g, NULL, 1, 1.0, err);
+        if (!st) st = mlpv_lmi_add_const(L, blk, 0, 0, &one, c ? -sigcap : -gfix, err);
     }
     for (int k = 0; k < N && !st; k++) {
         mlpv__of_plant p = plant_at(s, k);
@@ -100,7 +105,7 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
         for (int f = 0; f < nyb && !st; f++)
             if (!ny_b || vk[f] != 0) st = mlpv_lmi_add_var(L, blk, n, v->Y[f], ny_b ? vk[f] : 1.0, err);
         if (!st) st = mlpv_lmi_add_const(L, blk, n, 0, &In, 1.0, err);
-        if (!st) st = mlpv_lmi_add_scalar(L, blk, 0, 0, v->t, NULL, 2 * n, -1.0, err);
+        if (!st) st = mlpv_lmi_add_scalar(L, blk, 0, 0, v->t, NULL, 2 * n, isnan(gfix) ? -1.0 : 1.0, err);
         for (int side = 0; side < 2 && !st; side++) {
             st = mlpv_lmi_block(L, n, MLPV_LMI_NSD, &blk, err);
             for (int f = 0; f < (side ? nyb : nb) && !st; f++) {
@@ -183,7 +188,8 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
             if (!st) st = mlpv_lmi_add_const(L, blk, oz, ow, &Tzw, 1.0, err);
             if (!st) st = mlpv_lmi_add_scalar(L, blk, ow, ow, v->g, NULL, nw, -1.0, err);
             if (!st) st = mlpv_lmi_add_scalar(L, blk, oz, oz, v->g, NULL, nz, -1.0, err);
-            if (!st && eps > 0) st = mlpv_lmi_add_const(L, blk, 0, 0, &IN, 1.0, err);
+            if (!st && isnan(gfix) && eps > 0) st = mlpv_lmi_add_const(L, blk, 0, 0, &IN, 1.0, err);
+            if (!st && !isnan(gfix)) st = mlpv_lmi_add_scalar(L, blk, 0, 0, v->t, NULL, Nb, -1.0, err);
         }
     }
     mlpv_mat_clear(&one), mlpv_mat_clear(&In), mlpv_mat_clear(&At), mlpv_mat_clear(&Tnn);
@@ -194,13 +200,13 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
 /* Solve one stage; *ok = 0 (with the message set) when CSDP gave no usable point. */
 static mlpv_status solve(const mlpv_lpvsys *s, const mlpv__lpvn_basis *b, int ny_b, const double *val,
                          double *const *coef, const int *ncombo, double eps, double gfix,
-                         const mlpv_sdp_options *so, vars *v, double **y, mlpv_lpvsyn_of_result *r,
+                         double sigcap, const mlpv_sdp_options *so, vars *v, double **y, mlpv_lpvsyn_of_result *r,
                          int *ok, mlpv_error *err)
 {
     mlpv_lmi *L = NULL;
     *ok = 0;
     mlpv_status st = mlpv_lmi_create(&L, err);
-    if (!st) st = build(L, s, b, ny_b, val, coef, ncombo, eps, gfix, v, err);
+    if (!st) st = build(L, s, b, ny_b, val, coef, ncombo, eps, gfix, sigcap, v, err);
     if (!st && isnan(gfix)) {
         r->sdp_vars = mlpv_lmi_nvars(L), r->sdp_blocks = mlpv_lmi_nblocks(L);
         r->sdp_size = mlpv_lmi_total_size(L);
@@ -246,6 +252,35 @@ static void combine(int n, int nb, const mlpv_lmi_sym *V, const double *c, const
     }
 }
 
+/* The diagonal state scaling x = T x~ that equalises diag(X~) and diag(Y~) (X~ = T^-1 X T^-1,
+ * Y~ = T Y T; t_i = (X_ii / Y_ii)^1/4, X_ii, Y_ii geometric means over the points), applied to
+ * s's A, B, C into As, Bs, Cs. The controller from y to u does not depend on the plant's state
+ * coordinates, so the one designed on the scaled plant serves the original. */
+static void scale_plant(const mlpv_lpvsys *s, const vars *v, int nb, int ny_b, const double *val,
+                        const double *y, double *work, double *As, double *Bs, double *Cs)
+{
+    int n = s->nx, N = s->npoints, NU = s->nu, NY = s->ny;
+    double *X = work, *Y = work + (size_t)n * n, *lx = Y + (size_t)n * n, *ly = lx + n, one = 1;
+    memset(lx, 0, 2 * (size_t)n * sizeof *lx);
+    for (int k = 0; k < N; k++) {
+        combine(n, nb, v->X, val + (size_t)k * nb, y, X);
+        combine(n, ny_b ? nb : 1, v->Y, ny_b ? val + (size_t)k * nb : &one, y, Y);
+        for (int i = 0; i < n; i++)
+            lx[i] += log(fmax(X[i + (size_t)i * n], 1e-300)) / N, ly[i] += log(fmax(Y[i + (size_t)i * n], 1e-300)) / N;
+    }
+    for (int i = 0; i < n; i++) lx[i] = exp(0.25 * (lx[i] - ly[i])); /* t_i */
+    for (int k = 0; k < N; k++) {
+        const double *A = s->A + (size_t)k * n * n, *B = s->B + (size_t)k * n * NU, *C = s->C + (size_t)k * NY * n;
+        double *a = As + (size_t)k * n * n, *b = Bs + (size_t)k * n * NU, *c = Cs + (size_t)k * NY * n;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) a[i + (size_t)j * n] = A[i + (size_t)j * n] * lx[j] / lx[i];
+        for (int j = 0; j < NU; j++)
+            for (int i = 0; i < n; i++) b[i + (size_t)j * n] = B[i + (size_t)j * n] / lx[i];
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < NY; i++) c[i + (size_t)j * NY] = C[i + (size_t)j * NY] * lx[j];
+    }
+}
+
 mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
                                         mlpv_lpvsyn_of_result *r, mlpv_error *err)
 {
@@ -262,6 +297,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     vars v = {0};
     int *ncombo = NULL;
     double *y = NULL, *val = NULL, **coef = NULL, *grad = NULL, *tmp = NULL, *work = NULL;
+    double *As = NULL, *Bs = NULL, *Cs = NULL;
     char note[200] = "";
     mlpv_status st = mlpv_lpvsys_check(s, err);
     int ny_b = o.ybasis != MLPV_LPVNORM_CONSTANT;
@@ -323,13 +359,26 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
         else memcpy(coef[k], tmp, (size_t)ncombo[k] * nb * sizeof(double));
     }
     int ok = 0;
-    if (!st) st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, &o.sdp, &v, &y, r, &ok, err);
+    if (!st) st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, &ok, err);
+    if (st || !ok) goto done;
+    /* again on the plant scaled by the first solution (then every step on the scaled plant) */
+    mlpv_lpvsys sc = *s;
+    if (!(As = malloc((size_t)N * n * n * sizeof *As)) || !(Bs = malloc((size_t)N * n * s->nu * sizeof *Bs)) ||
+        !(Cs = malloc((size_t)N * s->ny * n * sizeof *Cs))) {
+        st = MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
+        goto done;
+    }
+    scale_plant(s, &v, nb, ny_b, val, y, work, As, Bs, Cs);
+    sc.A = As, sc.B = Bs, sc.C = Cs;
+    s = &sc;
+    st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, &ok, err);
     if (st || !ok) goto done;
     r->gamma_opt = y[v.g];
     double gam = y[v.g];
     if (o.backoff > 0) {
         gam = y[v.g] * (1 + o.backoff);
-        if (!(st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, gam, &o.sdp, &v, &y, r, &ok, err)) && !ok)
+        double sigcap = 10 * y[v.sigma];
+        if (!(st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, gam, sigcap, &o.sdp, &v, &y, r, &ok, err)) && !ok)
             goto done;
         if (st) goto done;
     }
@@ -388,14 +437,23 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
             double w = mlpv__of_check(&p, X, Y, Xd, Yd, AKc, r->BK[k].data, r->CK[k].data, r->DK[k].data,
                                       gam, &cp, &ab, &fail);
             if (w > worst) worst = w, bad = k;
-            cpl = fmax(cpl, cp), absc = fmax(absc, ab);
+            cpl = fmax(cpl, cp);
         }
+        /* frozen eigenvalues: the controller at rho' = 0 (the rate term is not a frozen
+         * quantity: at a rate vertex the LMI holds with P' and need not give a stable A) */
+        memset(Xd, 0, (size_t)n * n * sizeof *Xd), memset(Yd, 0, (size_t)n * n * sizeof *Yd);
+        double cp, ab;
+        mlpv__of_check(&p, X, Y, Xd, Yd, r->AK[k].data, r->BK[k].data, r->CK[k].data, r->DK[k].data, gam,
+                       &cp, &ab, &fail);
+        absc = fmax(absc, ab);
     }
+    int zero_rate = 1; /* rho' = 0 is an admissible motion: then the frozen loops must be stable */
+    for (int i = 0; i < np; i++) zero_rate &= s->param[i].rate[0] <= 0 && s->param[i].rate[1] >= 0;
     if (!st && fail) st = MLPV_FAIL(err, MLPV_ENUMERIC, "eigenvalue routine failed in the closed-loop check");
     if (st) goto done;
     r->check = worst, r->max_abscissa = absc, r->max_cond_m = cmax, r->coupling_check = cpl;
     if (r->status == MLPV_CERT_NOT_CERTIFIED) goto done;
-    if (worst < -o.min_margin && cpl < -o.min_margin && absc < 0) {
+    if (worst < -o.min_margin && cpl < -o.min_margin && (absc < 0 || !zero_rate)) {
         r->gamma = gam;
         MLPV__LPVN_MSG(r, MLPV_CERT_CERTIFIED, "closed loop checked at the %d grid points (gamma_opt %.6g, check "
             "%.3g, [X I; I Y] %.3g, abscissa %.3g, cond(I - YX) <= %.3g)%s%s", N, r->gamma_opt, worst, cpl, absc,
@@ -410,7 +468,7 @@ done:
     if (st) MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
     for (int k = 0; coef && k < s->npoints; k++) free(coef[k]);
     free(coef), free(ncombo), free(val), free(grad), free(tmp), free(work), free(y);
-    free(v.X), free(v.Y), free(v.var);
+    free(v.X), free(v.Y), free(v.var), free(As), free(Bs), free(Cs);
     mlpv__lpvn_basis_clear(&b);
     r->seconds = mlpv__now() - start;
     return st;
