@@ -3,7 +3,7 @@
  * controller reconstructed point by point and our own check of the closed loop. */
 #include "mlpv/lpvsyn.h"
 
-#include "lpvnorm_impl.h"
+#include "lpvsyn_impl.h"
 #include "lpvsyn_of_impl.h"
 #include "util.h"
 
@@ -321,10 +321,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
                                    "(%s): output feedback needs D22 = 0", i + 1, j + 1, k + 1, where);
                 }
     }
-    mlpv_lpvnorm_options bo;
-    mlpv_lpvnorm_options_default(&bo);
-    bo.basis = o.basis, bo.knots = o.knots;
-    if (!st) st = mlpv__lpvn_basis_make(s, &bo, &b, note, sizeof note, err);
+    if (!st) st = mlpv__lpvsyn_basis(s, &o, &b, note, sizeof note, err);
     if (st) {
         MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
         goto done;

@@ -4,7 +4,7 @@
 
 #include "cert_impl.h"
 #include "lapack_syn.h"
-#include "lpvnorm_impl.h"
+#include "lpvsyn_impl.h"
 #include "util.h"
 
 #include <float.h>
@@ -159,10 +159,7 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     if (!st && !(o.eps >= 0 && o.eps < 1e-2 && o.min_margin >= 0 && o.min_margin < 1))
         st = MLPV_FAIL(err, MLPV_EINVAL, "bad synthesis options (eps %g, min_margin %g)", o.eps,
                        o.min_margin);
-    mlpv_lpvnorm_options bo;
-    mlpv_lpvnorm_options_default(&bo);
-    bo.basis = o.basis, bo.knots = o.knots;
-    if (!st) st = mlpv__lpvn_basis_make(s, &bo, &b, note, sizeof note, err);
+    if (!st) st = mlpv__lpvsyn_basis(s, &o, &b, note, sizeof note, err);
     if (st) {
         MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
         goto done;

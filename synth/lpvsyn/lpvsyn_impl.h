@@ -1,0 +1,13 @@
+/* Private: what the state- and output-feedback syntheses share. */
+#ifndef MLPV_LPVSYN_IMPL_H
+#define MLPV_LPVSYN_IMPL_H
+
+#include "lpvnorm_impl.h"
+#include "mlpv/lpvsyn.h"
+
+/* X(rho)'s basis for the synthesis options (as mlpv_lpvnorm builds it); note says what was
+ * left out. */
+mlpv_status mlpv__lpvsyn_basis(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *o, mlpv__lpvn_basis *b,
+                               char *note, size_t note_size, mlpv_error *err);
+
+#endif
