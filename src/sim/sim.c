@@ -350,13 +350,35 @@ static mlpv_status check_options(const mlpv_plant *p, const mlpv_sim_options *o,
 
 /* ptr if it holds need bytes already (a result reused by mlpv_simulate_into), else a new
  * block; *held is what it holds (0 when the allocation failed). */
-void *mlpv__sim_hold(void *ptr, size_t need, size_t *held)
+static void *hold(void *ptr, size_t need, size_t *held)
 {
     if (ptr && *held >= need) return ptr;
     free(ptr);
     void *q = malloc(need ? need : 1);
     *held = q ? need : 0;
     return q;
+}
+
+mlpv_status mlpv__sim_result_alloc(const mlpv_plant *p, const mlpv_sim_options *o, int nt,
+                                   mlpv_sim_result *res, mlpv_error *err)
+{
+    int nx = p->nx, m = p->ncontacts, np = o->npoints;
+    res->nt = nt, res->npoints = np, res->ncontacts = m, res->nx = nx;
+    size_t rows = (size_t)nt, pn = (size_t)(np ? np : 1), mn = (size_t)(m ? m : 1);
+    res->t = hold(res->t, rows * sizeof(double), &res->held[0]);
+    res->points = hold(res->points, pn * sizeof(double), &res->held[1]);
+    res->w = hold(res->w, rows * pn * sizeof(double), &res->held[2]);
+    res->v = hold(res->v, rows * pn * sizeof(double), &res->held[3]);
+    res->a = hold(res->a, rows * pn * sizeof(double), &res->held[4]);
+    res->W = hold(res->W, rows * mn * sizeof(double), &res->held[5]);
+    res->zeta = hold(res->zeta, rows * mn * sizeof(double), &res->held[6]);
+    res->contact = hold(res->contact, rows * mn * sizeof(int), &res->held[7]);
+    res->x = hold(res->x, rows * (size_t)nx * sizeof(double), &res->held[8]);
+    if (!res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
+        !res->contact || !res->x)
+        return MLPV_FAIL(err, MLPV_ENOMEM, "cannot allocate %d output rows", nt);
+    if (np) memcpy(res->points, o->points, (size_t)np * sizeof(double));
+    return MLPV_OK;
 }
 
 /* The output rows, the run's scratch and the plant's work space. */
@@ -366,27 +388,15 @@ static mlpv_status alloc_run(sim_run *r)
     mlpv_sim_result *res = r->res;
     sim_ctx *c = &r->c;
     int nx = p->nx, m = p->ncontacts, np = r->o->npoints, nt = r->nt;
-    res->nt = nt, res->npoints = np, res->ncontacts = m, res->nx = nx;
-    size_t rows = (size_t)nt, pn = (size_t)(np ? np : 1), mn = (size_t)(m ? m : 1);
-    res->t = mlpv__sim_hold(res->t, rows * sizeof(double), &res->held[0]);
-    res->points = mlpv__sim_hold(res->points, pn * sizeof(double), &res->held[1]);
-    res->w = mlpv__sim_hold(res->w, rows * pn * sizeof(double), &res->held[2]);
-    res->v = mlpv__sim_hold(res->v, rows * pn * sizeof(double), &res->held[3]);
-    res->a = mlpv__sim_hold(res->a, rows * pn * sizeof(double), &res->held[4]);
-    res->W = mlpv__sim_hold(res->W, rows * mn * sizeof(double), &res->held[5]);
-    res->zeta = mlpv__sim_hold(res->zeta, rows * mn * sizeof(double), &res->held[6]);
-    res->contact = mlpv__sim_hold(res->contact, rows * mn * sizeof(int), &res->held[7]);
-    res->x = mlpv__sim_hold(res->x, rows * (size_t)nx * sizeof(double), &res->held[8]);
+    mlpv_status s = mlpv__sim_result_alloc(p, r->o, nt, res, r->err);
+    if (s) return s;
     c->in_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
     c->root_contact = malloc((size_t)(m ? m : 1) * sizeof(int));
     c->rootdir = malloc((size_t)(m ? m : 1) * sizeof(int));
     r->xdot = malloc((size_t)nx * sizeof(double));
     r->shapes = malloc((size_t)2 * (np ? np : 1) * (size_t)p->ns * sizeof(double));
-    if (!r->shapes || !res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
-        !res->contact || !res->x || !c->in_contact || !c->root_contact || !c->rootdir ||
-        !r->xdot)
-        return MLPV_FAIL(r->err, MLPV_ENOMEM, "cannot allocate %d output rows", nt);
-    if (np) memcpy(res->points, r->o->points, (size_t)np * sizeof(double));
+    if (!r->shapes || !c->in_contact || !c->root_contact || !c->rootdir || !r->xdot)
+        return MLPV_FAIL(r->err, MLPV_ENOMEM, "simulation scratch for %d output rows", nt);
     for (int i = 0; i < np; i++) {
         double *cw = r->shapes + (size_t)2 * i * p->ns;
         p->cont->eval(p->cont, res->points[i], NULL, cw, cw + p->ns, NULL);

@@ -231,28 +231,6 @@ static void record(modal_run *r, mlpv_sim_result *res, int k, double t, const do
     memcpy(res->x + (size_t)k * p->nx, s, (size_t)p->nx * sizeof(double));
 }
 
-static mlpv_status alloc_result(const mlpv_plant *p, const mlpv_sim_options *o, int nt,
-                                mlpv_sim_result *res, mlpv_error *err)
-{
-    int nx = p->nx, m = p->ncontacts, np = o->npoints;
-    res->nt = nt, res->npoints = np, res->ncontacts = m, res->nx = nx;
-    size_t rows = (size_t)nt, pn = (size_t)(np ? np : 1), mn = (size_t)(m ? m : 1);
-    res->t = mlpv__sim_hold(res->t, rows * sizeof(double), &res->held[0]);
-    res->points = mlpv__sim_hold(res->points, pn * sizeof(double), &res->held[1]);
-    res->w = mlpv__sim_hold(res->w, rows * pn * sizeof(double), &res->held[2]);
-    res->v = mlpv__sim_hold(res->v, rows * pn * sizeof(double), &res->held[3]);
-    res->a = mlpv__sim_hold(res->a, rows * pn * sizeof(double), &res->held[4]);
-    res->W = mlpv__sim_hold(res->W, rows * mn * sizeof(double), &res->held[5]);
-    res->zeta = mlpv__sim_hold(res->zeta, rows * mn * sizeof(double), &res->held[6]);
-    res->contact = mlpv__sim_hold(res->contact, rows * mn * sizeof(int), &res->held[7]);
-    res->x = mlpv__sim_hold(res->x, rows * (size_t)nx * sizeof(double), &res->held[8]);
-    if (!res->t || !res->points || !res->w || !res->v || !res->a || !res->W || !res->zeta ||
-        !res->contact || !res->x)
-        return MLPV_FAIL(err, MLPV_ENOMEM, "cannot allocate %d output rows", nt);
-    if (np) memcpy(res->points, o->points, (size_t)np * sizeof(double));
-    return MLPV_OK;
-}
-
 /* Steps from t0 to t1 (no kink inside): n equal ones of at most hmax, with the matrices
  * of the regular step when their length is its. */
 static void span(modal_run *r, const step_mats *reg, step_mats *tmp, double t0, double t1,
@@ -281,7 +259,7 @@ mlpv_status mlpv__sim_modal(const mlpv_plant *p, const mlpv_sim_options *o, doub
     modal_run r = {.p = p};
     double *stops = NULL, *s = NULL, *sdot = NULL, *zetadot = NULL;
     step_mats reg = {0}, tmp = {0};
-    mlpv_status st = alloc_result(p, o, nt, res, err);
+    mlpv_status st = mlpv__sim_result_alloc(p, o, nt, res, err);
     int nstops = st ? 0 : mlpv__sim_stops(p, T, &stops);
     if (!st && nstops < 0) st = MLPV_FAIL(err, MLPV_ENOMEM, "stop times");
     if (!st) {

@@ -19,8 +19,9 @@ mlpv_status mlpv__sim_modal(const mlpv_plant *p, const mlpv_sim_options *o, doub
  * distinct; malloc'd into *out; the count, or -1 when out of memory. */
 int mlpv__sim_stops(const mlpv_plant *p, double T, double **out);
 
-/* ptr if it holds need bytes already (a result reused by mlpv_simulate_into), else a new
- * block; *held is what it holds (0 when the allocation failed). */
-void *mlpv__sim_hold(void *ptr, size_t need, size_t *held);
+/* res's rows for nt output rows of p at o's points (sim.c): its arrays kept where they are
+ * large enough (a result reused by mlpv_simulate_into), the points copied. */
+mlpv_status mlpv__sim_result_alloc(const mlpv_plant *p, const mlpv_sim_options *o, int nt,
+                                   mlpv_sim_result *res, mlpv_error *err);
 
 #endif
