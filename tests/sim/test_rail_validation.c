@@ -149,7 +149,7 @@ static void test_hslm_acceleration_closed_form(void **state)
     mlpv_plant *p = train_plant(&s, n, off, load, NULL, X0, V);
     const double pts[2] = {s.L / 4, s.L / 2}, dur = (off[n - 1] + s.L) / V + 0.5;
     /* and the modal solution, AUTO's for moving forces: exact but for the input's
-     * interpolation (sines here, a cubic's error per step of ~(pi h v / 16 L)^4 / 4!), w and
+     * interpolation (sines here, a quintic's error per step ~(pi / 16)^6 / 6!), w and
      * a within 1e-11 of their peaks (measured 5.7e-14 and 1.4e-13: rounding) */
     const double rtol[3] = {1e-8, 0, 0}, tol_w[3] = {1e-6, 1e-4, 1e-11}, tol_a[3] = {2e-5, 1e-3, 1e-11};
     const mlpv_sim_method method[3] = {MLPV_SIM_ADAMS, MLPV_SIM_ADAMS, MLPV_SIM_AUTO};
