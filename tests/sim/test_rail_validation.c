@@ -150,7 +150,7 @@ static void test_hslm_acceleration_closed_form(void **state)
     const double pts[2] = {s.L / 4, s.L / 2}, dur = (off[n - 1] + s.L) / V + 0.5;
     /* and the modal solution, AUTO's for moving forces: exact but for the input's
      * interpolation (sines here, a quintic's error per step ~(pi / 16)^6 / 6!), w and
-     * a within 1e-11 of their peaks (measured 5.7e-14 and 1.4e-13: rounding) */
+     * a within 1e-11 of their peaks (measured 6.9e-14 and 1.6e-13: rounding) */
     const double rtol[3] = {1e-8, 0, 0}, tol_w[3] = {1e-6, 1e-4, 1e-11}, tol_a[3] = {2e-5, 1e-3, 1e-11};
     const mlpv_sim_method method[3] = {MLPV_SIM_ADAMS, MLPV_SIM_ADAMS, MLPV_SIM_AUTO};
     for (int j = 0; j < 3; j++) {
