@@ -14,6 +14,8 @@
  * machine's load).
  * Usage: bench_rail [--reps N] [--refine] [--mlpv PATH] [--keep]                       */
 #define _GNU_SOURCE
+#include "bench_process.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -32,43 +34,6 @@
 #define NSPEEDS 55 /* 150, 155, ..., 420 km/h */
 
 static const char *const TRAINS[10] = {"A1", "A2", "A3", "A4", "A5", "A6", "A7", "A8", "A9", "A10"};
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double load1(void)
-{
-    double l[1] = {NAN};
-    return getloadavg(l, 1) == 1 ? l[0] : NAN;
-}
-
-/* Run argv, wait; the child's wall and CPU (user + system, its descendants included). */
-static int run_cmd(char *const *argv, double *wall, double *cpu)
-{
-    double t0 = now();
-    pid_t pid = fork();
-    if (pid < 0) return perror("fork"), 1;
-    if (pid == 0) {
-        execv(argv[0], argv);
-        perror(argv[0]);
-        _exit(127);
-    }
-    int st;
-    struct rusage ru;
-    if (wait4(pid, &st, 0, &ru) != pid) return perror("wait4"), 1;
-    *wall = now() - t0;
-    *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
-           (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
-    if (!WIFEXITED(st) || WEXITSTATUS(st)) {
-        fprintf(stderr, "bench_rail: %s failed (status %d)\n", argv[0], st);
-        return 1;
-    }
-    return 0;
-}
 
 static void write_scenario(const char *file, int refine)
 {
@@ -111,14 +76,14 @@ int main(int argc, char **argv)
     write_scenario(file, refine);
     printf("bench_rail: HSLM-A1..A10 as forces over 20 m, 10 modes, 150..420 km/h every 5 "
            "km/h%s; load %.1f, %ld cores\n",
-           refine ? " (refined near resonances)" : "", load1(), sysconf(_SC_NPROCESSORS_ONLN));
+           refine ? " (refined near resonances)" : "", bench_load1(), sysconf(_SC_NPROCESSORS_ONLN));
 
     /* (a) the check in one process */
     double best = INFINITY, best_cpu = NAN;
     for (int r = 0; r < reps; r++) {
         char *a[] = {(char *)mlpv, "sweep", file, "-q", "-o", out, NULL};
         double w, c;
-        if (run_cmd(a, &w, &c)) return 2;
+        if (bench_run(a, &w, &c)) return 2;
         if (w < best) best = w, best_cpu = c;
     }
     /* the crossings it ran: rail.csv's rows */
@@ -145,7 +110,7 @@ int main(int argc, char **argv)
         char *a[] = {(char *)mlpv, "simulate", file, "-q", "-o", one, "--set", train, "--set",
                      speed, NULL};
         double w, c;
-        if (run_cmd(a, &w, &c)) return 2;
+        if (bench_run(a, &w, &c)) return 2;
         loop += w, loop_cpu += c, n++;
     }
     double per = loop / n, ratio = per * rows / best;
@@ -159,7 +124,7 @@ int main(int argc, char **argv)
     if (!keep) {
         char *rm[] = {"/bin/rm", "-rf", dir, NULL};
         double w, c;
-        run_cmd(rm, &w, &c);
+        bench_run(rm, &w, &c);
     } else {
         printf("  kept %s\n", dir);
     }

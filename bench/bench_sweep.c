@@ -25,6 +25,8 @@
 #include "mlpv/sim.h"
 #include "mlpv/sweep.h"
 
+#include "bench_process.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -45,38 +47,20 @@
 #define TARGET_LOOP 30.0
 #define TARGET_THREADS 1.8
 
-static double clock_s(clockid_t id)
-{
-    struct timespec t;
-    clock_gettime(id, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double now(void)
-{
-    return clock_s(CLOCK_MONOTONIC);
-}
-
 static double cpu_now(void)
 {
-    return clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    return bench_clock(CLOCK_PROCESS_CPUTIME_ID);
 }
 
 static double thread_cpu(void)
 {
-    return clock_s(CLOCK_THREAD_CPUTIME_ID);
+    return bench_clock(CLOCK_THREAD_CPUTIME_ID);
 }
 
 static void die(const char *what, const mlpv_error *e)
 {
     fprintf(stderr, "bench_sweep: %s: %s\n", what, e ? e->message : "failed");
     exit(2);
-}
-
-static double load1(void)
-{
-    double l[1] = {NAN};
-    return getloadavg(l, 1) == 1 ? l[0] : NAN;
 }
 
 static char *read_text(const char *file)
@@ -107,30 +91,6 @@ static void write_sweep_file(const char *example, const char *file)
             t, NCASES);
     fclose(f);
     free(t);
-}
-
-/* Run argv, wait; the child's wall and CPU (user + system, its descendants included). */
-static int run_cmd(char *const *argv, double *wall, double *cpu)
-{
-    double t0 = now();
-    pid_t pid = fork();
-    if (pid < 0) return perror("fork"), 1;
-    if (pid == 0) {
-        execv(argv[0], argv);
-        perror(argv[0]);
-        _exit(127);
-    }
-    int st;
-    struct rusage ru;
-    if (wait4(pid, &st, 0, &ru) != pid) return perror("wait4"), 1;
-    *wall = now() - t0;
-    *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
-           (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
-    if (!WIFEXITED(st) || WEXITSTATUS(st)) {
-        fprintf(stderr, "bench_sweep: %s failed (status %d)\n", argv[0], st);
-        return 1;
-    }
-    return 0;
 }
 
 typedef struct {
@@ -175,14 +135,14 @@ static void bench_variant(const variant *va, const char *mlpv, const char *examp
     write_sweep_file(example, file);
     printf("\n== %s: %d crossings, speeds 10..40 m/s (%s%s) ==\n", va->label, NCASES, file,
            va->nsets ? ", --set platoon.count=1" : "");
-    printf("load average at the start: %.1f\n", load1());
+    printf("load average at the start: %.1f\n", bench_load1());
 
     /* (c) the library */
     mlpv_error e;
     mlpv_sweep *sw = NULL;
-    double t0 = now();
+    double t0 = bench_now();
     if (mlpv_sweep_load(file, va->sets, va->nsets, &sw, &e)) die("mlpv_sweep_load", &e);
-    double t_load = now() - t0;
+    double t_load = bench_now() - t0;
     if (mlpv_sweep_ncases(sw) != NCASES) die("case count", NULL);
     timing chk[3], run[3], cmd[3];
     double case_mean[3] = {0, 0, 0};
@@ -191,15 +151,15 @@ static void bench_variant(const variant *va, const char *mlpv, const char *examp
     for (int r = 0; r < reps; r++)
         for (int n = 1; n <= 2; n++) { /* alternate, so that a change of load hits both */
             double c0 = cpu_now();
-            t0 = now();
+            t0 = bench_now();
             if (mlpv_sweep_check(sw, n, &e)) die("mlpv_sweep_check", &e);
-            keep_best(&chk[n], now() - t0, cpu_now() - c0);
+            keep_best(&chk[n], bench_now() - t0, cpu_now() - c0);
             counter cnt = {0, 0, 0};
             mlpv_sweep_run_opts o = {.threads = n, .row = count_row, .row_ctx = &cnt};
             c0 = cpu_now();
-            t0 = now();
+            t0 = bench_now();
             if (mlpv_sweep_run(sw, &o, &e)) die("mlpv_sweep_run", &e);
-            double w = now() - t0;
+            double w = bench_now() - t0;
             keep_best(&run[n], w, cpu_now() - c0);
             if (cnt.rows != NCASES || cnt.ok != NCASES) die("rows (not all ok)", NULL);
             if (r == 0 || cnt.case_seconds / NCASES < case_mean[n])
@@ -217,7 +177,7 @@ static void bench_variant(const variant *va, const char *mlpv, const char *examp
             for (int i = 0; i < va->nsets; i++) argv[a++] = "--set", argv[a++] = (char *)va->sets[i];
             argv[a] = NULL;
             double cw, cc;
-            if (run_cmd(argv, &cw, &cc)) exit(2);
+            if (bench_run(argv, &cw, &cc)) exit(2);
             keep_best(&cmd[n], cw, cc);
         }
     printf("library, best of %d (wall / CPU):\n", reps);
@@ -334,7 +294,7 @@ static void bench_variant(const variant *va, const char *mlpv, const char *examp
     int loop_reps = reps > 1 ? 2 : 1;
     for (int r = 0; r < loop_reps; r++) {
         double w, c;
-        if (run_cmd(argv, &w, &c)) exit(2);
+        if (bench_run(argv, &w, &c)) exit(2);
         keep_best(&loop, w, c);
     }
     double loop_rate = nsub / loop.wall;
@@ -354,7 +314,7 @@ static void bench_variant(const variant *va, const char *mlpv, const char *examp
            (loop.cpu / nsub) / (cmd[2].cpu / NCASES), cmd[2].cpu / cmd[1].cpu);
     printf("load average at the end: %.1f (with other sessions busy the kernel's autogroup gives "
            "this one a fixed share: the threads ratio is meaningful only on an idle machine)\n",
-           load1());
+           bench_load1());
     mlpv_sweep_free(sw);
 }
 
@@ -394,7 +354,7 @@ int main(int argc, char **argv)
     if (!keep) {
         char *rm[] = {"/bin/rm", "-rf", dir, NULL};
         double w, c;
-        run_cmd(rm, &w, &c);
+        bench_run(rm, &w, &c);
     } else {
         printf("kept %s\n", dir);
     }

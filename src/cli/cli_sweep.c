@@ -182,15 +182,15 @@ static long first_failure(const mlpv__sweep_table *t, char *msg, size_t size)
 }
 
 /* Without plots, none of an earlier run is left to contradict the new results. */
-static void remove_plots(const char *dir)
+static void remove_files(const char *dir, const char *const *names, int n)
 {
-    const char *names[] = {"sweep.png",     "sweep.gp",     "sweep.dat",
-                           "sweep_map.png", "sweep_map.gp", "sweep_map.dat"};
-    for (int k = 0; k < 6; k++) {
-        char path[1100];
-        if (snprintf(path, sizeof path, "%s/%s", dir, names[k]) < (int)sizeof path) unlink(path);
-    }
+    for (int k = 0; k < n; k++) mlpv__sweep_remove_file(dir, names[k]);
 }
+
+static const char *const SWEEP_PLOTS[] = {"sweep.png",     "sweep.gp",     "sweep.dat",
+                                          "sweep_map.png", "sweep_map.gp", "sweep_map.dat"};
+static const char *const RAIL_PLOTS[] = {"rail.png",          "rail.gp",          "rail.dat",
+                                         "rail_envelope.png", "rail_envelope.gp", "rail_envelope.dat"};
 
 /* The rail check's files and its verdict (docs/rail.md). */
 static int finish_rail(const char *dir, const mlpv__sweep_table *t, const mlpv__sweep_run_info *info,
@@ -209,14 +209,7 @@ static int finish_rail(const char *dir, const mlpv__sweep_table *t, const mlpv__
         cli_report_error(NULL, &err);
         rc = CLI_FAILED;
     }
-    if (!rc && !plots) {
-        const char *names[] = {"rail.png", "rail.gp", "rail.dat", "rail_envelope.png",
-                               "rail_envelope.gp", "rail_envelope.dat"};
-        for (int k = 0; k < 6; k++) {
-            char path[1100];
-            if (snprintf(path, sizeof path, "%s/%s", dir, names[k]) < (int)sizeof path) unlink(path);
-        }
-    }
+    if (!rc && !plots) remove_files(dir, RAIL_PLOTS, 6);
     if (!rc && !quiet) {
         mlpv__rail_limit lim[3];
         int n = mlpv__rail_limits(&r, lim), all = t->nok == t->ncases;
@@ -253,7 +246,7 @@ static int finish(const mlpv_sweep *sw, const char *dir, mlpv__sweep_table *t,
         cli_report_error(NULL, &err);
         return CLI_FAILED;
     }
-    if (!plots || rail) remove_plots(dir);
+    if (!plots || rail) remove_files(dir, SWEEP_PLOTS, 6);
     if (!quiet) {
         printf("%s: %ld case%s (%ld ok, %ld failed) in %.2f s on ", sc->name, t->ncases,
                t->ncases == 1 ? "" : "s", t->nok, t->nfailed, info->seconds);

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "bad_scenario.h"
+#include "hslm_a1.h"
 #include "mlpv/scenario.h"
 #include "mlpv/sim.h"
 
@@ -36,25 +37,16 @@ static double hslm_length(int i)
     return 2 * 17 + 3.525 + (TABLE[i].N + 2) * TABLE[i].D;
 }
 
-/* HSLM-A1 axle by axle (m behind the front axle), from the dimension chain in docs/rail.md:
- * power car 0 3 14 17 | end coach bogie 20.525 22.525 | 19 articulations at
- * 36.7625 + 18 j (+- 1) | end coach bogie 375 377 | power car 380.525 .. 397.525. */
-static const double A1[50] = {
-    0,        3,        14,       17,       20.525,   22.525,   35.7625,  37.7625,  53.7625,
-    55.7625,  71.7625,  73.7625,  89.7625,  91.7625,  107.7625, 109.7625, 125.7625, 127.7625,
-    143.7625, 145.7625, 161.7625, 163.7625, 179.7625, 181.7625, 197.7625, 199.7625, 215.7625,
-    217.7625, 233.7625, 235.7625, 251.7625, 253.7625, 269.7625, 271.7625, 287.7625, 289.7625,
-    305.7625, 307.7625, 323.7625, 325.7625, 341.7625, 343.7625, 359.7625, 361.7625, 375.0,
-    377.0,    380.525,  383.525,  394.525,  397.525};
-
+/* HSLM-A1 against its drawing, axle by axle (TEST_HSLM_A1, tests/support/hslm_a1.h). */
 static void test_hslm_a1_every_axle(void **state)
 {
     (void)state;
     double off[MLPV_HSLM_MAX_AXLES], load[MLPV_HSLM_MAX_AXLES];
     assert_int_equal(mlpv_hslm_a(1, off, load), 50);
     for (int k = 0; k < 50; k++) {
-        if (fabs(off[k] - A1[k]) > 1e-12) print_error("A1 axle %d: %.6f, expected %.6f\n", k + 1, off[k], A1[k]);
-        assert_true(fabs(off[k] - A1[k]) <= 1e-12);
+        if (fabs(off[k] - TEST_HSLM_A1[k]) > 1e-12)
+            print_error("A1 axle %d: %.6f, expected %.6f\n", k + 1, off[k], TEST_HSLM_A1[k]);
+        assert_true(fabs(off[k] - TEST_HSLM_A1[k]) <= 1e-12);
         assert_true(load[k] == 170e3);
     }
     assert_true(fabs(off[49] - 397.525) <= 1e-12);
@@ -250,7 +242,7 @@ static void test_scenario_trains(void **state)
     assert_string_equal(p->veh[0].model, "train");
     assert_int_equal(p->veh[0].ns, 0);
     for (int k = 0; k < 50; k++) {
-        assert_true(fabs(p->veh[0].offset[k] - A1[k]) <= 1e-12);
+        assert_true(fabs(p->veh[0].offset[k] - TEST_HSLM_A1[k]) <= 1e-12);
         assert_true(fabs(p->d[k] - 170e3) <= 1e-9 * 170e3);
     }
     mlpv_scenario_free(s);

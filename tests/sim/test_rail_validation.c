@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "bad_scenario.h"
+#include "hslm_a1.h"
 #include "mlpv/scenario.h"
 #include "mlpv/sim.h"
 
@@ -539,14 +540,6 @@ static double rel_diff(const double *x, const double *y, size_t n)
     return d / pk;
 }
 
-/* HSLM-A1 as drawn: docs/rail.md, axle by axle (the same table as tests/models/test_train.c) */
-static const double A1_DRAWN[50] = {
-    0,        3,        14,       17,       20.525,   22.525,   35.7625,  37.7625,  53.7625,
-    55.7625,  71.7625,  73.7625,  89.7625,  91.7625,  107.7625, 109.7625, 125.7625, 127.7625,
-    143.7625, 145.7625, 161.7625, 163.7625, 179.7625, 181.7625, 197.7625, 199.7625, 215.7625,
-    217.7625, 233.7625, 235.7625, 251.7625, 253.7625, 269.7625, 271.7625, 287.7625, 289.7625,
-    305.7625, 307.7625, 323.7625, 325.7625, 341.7625, 343.7625, 359.7625, 361.7625, 375.0,
-    377.0,    380.525,  383.525,  394.525,  397.525};
 
 static void test_axle_list_equals_hslm(void **state)
 {
@@ -555,9 +548,9 @@ static void test_axle_list_equals_hslm(void **state)
     int n = mlpv_hslm_a(1, off, load);
     assert_int_equal(n, 50);
     for (int k = 0; k < 50; k++) l170[k] = 170e3;
-    char *lib = axle_list(n, off, load), *drawn = axle_list(50, A1_DRAWN, l170);
+    char *lib = axle_list(n, off, load), *drawn = axle_list(50, TEST_HSLM_A1, l170);
     int bits = 0;
-    for (int k = 0; k < 50; k++) bits += off[k] != A1_DRAWN[k];
+    for (int k = 0; k < 50; k++) bits += off[k] != TEST_HSLM_A1[k];
     print_message("A1: %d of 50 offsets differ in their last bits from the drawing's decimals\n",
                   bits);
     for (int sprung = 0; sprung < 2; sprung++) {

@@ -78,6 +78,9 @@ mlpv_status mlpv__sweep_write_json(const char *dir, const mlpv__sweep_table *t,
  * this one. A sweep without a map removes an earlier sweep_map.*. */
 mlpv_status mlpv__sweep_plot(const char *dir, const mlpv__sweep_table *t, int run,
                              mlpv_error *err);
+/* Remove DIR/name if it exists (files of an earlier run that this one does not write). */
+void mlpv__sweep_remove_file(const char *dir, const char *name);
+
 /* 1 if mlpv__sweep_plot draws a map for this sweep. */
 int mlpv__sweep_plot_has_map(const mlpv_sweep *sw);
 
