@@ -9,7 +9,9 @@
  * Then a work-precision table per case: mlpv at rtol 1e-4..1e-8 and RK4 at 5 steps from
  * its stability limit down, CPU time against the errors of the peaks and of the worst
  * output row from a tight reference (BDF 5 at rtol 1e-11), and the time ratio at equal
- * achieved accuracy (SciPy is not in the table: its script reports peaks only).
+ * achieved accuracy; with SciPy, its DOP853, LSODA and Radau (exact Jacobian) at several
+ * rtol in the same table (the script writes its rows), and the ratios at equal accuracy:
+ * peaks to 5e-7 (the perf issue's yardstick) and every error at least as small.
  * Usage: bench_simulate [--no-scipy] [--quick]   (MLPV_PYTHON: the interpreter to try first) */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -17,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "mlpv/sim.h"
 #include "paper_platoon.h"
@@ -217,11 +220,64 @@ static int run_scipy(const char *py, int modes, int repeat, double *secs, peaks 
     if (!f) return -1;
     int ok = 0;
     while (fgets(line, sizeof line, f))
-        if (sscanf(line, "result time_s=%lf wmax=%lf fmax=%lf nfev=%ld", secs, &pk->wmax, &pk->fmax,
-                   nfev) == 4)
+        if (sscanf(line, "result time_s=%lf cpu_s=%*f wmax=%lf fmax=%lf nfev=%ld", secs, &pk->wmax,
+                   &pk->fmax, nfev) == 4)
             ok = 1;
     int rc = pclose(f);
     return ok && rc == 0 ? 0 : -1;
+}
+
+/* One SciPy crossing (method, rtol) with its rows read back into *keep (W = y + d, as
+ * mlpv's); its CPU time in *cpu (the script's process_time over the crossing). 0 on
+ * success. */
+static int run_scipy_rows(const char *py, const mlpv_plant *p, const char *method, double rtol,
+                          double *cpu, trace *keep)
+{
+    char script[1024], tmp[] = "/tmp/bench_simulate_rowsXXXXXX", cmd[2200], line[512];
+    script_path(script, sizeof script);
+    int fd = mkstemp(tmp);
+    if (fd < 0) return -1;
+    close(fd);
+    snprintf(cmd, sizeof cmd, "'%s' '%s' --modes %d --rtol %.17g --method %s --rows '%s'", py,
+             script, p->cont->nmodes, rtol, method, tmp);
+    FILE *f = popen(cmd, "r");
+    int ok = 0;
+    if (f) {
+        double secs, wmax, fmax;
+        long nfev, njev;
+        while (fgets(line, sizeof line, f))
+            if (sscanf(line, "result time_s=%lf cpu_s=%lf wmax=%lf fmax=%lf nfev=%ld njev=%ld", &secs,
+                       cpu, &wmax, &fmax, &nfev, &njev) == 6)
+                ok = 1;
+        ok = pclose(f) == 0 && ok;
+    }
+    int m = p->ncontacts, nt = 0;
+    double *raw = NULL;
+    FILE *rf = ok ? fopen(tmp, "rb") : NULL;
+    if (rf) {
+        fseek(rf, 0, SEEK_END);
+        long bytes = ftell(rf);
+        rewind(rf);
+        nt = (int)(bytes / (long)((1 + m) * sizeof(double)));
+        raw = malloc((size_t)bytes + 1);
+        ok = raw && nt > 0 && fread(raw, 1, (size_t)bytes, rf) == (size_t)bytes;
+        fclose(rf);
+    } else
+        ok = 0;
+    remove(tmp);
+    if (!ok) {
+        free(raw);
+        return -1;
+    }
+    *keep = (trace){nt, m, malloc((size_t)nt * sizeof(double)), malloc((size_t)nt * m * sizeof(double))};
+    if (!keep->w || !keep->W) die("scipy rows", NULL);
+    for (int k = 0; k < nt; k++) {
+        keep->w[k] = raw[(size_t)k * (1 + m)];
+        for (int j = 0; j < m; j++)
+            keep->W[(size_t)k * m + j] = raw[(size_t)k * (1 + m) + 1 + j] + p->d[j];
+    }
+    free(raw);
+    return 0;
 }
 
 /* One mlpv crossing with the method and rtol given (0: the defaults), its rows kept;
@@ -279,7 +335,7 @@ static void trace_free(trace *r)
  * the errors of each (peaks and the worst row) from a tight reference (BDF 5 at rtol
  * 1e-11); then, for each mlpv run, the cheapest RK4 run at least as accurate in every
  * error, and the time ratio. */
-static void work_precision(const mlpv_plant *p, int quick)
+static void work_precision(const mlpv_plant *p, const char *py, int quick)
 {
     trace ref;
     long steps;
@@ -333,6 +389,84 @@ static void work_precision(const mlpv_plant *p, int quick)
         else
             printf("mlpv rtol %.0e: RK4 at h = %.3g s is as accurate, %.1fx the time\n", rtols[i],
                    0.001 / (nsub >> (nk - best)), tk[best] / tm[i]);
+    }
+
+    /* SciPy's methods in the same table. DOP853 at 100 modes is held to its stability
+     * limit (max step 5 / omega_max), so its cost hardly depends on rtol: one run. */
+    enum { NS = 16 };
+    const char *sm[NS];
+    double sr[NS], ts[NS], es[NS][4];
+    int ns = 0;
+    if (py) {
+        int many = p->cont->nmodes > 10;
+        const char *methods[3] = {"DOP853", "LSODA", "Radau"};
+        for (int mi = 0; mi < 3; mi++) {
+            double list[5];
+            int nl = 0;
+            if (!many) {
+                const double full[5] = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9}, q[2] = {1e-6, 1e-8};
+                nl = quick ? 2 : 5;
+                memcpy(list, quick ? q : full, (size_t)nl * sizeof *list);
+            } else if (mi == 0) {
+                if (quick) continue;
+                list[nl++] = 1e-8;
+            } else {
+                const double full[3] = {1e-5, 1e-6, 1e-7}, q[2] = {1e-6, 1e-7};
+                nl = quick ? 2 : 3;
+                memcpy(list, quick ? q : full, (size_t)nl * sizeof *list);
+            }
+            for (int li = 0; li < nl && ns < NS; li++) {
+                trace a;
+                if (run_scipy_rows(py, p, methods[mi], list[li], &ts[ns], &a)) {
+                    printf("| SciPy %s rtol %.0e | failed | | | | | |\n", methods[mi], list[li]);
+                    continue;
+                }
+                errors(p, &a, &ref, es[ns]);
+                sm[ns] = methods[mi], sr[ns] = list[li];
+                printf("| SciPy %s rtol %.0e | %.2f | | %.1e | %.1e | %.1e | %.1e |\n", sm[ns], sr[ns],
+                       1e3 * ts[ns], es[ns][0], es[ns][1], es[ns][2], es[ns][3]);
+                trace_free(&a);
+                ns++;
+            }
+        }
+        for (int i = 0; i < NR; i++) {
+            int best = -1;
+            for (int k = 0; k < ns; k++) {
+                int ok = 1;
+                for (int q = 0; q < 4; q++) ok &= es[k][q] <= em[i][q];
+                if (ok && (best < 0 || ts[k] < ts[best])) best = k;
+            }
+            if (best < 0)
+                printf("mlpv rtol %.0e: no SciPy run above is as accurate in all four errors\n", rtols[i]);
+            else
+                printf("mlpv rtol %.0e: SciPy %s at rtol %.0e is as accurate, %.0fx the time\n", rtols[i],
+                       sm[best], sr[best], ts[best] / tm[i]);
+        }
+    }
+
+    /* The perf issue's yardstick: the cheapest run of each whose two peak errors are both
+     * within 5e-7. */
+    const double PEAK = 5e-7;
+    int bm = -1, bk = -1, bs = -1;
+    for (int i = 0; i < NR; i++)
+        if (em[i][0] <= PEAK && em[i][1] <= PEAK && (bm < 0 || tm[i] < tm[bm])) bm = i;
+    for (int k = 0; k < nk; k++)
+        if (ek[k][0] <= PEAK && ek[k][1] <= PEAK && (bk < 0 || tk[k] < tk[bk])) bk = k;
+    for (int k = 0; k < ns; k++)
+        if (es[k][0] <= PEAK && es[k][1] <= PEAK && (bs < 0 || ts[k] < ts[bs])) bs = k;
+    if (bm < 0)
+        printf("peaks to %.0e: no mlpv run reaches it\n", PEAK);
+    else {
+        printf("peaks to %.0e: mlpv %.2f ms (rtol %.0e)", PEAK, 1e3 * tm[bm], rtols[bm]);
+        if (bk >= 0)
+            printf("; RK4 %.2f ms, %.1fx", 1e3 * tk[bk], tk[bk] / tm[bm]);
+        else if (nk > 0)
+            printf("; no RK4 run reaches it (> %.1fx)", tk[nk - 1] / tm[bm]);
+        if (bs >= 0)
+            printf("; best SciPy %s rtol %.0e %.2f ms, %.0fx", sm[bs], sr[bs], 1e3 * ts[bs], ts[bs] / tm[bm]);
+        else if (py)
+            printf("; no SciPy run reaches it");
+        printf("\n");
     }
     trace_free(&ref);
 }
@@ -423,7 +557,7 @@ static int bench_case(int modes, const char *py, int quick, row *out)
         }
     }
     *out = (row){modes, tm, found ? tr : NAN, ts, dt / nsub, pass};
-    work_precision(p, quick);
+    work_precision(p, py, quick);
     mlpv_plant_free(p);
     return fails;
 }

@@ -7,7 +7,11 @@
  * wall ratio t1 / t2 is the speed-up; the CPU ratio (CPU at 2 threads / CPU at 1) tells
  * whether the threads added work (locks, spinning, cache fights: > 1) or the machine's
  * other load took the second core (wall ratio low, CPU ratio ~1). The machine is shared:
- * read the two together, and the load average printed with them.
+ * read the two together, and the load average printed with them. The hardware's own
+ * ceiling is measured beside them: the same thread structure with a kernel of pure
+ * arithmetic on L1-resident vectors of the crossings' size (axpys and dots of 30 doubles,
+ * no memory traffic, no library), whose 2-thread speed-up is what these 2 cores give to
+ * perfectly independent work (virtual CPUs may share a physical core or its frequency).
  * Usage: bench_threads [--crossings K] [--reps R] [--modes N] [--threads T] */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -69,6 +73,42 @@ static void *worker(void *arg)
     return NULL;
 }
 
+/* The baseline: units of arithmetic from the same kind of shared counter. */
+typedef struct {
+    int units;
+    atomic_int next;
+    _Atomic double sink;
+} kjob;
+
+static void *kernel_worker(void *arg)
+{
+    kjob *jb = arg;
+    double x[30], y[30], acc = 0;
+    for (int i = 0; i < 30; i++) x[i] = 1e-3 * i, y[i] = 1 - 1e-3 * i;
+    while (atomic_fetch_add(&jb->next, 1) < jb->units)
+        for (int it = 0; it < 400000; it++) { /* ~ a crossing's CPU time */
+            double a = 1e-9 * (it & 7), d = 0;
+            for (int i = 0; i < 30; i++) y[i] += a * x[i];
+            for (int i = 0; i < 30; i++) d += x[i] * y[i];
+            acc += d;
+            x[it % 30] = 0.5 * x[it % 30] + 1e-3;
+        }
+    atomic_store(&jb->sink, acc);
+    return NULL;
+}
+
+static void run_kernel(int units, int T, double *wall, double *cpu)
+{
+    kjob jb = {.units = units};
+    atomic_init(&jb.next, 0);
+    pthread_t th[16];
+    double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    for (int i = 0; i < T; i++)
+        if (pthread_create(&th[i], NULL, kernel_worker, &jb)) die("pthread_create", NULL);
+    for (int i = 0; i < T; i++) pthread_join(th[i], NULL);
+    *wall = clock_s(CLOCK_MONOTONIC) - w0, *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+}
+
 /* K crossings on T threads: wall and process CPU seconds. */
 static void run(int modes, int K, int T, double *wall, double *cpu, double wmax[2])
 {
@@ -114,8 +154,19 @@ int main(int argc, char **argv)
     printf("bench_threads: %d crossings of the paper's hard platoon (%d modes) per run, best of "
            "%d, threads 1..%d, load average %.2f at the start\n",
            K, modes, reps, tmax, loadavg());
-    double base_wall = 0, base_cpu = 0, ref = NAN;
+    double base_wall = 0, base_cpu = 0, ref = NAN, kbase = 0;
     int fails = 0;
+    for (int T = 1; T <= tmax; T++) { /* the hardware's ceiling first */
+        double bw = INFINITY, bc = INFINITY;
+        for (int r = 0; r < reps; r++) {
+            double w, c;
+            run_kernel(K, T, &w, &c);
+            bw = fmin(bw, w), bc = fmin(bc, c);
+        }
+        if (T == 1) kbase = bw;
+        printf("kernel  %2d: wall %8.3f s, CPU %8.3f s  speed-up %5.2fx (the hardware's), load %.2f\n",
+               T, bw, bc, kbase / bw, loadavg());
+    }
     for (int T = 1; T <= tmax; T++) {
         double bw = INFINITY, bc = INFINITY, wm[2];
         for (int r = 0; r < reps; r++) {
