@@ -82,6 +82,20 @@ cJSON *mlpv__json_sdp(int vars, int blocks, int size, int code, double seconds)
     return ok ? o : NULL;
 }
 
+mlpv_status mlpv__json_write(const char *dir, const char *name, cJSON *o, mlpv_error *err)
+{
+    char *t = o ? cJSON_Print(o) : NULL;
+    cJSON_Delete(o);
+    size_t n = t ? strlen(t) : 0;
+    char *text = t ? malloc(n + 2) : NULL;
+    if (text) memcpy(text, t, n), text[n] = '\n', text[n + 1] = '\0';
+    cJSON_free(t);
+    if (!text) return MLPV_FAIL(err, MLPV_ENOMEM, "%s", name);
+    mlpv_status st = mlpv_report_write_text(dir, name, text, err);
+    free(text);
+    return st;
+}
+
 static cJSON *result(const mlpv_cert_result *r)
 {
     cJSON *o = cJSON_CreateObject();

@@ -67,7 +67,7 @@ mlpv_status mlpv_lpvsys_write_frozen(const char *dir, const mlpv_lpvsys *s,
     return mlpv__afile_commit(&a, err);
 }
 
-static cJSON *strings(char (*names)[MLPV_NAME_LEN], int n)
+cJSON *mlpv__json_strings(char (*names)[MLPV_NAME_LEN], int n)
 {
     cJSON *a = cJSON_CreateArray();
     for (int i = 0; a && i < n; i++)
@@ -76,6 +76,25 @@ static cJSON *strings(char (*names)[MLPV_NAME_LEN], int n)
             return NULL;
         }
     return a;
+}
+
+cJSON *mlpv__json_lpvsys_parameters(const mlpv_lpvsys *s)
+{
+    cJSON *ps = cJSON_CreateArray();
+    for (int i = 0; ps && i < s->nparams; i++) {
+        cJSON *p = cJSON_CreateObject();
+        if (!p || !cJSON_AddItemToArray(ps, p)) {
+            cJSON_Delete(p), cJSON_Delete(ps);
+            return NULL;
+        }
+        if (!mlpv__json_add(p, "name", cJSON_CreateString(s->param[i].name)) ||
+            !mlpv__json_add(p, "values", mlpv__json_vector(s->param[i].values, s->param[i].count)) ||
+            !mlpv__json_add(p, "rate", mlpv__json_vector(s->param[i].rate, 2))) {
+            cJSON_Delete(ps);
+            return NULL;
+        }
+    }
+    return ps;
 }
 
 static cJSON *result(const mlpv_lpvsys *s, const mlpv_lpvnorm_result *r)
@@ -92,7 +111,7 @@ static cJSON *result(const mlpv_lpvsys *s, const mlpv_lpvnorm_result *r)
     if (ok && isfinite(r->dense_check))
         ok = mlpv__json_add(o, "dense_worst_at", mlpv__json_vector(r->dense_worst_rho, s->nparams));
     ok = ok && mlpv__json_add(o, "lmis", cJSON_CreateNumber(r->nlmis));
-    if (ok && r->bname) ok = mlpv__json_add(o, "basis", strings(r->bname, r->nbasis));
+    if (ok && r->bname) ok = mlpv__json_add(o, "basis", mlpv__json_strings(r->bname, r->nbasis));
     ok = ok && mlpv__json_add(o, "P", !certified || !r->P ? cJSON_CreateNull()
                                                            : mlpv__json_matrices(r->P, r->nbasis));
     ok = ok && mlpv__json_add(o, "sdp", mlpv__json_sdp(r->sdp_vars, r->sdp_blocks, r->sdp_size,
@@ -107,35 +126,14 @@ mlpv_status mlpv_lpvnorm_write_json(const char *dir, const char *name, const mlp
                                     const mlpv_lpvnorm_result *l2gain, mlpv_error *err)
 {
     if (!dir || !s) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    cJSON *o = cJSON_CreateObject(), *ps = cJSON_CreateArray();
-    int ok = o && ps && mlpv__json_add(o, "source", cJSON_CreateString(name ? name : ""));
-    for (int i = 0; ok && i < s->nparams; i++) {
-        cJSON *p = cJSON_CreateObject();
-        ok = p && cJSON_AddItemToArray(ps, p);
-        if (!ok) {
-            cJSON_Delete(p);
-            break;
-        }
-        ok = mlpv__json_add(p, "name", cJSON_CreateString(s->param[i].name)) &&
-             mlpv__json_add(p, "values", mlpv__json_vector(s->param[i].values, s->param[i].count)) &&
-             mlpv__json_add(p, "rate", mlpv__json_vector(s->param[i].rate, 2));
-    }
-    if (ok) ok = mlpv__json_add(o, "parameters", ps), ps = NULL;
-    ok = ok && mlpv__json_add(o, "states", strings(s->xname, s->nx));
+    cJSON *o = cJSON_CreateObject();
+    int ok = o && mlpv__json_add(o, "source", cJSON_CreateString(name ? name : ""));
+    ok = ok && mlpv__json_add(o, "parameters", mlpv__json_lpvsys_parameters(s));
+    ok = ok && mlpv__json_add(o, "states", mlpv__json_strings(s->xname, s->nx));
     const mlpv_lpvnorm_result *res[3] = {cqlf, pdlf, l2gain};
     const char *key[3] = {"cqlf", "pdlf", "l2gain"};
     for (int i = 0; i < 3 && ok; i++)
         if (res[i]) ok = mlpv__json_add(o, key[i], result(s, res[i]));
-    cJSON_Delete(ps);
-    char *t = ok ? cJSON_Print(o) : NULL;
-    cJSON_Delete(o);
-    if (!t) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON");
-    size_t n = strlen(t);
-    char *text = malloc(n + 2);
-    if (text) memcpy(text, t, n), text[n] = '\n', text[n + 1] = 0;
-    cJSON_free(t);
-    if (!text) return MLPV_FAIL(err, MLPV_ENOMEM, "certificate JSON");
-    mlpv_status st = mlpv_report_write_text(dir, "certificate.json", text, err);
-    free(text);
-    return st;
+    if (!ok) cJSON_Delete(o), o = NULL;
+    return mlpv__json_write(dir, "certificate.json", o, err);
 }

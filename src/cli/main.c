@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "cli_analyze.h"
 #include "cli_sweep.h"
+#include "cli_synthesize.h"
 #include "cli_tune.h"
 #include "mlpv/version.h"
 
@@ -23,6 +24,8 @@ static void usage(FILE *f)
           "  tune     SCENARIO [-o DIR]    controller synthesis (NLopt), verified by simulation\n"
           "  sweep    SCENARIO [-o DIR]    a parametric study over the sweep section's keys, on\n"
           "                                every core: sweep.csv, sweep.json, plots\n"
+          "  synthesize SOURCE [-o DIR]    full-order LPV controller synthesis on an mlpv-lpv file\n"
+          "                                with a partition: synthesize.json, controller files\n"
           "  export   TUNED --schedule FILE  a tuned gain schedule (.csv, .json or a C header .h)\n"
           "  export   SCENARIO --lpv FILE  the gridded LPV plant (.json or .mat)\n"
           "\n"
@@ -57,6 +60,7 @@ int main(int argc, char **argv)
             if (!strcmp(argv[2], "tune")) return cli_tune(2, sub);
             if (!strcmp(argv[2], "export")) return cli_export(2, sub);
             if (!strcmp(argv[2], "sweep")) return cli_sweep(2, sub);
+            if (!strcmp(argv[2], "synthesize")) return cli_synthesize(2, sub);
         }
         usage(stdout);
         return CLI_OK;
@@ -73,6 +77,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "tune")) return cli_tune(argc - 1, argv + 1);
     if (!strcmp(cmd, "export")) return cli_export(argc - 1, argv + 1);
     if (!strcmp(cmd, "sweep")) return cli_sweep(argc - 1, argv + 1);
+    if (!strcmp(cmd, "synthesize")) return cli_synthesize(argc - 1, argv + 1);
     if (cmd[0] == '-')
         cli_error("unknown flag '%s' (see mlpv --help)", cmd);
     else
