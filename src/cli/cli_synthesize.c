@@ -6,6 +6,7 @@
 #include "cli_synthesize.h"
 
 #include "mlpv/lpv_file.h"
+#include "mlpv/lpvctrl.h"
 #include "mlpv/lpvsyn_report.h"
 
 #include <errno.h>
@@ -31,6 +32,11 @@ static void usage(FILE *f)
           "  synthesize.json   gamma (certified bound, null if not certified), gamma_opt,\n"
           "                    status, the grid and rate bounds, basis, solver statistics and\n"
           "                    the re-verification\n"
+          "  controller.json   the certified controller from y to u in the mlpv-lpv format\n"
+          "                    (keys A, B, C, D per grid point, A_rate when it depends on rho')\n"
+          "  controller.mat    the same as MAT 5 variables\n"
+          "  controller.h      a C header: lpvctrl_eval(rho, rate, A, B, C, D) evaluates the\n"
+          "                    interpolated controller matrices (multilinear, clamped)\n"
           "\n"
           "flags:\n"
           "  -o, --output DIR      output folder (default out/<file name>)\n"
@@ -134,13 +140,34 @@ static void file_stem(const char *path, char *buf, size_t size)
     if (dot && dot != buf) *dot = 0;
 }
 
+static const char *const controller_files[] = {"controller.json", "controller.mat", "controller.h"};
+
 /* Every result file of a synthesis, into dir (the one place that writes: staging may move
- * it). Returns an exit status. */
+ * it): synthesize.json always; the controller files only for a certified controller, and
+ * those of an earlier run removed otherwise, so DIR never holds an uncertified controller.
+ * Returns an exit status. */
 static int write_results(const char *dir, const mlpv_lpvsyn_report *rep)
 {
     mlpv_error err;
     mlpv_error_clear(&err);
-    if (mlpv_lpvsyn_write_json(dir, rep, &err)) {
+    mlpv_lpvctrl c;
+    memset(&c, 0, sizeof c);
+    mlpv_cert_status cs = rep->of ? rep->of->status : rep->sf->status;
+    mlpv_status st = mlpv_lpvsyn_write_json(dir, rep, &err);
+    if (!st && cs == MLPV_CERT_CERTIFIED) {
+        st = rep->of ? mlpv_lpvctrl_from_of(rep->plant, rep->of, &c, &err)
+                     : mlpv_lpvctrl_from_sf(rep->plant, rep->sf, &c, &err);
+        if (!st) st = mlpv_lpvctrl_write_json(dir, rep->source, &c, &err);
+        if (!st) st = mlpv_lpvctrl_write_mat(dir, rep->source, &c, &err);
+        if (!st) st = mlpv_lpvctrl_write_header(dir, rep->source, &c, &err);
+        mlpv_lpvctrl_clear(&c);
+    }
+    if (st || cs != MLPV_CERT_CERTIFIED)
+        for (int i = 0; i < 3; i++) {
+            char path[1100];
+            if (snprintf(path, sizeof path, "%s/%s", dir, controller_files[i]) < (int)sizeof path) unlink(path);
+        }
+    if (st) {
         cli_report_error(NULL, &err);
         return CLI_FAILED;
     }
@@ -166,7 +193,11 @@ static void print_result(const char *path, const mlpv_lpvsys *s, const mlpv_lpvs
     else
         printf("  NOT certified (%s): no controller is written\n", mlpv_cert_status_name(st));
     printf("  %s\n", of ? of->message : sf->message);
-    printf("  wrote %s/synthesize.json\n", dir);
+    if (st == MLPV_CERT_CERTIFIED)
+        printf("  wrote %s/synthesize.json, %s, %s, %s\n", dir, controller_files[0], controller_files[1],
+               controller_files[2]);
+    else
+        printf("  wrote %s/synthesize.json\n", dir);
 }
 
 /* SOURCE is an mlpv-lpv file. */

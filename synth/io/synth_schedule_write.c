@@ -2,6 +2,7 @@
  * firmware would run), atomically (mlpv/synth.h). */
 #include "mlpv/report.h"
 #include "afile.h"
+#include "c_comment.h"
 #include "mlpv/synth.h"
 
 #include <math.h>
@@ -58,16 +59,6 @@ static void json_string(FILE *f, const char *t)
         else if (*c < 0x20) fprintf(f, "\\u%04x", *c);
         else fputc(*c, f);
     fputc('"', f);
-}
-
-/* Inside a C comment: nothing that could end it or start a line of code. */
-static void comment_text(FILE *f, const char *t)
-{
-    for (const char *c = t; *c; c++) {
-        int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
-                 *c == '_' || *c == '.' || *c == '@';
-        fputc(ok ? *c : '?', f);
-    }
 }
 
 static void write_csv(FILE *f, const mlpv_schedule *s)
@@ -143,7 +134,7 @@ static void write_header(FILE *f, const mlpv_schedule *s)
                " * (m), linear between the knots, constant outside. Gains, in order:\n");
     for (int g = 0; g < s->ngain; g++) {
         fprintf(f, " *   gains[%d]  ", g);
-        comment_text(f, s->gain[g]);
+        mlpv__c_comment_text(f, s->gain[g]);
         fputc('\n', f);
     }
     fprintf(f, " * Define the function in one translation unit: include this header once. */\n"
