@@ -24,9 +24,10 @@ extern "C" {
 /* Create a directory and its parents (mode 0777 & ~umask); an existing one is reused. */
 MLPV_API mlpv_status mlpv_report_mkdir(const char *dir, mlpv_error *err);
 
-/* Remove every temporary file mlpv is writing (DIR/.NAME.tmp.XXXXXX, the PNGs' too):
- * async-signal-safe, for a SIGINT/SIGTERM handler, which then ends the process (the
- * command's does). The results already in place stay. */
+/* Remove every temporary file mlpv is writing (DIR/.NAME.tmp.XXXXXX, the PNGs' too) and
+ * the command's staging folder with the files in it, after stopping the gnuplot children
+ * drawing there: async-signal-safe, for a SIGINT/SIGTERM handler, which then ends the
+ * process (the command's does). The results already in place stay. */
 MLPV_API void mlpv_report_remove_temporaries(void);
 
 /* Write a whole string as DIR/NAME atomically. */

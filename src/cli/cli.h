@@ -6,6 +6,8 @@
 #include "mlpv/scenario.h"
 #include "mlpv/sim.h"
 
+#include "stage.h"
+
 #include <stddef.h>
 
 /* Exit statuses (SPEC "Command line"). */
@@ -51,6 +53,15 @@ void cli_set_silent(int on);
 void cli_report_error(const char *file, const mlpv_error *e);
 /* Exit status for a failed scenario load: 2 for a bad scenario or file, 1 otherwise. */
 int cli_load_status(mlpv_status s);
+
+/* A run's files are written into a staging folder and moved into DIR together
+ * (src/io/stage.h): open (DIR created if missing) prints why not and returns CLI_FAILED; fail reports err (naming
+ * DIR, not the staging folder), removes the staging folder and returns CLI_FAILED; commit
+ * moves the files in, removes the names of files (the command's family, NULL-terminated)
+ * that the run did not write, and returns CLI_OK, or reports and returns CLI_FAILED. */
+int cli_stage_open(mlpv__stage *st, const char *dir);
+int cli_stage_fail(mlpv__stage *st, mlpv_error *err);
+int cli_stage_commit(mlpv__stage *st, const char *const *files);
 
 /* Is gnuplot there? Asked once per process. */
 int cli_gnuplot(void);

@@ -156,25 +156,14 @@ static void print_report(const mlpv_scenario *sc, const mlpv_analysis *r,
                dir);
 }
 
-/* Files an earlier run may have left that this one did not write (analyze without "eig"
- * after one with it, ...): removed, so DIR holds one run's results. */
-static void remove_stale(const char *dir, const mlpv_scenario_analyze *a)
-{
-    const char *eig[] = {"eig.csv", "rootloci.png", "rootloci.gp", NULL};
-    const char *speed[] = {"heatmap.png", "heatmap.gp", NULL};
-    const char *stream[] = {"stream.csv", "stream.png", "stream.gp", NULL};
-    const char *cert[] = {"certificate.json", NULL};
-    const char *norms[] = {"norms.png", "norms.gp", NULL};
-    const char *const *sets[5] = {a->eig ? NULL : eig, a->nspeeds > 0 ? NULL : speed,
-                                  a->stream_spacing > 0 ? NULL : stream,
-                                  (a->cqlf || a->pdlf || a->l2gain) ? NULL : cert,
-                                  (a->h2 || a->hinf) ? NULL : norms};
-    for (int k = 0; k < 5; k++)
-        for (const char *const *n = sets[k]; n && *n; n++) {
-            char path[1100];
-            if (snprintf(path, sizeof path, "%s/%s", dir, *n) < (int)sizeof path) unlink(path);
-        }
-}
+/* Every file an analyze run may write (a scenario's or an LPV file's): those this run
+ * does not write (eig.csv and the root loci without "eig", the heat map without a speed
+ * axis, ...) are removed from DIR, so DIR holds one run's results. */
+const char *const CLI_ANALYZE_FILES[] = {
+    "analyze.csv",   "eig.csv",      "analyze.json", "stability.png", "stability.gp",
+    "norms.png",     "norms.gp",     "rootloci.png", "rootloci.gp",   "heatmap.png",
+    "heatmap.gp",    "stream.csv",   "stream.png",   "stream.gp",     "certificate.json",
+    NULL};
 
 int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
                     const char *label, cli_analyze_summary *sum)
@@ -231,28 +220,34 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
     mlpv_analyze_info info = {sc->name, &ch,    in,   a->ninputs,
                               out,      a->noutputs, threads, 1e-7,
                               mlpv_plant_linearization(p)};
-    if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_report_analyze_csv(dir, &r, &err)) ||
-        (a->eig && (s = mlpv_report_eig_csv(dir, &r, &err))) ||
-        (s = mlpv_report_analyze_json(dir, &r, &info, &err))) {
-        cli_report_error(NULL, &err);
-        goto done;
-    }
+    mlpv__stage st;
+    if (cli_stage_open(&st, dir)) goto done;
+    const char *w = st.path; /* every file goes there first, then into dir together */
     int plotted = cli_gnuplot();
-    if ((s = mlpv_plot_analyze(dir, sc->name, &r, a->eig, plotted, &err))) {
-        cli_report_error(NULL, &err);
+    if ((s = mlpv_report_analyze_csv(w, &r, &err)) ||
+        (a->eig && (s = mlpv_report_eig_csv(w, &r, &err))) ||
+        (s = mlpv_report_analyze_json(w, &r, &info, &err)) ||
+        (s = mlpv_plot_analyze(w, sc->name, &r, a->eig, plotted, &err))) {
+        cli_stage_fail(&st, &err);
         goto done;
     }
     cli_analyze_summary su;
     fill_summary(&r, &su);
     su.certified = -1;
     if (!quiet) print_report(sc, &r, &ch, &su, threads, dir, plotted);
-    if (a->stream_spacing > 0 && (rc = cli_write_stream(sc, dir, quiet)) != CLI_OK) goto done;
+    if (a->stream_spacing > 0 && (rc = cli_write_stream(sc, &st, quiet)) != CLI_OK) {
+        mlpv__stage_abort(&st);
+        goto done;
+    }
     if (a->cqlf || a->pdlf || a->l2gain) {
         cli_cert_summary cs;
-        if ((rc = cli_run_certify(sc, &ch, pos, a->count, dir, quiet, &cs))) goto done;
+        if ((rc = cli_run_certify(sc, &ch, pos, a->count, &st, quiet, &cs))) {
+            mlpv__stage_abort(&st);
+            goto done;
+        }
         su.certified = cs.computed[1] ? cs.certified[1] : cs.computed[0] ? cs.certified[0] : -1;
     }
-    remove_stale(dir, a);
+    if ((rc = cli_stage_commit(&st, CLI_ANALYZE_FILES))) goto done;
     if (sum) *sum = su;
     rc = CLI_OK;
 done:

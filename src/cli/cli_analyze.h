@@ -25,4 +25,8 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
 
 int cli_analyze(int argc, char **argv);
 
+/* The names of every file an analyze run may write (NULL-terminated): what a run did not
+ * write of them is removed from DIR (cli_stage_commit). */
+extern const char *const CLI_ANALYZE_FILES[];
+
 #endif

@@ -3,6 +3,7 @@
  * basis (mlpv/lpvsys.h). Norms and l2gain are from the disturbances to the performance
  * outputs when the file has a partition, else from every input to every output. */
 #include "cli_analyze_lpv.h"
+#include "cli_analyze.h"
 #include "cli.h"
 
 #include "mlpv/lpv_file.h"
@@ -77,6 +78,8 @@ int cli_analyze_lpv(const char *path, const char *outdir, int quiet, const char 
     mlpv_lpvsys s;
     mlpv_lpvsys_frozen_result fr;
     mlpv_lpvnorm_result res[3];
+    mlpv__stage stage; /* the run's files, moved into dir together at the end */
+    memset(&stage, 0, sizeof stage);
     memset(&fr, 0, sizeof fr);
     memset(res, 0, sizeof res);
     mlpv_status st = mlpv_lpv_file_read(path, &s, &err);
@@ -98,8 +101,13 @@ int cli_analyze_lpv(const char *path, const char *outdir, int quiet, const char 
     rc = CLI_FAILED;
     int u0 = 0, nu = s.nu, y0 = 0, ny = s.ny;
     if (s.partition[0] >= 0) nu = s.partition[0], ny = s.partition[2];
-    if ((st = mlpv_lpvsys_frozen_analysis(&s, u0, nu, y0, ny, &fr, &err)) ||
-        (st = mlpv_lpvsys_write_frozen(dir, &s, &fr, &err))) {
+    if ((st = mlpv_lpvsys_frozen_analysis(&s, u0, nu, y0, ny, &fr, &err))) {
+        cli_error("%s: analysis failed: %s", path, err.message);
+        goto done;
+    }
+    if (cli_stage_open(&stage, dir)) goto done;
+    if ((st = mlpv_lpvsys_write_frozen(stage.path, &s, &fr, &err))) {
+        mlpv__stage_name_dir(&stage, &err);
         cli_error("%s: analysis failed: %s", path, err.message);
         goto done;
     }
@@ -127,11 +135,12 @@ int cli_analyze_lpv(const char *path, const char *outdir, int quiet, const char 
         }
     }
     if ((want[0] || want[1] || want[2]) &&
-        (st = mlpv_lpvnorm_write_json(dir, name, &s, want[0] ? &res[0] : NULL,
+        (st = mlpv_lpvnorm_write_json(stage.path, name, &s, want[0] ? &res[0] : NULL,
                                       want[1] ? &res[1] : NULL, want[2] ? &res[2] : NULL, &err))) {
-        cli_report_error(NULL, &err);
+        cli_stage_fail(&stage, &err);
         goto done;
     }
+    if (cli_stage_commit(&stage, CLI_ANALYZE_FILES)) goto done;
     if (!quiet) {
         for (int i = 0; i < 3; i++) {
             if (!want[i]) continue;
@@ -154,6 +163,7 @@ int cli_analyze_lpv(const char *path, const char *outdir, int quiet, const char 
     }
     rc = CLI_OK;
 done:
+    mlpv__stage_abort(&stage); /* after a failure: nothing of this run in dir */
     for (int i = 0; i < 3; i++) mlpv_lpvnorm_result_clear(&res[i]);
     mlpv_lpvsys_frozen_result_clear(&fr);
     mlpv_lpvsys_clear(&s);

@@ -13,7 +13,7 @@
 #define DEFAULT_CERT_MODES 4
 
 int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const double *pos,
-                    int npos, const char *dir, int quiet, cli_cert_summary *sum)
+                    int npos, const mlpv__stage *st, int quiet, cli_cert_summary *sum)
 {
     const mlpv_scenario_analyze *a = &sc->analyze;
     const mlpv_plant *p = sc->plant;
@@ -66,8 +66,9 @@ int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const 
         if (i == 2) su.gamma = res[i].gamma;
     }
     su.modes = modes, su.nx = g.nx, su.ngrid = npos;
-    if ((s = mlpv_cert_write_json(dir, "certificate.json", &g, want[0] ? &res[0] : NULL,
+    if ((s = mlpv_cert_write_json(st->path, "certificate.json", &g, want[0] ? &res[0] : NULL,
                                   want[1] ? &res[1] : NULL, want[2] ? &res[2] : NULL, &err))) {
+        mlpv__stage_name_dir(st, &err);
         cli_report_error(NULL, &err);
         goto done;
     }
@@ -86,7 +87,7 @@ int cli_run_certify(const mlpv_scenario *sc, const mlpv_lpv_channels *ch, const 
                 printf(": %s", res[i].message);
             printf("\n");
         }
-        printf("  wrote %s/certificate.json\n", dir);
+        printf("  wrote %s/certificate.json\n", st->dir);
     }
     if (sum) *sum = su;
     rc = CLI_OK;

@@ -223,7 +223,12 @@ int cli_demo(int argc, char **argv)
             double pos[21];
             for (int i = 0; i < 21; i++)
                 pos[i] = crt.analyze.from + (crt.analyze.to - crt.analyze.from) * i / 20.0;
-            rc = cli_run_certify(&crt, NULL, pos, 21, dir, 1, &cert);
+            static const char *const CERT_FILES[] = {"certificate.json", NULL};
+            mlpv__stage st;
+            if (!(rc = cli_stage_open(&st, dir)) &&
+                (rc = cli_run_certify(&crt, NULL, pos, 21, &st, 1, &cert)) == CLI_OK)
+                rc = cli_stage_commit(&st, CERT_FILES);
+            mlpv__stage_abort(&st); /* after a failure */
         }
     }
     if (rc == CLI_OK) {

@@ -43,27 +43,11 @@ static const char *yes_no(int n)
     return n == 1 ? "" : "s";
 }
 
-/* Without plots, none of an earlier run is left to contradict the new results: from
- * `first` on (2: only the envelope, when there are too few points for one). */
-static void remove_plots(const char *dir, int first)
-{
-    const char *names[] = {"simulate.png", "simulate.gp", "positions.png", "positions.gp",
-                           "envelope.png", "envelope.gp"};
-    for (int k = 2 * first; k < 6; k++) {
-        char path[1100];
-        if (snprintf(path, sizeof path, "%s/%s", dir, names[k]) < (int)sizeof path) unlink(path);
-    }
-}
-
-/* road.csv for a road with features; else none, and none left from an earlier run. */
-static mlpv_status write_road(const char *dir, const mlpv_plant *p, const mlpv_sim_result *res,
-                              mlpv_error *err)
-{
-    if (mlpv_report_has_road(p)) return mlpv_report_road_csv(dir, p, res, err);
-    char path[1100];
-    if (snprintf(path, sizeof path, "%s/road.csv", dir) < (int)sizeof path) unlink(path);
-    return MLPV_OK;
-}
+/* Every file a simulate run may write: those this run does not write (plots, road.csv)
+ * are removed from DIR, so none of an earlier run is left to contradict the new results. */
+static const char *const SIMULATE_FILES[] = {
+    "simulate.csv", "simulate.json", "road.csv",     "simulate.png", "simulate.gp",
+    "positions.png", "positions.gp", "envelope.png", "envelope.gp",  NULL};
 
 static void progress_cb(void *ctx, double fraction)
 {
@@ -98,24 +82,21 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
         goto done;
     }
     have_sum = 1;
-    if ((s = mlpv_report_mkdir(dir, &err)) ||
-        (s = mlpv_report_simulate_csv(dir, p, &res, &sum, &err)) ||
-        (s = mlpv_report_simulate_json(dir, sc->name, p, &res, &sum, &err)) ||
-        (s = write_road(dir, p, &res, &err))) {
-        cli_report_error(NULL, &err);
-        goto done;
-    }
+    mlpv__stage st;
+    if ((rc = cli_stage_open(&st, dir))) goto done;
+    rc = CLI_FAILED;
+    const char *w = st.path; /* every file goes there first, then into dir together */
     int plotted = sc->plots && cli_gnuplot();
     int envelope = res.npoints >= MLPV_PLOT_ENVELOPE_MIN_POINTS;
-    if (sc->plots && ((s = mlpv_plot_simulate(dir, sc->name, p, &res, plotted, &err)) ||
-                      (s = mlpv_plot_envelope(dir, sc->name, p, &res, &sum, plotted, &err)))) {
-        cli_report_error(NULL, &err);
+    if ((s = mlpv_report_simulate_csv(w, p, &res, &sum, &err)) ||
+        (s = mlpv_report_simulate_json(w, sc->name, p, &res, &sum, &err)) ||
+        (mlpv_report_has_road(p) && (s = mlpv_report_road_csv(w, p, &res, &err))) ||
+        (sc->plots && ((s = mlpv_plot_simulate(w, sc->name, p, &res, plotted, &err)) ||
+                       (s = mlpv_plot_envelope(w, sc->name, p, &res, &sum, plotted, &err))))) {
+        cli_stage_fail(&st, &err);
         goto done;
     }
-    if (!sc->plots)
-        remove_plots(dir, 0);
-    else if (!envelope)
-        remove_plots(dir, 2);
+    if (cli_stage_commit(&st, SIMULATE_FILES)) goto done;
     if (!quiet) {
         printf("%s: simulated %.4g s (%d rows, %ld steps, %.2f s cpu", sc->name, res.t[res.nt - 1],
                res.nt, res.stats.steps, res.stats.cpu_seconds);

@@ -60,9 +60,9 @@ static void print_report(const mlpv_scenario *sc, const mlpv_stream_result *r,
                dir);
 }
 
-int cli_write_stream(const mlpv_scenario *sc, const char *dir, int quiet)
+int cli_write_stream(const mlpv_scenario *sc, const mlpv__stage *st, int quiet)
 {
-    if (!sc || !sc->plant || !dir) {
+    if (!sc || !sc->plant || !st) {
         cli_error("stream: no scenario or output folder");
         return CLI_FAILED;
     }
@@ -101,12 +101,13 @@ int cli_write_stream(const mlpv_scenario *sc, const char *dir, int quiet)
         return CLI_FAILED;
     }
     int rc = CLI_FAILED, plotted = cli_gnuplot();
-    if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_stream_write_csv(dir, &r, labels, &err)) ||
-        (s = mlpv_stream_plot(dir, sc->name, &r, labels, plotted, &err))) {
+    if ((s = mlpv_stream_write_csv(st->path, &r, labels, &err)) ||
+        (s = mlpv_stream_plot(st->path, sc->name, &r, labels, plotted, &err))) {
+        mlpv__stage_name_dir(st, &err);
         cli_report_error(NULL, &err);
         goto done;
     }
-    if (!quiet) print_report(sc, &r, labels, dir, plotted);
+    if (!quiet) print_report(sc, &r, labels, st->dir, plotted);
     rc = CLI_OK;
 done:
     mlpv_stream_result_clear(&r);

@@ -181,73 +181,66 @@ static long first_failure(const mlpv__sweep_table *t, char *msg, size_t size)
     return -1;
 }
 
-/* Without plots, none of an earlier run is left to contradict the new results. */
-static void remove_files(const char *dir, const char *const *names, int n)
+/* Every file a sweep may write (the journal and cases/ are not results: they live in DIR
+ * while it runs): those this run does not write (the plots without plots, rail.* without
+ * a rail section, sweep.png with one) are removed from DIR. */
+static const char *const SWEEP_FILES[] = {
+    "sweep.csv",         "sweep.json",       "sweep.png",         "sweep.gp",
+    "sweep.dat",         "sweep_map.png",    "sweep_map.gp",      "sweep_map.dat",
+    "rail.csv",          "rail.json",        "rail.png",          "rail.gp",
+    "rail.dat",          "rail_envelope.png", "rail_envelope.gp", "rail_envelope.dat",
+    NULL};
+
+/* The rail check's verdict (docs/rail.md), from its summary. */
+static void print_rail(const char *dir, const mlpv__sweep_table *t, const mlpv__rail_summary *r,
+                       int plotted)
 {
-    for (int k = 0; k < n; k++) mlpv__sweep_remove_file(dir, names[k]);
+    mlpv__rail_limit lim[3];
+    int n = mlpv__rail_limits(r, lim), all = t->nok == t->ncases;
+    for (int i = 0; i < n; i++) {
+        int pass = lim[i].at >= 0 && lim[i].value <= lim[i].limit && all;
+        printf("  %s: %s %.4g %s against %.4g", lim[i].quantity, pass ? "passes," : "FAILS,",
+               lim[i].value, lim[i].unit, lim[i].limit);
+        if (lim[i].at >= 0)
+            printf(" (%s at %.4g km/h, %.0f %% of the limit)",
+                   r->rail->trains[r->train[lim[i].at]].name, r->speed_kmh[lim[i].at],
+                   100 * lim[i].value / lim[i].limit);
+        printf("\n");
+    }
+    if (!all) printf("  the check is incomplete: %ld case%s failed\n", t->nfailed,
+                     t->nfailed == 1 ? "" : "s");
+    printf("  wrote %s/rail.csv, rail.json%s\n", dir,
+           plotted ? ", rail.png, rail_envelope.png (and their .gp scripts)" : "");
 }
 
-static const char *const SWEEP_PLOTS[] = {"sweep.png",     "sweep.gp",     "sweep.dat",
-                                          "sweep_map.png", "sweep_map.gp", "sweep_map.dat"};
-static const char *const RAIL_PLOTS[] = {"rail.png",          "rail.gp",          "rail.dat",
-                                         "rail_envelope.png", "rail_envelope.gp", "rail_envelope.dat"};
-
-/* The rail check's files and its verdict (docs/rail.md). */
-static int finish_rail(const char *dir, const mlpv__sweep_table *t, const mlpv__sweep_run_info *info,
-                       int quiet, int plots, int plotted)
-{
-    mlpv_error err;
-    mlpv_error_clear(&err);
-    mlpv__rail_summary r;
-    if (mlpv__rail_summary_init(&r, t, &err)) {
-        cli_report_error(NULL, &err);
-        return CLI_FAILED;
-    }
-    int rc = CLI_OK;
-    if (mlpv__rail_write_csv(dir, &r, &err) || mlpv__rail_write_json(dir, &r, info, &err) ||
-        (plots && mlpv__rail_plot(dir, &r, plotted, &err))) {
-        cli_report_error(NULL, &err);
-        rc = CLI_FAILED;
-    }
-    if (!rc && !plots) remove_files(dir, RAIL_PLOTS, 6);
-    if (!rc && !quiet) {
-        mlpv__rail_limit lim[3];
-        int n = mlpv__rail_limits(&r, lim), all = t->nok == t->ncases;
-        for (int i = 0; i < n; i++) {
-            int pass = lim[i].at >= 0 && lim[i].value <= lim[i].limit && all;
-            printf("  %s: %s %.4g %s against %.4g", lim[i].quantity, pass ? "passes," : "FAILS,",
-                   lim[i].value, lim[i].unit, lim[i].limit);
-            if (lim[i].at >= 0)
-                printf(" (%s at %.4g km/h, %.0f %% of the limit)",
-                       r.rail->trains[r.train[lim[i].at]].name, r.speed_kmh[lim[i].at],
-                       100 * lim[i].value / lim[i].limit);
-            printf("\n");
-        }
-        if (!all) printf("  the check is incomplete: %ld case%s failed\n", t->nfailed,
-                         t->nfailed == 1 ? "" : "s");
-        printf("  wrote %s/rail.csv, rail.json%s\n", dir,
-               plotted ? ", rail.png, rail_envelope.png (and their .gp scripts)" : "");
-    }
-    mlpv__rail_summary_clear(&r);
-    return rc;
-}
-
+/* Write the study's files (and a rail check's) into a stage, move them into dir (then
+ * *written = 1), print. */
 static int finish(const mlpv_sweep *sw, const char *dir, mlpv__sweep_table *t,
-                  const mlpv__sweep_run_info *info, int quiet, int plots)
+                  const mlpv__sweep_run_info *info, int quiet, int plots, int *written)
 {
     mlpv_error err;
     mlpv_error_clear(&err);
     const mlpv_scenario *sc = mlpv_sweep_scenario(sw);
     int rail = sc->rail.present;
     int plotted = plots && cli_gnuplot(), map = !rail && mlpv__sweep_plot_has_map(sw);
-    /* a rail check draws its own plots: against speed per train, the envelope */
-    if (mlpv__sweep_write_csv(dir, t, &err) || mlpv__sweep_write_json(dir, t, info, &err) ||
-        (plots && !rail && mlpv__sweep_plot(dir, t, plotted, &err))) {
+    mlpv__rail_summary r;
+    memset(&r, 0, sizeof r);
+    if (rail && mlpv__rail_summary_init(&r, t, &err)) {
         cli_report_error(NULL, &err);
         return CLI_FAILED;
     }
-    if (!plots || rail) remove_files(dir, SWEEP_PLOTS, 6);
-    if (!quiet) {
+    mlpv__stage st;
+    int rc = cli_stage_open(&st, dir);
+    const char *w = st.path; /* every file goes there first, then into dir together */
+    /* a rail check draws its own plots: against speed per train, the envelope */
+    if (!rc && (mlpv__sweep_write_csv(w, t, &err) || mlpv__sweep_write_json(w, t, info, &err) ||
+                (plots && !rail && mlpv__sweep_plot(w, t, plotted, &err)) ||
+                (rail && (mlpv__rail_write_csv(w, &r, &err) || mlpv__rail_write_json(w, &r, info, &err) ||
+                          (plots && mlpv__rail_plot(w, &r, plotted, &err))))))
+        rc = cli_stage_fail(&st, &err);
+    if (!rc) rc = cli_stage_commit(&st, SWEEP_FILES);
+    *written = !rc;
+    if (!rc && !quiet) {
         printf("%s: %ld case%s (%ld ok, %ld failed) in %.2f s on ", sc->name, t->ncases,
                t->ncases == 1 ? "" : "s", t->nok, t->nfailed, info->seconds);
         if (info->ranks > 1) printf("%d ranks x ", info->ranks);
@@ -261,8 +254,10 @@ static int finish(const mlpv_sweep *sw, const char *dir, mlpv__sweep_table *t,
             printf("  note: gnuplot not found, plots not drawn; run gnuplot on %s/%s once it is "
                    "installed\n",
                    dir, rail ? "rail.gp and rail_envelope.gp" : map ? "sweep.gp and sweep_map.gp" : "sweep.gp");
+        if (rail) print_rail(dir, t, &r, plotted);
     }
-    if (rail && finish_rail(dir, t, info, quiet, plots, plotted)) return CLI_FAILED;
+    if (rail) mlpv__rail_summary_clear(&r);
+    if (rc) return rc;
     if (t->nfailed) {
         char m[1024];
         long k = first_failure(t, m, sizeof m);
@@ -342,8 +337,9 @@ static int run_sweep(const mlpv_sweep *sw, const char *dir, int threads, int res
     }
     mlpv__sweep_run_info info = {.seconds = mlpv__now() - t0, .threads = threads,
                                  .ranks = job->size ? job->size : 1, .resumed = recovered};
-    rc = finish(sw, dir, &t, &info, quiet, sc->plots && !job->no_plots);
-    if (rc == CLI_OK || t.nhave == t.ncases) mlpv__sweep_journal_remove(&j); /* all in the files */
+    int written = 0;
+    rc = finish(sw, dir, &t, &info, quiet, sc->plots && !job->no_plots, &written);
+    if (written) mlpv__sweep_journal_remove(&j); /* all in the files (failed cases too) */
 done:
     mlpv__sweep_journal_close(&j);
     mlpv__sweep_table_clear(&t);

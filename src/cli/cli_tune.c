@@ -95,10 +95,15 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_tune_spec *spec, c
     if (!plotted) printf("  note: gnuplot not found, plot not drawn; run gnuplot on %s/verify.gp\n", dir);
 }
 
+/* Every file a tune run may write: those this run does not write (certificate.json without
+ * certificates, the plot without gnuplot) are removed from DIR. */
+static const char *const TUNE_FILES[] = {"tune.json",  "tuned.json", "verify.csv",       "verify.json",
+                                         "verify.png", "verify.gp",  "certificate.json", NULL};
+
 /* The closed loop's certificates, when the scenario's analyze.compute asks for them
  * (cqlf, pdlf, l2gain): on the analysis grid, into DIR/certificate.json. */
-static int certify_closed_loop(const mlpv_scenario *sc, const mlpv_controller *k, const char *dir,
-                               int quiet)
+static int certify_closed_loop(const mlpv_scenario *sc, const mlpv_controller *k,
+                               const mlpv__stage *st, int quiet)
 {
     const mlpv_scenario_analyze *a = &sc->analyze;
     if (!(a->cqlf || a->pdlf || a->l2gain)) return CLI_OK;
@@ -125,7 +130,7 @@ static int certify_closed_loop(const mlpv_scenario *sc, const mlpv_controller *k
     mlpv_scenario csc = *sc; /* read-only copy on the closed loop */
     csc.plant = closed;
     if (!quiet) printf("closed loop:\n");
-    rc = cli_run_certify(&csc, &ch, pos, n, dir, quiet, NULL);
+    rc = cli_run_certify(&csc, &ch, pos, n, st, quiet, NULL);
 done:
     mlpv_lpv_channels_clear(&ch);
     mlpv_synth_closed_free(closed);
@@ -181,14 +186,21 @@ int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int thread
         goto done;
     }
     int plotted = cli_gnuplot();
-    if ((s = mlpv_report_mkdir(dir, &err)) || (s = mlpv_tune_write_json(dir, sc->name, spec, r, &err)) ||
-        (s = mlpv_tune_write_scenario(dir, sc, spec, &r->k, &err)) || (s = mlpv_tune_write_verify(dir, &v, &err)) ||
-        (s = mlpv_tune_plot_verify(dir, sc->name, &v, plotted, &err))) {
-        cli_report_error(NULL, &err);
+    mlpv__stage st;
+    if (cli_stage_open(&st, dir)) goto done;
+    const char *w = st.path; /* every file goes there first, then into dir together */
+    if ((s = mlpv_tune_write_json(w, sc->name, spec, r, &err)) ||
+        (s = mlpv_tune_write_scenario(w, sc, spec, &r->k, &err)) || (s = mlpv_tune_write_verify(w, &v, &err)) ||
+        (s = mlpv_tune_plot_verify(w, sc->name, &v, plotted, &err))) {
+        cli_stage_fail(&st, &err);
         goto done;
     }
     if (!quiet) print_summary(sc, spec, r, &v, dir, plotted);
-    if ((rc = certify_closed_loop(sc, &r->k, dir, quiet)) != CLI_OK) goto done;
+    if ((rc = certify_closed_loop(sc, &r->k, &st, quiet)) != CLI_OK) {
+        mlpv__stage_abort(&st);
+        goto done;
+    }
+    if ((rc = cli_stage_commit(&st, TUNE_FILES))) goto done;
     if (out) *out = *r;
     rc = CLI_OK;
 done:

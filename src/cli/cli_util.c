@@ -55,6 +55,33 @@ int cli_load_status(mlpv_status s)
     return (s == MLPV_ENOMEM || s == MLPV_ENUMERIC || s == MLPV_ESOLVER) ? CLI_FAILED : CLI_USAGE;
 }
 
+int cli_stage_open(mlpv__stage *st, const char *dir)
+{
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    memset(st, 0, sizeof *st); /* abort-safe whatever happens */
+    if (!mlpv_report_mkdir(dir, &err) && !mlpv__stage_open(st, dir, &err)) return CLI_OK;
+    cli_report_error(NULL, &err);
+    return CLI_FAILED;
+}
+
+int cli_stage_fail(mlpv__stage *st, mlpv_error *err)
+{
+    mlpv__stage_name_dir(st, err);
+    mlpv__stage_abort(st);
+    cli_report_error(NULL, err);
+    return CLI_FAILED;
+}
+
+int cli_stage_commit(mlpv__stage *st, const char *const *files)
+{
+    mlpv_error err;
+    mlpv_error_clear(&err);
+    if (!mlpv__stage_commit(st, files, &err)) return CLI_OK;
+    cli_report_error(NULL, &err);
+    return CLI_FAILED;
+}
+
 int cli_gnuplot(void)
 {
     static int known = 0, have = 0; /* the CLI is single-threaded here */
@@ -281,8 +308,9 @@ int cli_open_scenario(const cli_args *a, mlpv_scenario **sc, char *dir, size_t s
 
 int cli_prepare_outdir(const char *dir, size_t size)
 {
-    /* room for the longest name written below DIR: "tuned/.rootloci.png.tmp.XXXXXX" */
-    size_t len = strlen(dir), room = 48, max = (size < 1024 ? size : 1024) - room;
+    /* room for the longest path written below DIR, 53 bytes:
+     * "/tuned/.mlpv-run.XXXXXX/.rail_envelope.png.tmp.XXXXXX" (demo, staging folder) */
+    size_t len = strlen(dir), room = 80, max = (size < 1024 ? size : 1024) - room;
     if (len == 0 || len > max) {
         cli_error("%s output folder name (%zu bytes; at most %zu)", len ? "too long an" : "an empty",
                   len, max);

@@ -22,6 +22,17 @@ typedef struct {
  * renamed or removed. */
 int mlpv__tmp_register(const char *path);
 void mlpv__tmp_release(int slot);
+/* The staging folder of a run (stage.h): begin registers it (0, or -1 when one is
+ * registered already), note records a file renamed into it (paths elsewhere are ignored;
+ * mlpv__afile_commit and the gnuplot runner call it), end forgets both. A signal removes
+ * the noted files and the folder. */
+int mlpv__tmp_stage_begin(const char *path);
+void mlpv__tmp_stage_note(const char *path);
+void mlpv__tmp_stage_end(void);
+/* A gnuplot child that a signal kills (and reaps) before the files are removed: register
+ * its pid (returns a slot, -1 when full), release it once reaped. */
+int mlpv__tmp_child_register(int pid);
+void mlpv__tmp_child_release(int slot);
 
 /* Open DIR/.NAME.tmp.XXXXXX for writing (name: a plain file name, no '/'). */
 mlpv_status mlpv__afile_open(mlpv__afile *a, const char *dir, const char *name, mlpv_error *err);

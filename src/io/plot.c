@@ -148,6 +148,7 @@ static mlpv_status run_gnuplot(const char *dir, const char *script, const char *
         s = MLPV_FAIL(err, MLPV_EIO, "gnuplot %s wrote an incomplete %s (disk full?)", script, png);
         goto done;
     }
+    mlpv__tmp_stage_note(final); /* before the rename: a signal in between finds it */
     if (rename(tmp, final) != 0) {
         s = MLPV_FAIL(err, MLPV_EIO, "cannot rename onto %s: %s", final, strerror(errno));
         goto done;
@@ -382,7 +383,7 @@ mlpv_status mlpv_plot_envelope(const char *dir, const char *title, const mlpv_pl
         mlpv__gp(&b, "%.10g,%.10g,%.10g,%.10g\n", res->points[i], sum->max_abs_a[i],
                  sum->max_w[i], sum->min_w[i]);
     mlpv__gp(&b, "EOD\n");
-    mlpv__gp(&b, "set multiplot layout %d,1 title ", np > 0 ? 3 : 2);
+    mlpv__gp(&b, "set multiplot layout 2,1 title "); /* two panels: no empty third row */
     mlpv__gp_string(&b, title);
     mlpv__gp(&b, "\nset grid\nset key top right\nset lmargin 12\nset xrange [0:%.10g]\n"
                 "set format x \"\"\nset ylabel \"max |deck acceleration| (m/s^2)\"\n"

@@ -95,6 +95,7 @@ mlpv_status mlpv__afile_commit(mlpv__afile *a, mlpv_error *err)
         mlpv__afile_abort(a);
         return s;
     }
+    mlpv__tmp_stage_note(a->final); /* before the rename: a signal in between finds it */
     if (rename(a->tmp, a->final) != 0) {
         mlpv_status s =
             MLPV_FAIL(err, MLPV_EIO, "cannot rename onto %s: %s", a->final, strerror(errno));

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # An interrupted run leaves no temporary file and the earlier results as they were
 # (hardening issue, item 6): SIGTERM while simulate writes a large simulate.csv (its
-# .simulate.csv.tmp.XXXXXX half written), SIGINT while it simulates. Before, the half-written
+# .simulate.csv.tmp.XXXXXX half written in the run's staging folder D/.mlpv-run.XXXXXX),
+# SIGINT while it simulates. Neither leaves the staging folder. Before, the half-written
 # temporary file stayed (686 MB once). The signal still ends the process (exit 128 + N).
 # Usage: bash cli_interrupt.sh MLPV_BINARY SOURCE_DIR
 set -u
@@ -25,7 +26,7 @@ stop_and_check() {
     local rc=$?
     echo "SIG$1 $3: exit $rc, left: $(ls -A D | tr '\n' ' ')"
     [ "$rc" -eq "$2" ] || fail "SIG$1: exit $rc, expected $2 (had the run ended?)"
-    ls -A D | grep -q '\.tmp\.' && fail "SIG$1: temporary files left: $(ls -A D)"
+    ls -A D | grep -q '\.tmp\.\|\.mlpv-run\.' && fail "SIG$1: temporary files left: $(ls -A D)"
     [ "$(cd D && md5sum simulate.csv simulate.json simulate.png 2>/dev/null)" = "$before" ] ||
         fail "SIG$1: the earlier results changed"
 }
@@ -36,7 +37,7 @@ set -m # job control: a background job of a script would otherwise ignore SIGINT
 pid=$!
 seen=0
 for _ in $(seq 1 1200); do # up to 120 s for the simulation to end and the writing to start
-    if ls -A D | grep -q '^\.simulate\.csv\.tmp\.'; then seen=1; break; fi
+    if ls -A D/.mlpv-run.* 2>/dev/null | grep -q '^\.simulate\.csv\.tmp\.'; then seen=1; break; fi
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.1
 done

@@ -6,7 +6,8 @@
 #  - rootloci.png with a speed axis names the speed it shows;
 #  - simulate.png: the deck acceleration at the output points, and the lift-off
 #    intervals shaded in the contact-force panel, as many as simulate.json counts;
-#  - piers marked on multi-span plots (positions.png, envelope.png).
+#  - piers marked on multi-span plots (positions.png, envelope.png);
+#  - a multiplot has a row per panel (envelope.png had a blank third row).
 # Usage: bash cli_plots_honest.sh MLPV_BINARY SOURCE_DIR
 set -u
 MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
@@ -72,6 +73,18 @@ for f, pat in (("P/positions.gp", r'set label "pier" at graph 0.02, first ([-0-9
     print(f, "piers at", x)
 EOF
 grep -q '"pier"' Q/positions.gp && fail "a single span has a pier in positions.gp"
+# every multiplot has as many rows as it draws panels (envelope.png had an empty third)
+python3 - <<'EOF' || fail "multiplot rows (above)"
+import glob, re
+for f in sorted(glob.glob("[HQP]/*.gp")):
+    gp = open(f).read()
+    m = re.search(r"set multiplot layout (\d+),1", gp)
+    if not m: continue
+    body = gp[m.end():gp.index("unset multiplot")]
+    panels = len(re.findall(r"^plot ", body, re.M))
+    assert panels == int(m.group(1)), (f, "layout", m.group(1), "panels", panels)
+    print(f, "rows", panels)
+EOF
 if command -v gnuplot >/dev/null; then
     for f in H/heatmap.png H/rootloci.png Q/simulate.png P/positions.png P/envelope.png; do [ -s "$f" ] || fail "$f not drawn"; done
 fi

@@ -53,7 +53,11 @@ static void test_example(void **state)
     (void)state;
     const char *sets[] = {"bridge.modes=4", "analyze.speeds=[26,27,28]"};
     mlpv_scenario *sc = load_example(sets, 2);
-    assert_int_equal(cli_write_stream(sc, dir, 1), 0);
+    mlpv__stage st; /* as mlpv analyze: into a staging folder, then moved into dir */
+    static const char *const files[] = {"stream.csv", "stream.gp", "stream.png", NULL};
+    assert_int_equal(cli_stage_open(&st, dir), 0);
+    assert_int_equal(cli_write_stream(sc, &st, 1), 0);
+    assert_int_equal(cli_stage_commit(&st, files), 0);
     char p[128], line[512];
     snprintf(p, sizeof p, "%s/stream.csv", dir);
     FILE *f = fopen(p, "r");
@@ -82,12 +86,17 @@ static void test_failures(void **state)
     (void)state;
     const char *none[] = {"analyze={}"};
     mlpv_scenario *sc = load_example(none, 1);
-    assert_int_equal(cli_write_stream(sc, dir, 1), CLI_FAILED); /* no stream: says so */
+    mlpv__stage st = {.open = 1};
+    snprintf(st.dir, sizeof st.dir, "%s", dir), snprintf(st.path, sizeof st.path, "%s", dir);
+    assert_int_equal(cli_write_stream(sc, &st, 1), CLI_FAILED); /* no stream: says so */
     mlpv_scenario_free(sc);
     const char *sets[] = {"bridge.modes=2", "analyze.speeds=[30]"};
     sc = load_example(sets, 2);
-    assert_int_equal(cli_write_stream(sc, "/proc/no/such/dir", 1), CLI_FAILED);
-    assert_int_equal(cli_write_stream(NULL, dir, 1), CLI_FAILED);
+    mlpv__stage bad = {.open = 1};
+    snprintf(bad.dir, sizeof bad.dir, "/proc/no/such/dir");
+    snprintf(bad.path, sizeof bad.path, "/proc/no/such/dir/.mlpv-run.x");
+    assert_int_equal(cli_write_stream(sc, &bad, 1), CLI_FAILED);
+    assert_int_equal(cli_write_stream(NULL, &st, 1), CLI_FAILED);
     mlpv_scenario_free(sc);
 }
 

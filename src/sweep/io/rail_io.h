@@ -48,8 +48,7 @@ mlpv_status mlpv__rail_write_json(const char *dir, const mlpv__rail_summary *r,
 /* DIR/rail.png (the largest deck acceleration against speed, a curve per train, the limit
  * and the resonance speeds marked) and DIR/rail_envelope.png (along the span at the
  * governing case: the largest |acceleration| with the limit, the deflections), with their
- * .gp scripts and rail.dat, rail_envelope.dat; run = 0 writes those only and removes the
- * PNGs of an earlier run. */
+ * .gp scripts and rail.dat, rail_envelope.dat; run = 0 writes those only. */
 mlpv_status mlpv__rail_plot(const char *dir, const mlpv__rail_summary *r, int run, mlpv_error *err);
 
 #endif

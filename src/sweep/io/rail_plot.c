@@ -166,19 +166,10 @@ static mlpv_status write_envelope_plot(const char *dir, const mlpv__rail_summary
 mlpv_status mlpv__rail_plot(const char *dir, const mlpv__rail_summary *r, int run, mlpv_error *err)
 {
     if (!dir || !r || !r->t) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
-    if (!run) {
-        mlpv__sweep_remove_file(dir, "rail.png");
-        mlpv__sweep_remove_file(dir, "rail_envelope.png");
-    }
     mlpv_status st = write_data(dir, r, err);
     if (!st) st = write_speed_plot(dir, r, run, err);
     if (st) return st;
-    if (r->governing < 0) { /* no case computed: no envelope to draw */
-        mlpv__sweep_remove_file(dir, "rail_envelope.png");
-        mlpv__sweep_remove_file(dir, "rail_envelope.gp");
-        mlpv__sweep_remove_file(dir, "rail_envelope.dat");
-        return MLPV_OK;
-    }
+    if (r->governing < 0) return MLPV_OK; /* no case computed: no envelope to draw */
     st = write_envelope_data(dir, r, err);
     if (!st) st = write_envelope_plot(dir, r, run, err);
     return st;

@@ -74,12 +74,10 @@ mlpv_status mlpv__sweep_write_json(const char *dir, const mlpv__sweep_table *t,
 /* DIR/sweep.png (the key metrics against the first axis, a curve per value of the second;
  * histograms with no axis) and with two numeric axes in product DIR/sweep_map.png, with
  * their .gp scripts and the numbers they read (sweep.dat, sweep_map.dat); run = 0 writes
- * the scripts and data only, and removes the PNGs of an earlier run, which would not show
- * this one. A sweep without a map removes an earlier sweep_map.*. */
+ * the scripts and data only. (The command writes into a staging folder, which removes an
+ * earlier run's files that this one did not write: src/io/stage.h.) */
 mlpv_status mlpv__sweep_plot(const char *dir, const mlpv__sweep_table *t, int run,
                              mlpv_error *err);
-/* Remove DIR/name if it exists (files of an earlier run that this one does not write). */
-void mlpv__sweep_remove_file(const char *dir, const char *name);
 
 /* 1 if mlpv__sweep_plot draws a map for this sweep. */
 int mlpv__sweep_plot_has_map(const mlpv_sweep *sw);

@@ -621,12 +621,6 @@ static mlpv_status write_map(const char *dir, const shape *s, int run, mlpv_erro
     return st;
 }
 
-void mlpv__sweep_remove_file(const char *dir, const char *name)
-{
-    char path[1200];
-    if (snprintf(path, sizeof path, "%s/%s", dir, name) < (int)sizeof path) unlink(path);
-}
-
 static int has_map(const shape *s)
 {
     const char *main = s->sp->task == MLPV_SWEEP_ANALYZE ? "worst_abscissa" : "DAF";
@@ -648,9 +642,6 @@ mlpv_status mlpv__sweep_plot(const char *dir, const mlpv__sweep_table *t, int ru
     shape s;
     set_shape(&s, t);
     int map = has_map(&s);
-    if (!run) mlpv__sweep_remove_file(dir, "sweep.png"); /* a picture of an earlier sweep */
-    if (!map || !run) mlpv__sweep_remove_file(dir, "sweep_map.png");
-    if (!map) mlpv__sweep_remove_file(dir, "sweep_map.gp"), mlpv__sweep_remove_file(dir, "sweep_map.dat");
     mlpv_status st = write_data(dir, &s, err);
     if (!st) st = write_lines(dir, &s, run, err);
     if (!st && map) st = write_map(dir, &s, run, err);
