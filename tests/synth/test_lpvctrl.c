@@ -7,6 +7,12 @@
  *  - controller.json read back by the mlpv-lpv reader (what mlpv analyze does) holds the
  *    library's A_K bit for bit, and its frozen eigenvalues (mlpv_lpvsys_frozen_analysis) are
  *    those of the library's A_K (mlpv_mat_eig) to round-off;
+ *  - controller.h, compiled by the system's C compiler and run at grid points, between
+ *    them, outside the grid and at NaN, gives what mlpv_lpvctrl_eval gives (the same
+ *    operations in the same order, numbers with 17 digits: bit for bit is expected; the
+ *    bound 1e-15 of the matrix's largest entry leaves room for a compiler that contracts
+ *    w * m + out into one FMA), for a bilinear 2-parameter rate-dependent controller, the
+ *    synthesised 5-point one and a static state feedback (no controller states);
  *  - mlpv synthesize on tests/cli/data/lpv_small_plant.json (the small plant of
  *    test_lpvsyn_of.c, read back and compared entry for entry) finds the library call's
  *    gamma and gamma_opt to 1e-9 relative (the same computation: only the JSON digits
@@ -71,10 +77,11 @@ static double bilinear(int which, int e, double a, double b)
     return m0 + a * m1 + b * m2 + a * b * m3;
 }
 
-static void test_eval_multilinear(void **state)
+/* A 2-parameter rate-dependent controller (nk = 2, ny = 1, nu = 3) on a uneven 3 x 4 grid
+ * (a: -1, 0.5, 2; b: 0, 1, 1.5, 4) whose matrices at the grid points are bilinear(m, e, a, b)
+ * (m = 0..3: A, B, C, D; 4, 5: A_rate for a', b'). */
+static void bilinear_controller(mlpv_lpvctrl *c)
 {
-    (void)state;
-    /* a on 3 uneven values, b on 4; nk = 2, ny = 1, nu = 3; the rate term also bilinear */
     mlpv_lpvsys g;
     int cnt[2] = {3, 4};
     mlpv_error err;
@@ -101,8 +108,16 @@ static void test_eval_multilinear(void **state)
             for (int e = 0; e < 4; e++) MLPV_AT(R, e % 2, e / 2) = bilinear(4 + i, e, a, b);
         }
     }
+    assert_int_equal(mlpv_lpvctrl_from_of(&g, &r, c, &err), MLPV_OK);
+    mlpv_lpvsyn_of_result_clear(&r);
+    mlpv_lpvsys_clear(&g);
+}
+
+static void test_eval_multilinear(void **state)
+{
+    (void)state;
     mlpv_lpvctrl c;
-    assert_int_equal(mlpv_lpvctrl_from_of(&g, &r, &c, &err), MLPV_OK);
+    bilinear_controller(&c);
     double worst = 0;
     const double ta[7] = {-3, -1, -0.2, 0.5, 1.7, 2, 9}, tb[7] = {-1, 0, 0.3, 1, 1.25, 3.9, 6};
     const double rate[2] = {0.7, -1.3};
@@ -123,8 +138,6 @@ static void test_eval_multilinear(void **state)
     printf("multilinear eval: worst relative error %.3g over 49 points (inside, on and outside the grid)\n", worst);
     assert_true(worst < 1e-14);
     mlpv_lpvctrl_clear(&c);
-    mlpv_lpvsyn_of_result_clear(&r);
-    mlpv_lpvsys_clear(&g);
 }
 
 /* controller.json of the rate-dependent 5-point controller, read back by the reader. */
@@ -178,6 +191,142 @@ static void test_json_reads_back(void **state)
     }
     rmdir(dir);
     mlpv_lpvctrl_clear(&c);
+    mlpv_lpvsyn_of_result_clear(&r);
+    mlpv_lpvsys_clear(&s);
+}
+
+/* Points to evaluate: per parameter its grid values, midpoints, quarter points, one below and
+ * one above the grid (and NaN for the first parameter once), every combination for up to two
+ * parameters; a rate per point. Written as "rho_0 rate_0 rho_1 rate_1 .." lines; returns n. */
+static int make_points(const mlpv_lpvctrl *c, double *pts, int max)
+{
+    double axis[2][64];
+    int na[2] = {0, 0};
+    for (int i = 0; i < c->nparams; i++) {
+        const double *v = c->param[i].values;
+        int n = c->param[i].count;
+        for (int j = 0; j < n; j++) {
+            axis[i][na[i]++] = v[j];
+            if (j + 1 < n) axis[i][na[i]++] = 0.5 * (v[j] + v[j + 1]), axis[i][na[i]++] = 0.75 * v[j] + 0.25 * v[j + 1];
+        }
+        axis[i][na[i]++] = v[0] - 1, axis[i][na[i]++] = v[n - 1] + 1;
+    }
+    if (c->nparams == 1) na[1] = 1;
+    int m = 0;
+    for (int a = 0; a < na[0]; a++)
+        for (int b = 0; b < na[1] && m < max; b++, m++) {
+            double *p = pts + (size_t)m * 2 * c->nparams;
+            p[0] = m == 3 ? NAN : axis[0][a], p[1] = 0.3 * (m % 5) - 0.6;
+            if (c->nparams == 2) p[2] = axis[1][b], p[3] = 0.1 * (m % 7) - 0.3;
+        }
+    return m;
+}
+
+static const char driver[] =
+    "#include <stdio.h>\n#include \"controller.h\"\n"
+    "int main(void)\n{\n"
+    "    double rho[LPVCTRL_NPARAMS], rate[LPVCTRL_NPARAMS], A[LPVCTRL_NK * LPVCTRL_NK + 1];\n"
+    "    double B[LPVCTRL_NK * LPVCTRL_NY + 1], C[LPVCTRL_NU * LPVCTRL_NK + 1], D[LPVCTRL_NU * LPVCTRL_NY + 1];\n"
+    "    for (;;) {\n"
+    "        for (int i = 0; i < LPVCTRL_NPARAMS; i++)\n"
+    "            if (scanf(\"%lf %lf\", &rho[i], &rate[i]) != 2) return 0;\n"
+    "        lpvctrl_eval(rho, rate, A, B, C, D);\n"
+    "        for (int e = 0; e < LPVCTRL_NK * LPVCTRL_NK; e++) printf(\"%.17g \", A[e]);\n"
+    "        for (int e = 0; e < LPVCTRL_NK * LPVCTRL_NY; e++) printf(\"%.17g \", B[e]);\n"
+    "        for (int e = 0; e < LPVCTRL_NU * LPVCTRL_NK; e++) printf(\"%.17g \", C[e]);\n"
+    "        for (int e = 0; e < LPVCTRL_NU * LPVCTRL_NY; e++) printf(\"%.17g \", D[e]);\n"
+    "        printf(\"\\n\");\n"
+    "    }\n}\n";
+
+/* Compile controller.h of c with the driver, run it on the points, compare with the library:
+ * returns the worst difference relative to each matrix's largest entry over the grid. */
+static double header_against_library(const mlpv_lpvctrl *c, int *npoints)
+{
+    char dir[] = "/tmp/test_lpvctrl_h.XXXXXX", path[300], cmd[1200];
+    assert_non_null(mkdtemp(dir));
+    mlpv_error err;
+    assert_int_equal(mlpv_lpvctrl_write_header(dir, "test", c, &err), MLPV_OK);
+    snprintf(path, sizeof path, "%s/driver.c", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(driver, f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "cd '%s' && cc -std=c11 -O2 -Wall -Wextra -pedantic -Werror driver.c -o driver", dir);
+    assert_int_equal(system(cmd), 0);
+    static double pts[4096];
+    int n = make_points(c, pts, (int)(sizeof pts / sizeof pts[0]) / (2 * c->nparams));
+    snprintf(path, sizeof path, "%s/points.txt", dir);
+    assert_non_null(f = fopen(path, "w"));
+    for (int m = 0; m < n; m++) {
+        for (int i = 0; i < 2 * c->nparams; i++) fprintf(f, "%.17g ", pts[(size_t)m * 2 * c->nparams + i]);
+        fputc('\n', f);
+    }
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "cd '%s' && ./driver <points.txt >values.txt", dir);
+    assert_int_equal(system(cmd), 0);
+    snprintf(path, sizeof path, "%s/values.txt", dir);
+    assert_non_null(f = fopen(path, "r"));
+    size_t size[4] = {(size_t)c->nk * c->nk, (size_t)c->nk * c->ny, (size_t)c->nu * c->nk, (size_t)c->nu * c->ny};
+    const double *stack[4] = {c->A, c->B, c->C, c->D};
+    double scale[4] = {0, 0, 0, 0}, worst = 0, out[4][64];
+    for (int m = 0; m < 4; m++) {
+        assert_true(size[m] <= 64);
+        for (size_t e = 0; e < size[m] * c->npoints; e++) scale[m] = fmax(scale[m], fabs(stack[m][e]));
+        if (m == 0 && c->A_rate) /* the rate term at |rate| <= 0.6 */
+            for (size_t e = 0; e < size[0] * c->npoints * c->nparams; e++) scale[0] = fmax(scale[0], 0.6 * fabs(c->A_rate[e]));
+    }
+    for (int m = 0; m < n; m++) {
+        double rho[MLPV_LPVSYS_MAX_PARAMS], rate[MLPV_LPVSYS_MAX_PARAMS];
+        for (int i = 0; i < c->nparams; i++) rho[i] = pts[(size_t)m * 2 * c->nparams + 2 * i], rate[i] = pts[(size_t)m * 2 * c->nparams + 2 * i + 1];
+        mlpv_lpvctrl_eval(c, rho, rate, out[0], out[1], out[2], out[3]);
+        for (int k = 0; k < 4; k++)
+            for (size_t e = 0; e < size[k]; e++) {
+                double h;
+                assert_int_equal(fscanf(f, "%lf", &h), 1);
+                assert_true(isfinite(h));
+                worst = fmax(worst, fabs(h - out[k][e]) / fmax(scale[k], 1e-300));
+            }
+    }
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+    *npoints = n;
+    return worst;
+}
+
+static void test_header_against_library(void **state)
+{
+    (void)state;
+    if (system("command -v cc >/dev/null 2>&1") != 0) skip();
+    mlpv_lpvctrl c;
+    mlpv_error err;
+    int n;
+    bilinear_controller(&c);
+    double w = header_against_library(&c, &n);
+    printf("controller.h, bilinear 2-parameter controller: %d points, worst difference %.3g (of the largest entry)\n", n, w);
+    assert_true(w <= 1e-15);
+    mlpv_lpvctrl_clear(&c);
+    mlpv_lpvsys s;
+    gridded_plant(&s);
+    mlpv_lpvsyn_options o;
+    mlpv_lpvsyn_options_default(&o);
+    o.basis = o.ybasis = MLPV_LPVNORM_FILE_BASIS;
+    mlpv_lpvsyn_of_result r;
+    assert_int_equal(mlpv_lpvsyn_output_feedback(&s, &o, &r, &err), MLPV_OK);
+    assert_int_equal(mlpv_lpvctrl_from_of(&s, &r, &c, &err), MLPV_OK);
+    w = header_against_library(&c, &n);
+    printf("controller.h, synthesised 5-point rate-dependent controller: %d points, worst %.3g\n", n, w);
+    assert_true(w <= 1e-15);
+    mlpv_lpvctrl_clear(&c);
+    mlpv_lpvsyn_sf_result sf;
+    assert_int_equal(mlpv_lpvsyn_state_feedback(&s, &o, &sf, &err), MLPV_OK);
+    assert_int_equal(mlpv_lpvctrl_from_sf(&s, &sf, &c, &err), MLPV_OK);
+    assert_int_equal(c.nk, 0);
+    w = header_against_library(&c, &n);
+    printf("controller.h, state feedback (static gain): %d points, worst %.3g\n", n, w);
+    assert_true(w <= 1e-15);
+    mlpv_lpvctrl_clear(&c);
+    mlpv_lpvsyn_sf_result_clear(&sf);
     mlpv_lpvsyn_of_result_clear(&r);
     mlpv_lpvsys_clear(&s);
 }
@@ -238,6 +387,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_eval_multilinear),
         cmocka_unit_test(test_json_reads_back),
+        cmocka_unit_test(test_header_against_library),
         cmocka_unit_test(test_cli_equals_library),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
