@@ -69,6 +69,18 @@ static void gridded_plant(mlpv_lpvsys *s)
     mlpv_lpvsys_clear(&one);
 }
 
+/* The certified rate-dependent output-feedback result on the gridded plant (s filled too). */
+static void gridded_result(mlpv_lpvsys *s, mlpv_lpvsyn_of_result *r)
+{
+    gridded_plant(s);
+    mlpv_lpvsyn_options o;
+    mlpv_lpvsyn_options_default(&o);
+    o.basis = o.ybasis = MLPV_LPVNORM_FILE_BASIS; /* X and Y on [1, rho] */
+    mlpv_error err;
+    assert_int_equal(mlpv_lpvsyn_output_feedback(s, &o, r, &err), MLPV_OK);
+    assert_int_equal(r->status, MLPV_CERT_CERTIFIED);
+}
+
 /* Entry e of the multilinear test function at (a, b): M0 + a M1 + b M2 + a b M3 with
  * entries from e (any fixed numbers will do). */
 static double bilinear(int which, int e, double a, double b)
@@ -145,14 +157,9 @@ static void test_json_reads_back(void **state)
 {
     (void)state;
     mlpv_lpvsys s;
-    gridded_plant(&s);
-    mlpv_lpvsyn_options o;
-    mlpv_lpvsyn_options_default(&o);
-    o.basis = o.ybasis = MLPV_LPVNORM_FILE_BASIS;
     mlpv_lpvsyn_of_result r;
+    gridded_result(&s, &r);
     mlpv_error err;
-    assert_int_equal(mlpv_lpvsyn_output_feedback(&s, &o, &r, &err), MLPV_OK);
-    assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
     mlpv_lpvctrl c;
     assert_int_equal(mlpv_lpvctrl_from_of(&s, &r, &c, &err), MLPV_OK);
     assert_non_null(c.A_rate);
@@ -307,18 +314,16 @@ static void test_header_against_library(void **state)
     assert_true(w <= 1e-15);
     mlpv_lpvctrl_clear(&c);
     mlpv_lpvsys s;
-    gridded_plant(&s);
-    mlpv_lpvsyn_options o;
-    mlpv_lpvsyn_options_default(&o);
-    o.basis = o.ybasis = MLPV_LPVNORM_FILE_BASIS;
     mlpv_lpvsyn_of_result r;
-    assert_int_equal(mlpv_lpvsyn_output_feedback(&s, &o, &r, &err), MLPV_OK);
+    gridded_result(&s, &r);
     assert_int_equal(mlpv_lpvctrl_from_of(&s, &r, &c, &err), MLPV_OK);
     w = header_against_library(&c, &n);
     printf("controller.h, synthesised 5-point rate-dependent controller: %d points, worst %.3g\n", n, w);
     assert_true(w <= 1e-15);
     mlpv_lpvctrl_clear(&c);
     mlpv_lpvsyn_sf_result sf;
+    mlpv_lpvsyn_options o;
+    mlpv_lpvsyn_options_default(&o);
     assert_int_equal(mlpv_lpvsyn_state_feedback(&s, &o, &sf, &err), MLPV_OK);
     assert_int_equal(mlpv_lpvctrl_from_sf(&s, &sf, &c, &err), MLPV_OK);
     assert_int_equal(c.nk, 0);
