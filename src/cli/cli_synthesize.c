@@ -109,7 +109,10 @@ static int file_options(const syn_flags *fl, const mlpv_lpvsys *s, int *of, mlpv
     double x;
     if (fl->knots) {
         if ((rc = parse_number("--knots", fl->knots, 2, 1000, &x))) return rc;
-        if (x != floor(x)) return parse_number("--knots", "an integer", 2, 1000, &x);
+        if (x != floor(x)) {
+            cli_error("synthesize: --knots: expected an integer (got '%s')", fl->knots);
+            return CLI_USAGE;
+        }
         o->knots = (int)x;
     }
     if (fl->backoff) {
@@ -124,7 +127,7 @@ static int file_options(const syn_flags *fl, const mlpv_lpvsys *s, int *of, mlpv
         cli_error("synthesize: --basis file: the file has no \"basis\"");
         return CLI_USAGE;
     }
-    if (!*of && o->basis != MLPV_LPVNORM_PWL && fl->knots) {
+    if (o->basis != MLPV_LPVNORM_PWL && fl->knots) {
         cli_error("synthesize: --knots is for --basis pwl");
         return CLI_USAGE;
     }
@@ -287,6 +290,10 @@ int cli_synthesize(int argc, char **argv)
         return synthesize_file(a.pos[0], &a, &fl);
     }
     /* ---- SOURCE is a scenario: its synthesize section names the generalized plant ---- */
+    if (strcmp(a.pos[0], "-") && access(a.pos[0], R_OK) != 0) {
+        cli_error("synthesize: cannot read %s: %s", a.pos[0], strerror(errno));
+        return CLI_USAGE;
+    }
     cli_error("synthesize: %s: a scenario needs a synthesize section (not yet supported); give an "
               "mlpv-lpv file with a partition", a.pos[0]);
     return CLI_USAGE;

@@ -154,7 +154,7 @@ cp of/controller.mat ctl_plant.mat # a format 2 .mat without a partition
 out=$("$MLPV" synthesize ctl_plant.mat -o out_mat 2>&1)
 [ $? -eq 2 ] && echo "$out" | grep -q 'ctl_plant.mat: no "partition"' || fail ".mat without partition: $out"
 [ ! -e out_mat ] || fail ".mat without partition: output folder created"
-for flags in "--backoff -1" "--backoff nan" "--knots 1.5 --basis pwl" "--basis file" "--method sf --backoff 0.1"; do
+for flags in "--backoff -1" "--backoff nan" "--knots 1.5 --basis pwl" "--knots 3" "--basis file" "--method sf --backoff 0.1"; do
     # shellcheck disable=SC2086
     out=$("$MLPV" synthesize "$SMALL" -o out_flags $flags 2>&1)
     [ $? -eq 2 ] || fail "synthesize $flags: not refused: $out"
@@ -162,6 +162,8 @@ for flags in "--backoff -1" "--backoff nan" "--knots 1.5 --basis pwl" "--basis f
 done
 out=$("$MLPV" synthesize "$SRC/examples/paper_hard.json" -o out_scn 2>&1)
 [ $? -eq 2 ] && echo "$out" | grep -q 'synthesize section (not yet supported)' || fail "scenario source: $out"
+out=$("$MLPV" synthesize missing.json -o out_missing 2>&1)
+[ $? -eq 2 ] && echo "$out" | grep -q 'cannot read missing.json' || fail "missing file: $out"
 "$MLPV" synthesize --help | grep -q 'controller.h' || fail "--help does not list controller.h"
 
 [ $fails -eq 0 ] && echo "cli_synthesize: all checks passed"
