@@ -9,10 +9,13 @@
 #    0.97146918) never above output feedback; controller.json read back by mlpv analyze, its
 #    frozen eigenvalues those the controller's A has (python: numpy when there);
 #  - the 5-point rate-dependent plant of test_lpvsyn_of.c: controller.json has A_rate;
+#  - the small plant without back-off: not certified, exit 1, no controller file;
 #  - LPVTools' Grid_Synthesis (examples/lpv_grid_synthesis.json): gamma_opt within [-1 %,
 #    +1e-4] of the published 0.9250 / 1.02 (docs/synthesis.md), not certified (known):
 #    exit 1, synthesize.json with status not_certified and gamma null, no controller file.
-#    About 6 s of CPU (15 s wall on the loaded 2-core machine): skipped under the sanitizers;
+#    About 6 s of CPU (15 s wall on the loaded 2-core machine; 7 s CPU, 19 s wall under
+#    ASan, CSDP not instrumented): skipped under the sanitizers to keep that suite short
+#    (the uncertified path is the --backoff 0 case there);
 #  - bad input: no partition, D22 != 0, a partition that does not add up, non-finite
 #    entries, unknown flags, a scenario: exit 2, a message naming what and where, no output.
 # Usage: bash cli_synthesize.sh MLPV_BINARY SOURCE_DIR
@@ -100,6 +103,18 @@ fi
 "$MLPV" synthesize rate5.json --ybasis constant -o r5c -q || fail "--ybasis constant: exit $?"
 grep -q '"rate_dependent":[[:space:]]*false' r5c/synthesize.json || fail "--ybasis constant: rate-dependent controller"
 grep -q A_rate r5c/controller.json && fail "--ybasis constant: A_rate written"
+
+# no back-off: the controller at gamma_opt itself, where [X I; I Y] is singular, fails our
+# check (+1.3e-7): exit 1, synthesize.json says not_certified, the stale controller is removed
+mkdir -p b0 && printf 'stale' >b0/controller.h
+"$MLPV" synthesize "$SMALL" --backoff 0 -o b0 >b0.out 2>b0.err
+rc=$?
+[ $rc -eq 1 ] || fail "--backoff 0: exit $rc (1 expected: not certified)"
+grep -q 'no certified controller' b0.err || fail "--backoff 0: stderr does not say so: $(cat b0.err)"
+grep -q 'NOT certified' b0.out || fail "--backoff 0: stdout does not say so: $(cat b0.out)"
+grep -q '"status":[[:space:]]*"not_certified"' b0/synthesize.json || fail "--backoff 0: status"
+grep -q '"gamma":[[:space:]]*null' b0/synthesize.json || fail "--backoff 0: gamma not null"
+[ -e b0/controller.h ] && fail "--backoff 0: a controller file is left"
 
 # LPVTools' Grid_Synthesis: known not certified (docs/synthesis.md); too slow under ASan
 if ldd "$MLPV" 2>/dev/null | grep -q -E 'libasan|libubsan'; then
