@@ -14,7 +14,8 @@
  *    w * m + out into one FMA), for a bilinear 2-parameter rate-dependent controller, the
  *    synthesised 5-point one and a static state feedback (no controller states);
  *  - mlpv synthesize on tests/cli/data/lpv_small_plant.json (the small plant of
- *    test_lpvsyn_of.c, read back and compared entry for entry) finds the library call's
+ *    test_lpvsyn_of.c, read back and compared entry for entry), and on the same plant as a
+ *    format 2 .mat file written here, finds the library call's
  *    gamma and gamma_opt to 1e-9 relative (the same computation: only the JSON digits
  *    could differ, and they are 17). */
 #include <setjmp.h>
@@ -30,6 +31,7 @@
 
 #include "mlpv/lpv_file.h"
 #include "mlpv/lpvctrl.h"
+#include "mat_out.h" /* lpv/io: the small plant as a .mat source */
 
 /* q'' = -1.5 q - 0.2 q' + w1 + u, z = [q; u], y = q + w2 (test_lpvsyn_of.c small_plant). */
 static void small_plant(mlpv_lpvsys *s)
@@ -345,12 +347,54 @@ static double json_number(const char *text, const char *key)
     return p ? strtod(p + strlen(pat), NULL) : NAN;
 }
 
+/* The plant s as DIR/plant.mat in the format 2 layout (with its partition). */
+static void write_plant_mat(const char *dir, const mlpv_lpvsys *s)
+{
+    mlpv__mat_file w;
+    mlpv_error err;
+    const double *values[1] = {s->param[0].values};
+    int count[1] = {s->param[0].count};
+    char pname[1][MLPV_NAME_LEN] = {"rho"};
+    double part[4] = {s->partition[0], s->partition[1], s->partition[2], s->partition[3]};
+    size_t n = (size_t)s->nx, nu = (size_t)s->nu, ny = (size_t)s->ny, N = (size_t)s->npoints;
+    assert_int_equal(mlpv__mat_begin(&w, dir, "plant.mat", &err), MLPV_OK);
+    mlpv_status st = mlpv__mat_put_string(&w, "format", "mlpv-lpv", &err);
+    if (!st) st = mlpv__mat_put_names(&w, "parameter_names", (const char(*)[MLPV_NAME_LEN])pname, 1, &err);
+    if (!st) st = mlpv__mat_put_vectors(&w, "parameter_values", values, count, 1, &err);
+    if (!st) st = mlpv__mat_put_double(&w, "A", s->A, n, n, N, 0, &err);
+    if (!st) st = mlpv__mat_put_double(&w, "B", s->B, n, nu, N, 0, &err);
+    if (!st) st = mlpv__mat_put_double(&w, "C", s->C, ny, n, N, 0, &err);
+    if (!st) st = mlpv__mat_put_double(&w, "D", s->D, ny, nu, N, 0, &err);
+    if (!st) st = mlpv__mat_put_double(&w, "partition", part, 1, 4, 0, 0, &err);
+    if (!st) st = mlpv__mat_put_scalar(&w, "format_version", 2, &err);
+    assert_int_equal(mlpv__mat_end(&w, st, "format_version", 2, &err), MLPV_OK);
+}
+
+/* mlpv synthesize SOURCE -o DIR/run: gamma and gamma_opt from its synthesize.json. */
+static void run_cli(const char *source, const char *dir, double *g, double *gopt)
+{
+    char cmd[3000], out[300];
+    snprintf(out, sizeof out, "%s/run", dir);
+    snprintf(cmd, sizeof cmd, "'%s/mlpv' synthesize '%s' -o '%s' -q", getenv("MLPV_BINARY_DIR"), source, out);
+    assert_int_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s/synthesize.json", out);
+    FILE *f = fopen(cmd, "r");
+    assert_non_null(f);
+    static char text[1 << 16];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    text[n] = 0;
+    fclose(f);
+    *g = json_number(text, "gamma"), *gopt = json_number(text, "gamma_opt");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    assert_int_equal(system(cmd), 0);
+}
+
 static void test_cli_equals_library(void **state)
 {
     (void)state;
     const char *src = getenv("MLPV_SOURCE_DIR"), *bin = getenv("MLPV_BINARY_DIR");
     if (!src || !bin) skip();
-    char file[1024], cmd[3000], out[200];
+    char file[1024];
     snprintf(file, sizeof file, "%s/tests/cli/data/lpv_small_plant.json", src);
     mlpv_lpvsys s, ref;
     mlpv_error err;
@@ -365,23 +409,20 @@ static void test_cli_equals_library(void **state)
     mlpv_lpvsyn_of_result r;
     assert_int_equal(mlpv_lpvsyn_output_feedback(&ref, &o, &r, &err), MLPV_OK);
     assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
-    char dir[] = "/tmp/test_lpvctrl_cli.XXXXXX";
+    char dir[] = "/tmp/test_lpvctrl_cli.XXXXXX", mat[200];
     assert_non_null(mkdtemp(dir));
-    snprintf(out, sizeof out, "%s/run", dir);
-    snprintf(cmd, sizeof cmd, "'%s/mlpv' synthesize '%s' -o '%s' -q", bin, file, out);
-    assert_int_equal(system(cmd), 0);
-    snprintf(cmd, sizeof cmd, "%s/synthesize.json", out);
-    FILE *f = fopen(cmd, "r");
-    assert_non_null(f);
-    static char text[1 << 16];
-    size_t n = fread(text, 1, sizeof text - 1, f);
-    text[n] = 0;
-    fclose(f);
-    double g = json_number(text, "gamma"), gopt = json_number(text, "gamma_opt");
-    printf("mlpv synthesize: gamma %.10g gamma_opt %.10g; library: %.10g %.10g\n", g, gopt, r.gamma, r.gamma_opt);
-    assert_true(fabs(g / r.gamma - 1) <= 1e-9 && fabs(gopt / r.gamma_opt - 1) <= 1e-9);
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
+    write_plant_mat(dir, &ref);
+    snprintf(mat, sizeof mat, "%s/plant.mat", dir);
+    const char *sources[2] = {file, mat};
+    for (int i = 0; i < 2; i++) {
+        double g, gopt;
+        run_cli(sources[i], dir, &g, &gopt);
+        printf("mlpv synthesize %s: gamma %.10g gamma_opt %.10g; library: %.10g %.10g\n", i ? ".mat" : ".json", g,
+               gopt, r.gamma, r.gamma_opt);
+        assert_true(fabs(g / r.gamma - 1) <= 1e-9 && fabs(gopt / r.gamma_opt - 1) <= 1e-9);
+    }
+    unlink(mat);
+    rmdir(dir);
     mlpv_lpvsyn_of_result_clear(&r);
     mlpv_lpvsys_clear(&ref);
     mlpv_lpvsys_clear(&s);
