@@ -40,7 +40,7 @@ mlpv_require_pc(LAPACK lapack liblapack-dev)
 mlpv_require_pc(BLAS blas libopenblas-dev)
 mlpv_require_pc(CJSON libcjson libcjson-dev)
 mlpv_require_pc(NLOPT nlopt libnlopt-dev)
-find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS cvode arkode nvecserial sunlinsoldense sunmatrixdense)
 if(NOT SUNDIALS_FOUND OR SUNDIALS_VERSION VERSION_GREATER_EQUAL 7)
   # 7 removed CVodeSetErrHandlerFn (src/sim/sim.c); its config file accepts any newer version
   message(FATAL_ERROR "mlpv needs SUNDIALS CVODE 6.x: install the Debian package 'libsundials-dev'")
@@ -52,7 +52,7 @@ if(NOT CSDP_LIBRARY OR NOT CSDP_INCLUDE_DIR)
 endif()
 mlpv_require_pc(MATIO matio libmatio-dev)
 set(MLPV_DEPS PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON PkgConfig::NLOPT PkgConfig::MATIO
-  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+  SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
   ${CSDP_LIBRARY} m pthread)
 # MPI is optional: without it mlpv sweep runs in one process (src/sweep/sweep_mpi.c is left out)
 set(MLPV_HAVE_MPI OFF)
@@ -142,7 +142,7 @@ target_link_libraries(mlpv_cli PRIVATE mlpv)
 
 # make install PREFIX=... (SPEC "Installing the library")
 file(RELATIVE_PATH MLPV_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
-set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsdp -lm -lpthread")
+set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsdp -lm -lpthread")
 if(MLPV_HAVE_MPI) # the MPI libraries as FindMPI found them (full paths)
   list(JOIN MPI_C_LIBRARIES " " mpi_libs)
   string(APPEND MLPV_PC_PRIVATE_LIBS " ${mpi_libs}")

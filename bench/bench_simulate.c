@@ -356,6 +356,15 @@ static void work_precision(const mlpv_plant *p, const char *py, int quick)
                steps, em[i][0], em[i][1], em[i][2], em[i][3]);
         trace_free(&a);
     }
+    /* mlpv's other implicit family: ARKODE's SDIRK 5-3-4 (MLPV_SIM_SDIRK), not the default */
+    for (int i = 0; i < NR - 1; i++) {
+        trace a;
+        double e[4], t = mlpv_rows(p, MLPV_SIM_SDIRK, 0, rtols[i], quick ? 1 : 3, &a, &steps);
+        errors(p, &a, &ref, e);
+        printf("| mlpv SDIRK rtol %.0e | %.2f | %ld | %.1e | %.1e | %.1e | %.1e |\n", rtols[i],
+               1e3 * t, steps, e[0], e[1], e[2], e[3]);
+        trace_free(&a);
+    }
     const mlpv_continuum *c = p->cont;
     double wmax = sqrt(-c->a21[c->nmodes - 1]);
     int nsub = 1;

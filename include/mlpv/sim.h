@@ -21,12 +21,16 @@ extern "C" {
 /* AUTO: the exact modal solution when no vehicle has states (moving forces: sim_modal.c),
  * else CVODE's Adams or BDF, chosen from the modes' frequency spread (sim.c). MODAL asks
  * for the modal solution (MLPV_EINVAL when a vehicle has states); ADAMS and BDF for CVODE
- * whatever the plant (a second formulation to compare with). */
+ * whatever the plant (a second formulation to compare with). SDIRK: ARKODE's L-stable
+ * singly diagonally implicit Runge-Kutta methods with the same structured Newton solver,
+ * max_order 2, 3, 4 (default: SDIRK 5-3-4, five stages) or 5; for many lightly damped modes
+ * far more accurate than BDF 2 at a given rtol (bench/README.md, "SciPy beside it"). */
 typedef enum {
     MLPV_SIM_AUTO = 0,
     MLPV_SIM_ADAMS = 1,
     MLPV_SIM_BDF = 2,
-    MLPV_SIM_MODAL = 3
+    MLPV_SIM_MODAL = 3,
+    MLPV_SIM_SDIRK = 4
 } mlpv_sim_method;
 
 typedef struct {
@@ -37,7 +41,7 @@ typedef struct {
     double rtol, atol;  /* <= 0: defaults (peaks right to 4 digits) */
     double max_step;    /* s; <= 0: no limit */
     mlpv_sim_method method; /* default AUTO (above) */
-    int max_order;      /* 0: the method's default for AUTO, else 1..5 (BDF), 1..12 (Adams) */
+    int max_order;      /* 0: the method's default, else 1..5 (BDF), 1..12 (Adams), 2..5 (SDIRK) */
     long max_steps;     /* CVODE steps for the whole run; <= 0: 10^7. A run that needs more
                          * (an extreme mass or stiffness) fails with a message, never hangs */
     /* Optional: called with the fraction of the run done (0..1), at most ~100 times. */
@@ -51,7 +55,7 @@ typedef struct {
     long steps, rhs_evals, jac_evals, lin_setups, nonlin_iters, err_test_fails, conv_fails;
     long events, liftoffs, touchdowns;
     double cpu_seconds;
-    mlpv_sim_method method; /* the one that ran: ADAMS, BDF or MODAL (steps: its steps of
+    mlpv_sim_method method; /* the one that ran: ADAMS, BDF, SDIRK or MODAL (steps: its steps of
                              * exact propagation; rhs_evals: the inputs it evaluated) */
 } mlpv_sim_stats;
 

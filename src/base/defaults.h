@@ -26,6 +26,9 @@
 /* BDF's default highest order and relative tolerance (wide spread: BDF 2, error ~ rtol^1/2) */
 #define MLPV_SIM_BDF_ORDER 2
 #define MLPV_SIM_BDF_RTOL 1e-7
+/* SDIRK's default order (SDIRK 5-3-4) and relative tolerance (its error falls as rtol) */
+#define MLPV_SIM_SDIRK_ORDER 4
+#define MLPV_SIM_SDIRK_RTOL 1e-6
 /* CVODE's highest orders: the bounds of max_order, and the default of a method named by it */
 #define MLPV_SIM_ADAMS_MAX_ORDER 12
 #define MLPV_SIM_BDF_MAX_ORDER 5

@@ -540,9 +540,9 @@ mlpv_status mlpv_report_simulate_json(const char *dir, const char *name, const m
          add_num(daf, "t_max_w_static", sum->t_max_static);
     if (ok && (ok = cJSON_AddItemToObject(root, "DAF_detail", daf))) daf = NULL;
     ok = ok && add_rail(root, p, res, sum);
-    static const char *const METHOD[] = {"auto", "adams", "bdf", "modal"};
+    static const char *const METHOD[] = {"auto", "adams", "bdf", "modal", "sdirk"};
     ok = ok && cJSON_AddStringToObject(st, "method",
-                                       METHOD[ss->method >= 0 && ss->method <= 3 ? ss->method : 0]) &&
+                                       METHOD[ss->method >= 0 && ss->method <= 4 ? ss->method : 0]) &&
          cJSON_AddNumberToObject(st, "steps", (double)ss->steps) &&
          cJSON_AddNumberToObject(st, "rhs_evals", (double)ss->rhs_evals) &&
          cJSON_AddNumberToObject(st, "jac_evals", (double)ss->jac_evals) &&

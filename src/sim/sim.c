@@ -2,9 +2,11 @@
  * stop times where the right-hand side jumps (contacts entering or leaving the span, road
  * feature edges, a vehicle coming to rest), root finding for lift-off and touchdown and for
  * the kinks of nonlinear elements (so no step straddles one), outputs by CVODE's
- * interpolation. */
+ * interpolation. Or ARKODE's SDIRK methods (MLPV_SIM_SDIRK) behind the same stops, roots,
+ * outputs and structured Newton solver: `ark` says which integrator `cv` is. */
 #include "mlpv/sim.h"
 
+#include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -297,6 +299,8 @@ typedef struct {
     mlpv_error *err;
     double T, dt, rtol;  /* duration, output step, relative tolerance */
     int nt, lmm, maxord; /* output rows; CVODE's method and its highest order */
+    int ark;             /* SDIRK: cv is ARKStep's memory, maxord the method's order */
+    long prev[7];        /* ARKStep's counters at the last add_stats (its resets keep them) */
     sim_ctx c;
     SUNContext sun;
     void *cv;
@@ -338,8 +342,8 @@ static mlpv_status check_options(const mlpv_plant *p, const mlpv_sim_options *o,
         if (!isfinite(o->points[i]))
             return MLPV_FAIL(err, MLPV_EINVAL, "output point %d is not finite", i + 1);
     int top = o->method == MLPV_SIM_ADAMS ? MLPV_SIM_ADAMS_MAX_ORDER : MLPV_SIM_BDF_MAX_ORDER;
-    if (o->method < MLPV_SIM_AUTO || o->method > MLPV_SIM_MODAL || o->max_order < 0 ||
-        o->max_order > top)
+    if (o->method < MLPV_SIM_AUTO || o->method > MLPV_SIM_SDIRK || o->max_order < 0 ||
+        o->max_order > top || (o->method == MLPV_SIM_SDIRK && o->max_order == 1))
         return MLPV_FAIL(err, MLPV_EINVAL, "unknown method %d or max_order %d", (int)o->method,
                          o->max_order);
     if (!(o->rtol >= 0 && o->rtol < 1) || !(o->atol >= 0) || !isfinite(o->atol))
@@ -434,6 +438,55 @@ static mlpv_status attach_solver(sim_run *r)
     return cv_check(r, flag, fn);
 }
 
+/* ARKODE's tables by order: L-stable SDIRK (2, 4) and ESDIRK (3, 5) methods, all with an
+ * embedded error estimate. */
+static ARKODE_DIRKTableID sdirk_table(int order)
+{
+    switch (order) {
+    case 2: return ARKODE_SDIRK_2_1_2;
+    case 3: return ARKODE_ARK324L2SA_DIRK_4_2_3;
+    case 5: return ARKODE_ARK548L2SA_DIRK_8_4_5;
+    default: return ARKODE_SDIRK_5_3_4;
+    }
+}
+
+/* ARKStep, fully implicit, with the same tolerances, solver and roots as CVODE below. */
+static mlpv_status setup_arkode(sim_run *r)
+{
+    const mlpv_sim_options *o = r->o;
+    sim_ctx *c = &r->c;
+    r->cv = ARKStepCreate(NULL, rhs_fn, 0.0, r->y, r->sun);
+    if (!r->cv) return MLPV_FAIL(r->err, MLPV_ENOMEM, "ARKODE memory");
+    mlpv__nvector_fast_ops(r->y), mlpv__nvector_fast_ops(r->av), mlpv__nvector_fast_ops(r->yk);
+    set_atol(r->p, r->rtol, o->atol, 0, N_VGetArrayPointer(r->av));
+    mlpv_status s = mlpv__woodbury_create(r->p, &r->wb, r->err);
+    if (s) return s;
+    r->LS = mlpv__woodbury_sunlinsol(r->wb, r->cv, 1, c->in_contact, r->sun);
+    mlpv__woodbury_window(r->wb, c->window);
+    if (!r->LS) return MLPV_FAIL(r->err, MLPV_ESOLVER, "ARKODE set-up failed: no linear solver");
+    const char *fn = "mlpv__woodbury_attach_ark";
+    if ((s = CV_CHECK(r, ARKStepSetErrHandlerFn, r->cv, err_fn, c)) ||
+        (s = CV_CHECK(r, ARKStepSetTableNum, r->cv, sdirk_table(r->maxord), ARKODE_ERK_NONE)) ||
+        (s = CV_CHECK(r, ARKStepSVtolerances, r->cv, r->rtol, r->av)) ||
+        (s = CV_CHECK(r, ARKStepSetUserData, r->cv, c)) ||
+        (s = cv_check(r, mlpv__woodbury_attach_ark(r->cv, r->LS, &fn), fn)) ||
+        (s = CV_CHECK(r, ARKStepSetMaxNumSteps, r->cv, MLPV_SIM_MAX_STEPS)))
+        return s;
+    /* A linear plant (no element with a force law): one exact Newton iteration per stage with
+     * the Jacobian of the stage's time, not a lagged Jacobian iterated to a tolerance whose
+     * inexact stages spoil the embedded error estimate. */
+    int linear = 1;
+    for (int v = 0; v < r->p->nveh; v++) linear &= r->p->veh[v].nelem == 0;
+    if (linear && (s = CV_CHECK(r, ARKStepSetLinear, r->cv, 1))) return s;
+    if (o->max_step > 0 && (s = CV_CHECK(r, ARKStepSetMaxStep, r->cv, o->max_step))) return s;
+    if (!c->nroot) return MLPV_OK;
+    for (int q = 0; q < c->nroot; q++) c->rootdir[q] = q < c->nlift ? -1 : 0;
+    if ((s = CV_CHECK(r, ARKStepRootInit, r->cv, c->nroot, root_fn)) ||
+        (s = CV_CHECK(r, ARKStepSetNoInactiveRootWarn, r->cv)))
+        return s;
+    return CV_CHECK(r, ARKStepSetRootDirection, r->cv, c->rootdir);
+}
+
 /* CVODE with the method, the tolerances, the structured linear solver and the root
  * functions, from x = 0 at t = 0. */
 static mlpv_status setup_cvode(sim_run *r)
@@ -446,20 +499,24 @@ static mlpv_status setup_cvode(sim_run *r)
     r->y = N_VNew_Serial(nx, r->sun);
     r->av = N_VNew_Serial(nx, r->sun);
     r->yk = N_VNew_Serial(nx, r->sun);
-    if (o->method != MLPV_SIM_AUTO) {
+    if (o->method == MLPV_SIM_SDIRK) {
+        r->ark = 1, r->lmm = CV_BDF, r->maxord = MLPV_SIM_SDIRK_ORDER;
+    } else if (o->method != MLPV_SIM_AUTO) {
         r->lmm = o->method == MLPV_SIM_ADAMS ? CV_ADAMS : CV_BDF;
         r->maxord = r->lmm == CV_ADAMS ? MLPV_SIM_ADAMS_MAX_ORDER : MLPV_SIM_BDF_MAX_ORDER;
     }
     if (o->max_order > 0) r->maxord = o->max_order;
+    if (!r->y || !r->av || !r->yk) return MLPV_FAIL(r->err, MLPV_ENOMEM, "CVODE memory");
+    N_VConst(0.0, r->y);
+    if (r->ark) return setup_arkode(r);
     r->cv = CVodeCreate(r->lmm, r->sun);
-    if (!r->y || !r->av || !r->yk || !r->cv) return MLPV_FAIL(r->err, MLPV_ENOMEM, "CVODE memory");
+    if (!r->cv) return MLPV_FAIL(r->err, MLPV_ENOMEM, "CVODE memory");
     /* the fast vector kernels, for the vectors and their clones */
     mlpv__nvector_fast_ops(r->y), mlpv__nvector_fast_ops(r->av), mlpv__nvector_fast_ops(r->yk);
-    N_VConst(0.0, r->y);
     set_atol(r->p, r->rtol, o->atol, r->lmm == CV_ADAMS, N_VGetArrayPointer(r->av));
     mlpv_status s = mlpv__woodbury_create(r->p, &r->wb, r->err);
     if (s) return s;
-    r->LS = mlpv__woodbury_sunlinsol(r->wb, r->cv, c->in_contact, r->sun);
+    r->LS = mlpv__woodbury_sunlinsol(r->wb, r->cv, 0, c->in_contact, r->sun);
     mlpv__woodbury_window(r->wb, c->window);
     if (!r->LS) return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE set-up failed: no linear solver");
     if ((s = CV_CHECK(r, CVodeSetErrHandlerFn, r->cv, err_fn, c)) ||
@@ -485,7 +542,20 @@ static mlpv_status add_stats(sim_run *r)
     mlpv_sim_stats *st = &r->res->stats;
     long n[7] = {0};
     mlpv_status s;
-    if ((s = CV_CHECK(r, CVodeGetNumSteps, r->cv, &n[0])) ||
+    if (r->ark) {
+        long nfe = 0;
+        if ((s = CV_CHECK(r, ARKStepGetNumSteps, r->cv, &n[0])) ||
+            (s = CV_CHECK(r, ARKStepGetNumRhsEvals, r->cv, &nfe, &n[1])) ||
+            (s = CV_CHECK(r, ARKStepGetNumLinSolvSetups, r->cv, &n[3])) ||
+            (s = CV_CHECK(r, ARKStepGetNumNonlinSolvIters, r->cv, &n[4])) ||
+            (s = CV_CHECK(r, ARKStepGetNumErrTestFails, r->cv, &n[5])) ||
+            (s = CV_CHECK(r, ARKStepGetNumNonlinSolvConvFails, r->cv, &n[6])))
+            return s;
+        for (int i = 0; i < 7; i++) { /* cumulative over resets: add what is new */
+            long d = n[i] >= r->prev[i] ? n[i] - r->prev[i] : n[i];
+            r->prev[i] = n[i], n[i] = d;
+        }
+    } else if ((s = CV_CHECK(r, CVodeGetNumSteps, r->cv, &n[0])) ||
         (s = CV_CHECK(r, CVodeGetNumRhsEvals, r->cv, &n[1])) ||
         (s = CV_CHECK(r, CVodeGetNumJacEvals, r->cv, &n[2])) ||
         (s = CV_CHECK(r, CVodeGetNumLinSolvSetups, r->cv, &n[3])) ||
@@ -495,16 +565,18 @@ static mlpv_status add_stats(sim_run *r)
         return s;
     st->steps += n[0], st->rhs_evals += n[1], st->jac_evals += n[2], st->lin_setups += n[3];
     st->nonlin_iters += n[4], st->err_test_fails += n[5], st->conv_fails += n[6];
-    st->method = r->lmm == CV_ADAMS ? MLPV_SIM_ADAMS : MLPV_SIM_BDF;
+    st->method = r->ark ? MLPV_SIM_SDIRK : r->lmm == CV_ADAMS ? MLPV_SIM_ADAMS : MLPV_SIM_BDF;
     return MLPV_OK;
 }
 
 /* One CVODE step towards tstop, never past it: *tret where it ended, *flag CVode's flag. */
 static mlpv_status one_step(sim_run *r, double tstop, double *tret, int *flag)
 {
-    mlpv_status s = CV_CHECK(r, CVodeSetStopTime, r->cv, tstop);
+    mlpv_status s = r->ark ? CV_CHECK(r, ARKStepSetStopTime, r->cv, tstop)
+                           : CV_CHECK(r, CVodeSetStopTime, r->cv, tstop);
     if (s) return s;
-    *flag = CVode(r->cv, tstop, r->y, tret, CV_ONE_STEP);
+    *flag = r->ark ? ARKStepEvolve(r->cv, tstop, r->y, tret, ARK_ONE_STEP)
+                   : CVode(r->cv, tstop, r->y, tret, CV_ONE_STEP);
     if (*flag < 0)
         return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE failed at t = %.6g s (flag %d)%s%s", *tret,
                          *flag, r->c.cvmsg[0] ? ": " : "", r->c.cvmsg);
@@ -520,7 +592,8 @@ static mlpv_status output_rows(sim_run *r, double tret, int *k)
         int i = *k;
         double tk = i == nt - 1 && fabs(i * dt - T) < 1e-9 * T ? T : i * dt;
         if (tk > tret + 1e-12 * (1 + tret)) break;
-        if (CVodeGetDky(r->cv, fmin(tk, tret), 0, r->yk) != 0)
+        double ti = fmin(tk, tret);
+        if ((r->ark ? ARKStepGetDky(r->cv, ti, 0, r->yk) : CVodeGetDky(r->cv, ti, 0, r->yk)) != 0)
             return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE interpolation failed at t = %.6g s", tk);
         record(r->p, &r->c, r->shapes, r->res, i, tk, N_VGetArrayPointer(r->yk), r->xdot);
         if (r->o->progress && (i * 100) / nt != ((i - 1) * 100) / nt)
@@ -536,7 +609,8 @@ static mlpv_status handle_roots(sim_run *r, double t)
     sim_ctx *c = &r->c;
     mlpv_sim_stats *st = &r->res->stats;
     const double *x = N_VGetArrayPointer(r->y);
-    mlpv_status s = CV_CHECK(r, CVodeGetRootInfo, r->cv, r->found);
+    mlpv_status s = r->ark ? CV_CHECK(r, ARKStepGetRootInfo, r->cv, r->found)
+                           : CV_CHECK(r, CVodeGetRootInfo, r->cv, r->found);
     if (s) return s;
     for (int q = 0; q < c->nroot; q++) {
         if (!r->found[q]) continue;
@@ -560,9 +634,12 @@ static mlpv_status restart(sim_run *r, double t)
 {
     mlpv_status s = add_stats(r);
     if (s) return s;
-    if (CVodeReInit(r->cv, t, r->y) != 0)
-        return MLPV_FAIL(r->err, MLPV_ESOLVER, "CVODE restart failed at t = %.6g s", t);
-    return r->c.nroot ? CV_CHECK(r, CVodeSetRootDirection, r->cv, r->c.rootdir) : MLPV_OK;
+    if ((r->ark ? ARKStepReset(r->cv, t, r->y) : CVodeReInit(r->cv, t, r->y)) != 0)
+        return MLPV_FAIL(r->err, MLPV_ESOLVER, "%s restart failed at t = %.6g s",
+                         r->ark ? "ARKODE" : "CVODE", t);
+    if (!r->c.nroot) return MLPV_OK;
+    return r->ark ? CV_CHECK(r, ARKStepSetRootDirection, r->cv, r->c.rootdir)
+                  : CV_CHECK(r, CVodeSetRootDirection, r->cv, r->c.rootdir);
 }
 
 /* From t = 0 to T, one CVODE step at a time, segment by segment between the stop times;
@@ -616,7 +693,8 @@ static mlpv_status finish(sim_run *r)
 static void free_run(sim_run *r)
 {
     sim_ctx *c = &r->c;
-    if (r->cv) CVodeFree(&r->cv);
+    if (r->cv && r->ark) ARKStepFree(&r->cv);
+    else if (r->cv) CVodeFree(&r->cv);
     if (r->LS) SUNLinSolFree(r->LS);
     mlpv__woodbury_free(r->wb);
     if (r->y) N_VDestroy(r->y);
@@ -671,6 +749,7 @@ static mlpv_status run(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_
         return s;
     }
     r.lmm = choose_method(p, &r.maxord, &r.rtol);
+    if (o->method == MLPV_SIM_SDIRK) r.rtol = MLPV_SIM_SDIRK_RTOL;
     if (o->rtol > 0) r.rtol = o->rtol;
     r.nt = (int)floor(r.T / r.dt + 1e-9) + 1;
 

@@ -13,6 +13,7 @@
  * the span, so K stays small however long the platoon. */
 #include "sim_linsol.h"
 
+#include <arkode/arkode_arkstep.h>
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
 #include <math.h>
@@ -62,8 +63,9 @@ struct mlpv_woodbury {
     double *K;     /* rmax x rmax LU */
     int *kpiv;
     double *t;     /* rmax */
-    /* CVODE glue */
+    /* CVODE or ARKODE glue */
     void *cv;
+    int ark;
     const int *in_contact;
     const double *window; /* the segment between stop times (sim.c) */
 };
@@ -548,7 +550,8 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A)
     realtype tcur, gamma, rl1;
     N_Vector ypred, yn, fn, zn1;
     void *ud;
-    if (CVodeGetNonlinearSystemData(wb->cv, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1, &ud))
+    if (wb->ark ? ARKStepGetNonlinearSystemData(wb->cv, &tcur, &ypred, &yn, &fn, &gamma, &zn1, &ud)
+                : CVodeGetNonlinearSystemData(wb->cv, &tcur, &ypred, &yn, &fn, &gamma, &rl1, &zn1, &ud))
         return -1;
     /* the Jacobian at the predicted state, as CVODE's own direct solvers do */
     return mlpv__woodbury_setup_at(wb, mlpv__sim_inside(tcur, wb->window), N_VGetArrayPointer(ypred),
@@ -560,7 +563,8 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, real
     mlpv_woodbury *wb = S->content;
     realtype gamma = wb->gamma;
     mlpv__woodbury_solve(wb, N_VGetArrayPointer(b), N_VGetArrayPointer(x));
-    if (CVodeGetCurrentGamma(wb->cv, &gamma) == 0 && gamma != wb->gamma && wb->gamma != 0)
+    int got = wb->ark ? ARKStepGetCurrentGamma(wb->cv, &gamma) : CVodeGetCurrentGamma(wb->cv, &gamma);
+    if (got == 0 && gamma != wb->gamma && wb->gamma != 0)
         N_VScale(2.0 / (1.0 + gamma / wb->gamma), x, x);
     return 0;
 }
@@ -606,6 +610,18 @@ int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S, const char **faile
     return flag;
 }
 
+int mlpv__woodbury_attach_ark(void *arkode_mem, SUNLinearSolver S, const char **failed)
+{
+    int flag = ARKStepSetLinearSolver(arkode_mem, S, NULL);
+    if (flag) {
+        *failed = "ARKStepSetLinearSolver";
+        return flag;
+    }
+    flag = ARKStepSetPreconditioner(arkode_mem, noop_psetup, noop_psolve);
+    if (flag) *failed = "ARKStepSetPreconditioner";
+    return flag;
+}
+
 static int ls_free(SUNLinearSolver S)
 {
     if (!S) return 0;
@@ -619,12 +635,13 @@ void mlpv__woodbury_window(mlpv_woodbury *wb, const double *window)
     wb->window = window;
 }
 
-SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
+SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *mem, int ark, const int *in_contact,
                                         SUNContext sun)
 {
     SUNLinearSolver S = SUNLinSolNewEmpty(sun);
     if (!S) return NULL;
-    wb->cv = cvode_mem;
+    wb->cv = mem;
+    wb->ark = ark;
     wb->in_contact = in_contact;
     S->content = wb;
     S->ops->gettype = ls_type;

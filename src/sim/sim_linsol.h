@@ -24,9 +24,9 @@ int mlpv__woodbury_setup_at(mlpv_woodbury *wb, double t, const double *x, double
 /* x = (I - gamma J)^-1 b; x and b may be the same array. */
 void mlpv__woodbury_solve(mlpv_woodbury *wb, const double *b, double *x);
 
-/* A SUNDIALS matrix-embedded linear solver around it for CVODE; `cvode_mem` gives the
- * current time and gamma at each setup, `in_contact` the contact flags. */
-SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *cvode_mem, const int *in_contact,
+/* A SUNDIALS linear solver around it for CVODE (ark = 0) or ARKODE's ARKStep (ark = 1);
+ * `mem` gives the current time and gamma at each setup, `in_contact` the contact flags. */
+SUNLinearSolver mlpv__woodbury_sunlinsol(mlpv_woodbury *wb, void *mem, int ark, const int *in_contact,
                                         SUNContext sun);
 
 /* The time t at which to evaluate the plant for CVODE inside the segment window[0..1]
@@ -48,5 +48,7 @@ void mlpv__woodbury_window(mlpv_woodbury *wb, const double *window);
 /* Give CVODE the solver (CVodeSetLinearSolver plus the hook that makes CVODE call its
  * setup). Returns 0, or the flag of the CVODE function that failed and its name in *failed. */
 int mlpv__woodbury_attach(void *cvode_mem, SUNLinearSolver S, const char **failed);
+/* The same for ARKStep. */
+int mlpv__woodbury_attach_ark(void *arkode_mem, SUNLinearSolver S, const char **failed);
 
 #endif
