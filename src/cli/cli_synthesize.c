@@ -143,38 +143,34 @@ static void file_stem(const char *path, char *buf, size_t size)
     if (dot && dot != buf) *dot = 0;
 }
 
-static const char *const controller_files[] = {"controller.json", "controller.mat", "controller.h"};
+/* The command's whole set of result files: a run removes those of an earlier run in DIR that
+ * it did not write (an uncertified run leaves no controller). */
+static const char *const synthesize_files[] = {"synthesize.json", "controller.json", "controller.mat",
+                                               "controller.h", NULL};
 
-/* Every result file of a synthesis, into dir (the one place that writes: staging may move
- * it): synthesize.json always; the controller files only for a certified controller, and
- * those of an earlier run removed otherwise, so DIR never holds an uncertified controller.
- * Returns an exit status. */
+/* Every result file of a synthesis, into dir (the one place that writes): staged and moved
+ * into dir together (src/io/stage.h); synthesize.json always, the controller files only for
+ * a certified controller. Returns an exit status. */
 static int write_results(const char *dir, const mlpv_lpvsyn_report *rep)
 {
     mlpv_error err;
     mlpv_error_clear(&err);
+    mlpv__stage stage;
+    if (cli_stage_open(&stage, dir)) return CLI_FAILED;
     mlpv_lpvctrl c;
     memset(&c, 0, sizeof c);
-    mlpv_cert_status cs = rep->of ? rep->of->status : rep->sf->status;
-    mlpv_status st = mlpv_lpvsyn_write_json(dir, rep, &err);
-    if (!st && cs == MLPV_CERT_CERTIFIED) {
+    const char *p = stage.path;
+    mlpv_status st = mlpv_lpvsyn_write_json(p, rep, &err);
+    if (!st && (rep->of ? rep->of->status : rep->sf->status) == MLPV_CERT_CERTIFIED) {
         st = rep->of ? mlpv_lpvctrl_from_of(rep->plant, rep->of, &c, &err)
                      : mlpv_lpvctrl_from_sf(rep->plant, rep->sf, &c, &err);
-        if (!st) st = mlpv_lpvctrl_write_json(dir, rep->source, &c, &err);
-        if (!st) st = mlpv_lpvctrl_write_mat(dir, rep->source, &c, &err);
-        if (!st) st = mlpv_lpvctrl_write_header(dir, rep->source, &c, &err);
+        if (!st) st = mlpv_lpvctrl_write_json(p, rep->source, &c, &err);
+        if (!st) st = mlpv_lpvctrl_write_mat(p, rep->source, &c, &err);
+        if (!st) st = mlpv_lpvctrl_write_header(p, rep->source, &c, &err);
         mlpv_lpvctrl_clear(&c);
     }
-    if (st || cs != MLPV_CERT_CERTIFIED)
-        for (int i = 0; i < 3; i++) {
-            char path[1100];
-            if (snprintf(path, sizeof path, "%s/%s", dir, controller_files[i]) < (int)sizeof path) unlink(path);
-        }
-    if (st) {
-        cli_report_error(NULL, &err);
-        return CLI_FAILED;
-    }
-    return CLI_OK;
+    if (st) return cli_stage_fail(&stage, &err);
+    return cli_stage_commit(&stage, synthesize_files);
 }
 
 static void print_result(const char *path, const mlpv_lpvsys *s, const mlpv_lpvsyn_report *rep,
@@ -197,8 +193,7 @@ static void print_result(const char *path, const mlpv_lpvsys *s, const mlpv_lpvs
         printf("  NOT certified (%s): no controller is written\n", mlpv_cert_status_name(st));
     printf("  %s\n", of ? of->message : sf->message);
     if (st == MLPV_CERT_CERTIFIED)
-        printf("  wrote %s/synthesize.json, %s, %s, %s\n", dir, controller_files[0], controller_files[1],
-               controller_files[2]);
+        printf("  wrote %s/synthesize.json, controller.json, controller.mat, controller.h\n", dir);
     else
         printf("  wrote %s/synthesize.json\n", dir);
 }
