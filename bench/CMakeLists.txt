@@ -14,3 +14,7 @@ add_dependencies(bench_sweep mlpv_cli)
 # bench_rail runs the rail check and its baseline through the command of this build.
 target_compile_definitions(bench_rail PRIVATE MLPV_BENCH_CLI="$<TARGET_FILE:mlpv_cli>")
 add_dependencies(bench_rail mlpv_cli)
+# bench_plots times the command of this build on two examples, with and without plots.
+target_compile_definitions(bench_plots PRIVATE MLPV_BENCH_CLI="$<TARGET_FILE:mlpv_cli>"
+  MLPV_BENCH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
+add_dependencies(bench_plots mlpv_cli)

@@ -32,8 +32,11 @@ extern "C" {
 MLPV_API int mlpv_plot_gnuplot_available(void);
 
 /* Write DIR/script_name (text) atomically; if run, execute it in DIR, the script's
- * `outfile` variable pointing at a temporary file renamed onto DIR/png_name.
- * Scripts should start with: if (!exists("outfile")) outfile = 'NAME.png'. */
+ * `outfile` variable pointing at a temporary file renamed onto DIR/png_name once gnuplot
+ * succeeded and the PNG is complete. Scripts should start with:
+ * if (!exists("outfile")) outfile = 'NAME.png'. The PNG is in place on return, except in
+ * the staging folder of an mlpv command (its private src/io/stage.h), where gnuplot draws
+ * in the background while the command writes on, and the command waits for it. */
 MLPV_API mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
                              const char *png_name, int run, mlpv_error *err);
 
@@ -41,8 +44,12 @@ MLPV_API mlpv_status mlpv_plot_script(const char *dir, const char *script_name, 
  * acceleration there in the middle, contact forces below with the times when a contact
  * is in the air shaded, at most MLPV_PLOT_MAX_LIFTOFFS bands; shared time axis) and
  * positions.gp -> positions.png (contact positions against time, the span 0..L shaded).
- * Both read DIR/simulate.csv as written by mlpv_report_simulate_csv for this result. */
+ * Both read DIR/MLPV_PLOT_DATA, written here from res: plot-sized data, per curve the
+ * smallest and the largest sample of each of 1000 equal time bins in time order (the
+ * curve's exact extremes among them; every sample of a curve of at most 2002), as native
+ * float64 pairs (t, value), one curve after another. simulate.csv is not read. */
 #define MLPV_PLOT_MAX_LIFTOFFS 500
+#define MLPV_PLOT_DATA "simulate_plot.bin"
 MLPV_API mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err);
 

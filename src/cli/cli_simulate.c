@@ -18,7 +18,9 @@ static void usage(FILE *f)
           "  road.csv        x, h: the road the contacts ran over (not for a smooth road)\n"
           "  simulate.json   max_w, max_abs_a, envelope, max_dynamic_force, DAF, modes,\n"
           "                  max_body_acceleration, solver statistics\n"
-          "  simulate.png    bridge deflection above, contact forces below (simulate.gp)\n"
+          "  simulate.png    bridge deflection above, contact forces below (simulate.gp,\n"
+          "                  reading simulate_plot.bin: per curve the min and max of each\n"
+          "                  of 1000 time bins)\n"
           "  positions.png   contact positions against time (positions.gp)\n"
           "  envelope.png    with 5 or more points: max |deck acceleration| and max/min\n"
           "                  deflection along the span (envelope.gp)\n"
@@ -46,8 +48,9 @@ static const char *yes_no(int n)
 /* Every file a simulate run may write: those this run does not write (plots, road.csv)
  * are removed from DIR, so none of an earlier run is left to contradict the new results. */
 static const char *const SIMULATE_FILES[] = {
-    "simulate.csv", "simulate.json", "road.csv",     "simulate.png", "simulate.gp",
-    "positions.png", "positions.gp", "envelope.png", "envelope.gp",  NULL};
+    "simulate.csv",  "simulate.json", "road.csv",     "simulate.png", "simulate.gp",
+    "positions.png", "positions.gp",  "envelope.png", "envelope.gp",  MLPV_PLOT_DATA,
+    NULL};
 
 static void progress_cb(void *ctx, double fraction)
 {
@@ -88,11 +91,13 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
     const char *w = st.path; /* every file goes there first, then into dir together */
     int plotted = sc->plots && cli_gnuplot();
     int envelope = res.npoints >= MLPV_PLOT_ENVELOPE_MIN_POINTS;
-    if ((s = mlpv_report_simulate_csv(w, p, &res, &sum, &err)) ||
+    /* the plots first: gnuplot draws them from their own plot-sized data while simulate.csv
+     * and the rest are written; the commit waits for it */
+    if ((sc->plots && ((s = mlpv_plot_simulate(w, sc->name, p, &res, plotted, &err)) ||
+                       (s = mlpv_plot_envelope(w, sc->name, p, &res, &sum, plotted, &err)))) ||
+        (s = mlpv_report_simulate_csv(w, p, &res, &sum, &err)) ||
         (s = mlpv_report_simulate_json(w, sc->name, p, &res, &sum, &err)) ||
-        (mlpv_report_has_road(p) && (s = mlpv_report_road_csv(w, p, &res, &err))) ||
-        (sc->plots && ((s = mlpv_plot_simulate(w, sc->name, p, &res, plotted, &err)) ||
-                       (s = mlpv_plot_envelope(w, sc->name, p, &res, &sum, plotted, &err))))) {
+        (mlpv_report_has_road(p) && (s = mlpv_report_road_csv(w, p, &res, &err)))) {
         cli_stage_fail(&st, &err);
         goto done;
     }

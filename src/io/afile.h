@@ -27,6 +27,7 @@ void mlpv__tmp_release(int slot);
  * mlpv__afile_commit and the gnuplot runner call it), end forgets both. A signal removes
  * the noted files and the folder. */
 int mlpv__tmp_stage_begin(const char *path);
+int mlpv__tmp_stage_is(const char *path); /* 1 if path is the registered staging folder */
 void mlpv__tmp_stage_note(const char *path);
 void mlpv__tmp_stage_end(void);
 /* A gnuplot child that a signal kills (and reaps) before the files are removed: register

@@ -3,6 +3,7 @@
 #include "stage.h"
 
 #include "afile.h"
+#include "gnuplot_run.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -79,6 +80,7 @@ static void remove_all(const char *path)
 void mlpv__stage_abort(mlpv__stage *st)
 {
     if (!st || !st->open) return;
+    mlpv__gnuplot_cancel(); /* the plots still drawing into it */
     remove_all(st->path);
     mlpv__tmp_stage_end();
     st->open = 0;
@@ -196,9 +198,14 @@ static void remove_stale(const mlpv__stage *st, char **names, int n, const char 
 mlpv_status mlpv__stage_commit(mlpv__stage *st, const char *const *files, mlpv_error *err)
 {
     if (!st || !st->open) return MLPV_FAIL(err, MLPV_EINVAL, "no staging folder");
+    mlpv_status s = mlpv__gnuplot_wait(-1, err); /* every plot drawn, or the first failure */
+    if (s) {
+        mlpv__stage_name_dir(st, err);
+        mlpv__stage_abort(st);
+        return s;
+    }
     char *names[MAX_FILES];
     int n = list_files(st->path, names, MAX_FILES, 0);
-    mlpv_status s = MLPV_OK;
     if (n < 0) s = MLPV_FAIL(err, MLPV_EIO, "cannot read %s: %s", st->path, strerror(errno));
     else if (n == MAX_FILES) s = MLPV_FAIL(err, MLPV_EINVAL, "more than %d result files", MAX_FILES - 1);
     if (!s) s = check_targets(st, names, n, err);

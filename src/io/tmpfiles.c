@@ -57,6 +57,11 @@ int mlpv__tmp_stage_begin(const char *path)
     return claim(&stage_dir, 1, path) == 0 ? 0 : -1;
 }
 
+int mlpv__tmp_stage_is(const char *path)
+{
+    return atomic_load(&stage_dir.state) == READY && !strcmp(stage_dir.path, path);
+}
+
 void mlpv__tmp_stage_note(const char *path)
 {
     if (atomic_load(&stage_dir.state) != READY) return;

@@ -50,8 +50,8 @@ j = json.load(open("Q/simulate.json"))
 rows = list(csv.DictReader(open("Q/simulate.csv")))
 head = list(rows[0].keys())
 assert "deck acceleration" in gp, "no acceleration panel"
-m = re.search(r'plot for \[i=(\d+):(\d+)\] "simulate.csv" using 1:\(column\(i\)\)', gp)
-cols = head[int(m.group(1)) - 1:int(m.group(2))]
+panel = gp[gp.index('set ylabel "deck acceleration'):gp.index('set ylabel "contact force')]
+cols = re.findall(r"using 1:2 with lines lw 1.2 title '([^']*)'", panel)
 assert cols == ["a@5", "a@10", "a@15"], cols
 bands = [tuple(map(float, b)) for b in re.findall(r"set object 1\d\d rectangle from first ([-0-9.e+]+), graph 0 to first ([-0-9.e+]+)", gp)]
 assert len(bands) == j["solver"]["liftoffs"] >= 1, (bands, j["solver"]["liftoffs"])

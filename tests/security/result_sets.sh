@@ -60,6 +60,30 @@ EOF
     [ $? -eq 1 ] || fail "analyze, failed plot: exit not 1 ($(cat aplot.err))"
     [ "$(state A)" = "$before" ] || fail "a failed analyze plot changed A"
     ok "a plot that fails part way leaves DIR as it was (simulate, analyze)"
+
+    # --- SIGTERM while gnuplot draws (in the background, as the CSV is written): the
+    # child is stopped, the staging folder removed, DIR as it was ---
+    mkdir slow
+    printf '#!/bin/sh\necho $$ >"%s/slow/pid"\nexec sleep 60\n' "$TMP" >slow/gnuplot
+    chmod +x slow/gnuplot
+    before=$(state D)
+    PATH="$TMP/slow:$PATH" "$MLPV" simulate s.json -o D -q --set vehicles[0].speed=15 2>term.err &
+    pid=$!
+    for _ in $(seq 1 300); do [ -s slow/pid ] && break; sleep 0.1; done
+    [ -s slow/pid ] || fail "the slow gnuplot never started"
+    sleep 0.3
+    kill -TERM "$pid"
+    wait "$pid"
+    rc=$?
+    [ $rc -eq 143 ] || fail "SIGTERM while drawing: exit $rc, expected 143 ($(cat term.err))"
+    no_stage D || fail "SIGTERM while drawing left $(ls -A D)"
+    [ "$(state D)" = "$before" ] || fail "SIGTERM while drawing changed D"
+    gp_pid=$(cat slow/pid)
+    if kill -0 "$gp_pid" 2>/dev/null; then
+        fail "the gnuplot child $gp_pid still runs"
+        kill "$gp_pid"
+    fi
+    ok "SIGTERM while gnuplot draws: child stopped, no staging folder, DIR as it was"
 else
     echo "skip: no gnuplot, the plot failure and redraw cases are not run"
 fi
