@@ -7,6 +7,8 @@
  *     plot-sized simulate_plot.bin while simulate.csv is written),
  *   - the old way's plotting, as the baseline of the plots: gnuplot on a script that draws
  *     the same curves of simulate.png from the full simulate.csv (one read per curve).
+ * The train once more at a 0.25 ms output step (24006 rows, a 24 MB simulate.csv: the
+ * case measured at 24 s with plots before). 
  * Wall times (CLOCK_MONOTONIC) and the processes' CPU (children included); ratios are to
  * the integration measured in the same run. The targets of the issue: a process at most
  * 2x its integration without plots, 5x with. */
@@ -22,12 +24,12 @@
 #include <string.h>
 
 /* Best wall time of reps integrations of the scenario in this process. */
-static double integrate(const char *file, int reps, int *rows)
+static double integrate(const char *file, const char *set, int reps, int *rows)
 {
     mlpv_scenario *sc = NULL;
     mlpv_error err;
     mlpv_error_clear(&err);
-    if (mlpv_scenario_load(file, NULL, 0, &sc, &err)) {
+    if (mlpv_scenario_load(file, &set, set ? 1 : 0, &sc, &err)) {
         fprintf(stderr, "%s: %s\n", file, err.message);
         exit(1);
     }
@@ -111,15 +113,19 @@ int main(int argc, char **argv)
            sysconf(_SC_NPROCESSORS_ONLN));
     printf("%-20s %6s %10s %20s %20s %22s\n", "example", "rows", "integrate",
            "process, no plots", "process, plots", "old plots (full CSV)");
-    const char *ex[] = {"paper_hard.json", "train_hslm_a1.json"};
-    for (int e = 0; e < 2; e++) {
+    const char *ex[] = {"paper_hard.json", "train_hslm_a1.json", "train_hslm_a1.json"};
+    const char *set[] = {NULL, NULL, "simulate.output_step=2.5e-4"};
+    const char *label[] = {"paper_hard", "train_hslm_a1", "train, 0.25 ms step"};
+    for (int e = 0; e < 3; e++) {
         char file[600], out[600], gp[700];
         snprintf(file, sizeof file, "%s/%s", MLPV_BENCH_EXAMPLES, ex[e]);
         snprintf(out, sizeof out, "%s/%d", dir, e);
         int rows = 0;
-        double ti = integrate(file, reps, &rows), w0, c0, w1, c1, w2, c2;
-        char *a0[] = {(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", out, NULL};
-        char *a1[] = {(char *)mlpv, "simulate", file, "-q", "-o", out, NULL};
+        double ti = integrate(file, set[e], reps, &rows), w0, c0, w1, c1, w2, c2;
+        char *a0[] = {(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", out, "--set",
+                      (char *)set[e], NULL};
+        char *a1[] = {(char *)mlpv, "simulate", file, "-q", "-o", out, "--set", (char *)set[e], NULL};
+        if (!set[e]) a0[7] = a1[6] = NULL;
         run_best(a0, reps, &w0, &c0);
         run_best(a1, reps, &w1, &c1);
         write_old_script(out, gp, sizeof gp);
@@ -133,7 +139,7 @@ int main(int argc, char **argv)
             char *a3[] = {gnuplot, "-e", cd, gp, NULL};
             run_best(a3, reps, &w2, &c2);
         }
-        printf("%-20s %6d %8.1f ms %8.1f ms %5.1fx %8.1f ms %5.1fx %9.1f ms %5.1fx\n", ex[e], rows,
+        printf("%-20s %6d %8.1f ms %8.1f ms %5.1fx %8.1f ms %5.1fx %9.1f ms %5.1fx\n", label[e], rows,
                1e3 * ti, 1e3 * w0, w0 / ti, 1e3 * w1, w1 / ti, 1e3 * w2, w2 / ti);
         printf("%-20s %6s %11s %8.1f ms cpu %11.1f ms cpu %14.1f ms cpu\n", "", "", "", 1e3 * c0,
                1e3 * c1, 1e3 * c2);
