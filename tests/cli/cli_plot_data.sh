@@ -9,14 +9,7 @@
 # (%.10g) and the data file the doubles themselves, so "equal" is the CSV's rounding: half
 # a unit in the 10th digit, at most 5e-10 of the value (bound 5.01e-10 |value|).
 # Usage: bash cli_plot_data.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 "$MLPV" simulate "$SRC/examples/train_hslm_a1.json" -o T -q || fail "train: exit $?"
 "$MLPV" simulate "$SRC/examples/paper_hard.json" -o H -q --set simulate.output_step=1e-4 ||
@@ -64,9 +57,4 @@ print(d, len(data), "rows,", checked, "curves: extremes exact, every point a row
       max(int(c) for c in re.findall(r"record=(\d+)", open(d + "/simulate.gp").read())), "points")
 EOF
 done
-
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish
