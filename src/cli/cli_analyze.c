@@ -203,7 +203,8 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
     mlpv_analyze_opts_default(&o);
     o.npos = a->count, o.position = pos, o.nspeeds = a->nspeeds, o.speeds = a->speeds;
     /* eigenvalues always: the abscissa and damping columns are cheap and always wanted;
-     * analyze.compute without "eig" only drops eig.csv and the root loci */
+     * analyze.compute without "eig" only drops eig.csv and the root loci (skipping the
+     * matching of the curves would save 0.14 % of a sweep: bench/README.md, bench_analyze_eig) */
     o.eig = 1, o.h2 = a->h2, o.hinf = a->hinf, o.lyap = a->lyap, o.threads = threads;
 #if defined(__GNUC__)
     if (threads > 1 && openblas_set_num_threads) openblas_set_num_threads(1);

@@ -135,14 +135,20 @@ static int spawn(job *j, const char *exe, const char *dir, const char *arg)
     if (pipe(fds) != 0) return -1;
     fcntl(fds[0], F_SETFD, FD_CLOEXEC); /* later children must not hold it open */
     fflush(NULL);
+    sigset_t block, old; /* no signal between the fork and the child's registration */
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT), sigaddset(&block, SIGTERM), sigaddset(&block, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &block, &old);
     pid_t pid = fork();
     if (pid < 0) {
         int e = errno;
+        pthread_sigmask(SIG_SETMASK, &old, NULL);
         close(fds[0]), close(fds[1]);
         errno = e;
         return -1;
     }
     if (pid == 0) {
+        sigprocmask(SIG_SETMASK, &old, NULL);
         int nul = open("/dev/null", O_RDONLY);
         if (nul >= 0) dup2(nul, 0);
         dup2(fds[1], 1), dup2(fds[1], 2);
@@ -154,6 +160,7 @@ static int spawn(job *j, const char *exe, const char *dir, const char *arg)
     close(fds[1]);
     j->pid = pid, j->fd = fds[0];
     j->child_slot = mlpv__tmp_child_register((int)pid);
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
     return 0;
 }
 

@@ -17,6 +17,15 @@
 
 #define MAX_FILES 256 /* a run writes about 20 */
 
+/* Hold back the signals that remove the staging folder (tmpfiles.c) for a moment. */
+static void block_signals(sigset_t *old)
+{
+    sigset_t block;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT), sigaddset(&block, SIGTERM), sigaddset(&block, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &block, old);
+}
+
 mlpv_status mlpv__stage_open(mlpv__stage *st, const char *dir, mlpv_error *err)
 {
     memset(st, 0, sizeof *st);
@@ -25,16 +34,21 @@ mlpv_status mlpv__stage_open(mlpv__stage *st, const char *dir, mlpv_error *err)
     int n2 = snprintf(st->path, sizeof st->path, "%s/.mlpv-run.XXXXXX", dir);
     if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof st->dir || (size_t)n2 >= sizeof st->path)
         return MLPV_FAIL(err, MLPV_EINVAL, "output path is too long");
-    if (!mkdtemp(st->path))
-        return MLPV_FAIL(err, MLPV_EIO, "cannot write into the output folder %s: %s", dir,
-                         strerror(errno));
-    (void)chmod(st->path, 0755); /* mkdtemp makes 0700; the files inside are shared */
-    if (mlpv__tmp_stage_begin(st->path) != 0) {
+    sigset_t old; /* no signal between creating the folder and registering it */
+    block_signals(&old);
+    mlpv_status s = MLPV_OK;
+    if (!mkdtemp(st->path)) {
+        s = MLPV_FAIL(err, MLPV_EIO, "cannot write into the output folder %s: %s", dir,
+                      strerror(errno));
+    } else if (mlpv__tmp_stage_begin(st->path) != 0) {
         rmdir(st->path);
-        return MLPV_FAIL(err, MLPV_EINVAL, "another run's files are being written");
+        s = MLPV_FAIL(err, MLPV_EINVAL, "another run's files are being written");
+    } else {
+        (void)chmod(st->path, 0755); /* mkdtemp makes 0700; the files inside are shared */
+        st->open = 1;
     }
-    st->open = 1;
-    return MLPV_OK;
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    return s;
 }
 
 /* The plain files of the stage (no dot names: temporary files, kept copies), sorted. */
@@ -210,11 +224,8 @@ mlpv_status mlpv__stage_commit(mlpv__stage *st, const char *const *files, mlpv_e
     else if (n == MAX_FILES) s = MLPV_FAIL(err, MLPV_EINVAL, "more than %d result files", MAX_FILES - 1);
     if (!s) s = check_targets(st, names, n, err);
     if (!s) {
-        /* no signal between the first move and the last: it would leave a mixed set */
-        sigset_t block, old;
-        sigemptyset(&block);
-        sigaddset(&block, SIGINT), sigaddset(&block, SIGTERM), sigaddset(&block, SIGHUP);
-        pthread_sigmask(SIG_BLOCK, &block, &old);
+        sigset_t old; /* no signal between the first move and the last: a mixed set */
+        block_signals(&old);
         s = move_in(st, names, n, err);
         if (!s) remove_stale(st, names, n, files);
         mlpv__stage_abort(st); /* the kept copies, and the folder */

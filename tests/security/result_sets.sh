@@ -34,14 +34,14 @@ if [ -n "$REAL_GNUPLOT" ]; then
     done
     ok "the kept .gp scripts still draw from DIR"
 
-    # --- a plot that fails: the second gnuplot exits 1 ---
+    # --- a plot that fails: every gnuplot but the first exits 1 (they run at the same
+    # time: mkdir, atomic, picks the first) ---
     mkdir fake
     cat >fake/gnuplot <<EOF
 #!/bin/sh
-n=\$(cat "$TMP/fake/count" 2>/dev/null || echo 0)
-echo \$((n + 1)) >"$TMP/fake/count"
-[ "\$n" -eq 0 ] && exec "$REAL_GNUPLOT" "\$@"
-echo "fake gnuplot: refusing plot \$((n + 1))" >&2
+touch "$TMP/fake/ran.\$\$"
+mkdir "$TMP/fake/first" 2>/dev/null && exec "$REAL_GNUPLOT" "\$@"
+echo "fake gnuplot: refusing a second plot" >&2
 exit 1
 EOF
     chmod +x fake/gnuplot
@@ -50,10 +50,11 @@ EOF
     rc=$?
     [ $rc -eq 1 ] || fail "failed plot: exit $rc, expected 1 ($(cat plot.err))"
     grep -q 'gnuplot' plot.err || fail "failed plot: the message does not say gnuplot: $(cat plot.err)"
-    [ "$(cat fake/count)" -ge 2 ] || fail "the fake gnuplot ran $(cat fake/count) time(s)"
+    runs=$(ls fake | grep -c '^ran\.')
+    [ "$runs" -ge 2 ] || fail "the fake gnuplot ran $runs time(s)"
     [ "$(state D)" = "$before" ] || fail "a failed plot changed D: $(diff <(echo "$before") <(state D))"
     if grep -q 'mlpv-run' plot.err; then fail "the message names the staging folder: $(cat plot.err)"; fi
-    rm -f fake/count
+    rm -rf fake/ran.* fake/first
     "$MLPV" analyze s.json -o A -q || fail "analyze: exit $?"
     before=$(state A)
     PATH="$TMP/fake:$PATH" "$MLPV" analyze s.json -o A --set vehicles[0].speed=15 -q 2>aplot.err
