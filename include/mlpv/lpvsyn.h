@@ -80,13 +80,15 @@ MLPV_API mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv
  *   [ (B1 + B2 Dh D21)'                    (Y B1 + Bh D21)'                   -g I  * ]
  *   [ C1 X + D12 Ch                        C1 + D12 Dh C2             D11 + D12 Dh D21  -g I ]
  * g minimised; then (optionally) g fixed at (1 + backoff) g_opt and the margin t of
- * [X I; I Y] >= t I maximised. The controller, with N = I and M' = I - Y X (constant N: the
- * controller's states mean the same at every grid point, and no N' term):
- *   D_K = Dh, B_K = Bh - Y B2 D_K, C_K = (Ch - D_K C2 X) M'^-1,
- *   A_K = (Ah - Y A X - B_K C2 X - Y B2 Ch - Y' X) M'^-1
- * (right divisions by LU of M', no inverse formed; cond(M') reported). The check: the closed
+ * [X I; I Y] >= t I maximised. The controller, with N constant over the grid (the controller's
+ * states mean the same at every grid point, and no N' term): N = U S^1/2 from the SVD
+ * I - Y X = U S V' at the middle grid point (the conditioning split between N and M'), and
+ * M' = N^-1 (I - Y X) at each point:
+ *   D_K = Dh, B_K = N^-1 (Bh - Y B2 D_K), C_K = (Ch - D_K C2 X) M'^-1,
+ *   A_K = N^-1 (Ah - Y A X - N B_K C2 X - Y B2 Ch - Y' X) M'^-1
+ * (LU solves, no inverse formed; cond(M') reported). The check: the closed
  * loop's frozen eigenvalues, and its bounded-real LMI with P = Pi2 Pi1^-1 formed from the
- * computed A_K .. D_K as Pi1' (.) Pi1 (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 I], so no P is
+ * computed A_K .. D_K as Pi1' (.) Pi1 (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 N'], so no P is
  * inverted), in double precision with the certificates' scale-free test, at every point and
  * rate vertex. As solved: the plant's states scaled diagonally by a first solution (x = T x~,
  * t_i = (X_ii / Y_ii)^1/4), then both SDPs and the check on the scaled plant (the controller
@@ -98,7 +100,7 @@ typedef struct {
     double gamma_opt;    /* the first SDP's minimum */
     double check;        /* worst closed-loop LMI value at the grid points */
     double max_abscissa; /* worst frozen closed-loop abscissa at rho' = 0 (1/s) */
-    double max_cond_m;   /* largest cond(I - Y X) over the points */
+    double max_cond_m;   /* largest cond(M') over the points (M' = N^-1 (I - Y X)) */
     double coupling_check; /* worst scale-free value of [X I; I Y] > 0 (holds when < 0) */
     int npoints, nx, nu, ny, nparams, nbasis_x, nbasis_y;
     int rate_dependent;  /* A_K(rho, rho') = AK + sum_i rho_i' AK_rate[k nparams + i] */

@@ -5,6 +5,8 @@
 
 #include "lpvsyn_impl.h"
 #include "lpvsyn_of_impl.h"
+#include "lapack.h"
+#include "lapack_models.h"
 #include "util.h"
 
 #include <math.h>
@@ -29,7 +31,7 @@ static mlpv__of_plant plant_at(const mlpv_lpvsys *s, int k)
     int n = s->nx, NU = s->nu, NY = s->ny, nw = s->partition[0], nz = s->partition[2];
     const double *B = s->B + (size_t)k * n * NU, *C = s->C + (size_t)k * NY * n, *D = s->D + (size_t)k * NY * NU;
     mlpv__of_plant p = {n, nw, s->partition[1], nz, s->partition[3], NY, s->A + (size_t)k * n * n,
-                        B, B + (size_t)nw * n, C, C + nz, D, D + (size_t)nw * NY, D + nz, D + (size_t)nw * NY + nz};
+                        B, B + (size_t)nw * n, C, C + nz, D, D + (size_t)nw * NY, D + nz, D + (size_t)nw * NY + nz, NULL, NULL};
     return p;
 }
 
@@ -252,6 +254,29 @@ static void combine(int n, int nb, const mlpv_lmi_sym *V, const double *c, const
     }
 }
 
+/* The rates rho_i' of rate combination c (mlpv__lpvn_rate_terms' order with one slope per
+ * parameter, as the file's basis and the constant have). */
+static void combo_rates(const mlpv_lpvsys *s, int c, double *rate)
+{
+    for (int i = s->nparams - 1; i >= 0; i--) {
+        const mlpv_lpvsys_param *q = &s->param[i];
+        int bounded = isfinite(q->rate[0]) && isfinite(q->rate[1]), nv = bounded && q->rate[0] < q->rate[1] ? 2 : 1;
+        rate[i] = bounded ? q->rate[c % nv] : 0;
+        c /= nv;
+    }
+}
+
+/* out = I - Y X (n x n). */
+static void i_minus_yx(int n, const double *X, const double *Y, double *out)
+{
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double e = i == j;
+            for (int l = 0; l < n; l++) e -= Y[i + (size_t)l * n] * X[l + (size_t)j * n];
+            out[i + (size_t)j * n] = e;
+        }
+}
+
 /* The diagonal state scaling x = T x~ that equalises diag(X~) and diag(Y~) (X~ = T^-1 X T^-1,
  * Y~ = T Y T; t_i = (X_ii / Y_ii)^1/4, X_ii, Y_ii geometric means over the points), applied to
  * s's A, B, C into As, Bs, Cs. The controller from y to u does not depend on the plant's state
@@ -279,6 +304,24 @@ static void scale_plant(const mlpv_lpvsys *s, const vars *v, int nb, int ny_b, c
         for (int j = 0; j < n; j++)
             for (int i = 0; i < NY; i++) c[i + (size_t)j * NY] = C[i + (size_t)j * NY] * lx[j];
     }
+}
+
+/* The controller's coordinates N = U S^1/2 from the SVD I - Y X = U S V' at one point (there
+ * M' = N^-1 (I - Y X) = S^1/2 V'): the conditioning of I - Y X split evenly between N and M',
+ * where N = I puts it all in M'. Returns LAPACK's info, or -1 when memory is short. */
+static int balanced_n(int n, const double *X, const double *Y, double *Nm)
+{
+    int lw = 16 * n + 64, info = -1, one = 1;
+    double *a = malloc((size_t)n * n * sizeof *a), *sv = malloc((size_t)n * sizeof *sv);
+    double *work = malloc((size_t)lw * sizeof *work), dummy = 0;
+    if (a && sv && work) {
+        i_minus_yx(n, X, Y, a);
+        dgesvd_("A", "N", &n, &n, a, &n, sv, Nm, &n, &dummy, &one, work, &lw, &info);
+        for (int j = 0; j < n && !info; j++)
+            for (int i = 0; i < n; i++) Nm[i + (size_t)j * n] *= sqrt(sv[j]);
+    }
+    free(a), free(sv), free(work);
+    return info;
 }
 
 mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
@@ -383,11 +426,28 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     double *X = work, *Y = X + n * n, *Xd = Y + n * n, *Yd = Xd + n * n, *Z = Yd + n * n, *AKc = Z + n * n;
     double worst = -INFINITY, absc = -INFINITY, cmax = 0, cpl = -INFINITY, one = 1;
     int fail = 0, bad = -1, pp = v.per_point;
+    /* the controller's coordinates: N constant (chosen at the middle point), M' = N^-1 (I - Y X) */
+    double *Nm = malloc((size_t)n * n * sizeof *Nm), *Mt = malloc((size_t)n * n * sizeof *Mt);
+    if (!Nm || !Mt) st = MLPV_FAIL(err, MLPV_ENOMEM, "controller");
+    if (!st) {
+        combine(n, nb, v.X, val + (size_t)(N / 2) * nb, y, X);
+        combine(n, nyb, v.Y, ny_b ? val + (size_t)(N / 2) * nb : &one, y, Y);
+        if (balanced_n(n, X, Y, Nm)) free(Nm), Nm = NULL; /* then N = I */
+    }
     for (int k = 0; k < N && !st; k++) {
         mlpv__of_plant p = plant_at(s, k);
         const double *vk = val + (size_t)k * nb;
         combine(n, nb, v.X, vk, y, X);
         combine(n, nyb, v.Y, ny_b ? vk : &one, y, Y);
+        if (Nm) {
+            i_minus_yx(n, X, Y, Mt);
+            if (mlpv__of_lsolve(n, n, Nm, Mt)) {
+                MLPV__LPVN_MSG(r, MLPV_CERT_NOT_CERTIFIED, "the controller's coordinates N are singular at point %d", k + 1);
+                bad = k, worst = INFINITY;
+                break;
+            }
+            p.N = Nm, p.Mt = Mt;
+        }
         double *h = malloc(((size_t)pp + 1) * sizeof *h);
         if (!h) {
             st = MLPV_FAIL(err, MLPV_ENOMEM, "controller");
@@ -405,12 +465,12 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
         free(h);
         if (st) break;
         if (info) {
-            MLPV__LPVN_MSG(r, MLPV_CERT_NOT_CERTIFIED, "I - Y X is singular at point %d: no controller", k + 1);
+            MLPV__LPVN_MSG(r, MLPV_CERT_NOT_CERTIFIED, "M' = N^-1 (I - Y X) is singular at point %d: no controller", k + 1);
             bad = k, worst = INFINITY;
             break;
         }
         cmax = fmax(cmax, cond);
-        for (int i = 0; ny_b && i < np && !st; i++) { /* AK_rate_i = -(dY/drho_i) Z */
+        for (int i = 0; ny_b && i < np && !st; i++) { /* AK_rate_i = -N^-1 (dY/drho_i) Z */
             mlpv_mat *R = &r->AK_rate[(size_t)k * np + i];
             if ((st = mlpv_mat_alloc(R, n, n, err))) break;
             combine(n, nb, v.Y, grad + ((size_t)k * np * 2 + (size_t)i * 2) * nb, y, Yd);
@@ -420,16 +480,19 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
                     for (int l = 0; l < n; l++) e -= Yd[a + (size_t)l * n] * Z[l + (size_t)j * n];
                     MLPV_AT(R, a, j) = e;
                 }
+            if (Nm && mlpv__of_lsolve(n, n, Nm, R->data)) st = MLPV_FAIL(err, MLPV_ENUMERIC, "N is singular");
         }
         for (int c = 0; c < ncombo[k] && !st; c++) {
             const double *cf = coef[k] + (size_t)c * nb;
             combine(n, nb, v.X, cf, y, Xd);
             if (ny_b) combine(n, nb, v.Y, cf, y, Yd);
             else memset(Yd, 0, (size_t)n * n * sizeof *Yd);
-            memcpy(AKc, r->AK[k].data, (size_t)n * n * sizeof *AKc); /* A_K at this rate: - Y' Z */
-            for (int j = 0; j < n && ny_b; j++)
-                for (int a = 0; a < n; a++)
-                    for (int l = 0; l < n; l++) AKc[a + (size_t)j * n] -= Yd[a + (size_t)l * n] * Z[l + (size_t)j * n];
+            /* A_K at this rate, as returned: AK + sum_i rho_i' AK_rate_i */
+            double rate[MLPV_LPVSYS_MAX_PARAMS];
+            combo_rates(s, c, rate);
+            memcpy(AKc, r->AK[k].data, (size_t)n * n * sizeof *AKc);
+            for (int i = 0; ny_b && i < np; i++)
+                for (int e = 0; e < n * n; e++) AKc[e] += rate[i] * r->AK_rate[(size_t)k * np + i].data[e];
             double cp, ab;
             double w = mlpv__of_check(&p, X, Y, Xd, Yd, AKc, r->BK[k].data, r->CK[k].data, r->DK[k].data,
                                       gam, &cp, &ab, &fail);
@@ -444,6 +507,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
                        &cp, &ab, &fail);
         absc = fmax(absc, ab);
     }
+    free(Nm), free(Mt);
     int zero_rate = 1; /* rho' = 0 is an admissible motion: then the frozen loops must be stable */
     for (int i = 0; i < np; i++) zero_rate &= s->param[i].rate[0] <= 0 && s->param[i].rate[1] >= 0;
     if (!st && fail) st = MLPV_FAIL(err, MLPV_ENUMERIC, "eigenvalue routine failed in the closed-loop check");
@@ -453,7 +517,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     if (worst < -o.min_margin && cpl < -o.min_margin && (absc < 0 || !zero_rate)) {
         r->gamma = gam;
         MLPV__LPVN_MSG(r, MLPV_CERT_CERTIFIED, "closed loop checked at the %d grid points (gamma_opt %.6g, check "
-            "%.3g, [X I; I Y] %.3g, abscissa %.3g, cond(I - YX) <= %.3g)%s%s", N, r->gamma_opt, worst, cpl, absc,
+            "%.3g, [X I; I Y] %.3g, abscissa %.3g, cond(M') <= %.3g)%s%s", N, r->gamma_opt, worst, cpl, absc,
             cmax, note[0] ? "; " : "", note);
     } else {
         char where[200];

@@ -41,6 +41,19 @@ static int rdiv(int m, int n, const double *lu, const int *ipiv, double *R, doub
     return info;
 }
 
+int mlpv__of_lsolve(int n, int m, const double *N, double *B)
+{
+    double *lu = malloc((size_t)n * n * sizeof *lu);
+    int *ipiv = malloc((size_t)n * sizeof *ipiv), info = -1;
+    if (lu && ipiv) {
+        memcpy(lu, N, (size_t)n * n * sizeof *lu);
+        dgetrf_(&n, &n, lu, &n, ipiv, &info);
+        if (!info && m > 0) dgetrs_("N", &n, &m, lu, &n, ipiv, B, &n, &info);
+    }
+    free(lu), free(ipiv);
+    return info;
+}
+
 int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *Y, const double *Ah,
                         const double *Bh, const double *Ch, const double *Dh, double *AK,
                         double *BK, double *CK, double *DK, double *Z, double *condm)
@@ -53,8 +66,13 @@ int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *
     double *T = calloc(nn, sizeof *T), *T2 = calloc(((size_t)n * mx + 1), sizeof *T2);
     int *ipiv = malloc((size_t)n * sizeof *ipiv);
     if (!lu || !sv || !s || !w || !work || !T || !T2 || !ipiv) goto done;
-    for (int i = 0; i < n; i++) lu[i + (size_t)i * n] = 1;
-    mm(n, n, n, X, n, 0, Y, n, lu, n, -1.0, NULL); /* M'^T = I - X Y */
+    if (p->Mt) /* M'^T */
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) lu[i + (size_t)j * n] = MLPV__EL(p->Mt, j, i, n);
+    else {
+        for (int i = 0; i < n; i++) lu[i + (size_t)i * n] = 1;
+        mm(n, n, n, X, n, 0, Y, n, lu, n, -1.0, NULL); /* M'^T = I - X Y */
+    }
     memcpy(sv, lu, nn * sizeof *sv);
     double dummy = 0;
     int one = 1;
@@ -63,7 +81,7 @@ int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *
     dgetrf_(&n, &n, lu, &n, ipiv, &info);
     if (info) goto done;
     memcpy(DK, Dh, (size_t)nu * ny * sizeof *DK);
-    memcpy(BK, Bh, (size_t)n * ny * sizeof *BK); /* B_K = Bh - Y B2 D_K */
+    memcpy(BK, Bh, (size_t)n * ny * sizeof *BK); /* N B_K = Bh - Y B2 D_K */
     memset(T2, 0, (size_t)n * mx * sizeof *T2);
     mm(n, nu, ny, p->B2, n, 0, DK, nu, T2, n, 1.0, NULL);
     mm(n, n, ny, Y, n, 0, T2, n, BK, n, -1.0, NULL);
@@ -72,7 +90,8 @@ int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *
     mm(ny, n, n, p->C2, ld, 0, X, n, T2, ny, 1.0, NULL); /* C2 X (ny x n) */
     mm(nu, ny, n, DK, nu, 0, T2, ny, CK, nu, -1.0, NULL);
     if ((info = rdiv(nu, n, lu, ipiv, CK, w))) goto done;
-    memcpy(AK, Ah, nn * sizeof *AK); /* A_K0 = (Ah - Y A X - B_K C2 X - Y B2 Ch) / M' */
+    /* A_K0 = N^-1 (Ah - Y A X - N B_K C2 X - Y B2 Ch) / M' (BK holds N B_K until the solve) */
+    memcpy(AK, Ah, nn * sizeof *AK);
     memset(T, 0, nn * sizeof *T);
     mm(n, n, n, p->A, n, 0, X, n, T, n, 1.0, NULL);
     mm(n, n, n, Y, n, 0, T, n, AK, n, -1.0, NULL);
@@ -80,6 +99,7 @@ int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *
     memset(T, 0, nn * sizeof *T);
     mm(n, nu, n, p->B2, n, 0, Ch, nu, T, n, 1.0, NULL);
     mm(n, n, n, Y, n, 0, T, n, AK, n, -1.0, NULL);
+    if (p->N && ((info = mlpv__of_lsolve(n, n, p->N, AK)) || (info = mlpv__of_lsolve(n, ny, p->N, BK)))) goto done;
     if ((info = rdiv(n, n, lu, ipiv, AK, w))) goto done;
     memcpy(Z, X, nn * sizeof *Z);
     info = rdiv(n, n, lu, ipiv, Z, w);
@@ -132,15 +152,20 @@ double mlpv__of_check(const mlpv__of_plant *p, const double *X, const double *Y,
     mm(n, nu, nw, p->B2, n, 0, DC, nu, Bcl, n2, 1.0, NULL);
     mm(n, ny, nw, BK, n, 0, p->D21, ld, Bcl + n, n2, 1.0, NULL);
     mm(nz, nu, nw, p->D12, ld, 0, DC, nu, Dcl, nz, 1.0, NULL);
-    /* Pi1 = [X I; M' 0], M' = I - Y X; Pi2 = [I Y; 0 I] */
+    /* Pi1 = [X I; M' 0], M' = N^-1 (I - Y X); Pi2 = [I Y; 0 N'] */
     for (int j = 0; j < n; j++)
         for (int i = 0; i < n; i++) {
             MLPV__EL(P1, i, j, n2) = MLPV__EL(X, i, j, n);
             MLPV__EL(P1, n + i, j, n2) = i == j;
             MLPV__EL(P2, i, n + j, n2) = MLPV__EL(Y, i, j, n);
         }
-    for (int i = 0; i < n; i++) MLPV__EL(P1, i, n + i, n2) = 1, MLPV__EL(P2, i, i, n2) = MLPV__EL(P2, n + i, n + i, n2) = 1;
-    mm(n, n, n, Y, n, 0, X, n, P1 + n, n2, -1.0, NULL);
+    for (int i = 0; i < n; i++) MLPV__EL(P1, i, n + i, n2) = 1, MLPV__EL(P2, i, i, n2) = 1;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            MLPV__EL(P2, n + i, n + j, n2) = p->N ? MLPV__EL(p->N, j, i, n) : i == j;
+            if (p->Mt) MLPV__EL(P1, n + i, j, n2) = MLPV__EL(p->Mt, i, j, n);
+        }
+    if (!p->Mt) mm(n, n, n, Y, n, 0, X, n, P1 + n, n2, -1.0, NULL);
     /* Q = Pi2' Acl Pi1 into M's top-left block as Q + Q' */
     mm(n2, n2, n2, Acl, n2, 0, P1, n2, T, n2, 1.0, TE);
     double *Q = calloc(mm2, sizeof *Q), *QE = calloc(mm2, sizeof *QE), *aP2 = malloc(mm2 * sizeof *aP2);

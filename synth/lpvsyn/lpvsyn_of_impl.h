@@ -3,23 +3,30 @@
 #ifndef MLPV_LPVSYN_OF_IMPL_H
 #define MLPV_LPVSYN_OF_IMPL_H
 
-/* Point k's blocks, column-major with leading dimensions n (A, B*) and ldc (C*, D*). */
+/* Point k's blocks, column-major with leading dimensions n (A, B*) and ldc (C*, D*), and the
+ * controller's coordinates there: N (constant over the grid) and M' = N^-1 (I - Y X), both n x n
+ * (NULL: N = I, M' = I - Y X). */
 typedef struct {
     int n, nw, nu, nz, ny, ldc;
     const double *A, *B1, *B2, *C1, *C2, *D11, *D12, *D21, *D22;
+    const double *N, *Mt;
 } mlpv__of_plant;
+
+/* B (n x m) := N^-1 B by LU (no inverse formed). Returns LAPACK's info, or -1 when memory is short. */
+int mlpv__of_lsolve(int n, int m, const double *N, double *B);
 
 #define MLPV__EL(M, i, j, ld) ((M)[(i) + (size_t)(j) * (ld)])
 
 /* The controller at one point from X, Y and the SDP's Ah, Bh, Ch, Dh (n x n, n x ny, nu x n,
  * nu x ny, column-major): AK0 (without the Y' X term), BK, CK, DK, Z = X M'^-1 (so that
- * A_K = AK0 - Y' Z) and cond(M'). Returns 0, or non-zero when M' = I - Y X is singular or
+ * A_K = AK0 - N^-1 Y' Z) and cond(M'). Returns 0, or non-zero when M' or N is singular or
  * memory is short. */
 int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *Y, const double *Ah,
                         const double *Bh, const double *Ch, const double *Dh, double *AK,
                         double *BK, double *CK, double *DK, double *Z, double *condm);
 
 /* Our check at one point and rate vertex: the closed loop's bounded-real LMI with P = Pi2 Pi1^-1
+ * (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 N'])
  * (as Pi1' (.) Pi1, Xd = X', Yd = Y') and gamma, formed from the computed controller (AK
  * including its rate term); the scale-free value (< 0 holds), +INFINITY if unusable. Also
  * [X I; I Y]'s own value (sign -1: > 0 holds when negative) in *coupling, and the frozen
