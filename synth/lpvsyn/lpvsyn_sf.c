@@ -130,8 +130,10 @@ done:
     return info;
 }
 
-mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
-                                       mlpv_lpvsyn_sf_result *r, mlpv_error *err)
+/* One SDP, the gains and our check on s as given; xdiag (when not NULL) receives the geometric
+ * means over the grid points of the diagonal of X(rho_k) (NAN if the SDP gave no X). */
+static mlpv_status sf_solve(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts, mlpv_lpvsyn_sf_result *r,
+                            double *xdiag, mlpv_error *err)
 {
     double start = mlpv__now();
     if (!r) return MLPV_FAIL(err, MLPV_EINVAL, "result is NULL");
@@ -156,9 +158,10 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
             st = MLPV_FAIL(err, MLPV_EINVAL, "state feedback needs a partition with disturbances, "
                            "controls and performance outputs");
     }
-    if (!st && !(o.eps >= 0 && o.eps < 1e-2 && o.min_margin >= 0 && o.min_margin < 1))
-        st = MLPV_FAIL(err, MLPV_EINVAL, "bad synthesis options (eps %g, min_margin %g)", o.eps,
-                       o.min_margin);
+    if (!st && !(o.eps >= 0 && o.eps < 1e-2 && o.min_margin >= 0 && o.min_margin < 1 && o.backoff >= 0 &&
+                 o.backoff <= 10))
+        st = MLPV_FAIL(err, MLPV_EINVAL, "bad synthesis options (eps %g, min_margin %g, backoff %g)", o.eps,
+                       o.min_margin, o.backoff);
     if (!st) st = mlpv__lpvsyn_basis(s, &o, &b, note, sizeof note, err);
     if (st) {
         MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "bad input");
@@ -278,8 +281,24 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     r->sdp_objective = y[gv];
     for (int f = 0; f < nb && !st; f++) st = mlpv_lmi_sym_value(X[f], y, &r->X[f], err);
     if (st) goto done;
+    for (int i = 0; xdiag && i < n; i++) {
+        double l = 0;
+        for (int k = 0; k < N; k++) {
+            double d = 0;
+            for (int f = 0; f < nb; f++) d += val[(size_t)k * nb + f] * MLPV_AT(&r->X[f], i, i);
+            l += log(fmax(d, 1e-300)) / N;
+        }
+        xdiag[i] = exp(l);
+    }
     /* the gains and our check of the closed loop, point by point */
-    double worst = -INFINITY, absc = -INFINITY, cmax = 0, gam = y[gv];
+    /* the same gains and X checked at gamma_opt and backed off by 1e-6 .. 1e-3 and `backoff`: the
+     * SDP's optimum is on the LMIs' boundary, where rounding may decide; the smallest gamma that
+     * passes is certified */
+    double fac[6] = {0}, wq[6], worst = -INFINITY, absc = -INFINITY, cmax = 0, gam = y[gv];
+    int nfac = 1, badq[6];
+    for (double f = 1e-6; f < o.backoff && f <= 1e-3; f *= 10) fac[nfac++] = f;
+    if (o.backoff > 0) fac[nfac++] = o.backoff;
+    for (int q = 0; q < nfac; q++) wq[q] = -INFINITY, badq[q] = -1;
     int fail = 0, bad = -1;
     double *Xk = malloc((size_t)n * n * sizeof *Xk), *S = malloc((size_t)n * n * sizeof *S);
     double *Wk = malloc(((size_t)nu * n + 1) * sizeof *Wk), *re = malloc((size_t)n * sizeof *re);
@@ -308,8 +327,10 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
                 if (cf[f] != 0)
                     for (int j = 0; j < n; j++)
                         for (int i = 0; i < n; i++) S[i + (size_t)j * n] += cf[f] * MLPV_AT(&r->X[f], i, j);
-            double w = check_closed_loop(&bk, r->K[k].data, Xk, S, gam, &fail);
-            if (w > worst) worst = w, bad = k;
+            for (int q = 0; q < nfac; q++) {
+                double w = check_closed_loop(&bk, r->K[k].data, Xk, S, gam * (1 + fac[q]), &fail);
+                if (w > wq[q]) wq[q] = w, badq[q] = k;
+            }
         }
         mlpv_mat Acl = {0}; /* frozen closed-loop eigenvalues */
         if ((st = mlpv_mat_copy(&Acl, &bk.A, err))) break;
@@ -325,12 +346,18 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     if (oom) st = MLPV_FAIL(err, MLPV_ENOMEM, "closed-loop check");
     if (!st && fail) st = MLPV_FAIL(err, MLPV_ENUMERIC, "eigenvalue routine failed in the closed-loop check");
     if (st) goto done;
+    int q = 0;
+    while (q + 1 < nfac && !(wq[q] < -o.min_margin)) q++;
+    if (!(wq[q] < -o.min_margin)) q = 0; /* none passes: report gamma_opt's */
+    if (worst != INFINITY) worst = wq[q], bad = badq[q];
+    gam *= 1 + fac[q];
     r->check = worst, r->max_abscissa = absc, r->max_cond_x = cmax;
     if (r->status == MLPV_CERT_NOT_CERTIFIED) goto done;
     if (worst < -o.min_margin && absc < 0) {
         r->gamma = gam;
         MLPV__LPVN_MSG(r, MLPV_CERT_CERTIFIED, "closed loop checked at the %d grid points (check %.3g, "
-            "abscissa %.3g, cond(X) <= %.3g)%s%s", N, worst, absc, cmax, note[0] ? "; " : "", note);
+            "abscissa %.3g, cond(X) <= %.3g%s)%s%s", N, worst, absc, cmax,
+            gam > y[gv] ? "; gamma backed off from the SDP minimum, which failed the check" : "", note[0] ? "; " : "", note);
     } else {
         char where[200];
         mlpv_lpvsys_point_label(s, bad < 0 ? 0 : bad, where, sizeof where);
@@ -343,6 +370,67 @@ done:
     for (int k = 0; coef && k < s->npoints; k++) free(coef[k]);
     free(coef), free(ncombo), free(val), free(W), free(X), free(y);
     mlpv__lpvn_basis_clear(&b);
+    r->seconds = mlpv__now() - start;
+    return st;
+}
+
+/* x = T x~ with t_i = sqrt(xdiag_i) (so that X~ = T^-1 X T^-1 has a unit diagonal): A~ = T^-1 A T,
+ * B~ = T^-1 B, C~ = C T into As, Bs, Cs. */
+static void scale_states(const mlpv_lpvsys *s, const double *t, double *As, double *Bs, double *Cs)
+{
+    int n = s->nx, NU = s->nu, NY = s->ny;
+    for (int k = 0; k < s->npoints; k++) {
+        const double *A = s->A + (size_t)k * n * n, *B = s->B + (size_t)k * n * NU, *C = s->C + (size_t)k * NY * n;
+        double *a = As + (size_t)k * n * n, *b = Bs + (size_t)k * n * NU, *c = Cs + (size_t)k * NY * n;
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) a[i + (size_t)j * n] = A[i + (size_t)j * n] * t[j] / t[i];
+        for (int j = 0; j < NU; j++)
+            for (int i = 0; i < n; i++) b[i + (size_t)j * n] = B[i + (size_t)j * n] / t[i];
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < NY; i++) c[i + (size_t)j * NY] = C[i + (size_t)j * NY] * t[j];
+    }
+}
+
+/* A first SDP on the plant as given; its X gives the diagonal state scaling t_i = sqrt(X_ii)
+ * (geometric means over the points), then the SDP, the gains and the check again on the scaled
+ * plant, whose K~ and X~ are mapped back: K = K~ T^-1, X_b = T X~_b T (the closed loop
+ * A + B2 K = T (A~ + B2~ K~) T^-1, and the check's scale-free value is invariant under the
+ * diagonal congruence). */
+mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
+                                       mlpv_lpvsyn_sf_result *r, mlpv_error *err)
+{
+    double start = mlpv__now();
+    double *t = s && s->nx > 0 ? malloc((size_t)s->nx * sizeof *t) : NULL;
+    mlpv_status st = sf_solve(s, opts, r, t, err);
+    if (st || !t || !isfinite(r->sdp_objective)) {
+        free(t);
+        return st;
+    }
+    int n = s->nx, N = s->npoints;
+    double *As = malloc((size_t)N * n * n * sizeof *As), *Bs = malloc((size_t)N * n * s->nu * sizeof *Bs);
+    double *Cs = malloc((size_t)N * s->ny * n * sizeof *Cs);
+    mlpv_lpvsyn_sf_result r2;
+    memset(&r2, 0, sizeof r2);
+    if (!As || !Bs || !Cs) st = MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
+    if (!st) {
+        for (int i = 0; i < n; i++) t[i] = sqrt(t[i]);
+        scale_states(s, t, As, Bs, Cs);
+        mlpv_lpvsys sc = *s;
+        sc.A = As, sc.B = Bs, sc.C = Cs;
+        st = sf_solve(&sc, opts, &r2, NULL, err);
+    }
+    if (!st) {
+        for (int k = 0; r2.K && k < r2.npoints; k++)
+            for (int j = 0; r2.K[k].data && j < n; j++)
+                for (int i = 0; i < r2.nu; i++) MLPV_AT(&r2.K[k], i, j) /= t[j];
+        for (int b = 0; r2.X && b < r2.nbasis; b++)
+            for (int j = 0; r2.X[b].data && j < n; j++)
+                for (int i = 0; i < n; i++) MLPV_AT(&r2.X[b], i, j) *= t[i] * t[j];
+        r2.sdp_seconds += r->sdp_seconds;
+        mlpv_lpvsyn_sf_result_clear(r);
+        *r = r2;
+    } else mlpv_lpvsyn_sf_result_clear(&r2);
+    free(t), free(As), free(Bs), free(Cs);
     r->seconds = mlpv__now() - start;
     return st;
 }

@@ -297,11 +297,19 @@ static void test_lpvtools_grid_synthesis(void **state)
     assert_true(r.gamma_opt >= g_rate * (1 - 1e-5));
     double g_const = r.gamma_opt;
     mlpv_lpvsyn_of_result_clear(&r);
-    /* state feedback (the state contains y) on the same grid and basis: never worse */
+    /* state feedback (the state contains y) on the same grid and basis: never worse, and its
+     * gamma certified by our check of the closed loop A + B2 K (the state scaling makes that
+     * possible: without it X was not positive definite in floating point at point 1); the
+     * certified value, backed off from the SDP minimum until the check passes, still lies below
+     * the output-feedback minimum */
     mlpv_lpvsyn_sf_result sf;
     assert_int_equal(mlpv_lpvsyn_state_feedback(&s, &o, &sf, &err), MLPV_OK);
-    printf("state feedback: gamma %.6g (%s) <= output feedback %.6g\n", sf.sdp_objective, sf.message, g_rate);
+    printf("state feedback: SDP minimum %.6g, certified %.6g (%s) <= output feedback %.6g\n", sf.sdp_objective,
+           sf.gamma, sf.message, g_rate);
+    assert_int_equal(sf.status, MLPV_CERT_CERTIFIED);
+    assert_true(sf.max_abscissa < 0);
     assert_true(sf.sdp_objective <= g_rate * (1 + 1e-5) && sf.sdp_objective <= g_const);
+    assert_true(sf.gamma >= sf.sdp_objective && sf.gamma <= g_rate && sf.gamma <= g_const);
     mlpv_lpvsyn_sf_result_clear(&sf);
     mlpv_lpvsys_clear(&s);
 }
