@@ -284,7 +284,7 @@ static void i_minus_yx(int n, const double *X, const double *Y, double *out)
 static void scale_plant(const mlpv_lpvsys *s, const vars *v, int nb, int ny_b, const double *val,
                         const double *y, double *work, double *As, double *Bs, double *Cs)
 {
-    int n = s->nx, N = s->npoints, NU = s->nu, NY = s->ny;
+    int n = s->nx, N = s->npoints;
     double *X = work, *Y = work + (size_t)n * n, *lx = Y + (size_t)n * n, *ly = lx + n, one = 1;
     memset(lx, 0, 2 * (size_t)n * sizeof *lx);
     for (int k = 0; k < N; k++) {
@@ -294,16 +294,7 @@ static void scale_plant(const mlpv_lpvsys *s, const vars *v, int nb, int ny_b, c
             lx[i] += log(fmax(X[i + (size_t)i * n], 1e-300)) / N, ly[i] += log(fmax(Y[i + (size_t)i * n], 1e-300)) / N;
     }
     for (int i = 0; i < n; i++) lx[i] = exp(0.25 * (lx[i] - ly[i])); /* t_i */
-    for (int k = 0; k < N; k++) {
-        const double *A = s->A + (size_t)k * n * n, *B = s->B + (size_t)k * n * NU, *C = s->C + (size_t)k * NY * n;
-        double *a = As + (size_t)k * n * n, *b = Bs + (size_t)k * n * NU, *c = Cs + (size_t)k * NY * n;
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < n; i++) a[i + (size_t)j * n] = A[i + (size_t)j * n] * lx[j] / lx[i];
-        for (int j = 0; j < NU; j++)
-            for (int i = 0; i < n; i++) b[i + (size_t)j * n] = B[i + (size_t)j * n] / lx[i];
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < NY; i++) c[i + (size_t)j * NY] = C[i + (size_t)j * NY] * lx[j];
-    }
+    mlpv__lpvsyn_scale_states(s, lx, As, Bs, Cs);
 }
 
 /* The controller's coordinates N = U S^1/2 from the SVD I - Y X = U S V' at one point (there

@@ -374,23 +374,6 @@ done:
     return st;
 }
 
-/* x = T x~ with t_i = sqrt(xdiag_i) (so that X~ = T^-1 X T^-1 has a unit diagonal): A~ = T^-1 A T,
- * B~ = T^-1 B, C~ = C T into As, Bs, Cs. */
-static void scale_states(const mlpv_lpvsys *s, const double *t, double *As, double *Bs, double *Cs)
-{
-    int n = s->nx, NU = s->nu, NY = s->ny;
-    for (int k = 0; k < s->npoints; k++) {
-        const double *A = s->A + (size_t)k * n * n, *B = s->B + (size_t)k * n * NU, *C = s->C + (size_t)k * NY * n;
-        double *a = As + (size_t)k * n * n, *b = Bs + (size_t)k * n * NU, *c = Cs + (size_t)k * NY * n;
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < n; i++) a[i + (size_t)j * n] = A[i + (size_t)j * n] * t[j] / t[i];
-        for (int j = 0; j < NU; j++)
-            for (int i = 0; i < n; i++) b[i + (size_t)j * n] = B[i + (size_t)j * n] / t[i];
-        for (int j = 0; j < n; j++)
-            for (int i = 0; i < NY; i++) c[i + (size_t)j * NY] = C[i + (size_t)j * NY] * t[j];
-    }
-}
-
 /* A first SDP on the plant as given; its X gives the diagonal state scaling t_i = sqrt(X_ii)
  * (geometric means over the points), then the SDP, the gains and the check again on the scaled
  * plant, whose K~ and X~ are mapped back: K = K~ T^-1, X_b = T X~_b T (the closed loop
@@ -414,7 +397,7 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     if (!As || !Bs || !Cs) st = MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
     if (!st) {
         for (int i = 0; i < n; i++) t[i] = sqrt(t[i]);
-        scale_states(s, t, As, Bs, Cs);
+        mlpv__lpvsyn_scale_states(s, t, As, Bs, Cs);
         mlpv_lpvsys sc = *s;
         sc.A = As, sc.B = Bs, sc.C = Cs;
         st = sf_solve(&sc, opts, &r2, NULL, err);
