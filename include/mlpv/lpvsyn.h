@@ -1,5 +1,5 @@
 /* Full-order LPV synthesis on a gridded system (mlpv/lpvsys.h, SPEC "Full-order LPV
- * synthesis"). This layer so far: gridded, rate-bounded state feedback u = K(rho) x.
+ * synthesis"): gridded, rate-bounded state feedback u = K(rho) x and full-order output feedback.
  *
  * The system's partition says the channels: inputs [w; u] (nw disturbances, nu controls),
  * outputs [z; y] (nz performance outputs first; the measurements are not used: the state is
@@ -13,7 +13,10 @@
  * loop's induced L2 gain <= g). K_k = W_k X_k^-1 is computed by a Cholesky solve (no
  * inverse formed), its conditioning reported, and the closed loop with that K_k re-checked
  * independently at every grid point: its frozen eigenvalues, and the LMI above formed from
- * A + B2 K_k, C1 + D12 K_k in double precision with the certificates' scale-free test. */
+ * A + B2 K_k, C1 + D12 K_k in double precision with the certificates' scale-free test, at
+ * g_opt and, if that fails, at g_opt (1 + f) for f = 1e-6, 1e-5, .., 1e-3 and `backoff`: the
+ * smallest that passes is the certified gamma. As solved: the states scaled diagonally by a
+ * first solution (x = T x~, t_i = X_ii^1/2), K = K~ T^-1 and X_b = T X~_b T returned. */
 #ifndef MLPV_LPVSYN_H
 #define MLPV_LPVSYN_H
 
@@ -39,7 +42,8 @@ typedef struct {
     /* Output feedback only: Y(rho)'s basis, CONSTANT (default: the controller does not depend
      * on rho') or the same as `basis` when that is FILE_BASIS (the controller's A then has a
      * term linear in rho'); and the back-off: gamma fixed at (1 + backoff) g_opt in a second
-     * SDP that maximises the coupling margin (default 0.02, LPVTools' BackOffFactor 1.02). */
+     * SDP that maximises the coupling margin (default 0.02, LPVTools' BackOffFactor 1.02).
+     * State feedback: the largest back-off of its check (no second SDP). */
     mlpv_lpvnorm_basis ybasis;
     double backoff;
 } mlpv_lpvsyn_options;
