@@ -166,24 +166,42 @@ double mlpv__of_check(const mlpv__of_plant *p, const double *X, const double *Y,
             if (p->Mt) MLPV__EL(P1, n + i, j, n2) = MLPV__EL(p->Mt, i, j, n);
         }
     if (!p->Mt) mm(n, n, n, Y, n, 0, X, n, P1 + n, n2, -1.0, NULL);
-    /* Q = Pi2' Acl Pi1 into M's top-left block as Q + Q' */
+    /* Q = Pi2' Acl Pi1 into M's top-left block as Q + Q'. Formed in long double: with
+     * cond(P) ~ 1e10 (Grid_Synthesis) its terms cancel by 1e14, and the rounding bound of that
+     * cancellation, not the LMI, decided our check in double. The bound below is the same
+     * expression in the precision used (LDBL_EPSILON; DBL_EPSILON where long double is
+     * double), plus the final rounding of Q + Q' to double. */
     mm(n2, n2, n2, Acl, n2, 0, P1, n2, T, n2, 1.0, TE);
-    double *Q = calloc(mm2, sizeof *Q), *QE = calloc(mm2, sizeof *QE), *aP2 = malloc(mm2 * sizeof *aP2);
-    if (!Q || !QE || !aP2) {
-        free(Q), free(QE), free(aP2);
+    long double *Tl = calloc(mm2, sizeof *Tl), *Ql = calloc(mm2, sizeof *Ql);
+    double *QE = calloc(mm2, sizeof *QE), *aP2 = malloc(mm2 * sizeof *aP2);
+    if (!Tl || !Ql || !QE || !aP2) {
+        free(Tl), free(Ql), free(QE), free(aP2);
         *fail = 1;
         goto done;
     }
-    mm(n2, n2, n2, P2, n2, 1, T, n2, Q, n2, 1.0, NULL);
-    for (size_t i = 0; i < mm2; i++) aP2[i] = fabs(P2[i]);
-    mm(n2, n2, n2, aP2, n2, 1, TE, n2, QE, n2, 1.0, NULL);
-    double c = 4.0 * (2 * n2 + 4) * DBL_EPSILON;
     for (int j = 0; j < n2; j++)
         for (int i = 0; i < n2; i++) {
-            M[i + (size_t)j * N] = MLPV__EL(Q, i, j, n2) + MLPV__EL(Q, j, i, n2);
-            E[i + (size_t)j * N] = c * (MLPV__EL(QE, i, j, n2) + MLPV__EL(QE, j, i, n2));
+            long double v = 0;
+            for (int l = 0; l < n2; l++) v += (long double)MLPV__EL(Acl, i, l, n2) * MLPV__EL(P1, l, j, n2);
+            Tl[i + (size_t)j * n2] = v;
         }
-    free(Q), free(QE), free(aP2);
+    for (int j = 0; j < n2; j++)
+        for (int i = 0; i < n2; i++) {
+            long double v = 0;
+            for (int l = 0; l < n2; l++) v += (long double)MLPV__EL(P2, l, i, n2) * Tl[l + (size_t)j * n2];
+            Ql[i + (size_t)j * n2] = v;
+        }
+    for (size_t i = 0; i < mm2; i++) aP2[i] = fabs(P2[i]);
+    mm(n2, n2, n2, aP2, n2, 1, TE, n2, QE, n2, 1.0, NULL);
+    double c = 4.0 * (2 * n2 + 4) * DBL_EPSILON, cl = 4.0 * (2 * n2 + 4) * (double)LDBL_EPSILON;
+    for (int j = 0; j < n2; j++)
+        for (int i = 0; i < n2; i++) {
+            double q = (double)(Ql[i + (size_t)j * n2] + Ql[j + (size_t)i * n2]);
+            M[i + (size_t)j * N] = q;
+            E[i + (size_t)j * N] = cl * (MLPV__EL(QE, i, j, n2) + MLPV__EL(QE, j, i, n2)) * (1 + DBL_EPSILON) +
+                                   DBL_EPSILON * fabs(q);
+        }
+    free(Tl), free(Ql), free(QE), free(aP2);
     /* + Pi1' P' Pi1 = [-X', X Y'; Y' X, Y'] */
     double *YX = t;
     memset(YX, 0, ts * sizeof *YX);
