@@ -133,7 +133,7 @@ static void test_single_point_dgkf(void **state)
     mlpv_lpvsyn_of_result r;
     mlpv_error err;
     assert_int_equal(mlpv_lpvsyn_output_feedback(&s, &o, &r, &err), MLPV_OK);
-    printf("one point: gamma_opt %.8g (DGKF %.8g, rel %.2e), certified %.8g, check %.3g, cond(I-YX) %.3g, %s\n",
+    printf("one point: gamma_opt %.8g (DGKF %.8g, rel %.2e), certified %.8g, check %.3g, cond(M') %.3g, %s\n",
            r.gamma_opt, hi, r.gamma_opt / hi - 1, r.gamma, r.check, r.max_cond_m, r.message);
     /* the SDP optimum sits eps (1e-7) and CSDP's 1e-8 tolerance above the true optimum */
     assert_true(r.gamma_opt >= hi * (1 - 1e-6) && r.gamma_opt <= hi * (1 + 1e-4));
@@ -278,7 +278,7 @@ static void test_lpvtools_grid_synthesis(void **state)
     mlpv_error err;
     assert_int_equal(mlpv_lpvsyn_output_feedback(&s, &o, &r, &err), MLPV_OK);
     printf("Grid_Synthesis: gamma_opt %.6g, x 1.02 = %.6g (published 0.9250 = 1.02 x %.6g), check %.3g, "
-           "cond(I-YX) %.3g, SDP %d vars %d blocks size %d, %.2f s, CSDP %d/%d; %s\n", r.gamma_opt,
+           "cond(M') %.3g, SDP %d vars %d blocks size %d, %.2f s, CSDP %d/%d; %s\n", r.gamma_opt,
            r.gamma_opt * 1.02, 0.9250 / 1.02, r.check, r.max_cond_m, r.sdp_vars, r.sdp_blocks, r.sdp_size,
            r.sdp_seconds, r.csdp_code, r.csdp_code2, r.message);
     /* LPVTools reports the gamma fixed in its back-off stage, 1.02 times LMI Lab's minimum; mincx
@@ -286,6 +286,17 @@ static void test_lpvtools_grid_synthesis(void **state)
      * exact 1), so ours may be lower by up to 1 % and higher only by our own tolerance (1e-4) */
     double pub_min = 0.9250 / 1.02;
     assert_true(r.gamma_opt <= pub_min * (1 + 1e-4) + 0.00005 / 1.02 && r.gamma_opt >= pub_min * (1 - 1e-2));
+    /* the controller itself is certified by our check, at the published back-off: gamma is
+     * 1.02 g_opt, so within 0.9250 (1 + 1e-3) (LPVTools' own value rounded to 4 digits) */
+    assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
+    assert_true(fabs(r.gamma / (1.02 * r.gamma_opt) - 1) < 1e-12 && r.gamma <= 0.9250 * (1 + 1e-3));
+    assert_true(r.max_abscissa < 0);
+    /* independently of the LMIs: the frozen closed loops formed here from the returned
+     * controller (rho' = 0, the controller's rate term off) have H-infinity norms within gamma */
+    double worst = 0;
+    for (int k = 0; k < s.npoints; k++) worst = fmax(worst, frozen_cl_hinf(&s, &r, k));
+    printf("Grid_Synthesis: frozen closed-loop H-infinity max %.6g <= certified gamma %.6g\n", worst, r.gamma);
+    assert_true(worst <= r.gamma * (1 + 1e-9));
     double g_rate = r.gamma_opt;
     int rate_dep = r.rate_dependent;
     mlpv_lpvsyn_of_result_clear(&r);
@@ -295,6 +306,7 @@ static void test_lpvtools_grid_synthesis(void **state)
     printf("Y constant: gamma_opt %.6g (rate-dependent Y %.6g); %s\n", r.gamma_opt, g_rate, r.message);
     assert_true(rate_dep && !r.rate_dependent);
     assert_true(r.gamma_opt >= g_rate * (1 - 1e-5));
+    assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
     double g_const = r.gamma_opt;
     mlpv_lpvsyn_of_result_clear(&r);
     /* state feedback (the state contains y) on the same grid and basis: never worse, and its
