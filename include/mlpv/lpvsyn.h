@@ -93,8 +93,9 @@ MLPV_API mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv
  * (LU solves, no inverse formed; cond(M') reported). The check: the closed
  * loop's frozen eigenvalues, and its bounded-real LMI with P = Pi2 Pi1^-1 formed from the
  * computed A_K .. D_K as Pi1' (.) Pi1 (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 N'], so no P is
- * inverted), in double precision with the certificates' scale-free test, at every point and
- * rate vertex. As solved: the plant's states scaled diagonally by a first solution (x = T x~,
+ * inverted; Pi2' Acl Pi1, whose terms cancel when P is ill-conditioned, accumulated in long
+ * double with its rounding bound in that precision), with the certificates' scale-free test,
+ * at every point and rate vertex. As solved: the plant's states scaled diagonally by a first solution (x = T x~,
  * t_i = (X_ii / Y_ii)^1/4), then both SDPs and the check on the scaled plant (the controller
  * from y to u is the same for both). */
 typedef struct {
