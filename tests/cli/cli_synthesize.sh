@@ -5,17 +5,17 @@
 #    1.3162202 found by bisection in that test (the SDP's eps and CSDP's tolerance sit above
 #    it), gamma = 1.02 gamma_opt (the back-off) to 1e-12; the library's own numbers, 1.3162205
 #    and 1.3425449, to their 8 printed digits (test_lpvctrl.c compares to 1e-9 with the
-#    library call itself); state feedback 0.9714694 (test_lpvsyn_sf.c's Riccati iteration:
-#    0.97146918) never above output feedback; controller.json read back by mlpv analyze, its
-#    frozen eigenvalues those the controller's A has (python: numpy when there);
+#    library call itself); state feedback within [-1e-8, +5e-7] of test_lpvsyn_sf.c's Riccati
+#    iteration 0.97146918, never above output feedback; controller.json read back by mlpv
+#    analyze, its frozen eigenvalues those the controller's A has (python: numpy when there);
 #  - the 5-point rate-dependent plant of test_lpvsyn_of.c: controller.json has A_rate;
-#  - the small plant without back-off: not certified, exit 1, no controller file;
+#  - the small plant without back-off: certified at gamma_opt;
+#  - an unstable mode that no control reaches: infeasible, exit 1, synthesize.json with
+#    status not_certified and gamma null, no controller file (an earlier one removed);
 #  - LPVTools' Grid_Synthesis (examples/lpv_grid_synthesis.json): gamma_opt within [-1 %,
-#    +1e-4] of the published 0.9250 / 1.02 (docs/synthesis.md), not certified (known):
-#    exit 1, synthesize.json with status not_certified and gamma null, no controller file.
-#    About 6 s of CPU (15 s wall on the loaded 2-core machine; 7 s CPU, 19 s wall under
-#    ASan, CSDP not instrumented): skipped under the sanitizers to keep that suite short
-#    (the uncertified path is the --backoff 0 case there);
+#    +1e-4] of the published 0.9250 / 1.02 (docs/synthesis.md), certified at 1.02 gamma_opt,
+#    at most 0.9250 (1 + 1e-3). About 6 s of CPU (15 s wall on the loaded 2-core machine;
+#    7 s CPU, 19 s wall under ASan, CSDP not instrumented): skipped under the sanitizers;
 #  - bad input: no partition, D22 != 0, a partition that does not add up, non-finite
 #    entries, unknown flags, a scenario: exit 2, a message naming what and where, no output.
 # Usage: bash cli_synthesize.sh MLPV_BINARY SOURCE_DIR
@@ -49,7 +49,8 @@ assert 1.3162202 * (1 - 1e-6) <= gopt <= 1.3162202 * (1 + 1e-4), gopt
 assert abs(g / (1.02 * gopt) - 1) < 1e-12, (g, gopt)
 assert abs(gopt - 1.3162205) <= 5e-8 and abs(g - 1.3425449) <= 5e-8, (gopt, g)
 assert sf["status"] == "certified" and sf["method"] == "state_feedback"
-assert abs(sf["gamma"] - 0.9714694) <= 5e-8 and sf["gamma"] <= gopt, sf["gamma"]
+# the SDP's eps (1e-7) and size weight lift it above the Riccati optimum, never below
+assert 0.97146918 * (1 - 1e-8) <= sf["gamma"] <= 0.97146918 * (1 + 5e-7) and sf["gamma"] <= gopt, sf["gamma"]
 v = of["verification"]
 assert v["check"] < -v["min_margin"] and v["max_abscissa"] < 0 and v["max_cond_i_minus_yx"] >= 1
 assert of["partition"] == {"disturbances": 2, "controls": 1, "performance": 2, "measurements": 1}
@@ -104,38 +105,49 @@ fi
 grep -q '"rate_dependent":[[:space:]]*false' r5c/synthesize.json || fail "--ybasis constant: rate-dependent controller"
 grep -q A_rate r5c/controller.json && fail "--ybasis constant: A_rate written"
 
-# no back-off: the controller at gamma_opt itself, where [X I; I Y] is singular, fails our
-# check (+1.3e-7): exit 1, synthesize.json says not_certified, the stale controller is removed
-mkdir -p b0 && printf 'stale' >b0/controller.h
-"$MLPV" synthesize "$SMALL" --backoff 0 -o b0 >b0.out 2>b0.err
-rc=$?
-[ $rc -eq 1 ] || fail "--backoff 0: exit $rc (1 expected: not certified)"
-grep -q 'no certified controller' b0.err || fail "--backoff 0: stderr does not say so: $(cat b0.err)"
-grep -q 'NOT certified' b0.out || fail "--backoff 0: stdout does not say so: $(cat b0.out)"
-grep -q '"status":[[:space:]]*"not_certified"' b0/synthesize.json || fail "--backoff 0: status"
-grep -q '"gamma":[[:space:]]*null' b0/synthesize.json || fail "--backoff 0: gamma not null"
-[ -e b0/controller.h ] && fail "--backoff 0: a controller file is left"
+# no back-off: the controller at gamma_opt itself, reconstructed with N = U S^1/2 from the
+# SVD of I - YX, passes our check (-6.7e-8): certified at gamma_opt
+"$MLPV" synthesize "$SMALL" --backoff 0 -o b0 -q || fail "--backoff 0: exit $?"
+grep -q '"status":[[:space:]]*"certified"' b0/synthesize.json || fail "--backoff 0: status"
 
-# LPVTools' Grid_Synthesis: known not certified (docs/synthesis.md); too slow under ASan
+# an unstable mode that no control reaches: the LMIs are infeasible, exit 1, synthesize.json
+# says not_certified with gamma null, the stale controller of an earlier run is removed
+{
+    printf '{"format": "mlpv-lpv", "format_version": 2, "parameters": [{"name": "rho", "values": [0.5]}],\n'
+    printf ' "A": [[[1, 0], [0, -1]]], "B": [[[1, 0], [0, 1]]], "C": [[[1, 0], [0, 0], [0, 1]]],\n'
+    printf ' "D": [[[0, 0], [0, 1], [0, 0]]],\n'
+    printf ' "partition": {"disturbances": 1, "controls": 1, "performance": 2, "measurements": 1}}\n'
+} >unstabilizable.json
+mkdir -p un && printf 'stale' >un/controller.h
+"$MLPV" synthesize unstabilizable.json -o un >un.out 2>un.err
+rc=$?
+[ $rc -eq 1 ] || fail "unstabilizable: exit $rc (1 expected: not certified)"
+grep -q 'no certified controller' un.err || fail "unstabilizable: stderr does not say so: $(cat un.err)"
+grep -q 'NOT certified' un.out || fail "unstabilizable: stdout does not say so: $(cat un.out)"
+grep -q '"status":[[:space:]]*"not_certified"' un/synthesize.json || fail "unstabilizable: status"
+grep -q '"gamma":[[:space:]]*null' un/synthesize.json || fail "unstabilizable: gamma not null"
+[ -e un/controller.h ] && fail "unstabilizable: a controller file is left"
+
+# LPVTools' Grid_Synthesis: certified at 1.02 gamma_opt, at most the published 0.9250 (to
+# 1e-3: LMI Lab stops above the optimum); too slow under ASan
 if ldd "$MLPV" 2>/dev/null | grep -q -E 'libasan|libubsan'; then
     echo "Grid_Synthesis skipped under the sanitizers (6 s of CPU plain)"
 else
-    mkdir -p gs && printf 'stale' >gs/controller.json
     "$MLPV" synthesize "$SRC/examples/lpv_grid_synthesis.json" -o gs >gs.out 2>gs.err
     rc=$?
-    [ $rc -eq 1 ] || fail "Grid_Synthesis: exit $rc (1 expected: not certified)"
-    grep -q 'no certified controller' gs.err || fail "Grid_Synthesis: stderr does not say so: $(cat gs.err)"
-    [ -e gs/controller.json ] && fail "Grid_Synthesis: a controller file is left"
+    [ $rc -eq 0 ] || fail "Grid_Synthesis: exit $rc (0 expected: certified): $(cat gs.err)"
+    [ -e gs/controller.json ] || fail "Grid_Synthesis: no controller.json"
     if [ -n "$PY" ]; then
         "$PY" - gs/synthesize.json <<'PYEOF' || fail "Grid_Synthesis numbers"
 import json, sys
 d = json.load(open(sys.argv[1]))
 pub = 0.9250 / 1.02  # LPVTools' first-stage minimum (BackOffFactor 1.02)
-print("Grid_Synthesis: gamma_opt %.6g (published 0.9250 = 1.02 x %.6g), %s" % (d["gamma_opt"], pub, d["status"]))
+print("Grid_Synthesis: gamma_opt %.6g (published 0.9250 = 1.02 x %.6g), gamma %.6g, %s" % (d["gamma_opt"], pub, d["gamma"], d["status"]))
 assert pub * (1 - 1e-2) <= d["gamma_opt"] <= pub * (1 + 1e-4), d["gamma_opt"]
-assert d["status"] == "not_certified" and d["gamma"] is None
+assert d["status"] == "certified" and d["gamma"] <= 0.9250 * (1 + 1e-3), d["gamma"]
+assert abs(d["gamma"] / (1.02 * d["gamma_opt"]) - 1) < 1e-12
 assert d["basis"]["names"] == ["1", "cos p", "sin p"] and d["parameters"][0]["rate"] == [-5, 5]
-assert d["sdp"]["variables"] > 0 and d["verification"]["check"] > 0
+assert d["sdp"]["variables"] > 0 and d["verification"]["check"] < 0
 PYEOF
     fi
 fi
