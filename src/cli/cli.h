@@ -62,6 +62,9 @@ int cli_load_status(mlpv_status s);
 int cli_stage_open(mlpv__stage *st, const char *dir);
 int cli_stage_fail(mlpv__stage *st, mlpv_error *err);
 int cli_stage_commit(mlpv__stage *st, const char *const *files);
+/* Give up after a part of the run failed (its error already reported): DIR as it was, and
+ * the user told so, since "wrote" lines may have been printed. */
+void cli_stage_abandon(mlpv__stage *st);
 
 /* Is gnuplot there? Asked once per process. */
 int cli_gnuplot(void);

@@ -237,13 +237,13 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
     su.certified = -1;
     if (!quiet) print_report(sc, &r, &ch, &su, threads, dir, plotted);
     if (a->stream_spacing > 0 && (rc = cli_write_stream(sc, &st, quiet)) != CLI_OK) {
-        mlpv__stage_abort(&st);
+        cli_stage_abandon(&st);
         goto done;
     }
     if (a->cqlf || a->pdlf || a->l2gain) {
         cli_cert_summary cs;
         if ((rc = cli_run_certify(sc, &ch, pos, a->count, &st, quiet, &cs))) {
-            mlpv__stage_abort(&st);
+            cli_stage_abandon(&st);
             goto done;
         }
         su.certified = cs.computed[1] ? cs.certified[1] : cs.computed[0] ? cs.certified[0] : -1;

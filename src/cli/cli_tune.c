@@ -197,7 +197,7 @@ int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int thread
     }
     if (!quiet) print_summary(sc, spec, r, &v, dir, plotted);
     if ((rc = certify_closed_loop(sc, &r->k, &st, quiet)) != CLI_OK) {
-        mlpv__stage_abort(&st);
+        cli_stage_abandon(&st);
         goto done;
     }
     if ((rc = cli_stage_commit(&st, TUNE_FILES))) goto done;

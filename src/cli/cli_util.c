@@ -79,7 +79,17 @@ int cli_stage_commit(mlpv__stage *st, const char *const *files)
     mlpv_error_clear(&err);
     if (!mlpv__stage_commit(st, files, &err)) return CLI_OK;
     cli_report_error(NULL, &err);
+    cli_error("%s: nothing of this run was kept (the folder holds what it held before)", st->dir);
     return CLI_FAILED;
+}
+
+void cli_stage_abandon(mlpv__stage *st)
+{
+    char dir[sizeof st->dir];
+    snprintf(dir, sizeof dir, "%s", st->dir);
+    int was_open = st->open;
+    mlpv__stage_abort(st);
+    if (was_open) cli_error("%s: nothing of this run was kept (the folder holds what it held before)", dir);
 }
 
 int cli_gnuplot(void)
