@@ -63,6 +63,9 @@ MLPV_API void mlpv_plant_free(mlpv_plant *p);
  * contacts (channels d, dK, road and W range over the road contacts). */
 MLPV_API int mlpv_plant_road_contacts(const mlpv_plant *p);
 
+/* The front-contact position that moves vehicle v's gain schedule at contact positions
+ * zeta (m entries): its own front contact's, or its schedule_vehicle's (mlpv/vehicle.h). */
+MLPV_API double mlpv_plant_schedule_front(const mlpv_plant *p, int v, const double *zeta);
 /* Contact positions and speeds at time t (m each). */
 MLPV_API void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot);
 

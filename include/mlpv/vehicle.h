@@ -49,6 +49,9 @@ typedef struct {
      * positions, ascending), linear in between, constant outside; see mlpv_vehicle_mats. */
     int nknots;
     double *knots, *sched; /* nknots; nknots x mlpv_vehicle_mats_size(v) */
+    /* Which front contact moves the schedule: 0 its own; k >= 1 the front contact of the
+     * plant's vehicle k (1-based), e.g. a parked LPV controller scheduled by vehicle 1. */
+    int schedule_vehicle;
     /* Nonlinear elements (mlpv/element.h): corrections on top of the linear model. */
     int nelem;
     struct mlpv_element *elem;

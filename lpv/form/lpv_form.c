@@ -38,7 +38,7 @@ static mlpv_status force_row(const mlpv_plant *p, const mlpv_lpv_channels *ch, c
     double *mbuf = malloc((size_t)mlpv_vehicle_mats_size(veh) * sizeof *mbuf + sizeof(double));
     if (!mbuf) return MLPV_FAIL(err, MLPV_ENOMEM, "vehicle matrices");
     const double *A, *B, *C, *D;
-    mlpv_vehicle_mats(veh, zeta[j0] - mlpv_vehicle_contact_position(veh, 0, 0.0), mbuf, &A, &B, &C, &D);
+    mlpv_vehicle_mats(veh, mlpv_plant_schedule_front(p, v, zeta), mbuf, &A, &B, &C, &D);
     for (int l = 0; l < nc; l++) {
         double Dkl = D[k + l * nc];
         if (Dkl == 0) continue;

@@ -10,6 +10,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+double mlpv_plant_schedule_front(const mlpv_plant *p, int v, const double *zeta)
+{
+    int sv = p->veh[v].schedule_vehicle;
+    int u = sv >= 1 && sv <= p->nveh ? sv - 1 : v, j0 = 0;
+    while (j0 < p->ncontacts && p->contact_veh[j0] != u) j0++;
+    if (j0 >= p->ncontacts) return 0;
+    return zeta[j0] - mlpv_vehicle_contact_position(&p->veh[u], 0, 0.0);
+}
+
 void mlpv_plant_contacts(const mlpv_plant *p, double t, double *zeta, double *zetadot)
 {
     for (int j = 0; j < p->ncontacts; j++) {
@@ -46,10 +55,11 @@ void mlpv__plant_eval_contacts(const mlpv_plant *p, mlpv_plant_work *w)
         if (so != 0) p->cont->eval(p->cont, w->zeta[j] + so, NULL, NULL, cv, cx); /* sensor */
         for (int i = 0; i < ns; i++) g[i] = cv[i] + w->zetadot[j] * cx[i];
     }
-    int j0 = 0; /* each vehicle's matrices where its front contact is */
+    int j0 = 0; /* each vehicle's matrices where its (or its scheduling) front contact is */
     for (int v = 0; v < p->nveh; v++) {
         const mlpv_vehicle *veh = &p->veh[v];
-        double front = w->zeta[j0] - mlpv_vehicle_contact_position(veh, 0, 0.0);
+        double front = veh->schedule_vehicle ? mlpv_plant_schedule_front(p, v, w->zeta)
+                                             : w->zeta[j0] - mlpv_vehicle_contact_position(veh, 0, 0.0);
         mlpv_vehicle_mats(veh, front, w->mbuf + w->moff[v], &w->mA[v], &w->mB[v], &w->mC[v],
                           &w->mD[v]);
         j0 += veh->nc;

@@ -17,7 +17,7 @@
 static const char *const TOP_KEYS[] = {"name",    "gravity", "bridge",  "vehicles",
                                        "platoon", "road",    "contact", "simulate",
                                        "analyze", "tune",    "controller", "sweep",
-                                       "rail",    NULL};
+                                       "rail",    "synthesize", NULL};
 
 /* ---- simulate ---------------------------------------------------------------------- */
 
@@ -424,6 +424,7 @@ static mlpv_status parse_top(mlpv__scn_ctx *c, cJSON *root, const char *origin, 
     s->has_tune = tu != NULL;
     if (!c->skip_sweep && (st = mlpv__scn_parse_sweep(c, root, s))) return st; /* scenario_sweep.c */
     if ((st = mlpv__scn_rail_cases(c, s))) return st;
+    if ((st = mlpv__scn_check_synthesize(c, root, s))) return st; /* scenario_synthesize.c */
     return mlpv__scn_check_tune(c, root, s); /* scenario_control.c */
 }
 

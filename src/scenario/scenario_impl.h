@@ -140,6 +140,9 @@ void mlpv__scn_clear_laws(mlpv_law *laws, int n);
 mlpv_status mlpv__scn_linearize_at(mlpv__scn_ctx *c, const cJSON *node, const char *path,
                                   mlpv_plant *p);
 
+/* scenario_synthesize.c: the synthesize section checked (absent: nothing to do). */
+mlpv_status mlpv__scn_check_synthesize(mlpv__scn_ctx *c, const cJSON *root, const mlpv_scenario *sc);
+
 /* scenario_road.c: the road section (absent: smooth, patch 0.24) for these vehicles. */
 /* The bridge section (scenario_bridge.c) and one vehicle (scenario_vehicle.c). */
 mlpv_status mlpv__scn_build_bridge(mlpv__scn_ctx *c, const cJSON *root, mlpv_continuum **out);

@@ -1,0 +1,239 @@
+/* The synthesize section (mlpv/synthesize.h, docs/guide.md "The synthesize section"): kept
+ * raw in the document like tune, every key checked when the scenario is loaded, read into
+ * a spec on demand. */
+#include "mlpv/synthesize.h"
+
+#include "mlpv/lpv.h"
+#include "scenario_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A list of channel names at sec.key: strings, 1..MLPV_SYN_MAX_CH, each passing check(). */
+typedef mlpv_status (*name_check)(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                                  const char *s);
+
+static mlpv_status name_list(mlpv__scn_ctx *c, const cJSON *sec, const char *key, int required,
+                             const mlpv_plant *p, name_check check, char (*out)[32], int *n)
+{
+    char P[64];
+    snprintf(P, sizeof P, "synthesize.%s", key);
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(sec, key);
+    if (!a) return required ? mlpv__scn_fail_key(c, sec, P, "is required") : MLPV_OK;
+    mlpv_status st;
+    if ((st = mlpv__scn_check_array(c, a, P))) return st;
+    int k = cJSON_GetArraySize(a), i = 0;
+    if (k < 1) return mlpv__scn_fail(c, a, P, "must list at least one channel");
+    if (k > MLPV_SYN_MAX_CH)
+        return mlpv__scn_fail(c, a, P, "too many channels (%d, at most %d)", k, MLPV_SYN_MAX_CH);
+    for (const cJSON *e = a->child; e; e = e->next, i++) {
+        char pi[160];
+        mlpv__scn_path_index(pi, sizeof pi, P, i);
+        const cJSON *name = cJSON_IsObject(e) ? cJSON_GetObjectItemCaseSensitive(e, "output") : e;
+        if (cJSON_IsObject(e)) mlpv__scn_path(pi, sizeof pi, pi, "output");
+        if (!name) return mlpv__scn_fail_key(c, e, pi, "is required");
+        if (!cJSON_IsString(name) || !name->valuestring)
+            return mlpv__scn_fail(c, name, pi, "must be a string (got %s)", mlpv__scn_type_name(name));
+        if (strlen(name->valuestring) >= 32) return mlpv__scn_fail(c, name, pi, "is too long (at most 31 characters)");
+        if ((st = check(c, p, name, pi, name->valuestring))) return st;
+        snprintf(out[i], 32, "%s", name->valuestring);
+    }
+    *n = k;
+    return MLPV_OK;
+}
+
+static mlpv_status channel(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                           const char *s, int input)
+{
+    mlpv_error ce;
+    mlpv_error_clear(&ce);
+    if (mlpv_lpv_channel_check(p, s, input, &ce)) return mlpv__scn_fail(c, e, path, "%s", ce.message);
+    return MLPV_OK;
+}
+
+static mlpv_status check_disturbance(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                                     const char *s)
+{
+    return channel(c, p, e, path, s, 1);
+}
+
+/* a bridge point channel with one of the prefixes in `kinds` ("wa": w@X or a@X) */
+static mlpv_status check_point(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                               const char *s, const char *kinds, const char *what)
+{
+    if (!(s[0] && strchr(kinds, s[0]) && s[1] == '@'))
+        return mlpv__scn_fail(c, e, path, "a %s is %s (got \"%s\")", what,
+                              kinds[1] == 'a' ? "w@X or a@X" : "v@X or w@X", s);
+    return channel(c, p, e, path, s, 0);
+}
+
+static mlpv_status check_performance(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                                     const char *s)
+{
+    return check_point(c, p, e, path, s, "wa", "performance output");
+}
+
+static mlpv_status check_measurement(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                                     const char *s)
+{
+    return check_point(c, p, e, path, s, "vw", "measurement (an acceleration would feed the force "
+                                               "straight through: D22 != 0)");
+}
+
+static mlpv_status check_actuator(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                                  const char *s)
+{
+    char *end = NULL;
+    double x = s[0] == 'f' && s[1] == '@' ? strtod(s + 2, &end) : NAN;
+    if (!end || end == s + 2 || *end || !isfinite(x))
+        return mlpv__scn_fail(c, e, path, "an actuator is f@X, a force on the structure at X m (got \"%s\")", s);
+    if (x < 0 || x > p->cont->length)
+        return mlpv__scn_fail(c, e, path, "actuator at %g m is not on the span [0, %g]", x, p->cont->length);
+    return MLPV_OK;
+}
+
+/* performance[i].weight (entries that are objects) */
+static mlpv_status weights(mlpv__scn_ctx *c, const cJSON *sec, mlpv_synthesize_spec *s)
+{
+    static const char *const KEYS[] = {"output", "weight", NULL};
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(sec, "performance");
+    int i = 0;
+    mlpv_status st;
+    for (const cJSON *e = a ? a->child : NULL; e; e = e->next, i++) {
+        s->z_weight[i] = 1;
+        if (!cJSON_IsObject(e)) continue;
+        char pi[160];
+        mlpv__scn_path_index(pi, sizeof pi, "synthesize.performance", i);
+        if ((st = mlpv__scn_check_keys(c, e, pi, KEYS, NULL, "a performance output")) ||
+            (st = mlpv__scn_get_number(c, e, pi, "weight", MLPV_SCN_POSITIVE, 1, &s->z_weight[i], NULL)))
+            return st;
+    }
+    return MLPV_OK;
+}
+
+/* Every vehicle at vehicle 1's constant speed: then X1 fixes every contact. */
+static mlpv_status same_motion(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_plant *p)
+{
+    const mlpv_vehicle *v0 = &p->veh[0];
+    for (int v = 0; v < p->nveh; v++) {
+        const mlpv_vehicle *v1 = &p->veh[v];
+        if (v1->acceleration != 0 || v1->speed != v0->speed)
+            return mlpv__scn_fail_key(c, sec, "synthesize",
+                                      "needs every vehicle at one constant speed (vehicle 1's grid "
+                                      "position then fixes every contact): vehicle %d has speed %g "
+                                      "and acceleration %g, vehicle 1 speed %g",
+                                      v + 1, v1->speed, v1->acceleration, v0->speed);
+    }
+    return MLPV_OK;
+}
+
+static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenario *sc,
+                           mlpv_synthesize_spec *s)
+{
+    static const char *const KEYS[] = {"disturbances", "actuators", "performance", "effort",
+                                       "measurements", "grid", "rate", "modes", "method",
+                                       "basis", "knots", "backoff", "compare", NULL};
+    static const char *const GRID_KEYS[] = {"from", "to", "count", NULL};
+    static const char *const METHODS[] = {"of", "sf", NULL};
+    static const char *const BASES[] = {"constant", "pwl", NULL};
+    const char *P = "synthesize";
+    const mlpv_plant *p = sc->plant;
+    mlpv_status st;
+    memset(s, 0, sizeof *s);
+    s->from = sc->analyze.from, s->to = sc->analyze.to, s->count = 21;
+    s->rate[0] = s->rate[1] = p->veh[0].speed;
+    s->effort = 1e-6, s->knots = 5, s->backoff = 0.02, s->compare = 1;
+    s->basis = MLPV_LPVNORM_CONSTANT;
+    if ((st = mlpv__scn_check_object(c, sec, P)) || (st = mlpv__scn_check_keys(c, sec, P, KEYS, NULL, P)) ||
+        (st = same_motion(c, sec, p)))
+        return st;
+    char act[MLPV_SYN_MAX_CH][32];
+    if ((st = name_list(c, sec, "disturbances", 1, p, check_disturbance, s->w, &s->nw)) ||
+        (st = name_list(c, sec, "actuators", 1, p, check_actuator, act, &s->nu)) ||
+        (st = name_list(c, sec, "performance", 1, p, check_performance, s->z, &s->nz)) ||
+        (st = weights(c, sec, s)) ||
+        (st = mlpv__scn_get_number(c, sec, P, "effort", MLPV_SCN_NONNEG, 1e-6, &s->effort, NULL)))
+        return st;
+    for (int i = 0; i < s->nu; i++) s->actuator[i] = strtod(act[i] + 2, NULL);
+    const char *method;
+    if ((st = mlpv__scn_get_string(c, sec, P, "method", 0, "of", METHODS, NULL, &method))) return st;
+    s->method = !strcmp(method, "sf") ? MLPV_SYN_STATE_FEEDBACK : MLPV_SYN_OUTPUT_FEEDBACK;
+    if ((st = name_list(c, sec, "measurements", s->method == MLPV_SYN_OUTPUT_FEEDBACK, p,
+                        check_measurement, s->y, &s->ny)))
+        return st;
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(sec, "grid");
+    long v;
+    if (g) {
+        const char *GP = "synthesize.grid";
+        if ((st = mlpv__scn_check_object(c, g, GP)) ||
+            (st = mlpv__scn_check_keys(c, g, GP, GRID_KEYS, NULL, GP)) ||
+            (st = mlpv__scn_get_number(c, g, GP, "from", 0, s->from, &s->from, NULL)) ||
+            (st = mlpv__scn_get_number(c, g, GP, "to", 0, s->to, &s->to, NULL)) ||
+            (st = mlpv__scn_get_int(c, g, GP, "count", 0, 1, 1000, 21, &v)))
+            return st;
+        s->count = (int)v;
+        if (s->count > 1 && !(s->to > s->from))
+            return mlpv__scn_fail(c, g, GP, "needs from < to for %d points (got %g, %g)", s->count,
+                                  s->from, s->to);
+    }
+    const cJSON *rt = cJSON_GetObjectItemCaseSensitive(sec, "rate");
+    if (rt) {
+        const char *RP = "synthesize.rate";
+        if ((st = mlpv__scn_check_array(c, rt, RP))) return st;
+        if (cJSON_GetArraySize(rt) != 2) return mlpv__scn_fail(c, rt, RP, "must be [lo, hi]");
+        for (int i = 0; i < 2; i++) {
+            char pi[160];
+            mlpv__scn_path_index(pi, sizeof pi, RP, i);
+            if ((st = mlpv__scn_check_number(c, cJSON_GetArrayItem(rt, i), pi, 0, &s->rate[i]))) return st;
+        }
+        if (s->rate[0] > s->rate[1])
+            return mlpv__scn_fail(c, rt, RP, "must be [lo, hi] with lo <= hi (got [%g, %g])", s->rate[0], s->rate[1]);
+        if (!(s->rate[0] <= p->veh[0].speed && p->veh[0].speed <= s->rate[1]))
+            return mlpv__scn_fail(c, rt, RP, "must contain vehicle 1's speed %g (got [%g, %g])",
+                                  p->veh[0].speed, s->rate[0], s->rate[1]);
+    }
+    const char *basis;
+    if ((st = mlpv__scn_get_int(c, sec, P, "modes", 0, 1, p->cont->nmodes, 0, &v))) return st;
+    s->modes = (int)v;
+    if ((st = mlpv__scn_get_string(c, sec, P, "basis", 0, "constant", BASES, NULL, &basis)) ||
+        (st = mlpv__scn_get_int(c, sec, P, "knots", 0, 2, 1000, 5, &v)))
+        return st;
+    s->basis = !strcmp(basis, "pwl") ? MLPV_LPVNORM_PWL : MLPV_LPVNORM_CONSTANT;
+    s->knots = (int)v;
+    if ((st = mlpv__scn_get_number(c, sec, P, "backoff", MLPV_SCN_NONNEG, 0.02, &s->backoff, NULL)) ||
+        (st = mlpv__scn_get_bool(c, sec, P, "compare", 1, &s->compare)))
+        return st;
+    if (s->backoff > 1) return mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(sec, "backoff"),
+                                              "synthesize.backoff", "must be in [0, 1] (got %g)", s->backoff);
+    return MLPV_OK;
+}
+
+mlpv_status mlpv__scn_check_synthesize(mlpv__scn_ctx *c, const cJSON *root, const mlpv_scenario *sc)
+{
+    const cJSON *sec = cJSON_GetObjectItemCaseSensitive(root, "synthesize");
+    if (!sec) return MLPV_OK;
+    mlpv_synthesize_spec *s = malloc(sizeof *s);
+    if (!s) return MLPV_FAIL(c->err, MLPV_ENOMEM, "synthesize section");
+    mlpv_status st = section(c, sec, sc, s);
+    free(s);
+    return st;
+}
+
+int mlpv_scenario_has_synthesize(const mlpv_scenario *sc)
+{
+    return sc && sc->doc && cJSON_GetObjectItemCaseSensitive(mlpv__scn_doc_json(sc), "synthesize");
+}
+
+mlpv_status mlpv_scenario_synthesize_spec(const mlpv_scenario *sc, mlpv_synthesize_spec *s, mlpv_error *err)
+{
+    if (!sc || !s) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    if (!mlpv_scenario_has_synthesize(sc)) return MLPV_FAIL(err, MLPV_EINVAL, "the scenario has no synthesize section");
+    mlpv__scn_ctx c;
+    memset(&c, 0, sizeof c);
+    c.err = err;
+    mlpv_status st = section(&c, cJSON_GetObjectItemCaseSensitive(mlpv__scn_doc_json(sc), "synthesize"), sc, s);
+    mlpv__scn_ctx_free(&c);
+    return st;
+}

@@ -1,0 +1,266 @@
+/* The bridge's generalized plant for LPV synthesis on a grid of vehicle 1's position, the
+ * frozen closed loop with a synthesised controller, and that controller as the simulation
+ * needs it (mlpv/synthesize.h). */
+#include "mlpv/synthesize.h"
+
+#include "mlpv/analyze.h"
+#include "mlpv/cert.h"
+#include "mlpv/lpv.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define AT(M, ld, i, j) (M)[(i) + (j) * (size_t)(ld)]
+
+static double grid_value(const mlpv_synthesize_spec *s, int k)
+{
+    return s->count > 1 ? s->from + (s->to - s->from) * k / (s->count - 1) : s->from;
+}
+
+/* Point k of sys from the frozen system f (channels: w inputs, z then y outputs), the
+ * actuator columns added, weights applied, states keep[0..nkeep). */
+static void fill_point(const mlpv_plant *p, const mlpv_synthesize_spec *s, const mlpv_ss *f,
+                       const mlpv_lpv_channels *ch, const int *keep, int k, mlpv_lpvsys *sys, double *bw,
+                       double *cv)
+{
+    int nx = sys->nx, nu = sys->nu, ny = sys->ny, nw = ch->nu, nz = s->nz, na = s->nu;
+    double *A = sys->A + (size_t)k * nx * nx, *B = sys->B + (size_t)k * nx * nu;
+    double *C = sys->C + (size_t)k * ny * nx, *D = sys->D + (size_t)k * ny * nu;
+    for (int i = 0; i < nx; i++)
+        for (int j = 0; j < nx; j++) AT(A, nx, i, j) = MLPV_AT(&f->A, keep[i], keep[j]);
+    for (int i = 0; i < nx; i++)
+        for (int j = 0; j < nw; j++) AT(B, nx, i, j) = MLPV_AT(&f->B, keep[i], j);
+    /* output row r of f: z rows 0..nz-1 (weighted), y rows after the effort rows */
+    for (int r = 0; r < ch->ny; r++) {
+        int row = r < nz ? r : r + na;
+        double wgt = r < nz ? s->z_weight[r] : 1;
+        for (int j = 0; j < nx; j++) AT(C, ny, row, j) = wgt * MLPV_AT(&f->C, r, keep[j]);
+        for (int j = 0; j < nw; j++) AT(D, ny, row, j) = wgt * MLPV_AT(&f->D, r, j);
+    }
+    int ns = p->ns;
+    for (int a = 0; a < na; a++) {
+        int col = nw + a;
+        p->cont->eval(p->cont, s->actuator[a], bw, NULL, NULL, NULL);
+        for (int i = 0; i < nx; i++) AT(B, nx, i, col) = keep[i] < ns ? bw[keep[i]] : 0;
+        for (int r = 0; r < ch->ny; r++) {
+            if (ch->out_kind[r] != MLPV_OUT_A) continue; /* a force accelerates the deck at once */
+            p->cont->eval(p->cont, ch->out_x[r], NULL, NULL, cv, NULL);
+            double d = 0;
+            for (int i = 0; i < ns; i++) d += cv[i] * bw[i]; /* the full continuum: as for d */
+            int row = r < nz ? r : r + na;
+            AT(D, ny, row, col) = (r < nz ? s->z_weight[r] : 1) * d;
+        }
+        AT(D, ny, nz + a, col) = s->effort;
+    }
+}
+
+static mlpv_status names(const mlpv_synthesize_spec *s, const mlpv_ss *f, const mlpv_lpv_channels *ch,
+                         const int *keep, mlpv_lpvsys *sys)
+{
+    for (int i = 0; i < sys->nx; i++) snprintf(sys->xname[i], MLPV_NAME_LEN, "%s", f->xname[keep[i]]);
+    for (int j = 0; j < ch->nu; j++) snprintf(sys->uname[j], MLPV_NAME_LEN, "%s", ch->uname[j]);
+    for (int a = 0; a < s->nu; a++) snprintf(sys->uname[ch->nu + a], MLPV_NAME_LEN, "f@%.6g", s->actuator[a]);
+    for (int r = 0; r < ch->ny; r++)
+        snprintf(sys->yname[r < s->nz ? r : r + s->nu], MLPV_NAME_LEN, "%s", ch->yname[r]);
+    for (int a = 0; a < s->nu; a++) snprintf(sys->yname[s->nz + a], MLPV_NAME_LEN, "effort%d", a + 1);
+    snprintf(sys->param[0].name, MLPV_NAME_LEN, "X1");
+    return MLPV_OK;
+}
+
+mlpv_status mlpv_synthesize_plant(const mlpv_plant *p, const mlpv_synthesize_spec *s, int modes,
+                                  mlpv_lpvsys *sys, mlpv_error *err)
+{
+    if (!sys) return MLPV_FAIL(err, MLPV_EINVAL, "system is NULL");
+    memset(sys, 0, sizeof *sys);
+    if (!p || !s) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    if (s->nw < 1 || s->nu < 1 || s->nz < 1 || s->count < 1)
+        return MLPV_FAIL(err, MLPV_EINVAL, "synthesize: a disturbance, an actuator, a performance output "
+                         "and a grid point are needed");
+    const char *in[MLPV_SYN_MAX_CH], *out[2 * MLPV_SYN_MAX_CH];
+    for (int i = 0; i < s->nw; i++) in[i] = s->w[i];
+    for (int i = 0; i < s->nz; i++) out[i] = s->z[i];
+    for (int i = 0; i < s->ny; i++) out[s->nz + i] = s->y[i];
+    mlpv_lpv_channels ch;
+    memset(&ch, 0, sizeof ch);
+    int m = p->ncontacts, *keep = malloc((size_t)p->nx * sizeof *keep), nkeep = 0;
+    double *zeta = malloc((size_t)(m + 1) * sizeof *zeta), *zd = malloc((size_t)(m + 1) * sizeof *zd);
+    double *bw = malloc((size_t)p->ns * sizeof *bw), *cv = malloc((size_t)p->ns * sizeof *cv);
+    mlpv_ss f;
+    memset(&f, 0, sizeof f);
+    mlpv_status st = MLPV_OK;
+    if (!keep || !zeta || !zd || !bw || !cv) {
+        st = MLPV_FAIL(err, MLPV_ENOMEM, "synthesis plant");
+        goto done;
+    }
+    if ((st = mlpv_lpv_channels_parse(p, in, s->nw, out, s->nz + s->ny, &ch, err)) ||
+        (st = mlpv_cert_keep_states(p, modes, keep, &nkeep, err)))
+        goto done;
+    int nw = ch.nu, count = s->count;
+    if ((st = mlpv_lpvsys_alloc(sys, 1, &count, nkeep, nw + s->nu, s->nz + s->nu + s->ny, 0, err))) goto done;
+    sys->param[0].rate[0] = s->rate[0], sys->param[0].rate[1] = s->rate[1];
+    sys->partition[0] = nw, sys->partition[1] = s->nu;
+    sys->partition[2] = s->nz + s->nu, sys->partition[3] = s->ny;
+    for (int k = 0; k < count && !st; k++) {
+        double X = grid_value(s, k);
+        sys->param[0].values[k] = X;
+        if ((st = mlpv_analyze_contacts(p, X, 0, zeta, zd, NULL, err)) ||
+            (st = mlpv_lpv_frozen(p, &ch, zeta, zd, &f, err)))
+            break;
+        if (k == 0) names(s, &f, &ch, keep, sys);
+        fill_point(p, s, &f, &ch, keep, k, sys, bw, cv);
+        mlpv_ss_clear(&f);
+    }
+    if (!st) st = mlpv_lpvsys_check(sys, err);
+done:
+    if (st) mlpv_lpvsys_clear(sys);
+    mlpv_ss_clear(&f);
+    mlpv_lpv_channels_clear(&ch);
+    free(keep), free(zeta), free(zd), free(bw), free(cv);
+    return st;
+}
+
+/* A_K at point k and rate (the rate-dependent term of a file-basis Y added). */
+static void controller_a(const mlpv_lpvsyn_of_result *r, int k, double rate, double *A)
+{
+    int n = r->nx;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            double a = MLPV_AT(&r->AK[k], i, j);
+            if (r->rate_dependent && r->AK_rate) a += rate * MLPV_AT(&r->AK_rate[(size_t)k * r->nparams], i, j);
+            AT(A, n, i, j) = a;
+        }
+}
+
+mlpv_status mlpv_synthesize_close_frozen(const mlpv_lpvsys *sys, const mlpv_lpvsyn_of_result *r, double rate,
+                                         mlpv_lpvsys *cl, mlpv_error *err)
+{
+    if (!cl) return MLPV_FAIL(err, MLPV_EINVAL, "system is NULL");
+    memset(cl, 0, sizeof *cl);
+    if (!sys || !r || !r->AK || r->npoints != sys->npoints)
+        return MLPV_FAIL(err, MLPV_EINVAL, "plant and controller do not match");
+    int nx = sys->nx, nw = sys->partition[0], nu = sys->partition[1], nz = sys->partition[2],
+        ny = sys->partition[3], nk = r->nx, n = nx + nk;
+    if (r->nu != nu || r->ny != ny) return MLPV_FAIL(err, MLPV_EINVAL, "controller channels do not match");
+    int count = sys->param[0].count;
+    mlpv_status st = mlpv_lpvsys_alloc(cl, 1, &count, n, nw, nz, 0, err);
+    if (st) return st;
+    memcpy(cl->param[0].name, sys->param[0].name, MLPV_NAME_LEN);
+    cl->param[0].rate[0] = sys->param[0].rate[0], cl->param[0].rate[1] = sys->param[0].rate[1];
+    double *AK = malloc((size_t)nk * nk * sizeof *AK + sizeof(double));
+    if (!AK) {
+        mlpv_lpvsys_clear(cl);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "closed loop");
+    }
+    int NU = sys->nu, NY = sys->ny;
+    for (int k = 0; k < sys->npoints; k++) {
+        const double *A = sys->A + (size_t)k * nx * nx, *B = sys->B + (size_t)k * nx * NU;
+        const double *C = sys->C + (size_t)k * NY * nx, *D = sys->D + (size_t)k * NY * NU;
+        double *Ac = cl->A + (size_t)k * n * n, *Bc = cl->B + (size_t)k * n * nw;
+        double *Cc = cl->C + (size_t)k * nz * n, *Dc = cl->D + (size_t)k * nz * nw;
+        const mlpv_mat *BK = &r->BK[k], *CK = &r->CK[k], *DK = &r->DK[k];
+        controller_a(r, k, rate, AK);
+        /* plant: B2 = B(:, nw..), C2 = C(nz.., :), D12 = D(0..nz, nw..), D21 = D(nz.., 0..nw) */
+        for (int i = 0; i < nx; i++) {
+            for (int j = 0; j < nx; j++) {
+                double a = AT(A, nx, i, j);
+                for (int q = 0; q < nu; q++)
+                    for (int s = 0; s < ny; s++)
+                        a += AT(B, nx, i, nw + q) * MLPV_AT(DK, q, s) * AT(C, NY, nz + s, j);
+                AT(Ac, n, i, j) = a;
+            }
+            for (int j = 0; j < nk; j++) {
+                double a = 0;
+                for (int q = 0; q < nu; q++) a += AT(B, nx, i, nw + q) * MLPV_AT(CK, q, j);
+                AT(Ac, n, i, nx + j) = a;
+            }
+            for (int j = 0; j < nw; j++) {
+                double b = AT(B, nx, i, j);
+                for (int q = 0; q < nu; q++)
+                    for (int s = 0; s < ny; s++)
+                        b += AT(B, nx, i, nw + q) * MLPV_AT(DK, q, s) * AT(D, NY, nz + s, j);
+                AT(Bc, n, i, j) = b;
+            }
+        }
+        for (int i = 0; i < nk; i++) {
+            for (int j = 0; j < nx; j++) {
+                double a = 0;
+                for (int s = 0; s < ny; s++) a += MLPV_AT(BK, i, s) * AT(C, NY, nz + s, j);
+                AT(Ac, n, nx + i, j) = a;
+            }
+            for (int j = 0; j < nk; j++) AT(Ac, n, nx + i, nx + j) = AT(AK, nk, i, j);
+            for (int j = 0; j < nw; j++) {
+                double b = 0;
+                for (int s = 0; s < ny; s++) b += MLPV_AT(BK, i, s) * AT(D, NY, nz + s, j);
+                AT(Bc, n, nx + i, j) = b;
+            }
+        }
+        for (int i = 0; i < nz; i++) {
+            for (int j = 0; j < nx; j++) {
+                double c = AT(C, NY, i, j);
+                for (int q = 0; q < nu; q++)
+                    for (int s = 0; s < ny; s++)
+                        c += AT(D, NY, i, nw + q) * MLPV_AT(DK, q, s) * AT(C, NY, nz + s, j);
+                AT(Cc, nz, i, j) = c;
+            }
+            for (int j = 0; j < nk; j++) {
+                double c = 0;
+                for (int q = 0; q < nu; q++) c += AT(D, NY, i, nw + q) * MLPV_AT(CK, q, j);
+                AT(Cc, nz, i, nx + j) = c;
+            }
+            for (int j = 0; j < nw; j++) {
+                double d = AT(D, NY, i, j);
+                for (int q = 0; q < nu; q++)
+                    for (int s = 0; s < ny; s++)
+                        d += AT(D, NY, i, nw + q) * MLPV_AT(DK, q, s) * AT(D, NY, nz + s, j);
+                AT(Dc, nz, i, j) = d;
+            }
+        }
+        /* D22 = D(nz.., nw..) must be zero (the synthesis refuses otherwise) */
+    }
+    for (int k = 0; k < count; k++) cl->param[0].values[k] = sys->param[0].values[k];
+    for (int i = 0; i < nx; i++) snprintf(cl->xname[i], MLPV_NAME_LEN, "%s", sys->xname[i]);
+    for (int i = 0; i < nk; i++) snprintf(cl->xname[nx + i], MLPV_NAME_LEN, "k%d", i + 1);
+    for (int j = 0; j < nw; j++) snprintf(cl->uname[j], MLPV_NAME_LEN, "%s", sys->uname[j]);
+    for (int i = 0; i < nz; i++) snprintf(cl->yname[i], MLPV_NAME_LEN, "%s", sys->yname[i]);
+    free(AK);
+    return mlpv_lpvsys_check(cl, err);
+}
+
+mlpv_status mlpv_synthesize_controller(const mlpv_synthesize_spec *s, const mlpv_lpvsys *sys,
+                                       const mlpv_lpvsyn_of_result *r, double rate, mlpv_lpv_controller *K,
+                                       double **buf, mlpv_error *err)
+{
+    if (!K || !buf) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    memset(K, 0, sizeof *K);
+    *buf = NULL;
+    if (!s || !sys || !r || !r->AK || r->nu != s->nu || r->ny != s->ny || s->nu > MLPV_LPV_CTRL_MAX_IO ||
+        s->ny > MLPV_LPV_CTRL_MAX_IO)
+        return MLPV_FAIL(err, MLPV_EINVAL, "controller and spec do not match");
+    int n = r->npoints, nk = r->nx, nu = r->nu, ny = r->ny;
+    size_t sz = (size_t)nk * nk + (size_t)nk * ny + (size_t)nu * nk + (size_t)nu * ny;
+    double *b = malloc(((size_t)n * sz + (size_t)n + 1) * sizeof *b);
+    if (!b) return MLPV_FAIL(err, MLPV_ENOMEM, "controller");
+    double *kn = b, *A = kn + n, *B = A + (size_t)n * nk * nk, *C = B + (size_t)n * nk * ny,
+           *D = C + (size_t)n * nu * nk;
+    for (int k = 0; k < n; k++) {
+        kn[k] = sys->param[0].values[k];
+        controller_a(r, k, rate, A + (size_t)k * nk * nk);
+        for (int j = 0; j < ny; j++)
+            for (int i = 0; i < nk; i++) B[(size_t)k * nk * ny + i + (size_t)j * nk] = MLPV_AT(&r->BK[k], i, j);
+        for (int j = 0; j < nk; j++)
+            for (int i = 0; i < nu; i++) C[(size_t)k * nu * nk + i + (size_t)j * nu] = MLPV_AT(&r->CK[k], i, j);
+        for (int j = 0; j < ny; j++)
+            for (int i = 0; i < nu; i++) D[(size_t)k * nu * ny + i + (size_t)j * nu] = MLPV_AT(&r->DK[k], i, j);
+    }
+    K->npoints = n, K->nk = nk, K->nu = nu, K->ny = ny;
+    K->knots = kn, K->A = A, K->B = B, K->C = C, K->D = D;
+    for (int a = 0; a < nu; a++) K->actuator[a] = s->actuator[a];
+    for (int i = 0; i < ny; i++) {
+        K->sensor[i] = strtod(s->y[i] + 2, NULL);
+        K->sensor_w[i] = s->y[i][0] == 'w';
+    }
+    *buf = b;
+    return MLPV_OK;
+}
