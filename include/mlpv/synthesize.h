@@ -3,7 +3,8 @@
  * of the LPV form (mlpv/lpv.h), and its verification.
  *
  * The plant, scheduled by rho = X1, vehicle 1's front-contact position, on a grid of X1:
- *   inputs  [w; u]: w the disturbances (d, dK, road as in analyze), u one force per
+ *   inputs  [w; u]: w the disturbances (d, dK, road as in analyze) then one sensor noise
+ *           per measurement (y += noise n_i), u one force per
  *           actuator f@X (N, downward, on the structure: B = bw(X), and a@X rows get
  *           D = cv(X_a)' bw(X) as for d);
  *   outputs [z; y]: z the weighted performance outputs (weight x w@X or a@X), then
@@ -45,6 +46,9 @@ typedef struct {
     char z[MLPV_SYN_MAX_CH][32];             /* w@X, a@X */
     double z_weight[MLPV_SYN_MAX_CH];        /* default 1 */
     double effort;                           /* weight of every control force (default 1e-6 / N) */
+    double noise;                            /* sensor noise: one more disturbance per measurement,
+                                              * y += noise n_i (default 1e-6; 0: none). Without it
+                                              * D21 = 0 and the problem is singular */
     int ny;
     char y[MLPV_SYN_MAX_CH][32];             /* v@X, w@X */
     double from, to;                         /* grid of X1 (default the analyze grid's range) */

@@ -132,7 +132,7 @@ static mlpv_status same_motion(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_pl
 static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenario *sc,
                            mlpv_synthesize_spec *s)
 {
-    static const char *const KEYS[] = {"disturbances", "actuators", "performance", "effort",
+    static const char *const KEYS[] = {"disturbances", "actuators", "performance", "effort", "noise",
                                        "measurements", "grid", "rate", "modes", "method",
                                        "basis", "knots", "backoff", "compare", NULL};
     static const char *const GRID_KEYS[] = {"from", "to", "count", NULL};
@@ -144,7 +144,7 @@ static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenar
     memset(s, 0, sizeof *s);
     s->from = sc->analyze.from, s->to = sc->analyze.to, s->count = 21;
     s->rate[0] = s->rate[1] = p->veh[0].speed;
-    s->effort = 1e-6, s->knots = 5, s->backoff = 0.02, s->compare = 1;
+    s->effort = 1e-6, s->noise = 1e-6, s->knots = 5, s->backoff = 0.02, s->compare = 1;
     s->basis = MLPV_LPVNORM_CONSTANT;
     if ((st = mlpv__scn_check_object(c, sec, P)) || (st = mlpv__scn_check_keys(c, sec, P, KEYS, NULL, P)) ||
         (st = same_motion(c, sec, p)))
@@ -154,7 +154,8 @@ static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenar
         (st = name_list(c, sec, "actuators", 1, p, check_actuator, act, &s->nu)) ||
         (st = name_list(c, sec, "performance", 1, p, check_performance, s->z, &s->nz)) ||
         (st = weights(c, sec, s)) ||
-        (st = mlpv__scn_get_number(c, sec, P, "effort", MLPV_SCN_NONNEG, 1e-6, &s->effort, NULL)))
+        (st = mlpv__scn_get_number(c, sec, P, "effort", MLPV_SCN_NONNEG, 1e-6, &s->effort, NULL)) ||
+        (st = mlpv__scn_get_number(c, sec, P, "noise", MLPV_SCN_NONNEG, 1e-6, &s->noise, NULL)))
         return st;
     for (int i = 0; i < s->nu; i++) s->actuator[i] = strtod(act[i] + 2, NULL);
     const char *method;

@@ -25,20 +25,23 @@ static void fill_point(const mlpv_plant *p, const mlpv_synthesize_spec *s, const
                        const mlpv_lpv_channels *ch, const int *keep, int k, mlpv_lpvsys *sys, double *bw,
                        double *cv)
 {
-    int nx = sys->nx, nu = sys->nu, ny = sys->ny, nw = ch->nu, nz = s->nz, na = s->nu;
+    int nx = sys->nx, nu = sys->nu, ny = sys->ny, nd = ch->nu, nz = s->nz, na = s->nu;
+    int nw = sys->partition[0]; /* nd disturbances then the sensor noises */
     double *A = sys->A + (size_t)k * nx * nx, *B = sys->B + (size_t)k * nx * nu;
     double *C = sys->C + (size_t)k * ny * nx, *D = sys->D + (size_t)k * ny * nu;
     for (int i = 0; i < nx; i++)
         for (int j = 0; j < nx; j++) AT(A, nx, i, j) = MLPV_AT(&f->A, keep[i], keep[j]);
     for (int i = 0; i < nx; i++)
-        for (int j = 0; j < nw; j++) AT(B, nx, i, j) = MLPV_AT(&f->B, keep[i], j);
+        for (int j = 0; j < nd; j++) AT(B, nx, i, j) = MLPV_AT(&f->B, keep[i], j);
     /* output row r of f: z rows 0..nz-1 (weighted), y rows after the effort rows */
     for (int r = 0; r < ch->ny; r++) {
         int row = r < nz ? r : r + na;
         double wgt = r < nz ? s->z_weight[r] : 1;
         for (int j = 0; j < nx; j++) AT(C, ny, row, j) = wgt * MLPV_AT(&f->C, r, keep[j]);
-        for (int j = 0; j < nw; j++) AT(D, ny, row, j) = wgt * MLPV_AT(&f->D, r, j);
+        for (int j = 0; j < nd; j++) AT(D, ny, row, j) = wgt * MLPV_AT(&f->D, r, j);
     }
+    if (nw > nd)
+        for (int i = 0; i < s->ny; i++) AT(D, ny, nz + na + i, nd + i) = s->noise;
     int ns = p->ns;
     for (int a = 0; a < na; a++) {
         int col = nw + a;
@@ -60,8 +63,10 @@ static mlpv_status names(const mlpv_synthesize_spec *s, const mlpv_ss *f, const 
                          const int *keep, mlpv_lpvsys *sys)
 {
     for (int i = 0; i < sys->nx; i++) snprintf(sys->xname[i], MLPV_NAME_LEN, "%s", f->xname[keep[i]]);
+    int nw = sys->partition[0];
     for (int j = 0; j < ch->nu; j++) snprintf(sys->uname[j], MLPV_NAME_LEN, "%s", ch->uname[j]);
-    for (int a = 0; a < s->nu; a++) snprintf(sys->uname[ch->nu + a], MLPV_NAME_LEN, "f@%.6g", s->actuator[a]);
+    for (int j = ch->nu; j < nw; j++) snprintf(sys->uname[j], MLPV_NAME_LEN, "noise%d", j - ch->nu + 1);
+    for (int a = 0; a < s->nu; a++) snprintf(sys->uname[nw + a], MLPV_NAME_LEN, "f@%.6g", s->actuator[a]);
     for (int r = 0; r < ch->ny; r++)
         snprintf(sys->yname[r < s->nz ? r : r + s->nu], MLPV_NAME_LEN, "%s", ch->yname[r]);
     for (int a = 0; a < s->nu; a++) snprintf(sys->yname[s->nz + a], MLPV_NAME_LEN, "effort%d", a + 1);
@@ -97,7 +102,7 @@ mlpv_status mlpv_synthesize_plant(const mlpv_plant *p, const mlpv_synthesize_spe
     if ((st = mlpv_lpv_channels_parse(p, in, s->nw, out, s->nz + s->ny, &ch, err)) ||
         (st = mlpv_cert_keep_states(p, modes, keep, &nkeep, err)))
         goto done;
-    int nw = ch.nu, count = s->count;
+    int nw = ch.nu + (s->noise > 0 ? s->ny : 0), count = s->count;
     if ((st = mlpv_lpvsys_alloc(sys, 1, &count, nkeep, nw + s->nu, s->nz + s->nu + s->ny, 0, err))) goto done;
     sys->param[0].rate[0] = s->rate[0], sys->param[0].rate[1] = s->rate[1];
     sys->partition[0] = nw, sys->partition[1] = s->nu;
@@ -143,6 +148,9 @@ mlpv_status mlpv_synthesize_close_frozen(const mlpv_lpvsys *sys, const mlpv_lpvs
     int nx = sys->nx, nw = sys->partition[0], nu = sys->partition[1], nz = sys->partition[2],
         ny = sys->partition[3], nk = r->nx, n = nx + nk;
     if (r->nu != nu || r->ny != ny) return MLPV_FAIL(err, MLPV_EINVAL, "controller channels do not match");
+    for (int k = 0; k < r->npoints; k++)
+        if ((nk && !r->AK[k].data) || !r->DK[k].data)
+            return MLPV_FAIL(err, MLPV_EINVAL, "the synthesis gave no controller at point %d", k + 1);
     int count = sys->param[0].count;
     mlpv_status st = mlpv_lpvsys_alloc(cl, 1, &count, n, nw, nz, 0, err);
     if (st) return st;
