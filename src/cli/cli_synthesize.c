@@ -20,7 +20,7 @@ static void usage(FILE *f)
 {
     fputs("usage: mlpv synthesize LPVFILE [-o DIR] [--method sf|of] [--basis constant|file|pwl]\n"
           "                        [--ybasis constant|file] [--knots N] [--backoff B] [-q]\n"
-          "       mlpv synthesize SCENARIO [-o DIR] [-q]   (a synthesize section: not yet supported)\n"
+          "       mlpv synthesize SCENARIO [-o DIR] [--set PATH=VALUE] [-q]   (its synthesize section)\n"
           "\n"
           "Full-order LPV controller synthesis on a gridded, rate-bounded system: the controller\n"
           "x_K' = A_K x_K + B_K y, u = C_K x_K + D_K y (output feedback) or u = K x (state\n"
@@ -289,7 +289,5 @@ int cli_synthesize(int argc, char **argv)
         cli_error("synthesize: cannot read %s: %s", a.pos[0], strerror(errno));
         return CLI_USAGE;
     }
-    cli_error("synthesize: %s: a scenario needs a synthesize section (not yet supported); give an "
-              "mlpv-lpv file with a partition", a.pos[0]);
-    return CLI_USAGE;
+    return cli_synthesize_scenario(&a); /* cli_synthesize_scenario.c */
 }
