@@ -1,25 +1,125 @@
-#include "mlpv/mlpv.h"
-#include "mlpv/scenario.h"
-#include "mlpv/synthesize.h"
-#include <stdio.h>
+/* The scenario synthesize section (mlpv/synthesize.h) on examples/synthesize_paper_hard.json
+ * (the seed paper's bridge, its hard vehicle, a midspan force actuator and velocity sensor,
+ * 4 of 10 modes, 3 positions of vehicle 1), checked against a second formulation:
+ *  - the controller closed as a parked vehicle in the plant's own equations
+ *    (mlpv_synth_close_lpv, mlpv_plant_frozen / mlpv_lpv_frozen of the closed plant) gives the
+ *    same frozen closed loop at every grid point as the block formula on the generalized
+ *    plant (mlpv_synthesize_close_frozen): same spectral abscissa and the same H-infinity
+ *    norm from d to w@10 (two computations of one system: 1e-6 relative, the norms' own
+ *    tolerance is 1e-7, so only rounding may differ);
+ *  - the certified gamma bounds every frozen closed loop of the synthesis plant (a Lyapunov
+ *    certificate of level gamma over the grid bounds each frozen norm): max hinf <= gamma;
+ *  - the simulated crossing's peak midspan deflection is lower with the controller than
+ *    open loop (a controller that did not work would not pass). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include <cmocka.h>
 #include <math.h>
-int main(int argc, char **argv) {
-    mlpv_error err; mlpv_scenario *sc = NULL;
-    const char *sets[8]; int ns = 0; for (int i = 2; i < argc; i++) sets[ns++] = argv[i];
-    if (mlpv_scenario_load(argv[1], sets, ns, &sc, &err)) { printf("load: %s (%s)\n", err.message, err.path); return 2; }
-    mlpv_synthesize_spec s; if (mlpv_scenario_synthesize_spec(sc, &s, &err)) { printf("spec: %s\n", err.message); return 2; }
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mlpv/analyze.h"
+#include "mlpv/lpv.h"
+#include "mlpv/norms.h"
+#include "mlpv/synthesize.h"
+
+static mlpv_scenario *load(void)
+{
+    const char *src = getenv("MLPV_SOURCE_DIR");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard.json", src ? src : "..");
+    mlpv_scenario *sc = NULL;
+    mlpv_error err;
+    assert_int_equal(mlpv_scenario_load(path, NULL, 0, &sc, &err), MLPV_OK);
+    return sc;
+}
+
+static double abscissa(const mlpv_mat *A)
+{
+    int n = A->rows;
+    double *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im), a = -INFINITY;
+    mlpv_error err;
+    assert_int_equal(mlpv_mat_eig(A, re, im, &err), MLPV_OK);
+    for (int i = 0; i < n; i++) a = fmax(a, re[i]);
+    free(re), free(im);
+    return a;
+}
+
+static void test_two_formulations(void **state)
+{
+    (void)state;
+    mlpv_scenario *sc = load();
+    mlpv_synthesize_spec s;
+    mlpv_error err;
+    assert_int_equal(mlpv_scenario_synthesize_spec(sc, &s, &err), MLPV_OK);
     mlpv_synthesize_run r;
-    mlpv_status st = mlpv_synthesize_scenario(sc, &s, 1, &r, &err);
-    printf("st %d %s\n", st, st ? err.message : "");
-    printf("status %d msg %s gamma %g opt %g check %g cond %g secs %g sdp %d vars %d size\n", r.of.status, r.of.message, r.of.gamma, r.of.gamma_opt, r.of.check, r.of.max_cond_m, r.of.seconds, r.of.sdp_vars, r.of.sdp_size);
-    mlpv_lpv_verification *v = &r.verify;
-    { mlpv_lpvsys cl; double rate = sc->plant->veh[0].speed;
-      if (!mlpv_synthesize_close_frozen(&r.sys, &r.of, rate, &cl, &err)) {
-        mlpv_lpvsys_frozen_result fr; mlpv_lpvsys_frozen_analysis(&cl, 0, cl.nu, 0, cl.ny, &fr, &err);
-        for (int k = 0; k < fr.npoints; k++) printf("reduced k %d absc %g hinf %g\n", k, fr.abscissa[k], fr.hinf[k]);
-        mlpv_lpvsys_frozen_result_clear(&fr); mlpv_lpvsys_clear(&cl);} else printf("close: %s\n", err.message); }
-    printf("full hinf %g absc %g stable %d tuned g %g hinf %g bound %g\n", v->full_hinf_max, v->full_abscissa_max, v->full_stable, v->tuned_gain, v->tuned_hinf_max, v->tuned_bound);
-    for (int i = 0; i < v->nz; i++) printf("%s peaks %g %g %g\n", v->zname[i], mlpv_lpv_verification_peak(v,0,i), mlpv_lpv_verification_peak(v,1,i), mlpv_lpv_verification_peak(v,2,i));
-    if (v->t) mlpv_lpv_write_verify("/tmp/synscn-scratch", sc->name, v, 1, &err);
-    mlpv_synthesize_run_clear(&r); mlpv_scenario_free(sc); return 0;
+    assert_int_equal(mlpv_synthesize_scenario(sc, &s, 1, &r, &err), MLPV_OK);
+    assert_int_equal(r.of.status, MLPV_CERT_CERTIFIED);
+    /* the block formula on the full-order generalized plant */
+    mlpv_lpvsys cl;
+    assert_int_equal(mlpv_synthesize_close_frozen(&r.full, &r.of, r.rate, &cl, &err), MLPV_OK);
+    mlpv_lpvsys_frozen_result fr;
+    assert_int_equal(mlpv_lpvsys_frozen_analysis(&cl, 0, 1, 0, 1, &fr, &err), MLPV_OK);
+    /* the plant's own equations with the controller vehicle */
+    const mlpv_plant *open = sc->plant;
+    mlpv_plant *closed = NULL;
+    assert_int_equal(mlpv_synth_close_lpv(open, &r.K, &closed, &err), MLPV_OK);
+    int m0 = open->ncontacts, m = closed->ncontacts;
+    const mlpv_vehicle *kv = &closed->veh[closed->nveh - 1];
+    double zeta[64], zd[64];
+    const char *in[1] = {"d"}, *out[1] = {s.z[0]};
+    mlpv_lpv_channels ch;
+    assert_int_equal(mlpv_lpv_channels_parse(closed, in, 1, out, 1, &ch, &err), MLPV_OK);
+    assert_int_equal(ch.nu, 1); /* the vehicle's contact only: the controller's are actuators */
+    for (int k = 0; k < r.sys.npoints; k++) {
+        assert_int_equal(mlpv_analyze_contacts(open, r.sys.param[0].values[k], 0, zeta, zd, NULL, &err), MLPV_OK);
+        for (int c = 0; c < m - m0; c++) {
+            zeta[m0 + c] = mlpv_vehicle_contact_position(kv, c, kv->position);
+            zd[m0 + c] = 0;
+        }
+        mlpv_mat A = {0};
+        assert_int_equal(mlpv_plant_frozen(closed, zeta, zd, &A, NULL, NULL, &err), MLPV_OK);
+        double a = abscissa(&A);
+        printf("X1 = %g: abscissa %.9g (plant) %.9g (block formula)\n", r.sys.param[0].values[k], a, fr.abscissa[k]);
+        assert_true(fabs(a - fr.abscissa[k]) <= 1e-6 * fmax(1, fabs(a)));
+        mlpv_mat_clear(&A);
+        mlpv_ss f;
+        assert_int_equal(mlpv_lpv_frozen(closed, &ch, zeta, zd, &f, &err), MLPV_OK);
+        double h;
+        assert_int_equal(mlpv_hinf_norm(&f, 1e-7, 0, &h, NULL, &err), MLPV_OK);
+        double h2 = fr.hinf[k] / s.z_weight[0];
+        printf("  hinf d -> %s: %.9g (plant) %.9g (block formula)\n", s.z[0], h, h2);
+        assert_true(fabs(h - h2) <= 1e-6 * h);
+        mlpv_ss_clear(&f);
+    }
+    /* the certificate bounds every frozen point of the synthesis plant */
+    mlpv_lpvsys clr;
+    mlpv_lpvsys_frozen_result frr;
+    assert_int_equal(mlpv_synthesize_close_frozen(&r.sys, &r.of, r.rate, &clr, &err), MLPV_OK);
+    assert_int_equal(mlpv_lpvsys_frozen_analysis(&clr, 0, clr.nu, 0, clr.ny, &frr, &err), MLPV_OK);
+    for (int k = 0; k < frr.npoints; k++) {
+        printf("  reduced frozen hinf %.9g <= gamma %.9g\n", frr.hinf[k], r.of.gamma);
+        assert_true(frr.hinf[k] <= r.of.gamma);
+    }
+    /* the crossing */
+    double po = mlpv_lpv_verification_peak(&r.verify, 0, 0), pl = mlpv_lpv_verification_peak(&r.verify, 1, 0);
+    printf("peak %s: open %.6g, LPV %.6g\n", s.z[0], po, pl);
+    assert_true(pl < po);
+    mlpv_lpvsys_frozen_result_clear(&frr);
+    mlpv_lpvsys_clear(&clr);
+    mlpv_lpv_channels_clear(&ch);
+    mlpv_synth_closed_free(closed);
+    mlpv_lpvsys_frozen_result_clear(&fr);
+    mlpv_lpvsys_clear(&cl);
+    mlpv_synthesize_run_clear(&r);
+    mlpv_scenario_free(sc);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_two_formulations)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
 }
