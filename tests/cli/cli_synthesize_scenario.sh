@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# mlpv synthesize SCENARIO end to end on examples/synthesize_paper_hard.json (the seed
+# paper's bridge and hard vehicle, midspan actuator and velocity sensor, 4 of 10 modes,
+# 3 positions): the files, their key numbers against each other, and bad sections exit 2
+# naming the key without writing anything.
+# Usage: bash cli_synthesize_scenario.sh MLPV_BINARY SOURCE_DIR
+set -u
+MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+SRC=$(cd "$2" && pwd)
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+cd "$TMP" || exit 1
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+EX="$SRC/examples/synthesize_paper_hard.json"
+
+"$MLPV" synthesize "$EX" -o S >s.out 2>s.err || fail "synthesize: exit $? ($(cat s.err))"
+for f in synthesize.json controller.json verify.csv verify.json verify.gp; do
+    [ -s "S/$f" ] || fail "S/$f missing"
+done
+grep -q "full-order plant, frozen: stable" s.out || fail "summary: $(cat s.out)"
+python3 - S <<'PY' || fail "S/*.json: see above"
+import json, sys, csv
+d = sys.argv[1]
+s = json.load(open(d + "/synthesize.json"))
+v = json.load(open(d + "/verify.json"))
+c = json.load(open(d + "/controller.json"))
+g = v["gamma"]
+# the same synthesis in both files; gamma is the back-off's (1.02 gamma_opt at most)
+assert abs(s["gamma"] - g) <= 1e-12 * g, (s["gamma"], g)
+assert v["gamma_opt"] <= g <= 1.02 * v["gamma_opt"] * (1 + 1e-9), v
+# verified on all 10 modes: stable, and the frozen norm of the full loop below gamma is not
+# promised (unmodelled modes), but it must be finite
+assert v["full_order_frozen"]["stable"] is True and v["full_order_frozen"]["hinf_max"] > 0, v
+p = v["peaks"]["w@10"]
+assert p["lpv"] < p["open"], p      # the controller lowers the peak of the crossing
+assert p["tuned"] <= p["open"] * (1 + 1e-9), p
+# verify.csv's columns are the peaks of verify.json
+rows = list(csv.DictReader(open(d + "/verify.csv")))
+for k, run in (("w@10:open", "open"), ("w@10:lpv", "lpv"), ("w@10:tuned", "tuned")):
+    m = max(abs(float(r[k])) for r in rows)
+    assert abs(m - p[run]) <= 1e-9 * p[run], (k, m, p[run])
+assert "u1:lpv" in rows[0] and "u:tuned" in rows[0], rows[0].keys()
+PY
+
+# bad sections: exit 2, the key named, no folder written
+bad() { # name, expected text, --set ...
+    local name=$1 want=$2
+    shift 2
+    "$MLPV" synthesize "$EX" -o "B_$name" -q "$@" >b.out 2>b.err
+    local rc=$?
+    [ $rc -eq 2 ] || fail "$name: exit $rc, expected 2 ($(cat b.err))"
+    grep -q -- "$want" b.err || fail "$name: message does not name $want: $(cat b.err)"
+    [ ! -e "B_$name/synthesize.json" ] || fail "$name: wrote a result"
+}
+bad unknown_key "synthesize.gains" --set synthesize.gains=1
+bad actuator "synthesize.actuators\[0\]" --set 'synthesize.actuators=["f@30"]'
+bad actuator_name "synthesize.actuators\[0\]" --set 'synthesize.actuators=["u@10"]'
+bad measurement "synthesize.measurements\[0\]" --set 'synthesize.measurements=["a@10"]'
+bad performance "synthesize.performance\[0\]" --set 'synthesize.performance=["W"]'
+bad method "synthesize.method" --set synthesize.method=hinf
+bad weight "synthesize.performance\[0\].weight" --set 'synthesize.performance=[{"output": "w@10", "weight": -1}]'
+bad grid "synthesize.grid.count" --set synthesize.grid.count=0
+bad rate "synthesize.rate" --set 'synthesize.rate=[0, 10]'
+"$MLPV" synthesize "$SRC/examples/paper_hard.json" -o N -q >n.out 2>n.err
+[ $? -eq 2 ] && grep -q "synthesize section" n.err || fail "no section: $(cat n.err)"
+
+[ $fails -eq 0 ] && echo "cli_synthesize_scenario: all passed"
+exit $((fails > 0))
