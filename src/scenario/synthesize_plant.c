@@ -138,6 +138,31 @@ static void controller_a(const mlpv_lpvsyn_of_result *r, int k, double rate, dou
         }
 }
 
+/* out(r0.., c0..) += L K R: L (n1 x nl, column-major, leading dimension ldl), K (nl x nr,
+ * NULL: the identity), R (nr x n2, leading dimension ldr); out with leading dimension ldo. */
+static void add_lkr(double *out, int ldo, int r0, int c0, int n1, int n2, const double *L, int ldl, int nl,
+                    const mlpv_mat *K, int nr, const double *R, int ldr)
+{
+    for (int i = 0; i < n1; i++)
+        for (int j = 0; j < n2; j++) {
+            double v = 0;
+            for (int q = 0; q < nl; q++) {
+                double lk = 0;
+                if (!K) lk = q < nr ? L[i + (size_t)q * ldl] * R[q + (size_t)j * ldr] : 0;
+                else
+                    for (int s = 0; s < nr; s++) lk += MLPV_AT(K, q, s) * R[s + (size_t)j * ldr];
+                v += K ? L[i + (size_t)q * ldl] * lk : lk;
+            }
+            out[r0 + i + (size_t)(c0 + j) * ldo] += v;
+        }
+}
+
+static void copy_block(double *out, int ldo, int r0, int c0, int n1, int n2, const double *M, int ldm)
+{
+    for (int j = 0; j < n2; j++)
+        for (int i = 0; i < n1; i++) out[r0 + i + (size_t)(c0 + j) * ldo] = M[i + (size_t)j * ldm];
+}
+
 mlpv_status mlpv_synthesize_close_frozen(const mlpv_lpvsys *sys, const mlpv_lpvsyn_of_result *r, double rate,
                                          mlpv_lpvsys *cl, mlpv_error *err)
 {
@@ -162,70 +187,30 @@ mlpv_status mlpv_synthesize_close_frozen(const mlpv_lpvsys *sys, const mlpv_lpvs
         return MLPV_FAIL(err, MLPV_ENOMEM, "closed loop");
     }
     int NU = sys->nu, NY = sys->ny;
+    /* with D22 = 0 (the synthesis refuses otherwise), u = C_K x_K + D_K (C2 x + D21 w):
+     *   A_cl = [A + B2 D_K C2, B2 C_K; B_K C2, A_K]   B_cl = [B1 + B2 D_K D21; B_K D21]
+     *   C_cl = [C1 + D12 D_K C2, D12 C_K]             D_cl = D11 + D12 D_K D21 */
     for (int k = 0; k < sys->npoints; k++) {
         const double *A = sys->A + (size_t)k * nx * nx, *B = sys->B + (size_t)k * nx * NU;
         const double *C = sys->C + (size_t)k * NY * nx, *D = sys->D + (size_t)k * NY * NU;
+        const double *B2 = B + (size_t)nw * nx, *C2 = C + nz, *D12 = D + (size_t)nw * NY, *D21 = D + nz;
         double *Ac = cl->A + (size_t)k * n * n, *Bc = cl->B + (size_t)k * n * nw;
         double *Cc = cl->C + (size_t)k * nz * n, *Dc = cl->D + (size_t)k * nz * nw;
         const mlpv_mat *BK = &r->BK[k], *CK = &r->CK[k], *DK = &r->DK[k];
         controller_a(r, k, rate, AK);
-        /* plant: B2 = B(:, nw..), C2 = C(nz.., :), D12 = D(0..nz, nw..), D21 = D(nz.., 0..nw) */
-        for (int i = 0; i < nx; i++) {
-            for (int j = 0; j < nx; j++) {
-                double a = AT(A, nx, i, j);
-                for (int q = 0; q < nu; q++)
-                    for (int s = 0; s < ny; s++)
-                        a += AT(B, nx, i, nw + q) * MLPV_AT(DK, q, s) * AT(C, NY, nz + s, j);
-                AT(Ac, n, i, j) = a;
-            }
-            for (int j = 0; j < nk; j++) {
-                double a = 0;
-                for (int q = 0; q < nu; q++) a += AT(B, nx, i, nw + q) * MLPV_AT(CK, q, j);
-                AT(Ac, n, i, nx + j) = a;
-            }
-            for (int j = 0; j < nw; j++) {
-                double b = AT(B, nx, i, j);
-                for (int q = 0; q < nu; q++)
-                    for (int s = 0; s < ny; s++)
-                        b += AT(B, nx, i, nw + q) * MLPV_AT(DK, q, s) * AT(D, NY, nz + s, j);
-                AT(Bc, n, i, j) = b;
-            }
-        }
-        for (int i = 0; i < nk; i++) {
-            for (int j = 0; j < nx; j++) {
-                double a = 0;
-                for (int s = 0; s < ny; s++) a += MLPV_AT(BK, i, s) * AT(C, NY, nz + s, j);
-                AT(Ac, n, nx + i, j) = a;
-            }
-            for (int j = 0; j < nk; j++) AT(Ac, n, nx + i, nx + j) = AT(AK, nk, i, j);
-            for (int j = 0; j < nw; j++) {
-                double b = 0;
-                for (int s = 0; s < ny; s++) b += MLPV_AT(BK, i, s) * AT(D, NY, nz + s, j);
-                AT(Bc, n, nx + i, j) = b;
-            }
-        }
-        for (int i = 0; i < nz; i++) {
-            for (int j = 0; j < nx; j++) {
-                double c = AT(C, NY, i, j);
-                for (int q = 0; q < nu; q++)
-                    for (int s = 0; s < ny; s++)
-                        c += AT(D, NY, i, nw + q) * MLPV_AT(DK, q, s) * AT(C, NY, nz + s, j);
-                AT(Cc, nz, i, j) = c;
-            }
-            for (int j = 0; j < nk; j++) {
-                double c = 0;
-                for (int q = 0; q < nu; q++) c += AT(D, NY, i, nw + q) * MLPV_AT(CK, q, j);
-                AT(Cc, nz, i, nx + j) = c;
-            }
-            for (int j = 0; j < nw; j++) {
-                double d = AT(D, NY, i, j);
-                for (int q = 0; q < nu; q++)
-                    for (int s = 0; s < ny; s++)
-                        d += AT(D, NY, i, nw + q) * MLPV_AT(DK, q, s) * AT(D, NY, nz + s, j);
-                AT(Dc, nz, i, j) = d;
-            }
-        }
-        /* D22 = D(nz.., nw..) must be zero (the synthesis refuses otherwise) */
+        copy_block(Ac, n, 0, 0, nx, nx, A, nx);
+        add_lkr(Ac, n, 0, 0, nx, nx, B2, nx, nu, DK, ny, C2, NY);
+        add_lkr(Ac, n, 0, nx, nx, nk, B2, nx, nu, NULL, nu, CK->data, nu);
+        add_lkr(Ac, n, nx, 0, nk, nx, BK->data, nk, ny, NULL, ny, C2, NY);
+        copy_block(Ac, n, nx, nx, nk, nk, AK, nk);
+        copy_block(Bc, n, 0, 0, nx, nw, B, nx);
+        add_lkr(Bc, n, 0, 0, nx, nw, B2, nx, nu, DK, ny, D21, NY);
+        add_lkr(Bc, n, nx, 0, nk, nw, BK->data, nk, ny, NULL, ny, D21, NY);
+        copy_block(Cc, nz, 0, 0, nz, nx, C, NY);
+        add_lkr(Cc, nz, 0, 0, nz, nx, D12, NY, nu, DK, ny, C2, NY);
+        add_lkr(Cc, nz, 0, nx, nz, nk, D12, NY, nu, NULL, nu, CK->data, nu);
+        copy_block(Dc, nz, 0, 0, nz, nw, D, NY);
+        add_lkr(Dc, nz, 0, 0, nz, nw, D12, NY, nu, DK, ny, D21, NY);
     }
     for (int k = 0; k < count; k++) cl->param[0].values[k] = sys->param[0].values[k];
     for (int i = 0; i < nx; i++) snprintf(cl->xname[i], MLPV_NAME_LEN, "%s", sys->xname[i]);

@@ -10,7 +10,13 @@
  *  - the certified gamma bounds every frozen closed loop of the synthesis plant (a Lyapunov
  *    certificate of level gamma over the grid bounds each frozen norm): max hinf <= gamma;
  *  - the simulated crossing's peak midspan deflection is lower with the controller than
- *    open loop (a controller that did not work would not pass). */
+ *    open loop (a controller that did not work would not pass);
+ *  - at one grid point (vehicle 1 at midspan: an LTI problem) the full-order optimum is the
+ *    infimum over every controller, the tuned velocity feedback among them, so gamma_opt <=
+ *    the tuned gain's H-infinity norm on the same weighted channels. The SDP's margins
+ *    (LMIs <= -1e-7 I) can only raise gamma_opt above the infimum, by ~1e-7 relative: 1e-5
+ *    is allowed. Over a grid the two are not ordered: gamma bounds every scheduled motion,
+ *    a frozen norm is only a lower bound of the tuned loop's own rate-bounded bound. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -118,8 +124,28 @@ static void test_two_formulations(void **state)
     mlpv_scenario_free(sc);
 }
 
+static void test_one_point_optimum(void **state)
+{
+    (void)state;
+    mlpv_scenario *sc = load();
+    mlpv_synthesize_spec s;
+    mlpv_error err;
+    assert_int_equal(mlpv_scenario_synthesize_spec(sc, &s, &err), MLPV_OK);
+    s.count = 1, s.from = s.to = 10;
+    mlpv_synthesize_run r;
+    assert_int_equal(mlpv_synthesize_scenario(sc, &s, 0, &r, &err), MLPV_OK);
+    assert_int_equal(r.of.status, MLPV_CERT_CERTIFIED);
+    printf("one point: gamma_opt %.9g, tuned gain %.6g with H-infinity %.9g\n", r.of.gamma_opt,
+           r.verify.tuned_gain, r.verify.tuned_hinf_max);
+    assert_true(r.of.gamma_opt <= r.verify.tuned_hinf_max * (1 + 1e-5));
+    assert_true(r.verify.tuned_gain > 0 && isfinite(r.verify.tuned_hinf_max));
+    mlpv_synthesize_run_clear(&r);
+    mlpv_scenario_free(sc);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_two_formulations)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_two_formulations),
+                                       cmocka_unit_test(test_one_point_optimum)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
