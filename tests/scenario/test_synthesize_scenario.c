@@ -11,6 +11,10 @@
  *    certificate of level gamma over the grid bounds each frozen norm): max hinf <= gamma;
  *  - the simulated crossing's peak midspan deflection is lower with the controller than
  *    open loop (a controller that did not work would not pass);
+ *  - two actuators and a deflection sensor (w@6: the velocity integrated in one more state of
+ *    the controller vehicle): the frequency responses d -> w@10 of both formulations agree
+ *    (1e-8 relative) and the vehicle's loop has the block formula's eigenvalues plus one at
+ *    0 (the integrator's offset from the true deflection, constant; zero from rest);
  *  - at one grid point (vehicle 1 at midspan: an LTI problem) the full-order optimum is the
  *    infimum over every controller, the tuned velocity feedback among them, so gamma_opt <=
  *    the tuned gain's H-infinity norm on the same weighted channels. The SDP's margins
@@ -32,15 +36,20 @@
 #include "mlpv/norms.h"
 #include "mlpv/synthesize.h"
 
-static mlpv_scenario *load(void)
+static mlpv_scenario *load_with(const char *const *sets, int nsets)
 {
     const char *src = getenv("MLPV_SOURCE_DIR");
     char path[1024];
     snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard.json", src ? src : "..");
     mlpv_scenario *sc = NULL;
     mlpv_error err;
-    assert_int_equal(mlpv_scenario_load(path, NULL, 0, &sc, &err), MLPV_OK);
+    assert_int_equal(mlpv_scenario_load(path, sets, nsets, &sc, &err), MLPV_OK);
     return sc;
+}
+
+static mlpv_scenario *load(void)
+{
+    return load_with(NULL, 0);
 }
 
 static double abscissa(const mlpv_mat *A)
@@ -124,6 +133,80 @@ static void test_two_formulations(void **state)
     mlpv_scenario_free(sc);
 }
 
+
+/* Eigenvalues of A: the largest real part among those with |lambda| > tiny, and how many
+ * are at most tiny. */
+static void spectrum(const mlpv_mat *A, double tiny, double *absc, int *nzero)
+{
+    int n = A->rows;
+    double *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im);
+    mlpv_error err;
+    assert_int_equal(mlpv_mat_eig(A, re, im, &err), MLPV_OK);
+    *absc = -INFINITY, *nzero = 0;
+    for (int i = 0; i < n; i++) {
+        if (hypot(re[i], im[i]) <= tiny) (*nzero)++;
+        else *absc = fmax(*absc, re[i]);
+    }
+    free(re), free(im);
+}
+
+static void test_mimo_deflection_sensor(void **state)
+{
+    (void)state;
+    const char *sets[2] = {"synthesize.measurements=[\"v@10\", \"w@6\"]", "synthesize.actuators=[\"f@10\", \"f@6\"]"};
+    mlpv_scenario *sc = load_with(sets, 2);
+    mlpv_synthesize_spec s;
+    mlpv_error err;
+    assert_int_equal(mlpv_scenario_synthesize_spec(sc, &s, &err), MLPV_OK);
+    s.compare = 0;
+    mlpv_synthesize_run r;
+    assert_int_equal(mlpv_synthesize_scenario(sc, &s, 0, &r, &err), MLPV_OK);
+    assert_non_null(r.kbuf); /* a controller */
+    mlpv_lpvsys cl;
+    assert_int_equal(mlpv_synthesize_close_frozen(&r.full, &r.of, r.rate, &cl, &err), MLPV_OK);
+    const mlpv_plant *open = sc->plant;
+    mlpv_plant *closed = NULL;
+    assert_int_equal(mlpv_synth_close_lpv(open, &r.K, &closed, &err), MLPV_OK);
+    assert_int_equal(closed->nx, cl.nx + 1); /* the integrator of w@6 */
+    const mlpv_vehicle *kv = &closed->veh[closed->nveh - 1];
+    int m0 = open->ncontacts, m = closed->ncontacts;
+    assert_int_equal(m - m0, 4); /* two actuators, two sensors */
+    const char *in[1] = {"d"}, *out[1] = {"w@10"};
+    mlpv_lpv_channels ch;
+    assert_int_equal(mlpv_lpv_channels_parse(closed, in, 1, out, 1, &ch, &err), MLPV_OK);
+    double zeta[64], zd[64];
+    for (int k = 0; k < r.sys.npoints; k++) {
+        assert_int_equal(mlpv_analyze_contacts(open, r.sys.param[0].values[k], 0, zeta, zd, NULL, &err), MLPV_OK);
+        for (int c = 0; c < m - m0; c++) zeta[m0 + c] = mlpv_vehicle_contact_position(kv, c, kv->position), zd[m0 + c] = 0;
+        mlpv_ss f, g;
+        memset(&g, 0, sizeof g);
+        assert_int_equal(mlpv_lpv_frozen(closed, &ch, zeta, zd, &f, &err), MLPV_OK);
+        assert_int_equal(mlpv_lpvsys_frozen(&cl, k, 0, 1, 0, 1, &g, &err), MLPV_OK);
+        double a1, a2;
+        int z1, z2;
+        spectrum(&f.A, 1e-7, &a1, &z1);
+        spectrum(&g.A, 1e-7, &a2, &z2);
+        printf("X1 = %g: abscissa %.9g (plant, %d at 0) %.9g (block formula, %d at 0)\n", r.sys.param[0].values[k],
+               a1, z1, a2, z2);
+        assert_int_equal(z1, z2 + 1);
+        assert_true(fabs(a1 - a2) <= 1e-6 * fmax(1, fabs(a2)));
+        const double w[4] = {2, 12.6, 50, 200};
+        for (int i = 0; i < 4; i++) {
+            double s1, s2;
+            assert_int_equal(mlpv_sigma_max(&f, w[i], &s1, &err), MLPV_OK);
+            assert_int_equal(mlpv_sigma_max(&g, w[i], &s2, &err), MLPV_OK);
+            s2 /= s.z_weight[0];
+            assert_true(fabs(s1 - s2) <= 1e-8 * fmax(s1, 1e-300) || (s1 == 0 && s2 == 0));
+        }
+        mlpv_ss_clear(&f), mlpv_ss_clear(&g);
+    }
+    mlpv_lpv_channels_clear(&ch);
+    mlpv_synth_closed_free(closed);
+    mlpv_lpvsys_clear(&cl);
+    mlpv_synthesize_run_clear(&r);
+    mlpv_scenario_free(sc);
+}
+
 static void test_one_point_optimum(void **state)
 {
     (void)state;
@@ -146,6 +229,7 @@ static void test_one_point_optimum(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_two_formulations),
+                                       cmocka_unit_test(test_mimo_deflection_sensor),
                                        cmocka_unit_test(test_one_point_optimum)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
