@@ -289,5 +289,13 @@ int cli_synthesize(int argc, char **argv)
         cli_error("synthesize: cannot read %s: %s", a.pos[0], strerror(errno));
         return CLI_USAGE;
     }
+    const char *given[5] = {fl.method, fl.basis, fl.ybasis, fl.knots, fl.backoff};
+    const char *names[5] = {"--method", "--basis", "--ybasis", "--knots", "--backoff"};
+    for (int i = 0; i < 5; i++)
+        if (given[i]) {
+            cli_error("synthesize: %s applies to LPV files; a scenario's synthesize section says it "
+                      "(e.g. --set synthesize.%s=...)", names[i], names[i] + 2);
+            return CLI_USAGE;
+        }
     return cli_synthesize_scenario(&a); /* cli_synthesize_scenario.c */
 }

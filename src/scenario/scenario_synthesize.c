@@ -119,6 +119,7 @@ static mlpv_status same_motion(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_pl
     const mlpv_vehicle *v0 = &p->veh[0];
     for (int v = 0; v < p->nveh; v++) {
         const mlpv_vehicle *v1 = &p->veh[v];
+        if (!strcmp(v1->model, "controller")) continue; /* a tuned structure law, parked */
         if (v1->acceleration != 0 || v1->speed != v0->speed)
             return mlpv__scn_fail_key(c, sec, "synthesize",
                                       "needs every vehicle at one constant speed (vehicle 1's grid "

@@ -62,6 +62,8 @@ bad method "synthesize.method" --set synthesize.method=hinf
 bad weight "synthesize.performance\[0\].weight" --set 'synthesize.performance=[{"output": "w@10", "weight": -1}]'
 bad grid "synthesize.grid.count" --set synthesize.grid.count=0
 bad rate "synthesize.rate" --set 'synthesize.rate=[0, 10]'
+"$MLPV" synthesize "$EX" -o F -q --method sf >f.out 2>f.err
+[ $? -eq 2 ] && grep -q "synthesize.method" f.err || fail "--method on a scenario: $(cat f.err)"
 "$MLPV" synthesize "$SRC/examples/paper_hard.json" -o N -q >n.out 2>n.err
 [ $? -eq 2 ] && grep -q "synthesize section" n.err || fail "no section: $(cat n.err)"
 
