@@ -52,15 +52,20 @@ static mlpv_scenario *load(void)
     return load_with(NULL, 0);
 }
 
-static double abscissa(const mlpv_mat *A)
+/* Eigenvalues of A: the largest real part among those with |lambda| > tiny, and how many
+ * are at most tiny. */
+static void spectrum(const mlpv_mat *A, double tiny, double *absc, int *nzero)
 {
     int n = A->rows;
-    double *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im), a = -INFINITY;
+    double *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im);
     mlpv_error err;
     assert_int_equal(mlpv_mat_eig(A, re, im, &err), MLPV_OK);
-    for (int i = 0; i < n; i++) a = fmax(a, re[i]);
+    *absc = -INFINITY, *nzero = 0;
+    for (int i = 0; i < n; i++) {
+        if (hypot(re[i], im[i]) <= tiny) (*nzero)++;
+        else *absc = fmax(*absc, re[i]);
+    }
     free(re), free(im);
-    return a;
 }
 
 static void test_two_formulations(void **state)
@@ -97,7 +102,9 @@ static void test_two_formulations(void **state)
         }
         mlpv_mat A = {0};
         assert_int_equal(mlpv_plant_frozen(closed, zeta, zd, &A, NULL, NULL, &err), MLPV_OK);
-        double a = abscissa(&A);
+        double a;
+        int nz0;
+        spectrum(&A, 0, &a, &nz0);
         printf("X1 = %g: abscissa %.9g (plant) %.9g (block formula)\n", r.sys.param[0].values[k], a, fr.abscissa[k]);
         assert_true(fabs(a - fr.abscissa[k]) <= 1e-6 * fmax(1, fabs(a)));
         mlpv_mat_clear(&A);
@@ -133,22 +140,6 @@ static void test_two_formulations(void **state)
     mlpv_scenario_free(sc);
 }
 
-
-/* Eigenvalues of A: the largest real part among those with |lambda| > tiny, and how many
- * are at most tiny. */
-static void spectrum(const mlpv_mat *A, double tiny, double *absc, int *nzero)
-{
-    int n = A->rows;
-    double *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im);
-    mlpv_error err;
-    assert_int_equal(mlpv_mat_eig(A, re, im, &err), MLPV_OK);
-    *absc = -INFINITY, *nzero = 0;
-    for (int i = 0; i < n; i++) {
-        if (hypot(re[i], im[i]) <= tiny) (*nzero)++;
-        else *absc = fmax(*absc, re[i]);
-    }
-    free(re), free(im);
-}
 
 static void test_mimo_deflection_sensor(void **state)
 {
