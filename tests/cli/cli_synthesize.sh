@@ -188,7 +188,7 @@ for flags in "--backoff -1" "--backoff nan" "--knots 1.5 --basis pwl" "--knots 3
     [ ! -e out_flags ] || fail "synthesize $flags: output folder created"
 done
 out=$("$MLPV" synthesize "$SRC/examples/paper_hard.json" -o out_scn 2>&1)
-[ $? -eq 2 ] && echo "$out" | grep -q 'synthesize section (not yet supported)' || fail "scenario source: $out"
+[ $? -eq 2 ] && echo "$out" | grep -q 'no synthesize section' || fail "scenario source: $out"
 out=$("$MLPV" synthesize missing.json -o out_missing 2>&1)
 [ $? -eq 2 ] && echo "$out" | grep -q 'cannot read missing.json' || fail "missing file: $out"
 "$MLPV" synthesize --help | grep -q 'controller.h' || fail "--help does not list controller.h"
