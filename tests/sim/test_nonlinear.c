@@ -580,6 +580,45 @@ static void test_rows_match_linear_models(void **state)
     }
 }
 
+/* ARKODE's SDIRK (MLPV_SIM_SDIRK) on the bent quarter car over a 3 cm pothole with a
+ * unilateral tyre: Newton iterations on a nonlinear plant, kinks and lift-off as roots. It
+ * must see the same lift-offs and touchdowns as CVODE's BDF 5 and agree to 1e-4 of the
+ * peaks (the SPEC's promise for peaks) at rtol 1e-8 each (measured: 3.2e-7 in w, 2.5e-6
+ * in W; worst rows 9.2e-7, 4.8e-6). */
+static void test_sdirk_nonlinear_liftoff(void **state)
+{
+    (void)state;
+    mlpv_plant *p = bent_plant();
+    mlpv_sim_result b, s;
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    double pts[1] = {10};
+    o.points = pts, o.npoints = 1, o.duration = 2.0, o.rtol = 1e-8;
+    mlpv_error e;
+    o.method = MLPV_SIM_BDF, o.max_order = 5;
+    assert_int_equal(mlpv_simulate(p, &o, &b, &e), 0);
+    o.method = MLPV_SIM_SDIRK, o.max_order = 0;
+    assert_int_equal(mlpv_simulate(p, &o, &s, &e), 0);
+    assert_int_equal(s.stats.method, MLPV_SIM_SDIRK);
+    double wp = 0, fp = 0, dw = 0, df = 0, pw = 0, ps = 0, fw = 0, fs = 0;
+    for (int k = 0; k < b.nt; k++) {
+        wp = fmax(wp, fabs(b.w[k])), dw = fmax(dw, fabs(s.w[k] - b.w[k]));
+        fp = fmax(fp, fabs(b.W[k])), df = fmax(df, fabs(s.W[k] - b.W[k]));
+        pw = fmax(pw, b.w[k]), ps = fmax(ps, s.w[k]), fw = fmax(fw, b.W[k]), fs = fmax(fs, s.W[k]);
+    }
+    print_message("SDIRK on the bent quarter car: BDF %ld lift-offs, %ld touchdowns, %ld events; "
+                  "SDIRK %ld, %ld, %ld; peaks differ by %.2e (w), %.2e (W); worst rows %.2e, %.2e\n",
+                  b.stats.liftoffs, b.stats.touchdowns, b.stats.events, s.stats.liftoffs,
+                  s.stats.touchdowns, s.stats.events, fabs(ps / pw - 1), fabs(fs / fw - 1), dw / wp,
+                  df / fp);
+    assert_true(b.stats.liftoffs > 0);
+    assert_int_equal(s.stats.liftoffs, b.stats.liftoffs);
+    assert_int_equal(s.stats.touchdowns, b.stats.touchdowns);
+    assert_true(fabs(ps / pw - 1) < 1e-4 && fabs(fs / fw - 1) < 1e-4);
+    mlpv_sim_result_clear(&b), mlpv_sim_result_clear(&s);
+    mlpv_plant_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -590,6 +629,7 @@ int main(void)
         cmocka_unit_test(test_bilinear_energy),
         cmocka_unit_test(test_platoon_piecewise_spring),
         cmocka_unit_test(test_rows_match_linear_models),
+        cmocka_unit_test(test_sdirk_nonlinear_liftoff),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 /* Time-step convergence: the same sprung-mass crossing integrated at several tolerances
  * agrees with the tightest run, and the default tolerances give peaks to 4 digits and the
- * whole time history to the tolerance's promise. */
+ * whole time history to the tolerance's promise; the SDIRK methods (MLPV_SIM_SDIRK) against
+ * BDF 5 at rtol 1e-11. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -162,10 +163,91 @@ static void test_history_to_the_tolerance(void **state)
     mlpv_plant_free(p);
 }
 
+static void run_method(const mlpv_plant *p, mlpv_sim_method method, int order, double rtol,
+                double duration, mlpv_sim_result *r)
+{
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    static const double pts[1] = {10};
+    o.points = pts, o.npoints = 1, o.method = method, o.max_order = order, o.rtol = rtol;
+    o.duration = duration;
+    mlpv_error e;
+    assert_int_equal(mlpv_simulate(p, &o, r, &e), 0);
+    assert_int_equal(r->stats.method, method);
+}
+
+/* Peak and worst-row errors of midspan deflection and dynamic contact force, relative to
+ * the reference's peaks. */
+static void errors(const mlpv_plant *p, const mlpv_sim_result *a, const mlpv_sim_result *ref,
+                   double e[4])
+{
+    int m = p->ncontacts;
+    double wp = 0, fp = 0, wa = 0, fa = 0, hw = 0, hf = 0;
+    assert_int_equal(a->nt, ref->nt);
+    for (int k = 0; k < ref->nt; k++) {
+        wp = fmax(wp, fabs(ref->w[k])), wa = fmax(wa, fabs(a->w[k]));
+        hw = fmax(hw, fabs(a->w[k] - ref->w[k]));
+        for (int j = 0; j < m; j++) {
+            double f = a->W[(size_t)k * m + j] - p->d[j], fr = ref->W[(size_t)k * m + j] - p->d[j];
+            fp = fmax(fp, fabs(fr)), fa = fmax(fa, fabs(f)), hf = fmax(hf, fabs(f - fr));
+        }
+    }
+    e[0] = fabs(wa / wp - 1), e[1] = fabs(fa / fp - 1), e[2] = hw / wp, e[3] = hf / fp;
+}
+
+/* Measured at 10 modes, order 4 (peak w, peak force, worst row w, worst row force), the
+ * test prints them: rtol 1e-5: 9.8e-8, 1.8e-6, 2.3e-6, 5.5e-5 (1099 steps); the default
+ * 1e-6: 6.6e-9, 1.3e-7, 4.5e-7, 3.9e-6 (2049 steps; CVODE's Adams 5: 4.1e-9, 7.9e-8,
+ * 1.4e-7, 1.8e-6 in 5190 steps); 1e-7: 4.4e-10, 3.1e-8, 5.2e-8, 2.9e-7. The bounds at
+ * 1e-6 are about 10x the measured values (a change of method, order or solver that loses
+ * an order of magnitude fails), and every error must fall from 1e-5 to 1e-7. */
+/* ARKODE's SDIRK 5-3-4 (MLPV_SIM_SDIRK, one exact Newton iteration per stage on this linear
+ * plant) against CVODE's BDF 5 at rtol 1e-11, another method of another family. */
+static void test_sdirk_against_bdf5(void **state)
+{
+    (void)state;
+    mlpv_plant *p = make_platoon(10);
+    mlpv_sim_result ref, a;
+    run_method(p, MLPV_SIM_BDF, 5, 1e-11, 0, &ref);
+    double e[3][4];
+    const double rtols[3] = {1e-5, 1e-6, 1e-7};
+    for (int i = 0; i < 3; i++) {
+        run_method(p, MLPV_SIM_SDIRK, 0, rtols[i], 0, &a);
+        errors(p, &a, &ref, e[i]);
+        print_message("SDIRK 5-3-4 rtol %.0e: %ld steps, errors peak w %.2e, peak force %.2e, "
+                      "worst row w %.2e, worst row force %.2e\n",
+                      rtols[i], a.stats.steps, e[i][0], e[i][1], e[i][2], e[i][3]);
+        assert_true(a.stats.steps > 0 && a.stats.rhs_evals > a.stats.steps);
+        mlpv_sim_result_clear(&a);
+    }
+    for (int q = 0; q < 4; q++) assert_true(e[2][q] < e[0][q]); /* converges */
+    assert_true(e[1][0] < 1e-7 && e[1][1] < 2e-6);              /* peaks */
+    assert_true(e[1][2] < 5e-6 && e[1][3] < 5e-5);              /* history */
+    mlpv_sim_result_clear(&ref);
+    mlpv_plant_free(p);
+}
+
+static void test_sdirk_bad_order(void **state)
+{
+    (void)state;
+    mlpv_plant *p = make_platoon(2);
+    mlpv_sim_options o;
+    mlpv_sim_options_default(&o);
+    o.method = MLPV_SIM_SDIRK, o.max_order = 1;
+    mlpv_sim_result r;
+    mlpv_error e;
+    assert_int_equal(mlpv_simulate(p, &o, &r, &e), MLPV_EINVAL);
+    o.max_order = 6;
+    assert_int_equal(mlpv_simulate(p, &o, &r, &e), MLPV_EINVAL);
+    mlpv_plant_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_tolerance_convergence),
                                        cmocka_unit_test(test_tolerance_many_modes),
-                                       cmocka_unit_test(test_history_to_the_tolerance)};
+                                       cmocka_unit_test(test_history_to_the_tolerance),
+                                       cmocka_unit_test(test_sdirk_against_bdf5),
+                                       cmocka_unit_test(test_sdirk_bad_order)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
