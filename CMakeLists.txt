@@ -51,9 +51,23 @@ if(NOT CSDP_LIBRARY OR NOT CSDP_INCLUDE_DIR)
   message(FATAL_ERROR "mlpv needs CSDP: install the Debian package 'libsdp-dev' (apt-get install libsdp-dev)")
 endif()
 mlpv_require_pc(MATIO matio libmatio-dev)
-set(MLPV_DEPS PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON PkgConfig::NLOPT PkgConfig::MATIO
+# matio is loaded when a .mat file is first used (src/base/matio_lazy.c), not linked: its
+# dependencies (HDF5, curl, gnutls, ...) cost every process ~16 ms of start-up. Its soname
+# is read here from the library pkg-config found.
+set(MLPV_MATIO_SONAME "libmatio.so")
+find_library(MLPV_MATIO_FILE NAMES matio HINTS ${MATIO_LIBRARY_DIRS})
+find_program(MLPV_OBJDUMP objdump)
+if(MLPV_MATIO_FILE AND MLPV_OBJDUMP)
+  execute_process(COMMAND ${MLPV_OBJDUMP} -p ${MLPV_MATIO_FILE} OUTPUT_VARIABLE _mlpv_dump ERROR_QUIET)
+  string(REGEX MATCH "SONAME +([^ \n]+)" _mlpv_so "${_mlpv_dump}")
+  if(CMAKE_MATCH_1)
+    set(MLPV_MATIO_SONAME "${CMAKE_MATCH_1}")
+  endif()
+endif()
+message(STATUS "matio: loaded at first use as ${MLPV_MATIO_SONAME}")
+set(MLPV_DEPS PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON PkgConfig::NLOPT
   SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
-  ${CSDP_LIBRARY} m pthread)
+  ${CSDP_LIBRARY} ${CMAKE_DL_LIBS} m pthread)
 # MPI is optional: without it mlpv sweep runs in one process (src/sweep/sweep_mpi.c is left out)
 set(MLPV_HAVE_MPI OFF)
 if(MLPV_MPI)
@@ -112,8 +126,9 @@ foreach(layer IN LISTS MLPV_LAYERS)
   add_library(mlpv_${layer} OBJECT ${sources})
   set_target_properties(mlpv_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(mlpv_${layer} PRIVATE ${MLPV_PUBLIC_INCLUDE} ${MLPV_PRIVATE_INCLUDE_DIRS}
-    ${CSDP_INCLUDE_DIR})
-  target_compile_definitions(mlpv_${layer} PRIVATE MLPV_LAYER=${rank} ${MLPV_LAYER_RANKS})
+    ${CSDP_INCLUDE_DIR} ${MATIO_INCLUDE_DIRS})
+  target_compile_definitions(mlpv_${layer} PRIVATE MLPV_LAYER=${rank} ${MLPV_LAYER_RANKS}
+    MLPV_MATIO_SONAME="${MLPV_MATIO_SONAME}")
   target_link_libraries(mlpv_${layer} PRIVATE ${MLPV_DEPS})
   list(APPEND MLPV_OBJECTS $<TARGET_OBJECTS:mlpv_${layer}>)
   math(EXPR rank "${rank} + 1")
@@ -142,7 +157,7 @@ target_link_libraries(mlpv_cli PRIVATE mlpv)
 
 # make install PREFIX=... (SPEC "Installing the library")
 file(RELATIVE_PATH MLPV_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
-set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsdp -lm -lpthread")
+set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsdp -ldl -lm -lpthread")
 if(MLPV_HAVE_MPI) # the MPI libraries as FindMPI found them (full paths)
   list(JOIN MPI_C_LIBRARIES " " mpi_libs)
   string(APPEND MLPV_PC_PRIVATE_LIBS " ${mpi_libs}")

@@ -11,7 +11,8 @@ foreach(src ${MLPV_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${MLPV_TEST_SUPPORT})
   target_include_directories(${name} PRIVATE ${MLPV_PRIVATE_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${name} PRIVATE mlpv PkgConfig::CMOCKA)
+  # PkgConfig::MATIO: the tests that write or read .mat files with matio themselves
+  target_link_libraries(${name} PRIVATE mlpv PkgConfig::CMOCKA PkgConfig::MATIO)
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "MLPV_SOURCE_DIR=${CMAKE_SOURCE_DIR};MLPV_BINARY_DIR=${CMAKE_BINARY_DIR};CMOCKA_MESSAGE_OUTPUT=stdout")

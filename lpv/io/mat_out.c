@@ -125,7 +125,8 @@ mlpv_status mlpv__mat_begin(mlpv__mat_file *w, const char *dir, const char *name
     fclose(w->a.f); /* matio opens the file by name */
     w->a.f = NULL;
     if ((w->mat = Mat_CreateVer(w->a.tmp, NULL, MAT_FT_MAT5))) return MLPV_OK;
-    s = MLPV_FAIL(err, MLPV_EIO, "cannot create %s (matio)", w->a.final);
+    s = mlpv__matio_error() ? MLPV_FAIL(err, MLPV_EIO, "cannot create %s: %s", w->a.final, mlpv__matio_error())
+                            : MLPV_FAIL(err, MLPV_EIO, "cannot create %s (matio)", w->a.final);
     mlpv__afile_abort(&w->a);
     return s;
 }

@@ -11,7 +11,7 @@
 #include "mlpv/ss.h"
 #include "mlpv/status.h"
 
-#include <matio.h>
+#include "matio_lazy.h"
 #include <stddef.h>
 
 typedef struct {

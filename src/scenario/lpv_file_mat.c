@@ -5,7 +5,7 @@
 
 #include "input_file.h"
 
-#include <matio.h>
+#include "matio_lazy.h"
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -273,6 +273,8 @@ mlpv_status mlpv__lpvf_read_mat(const char *path, mlpv_lpvsys *s, mlpv_error *er
     if (st) return st;
     fclose(f);
     mat_ctx m = {{path, err}, Mat_Open(path, MAT_ACC_RDONLY)};
+    if (!m.mat && mlpv__matio_error())
+        return MLPV_FAIL(err, MLPV_EIO, "%.300s: %s", path, mlpv__matio_error());
     if (!m.mat) return MLPV_FAIL(err, MLPV_ESCENARIO, "%.300s: not a MAT file matio can read", path);
     st = read_all(&m, s);
     Mat_Close(m.mat);
