@@ -331,6 +331,19 @@ static void trace_free(trace *r)
     free(r->w), free(r->W);
 }
 
+/* The cheapest of n runs (times t, errors e) whose four errors are all at most bound's;
+ * -1 if none. */
+static int cheapest_as_accurate(int n, const double *t, const double (*e)[4], const double bound[4])
+{
+    int best = -1;
+    for (int k = 0; k < n; k++) {
+        int ok = 1;
+        for (int q = 0; q < 4; q++) ok &= e[k][q] <= bound[q];
+        if (ok && (best < 0 || t[k] < t[best])) best = k;
+    }
+    return best;
+}
+
 /* Work-precision: mlpv at several rtol and fixed-step RK4 at several h, CPU time against
  * the errors of each (peaks and the worst row) from a tight reference (BDF 5 at rtol
  * 1e-11); then, for each mlpv run, the cheapest RK4 run at least as accurate in every
@@ -385,12 +398,7 @@ static void work_precision(const mlpv_plant *p, const char *py, int quick)
         trace_free(&a);
     }
     for (int i = 0; i < NR; i++) {
-        int best = -1;
-        for (int k = 0; k < nk; k++) {
-            int ok = 1;
-            for (int q = 0; q < 4; q++) ok &= ek[k][q] <= em[i][q];
-            if (ok && (best < 0 || tk[k] < tk[best])) best = k;
-        }
+        int best = cheapest_as_accurate(nk, tk, (const double (*)[4])ek, em[i]);
         if (best < 0)
             printf("mlpv rtol %.0e: no RK4 run above is as accurate in all four errors: RK4 needs "
                    "more than %.1fx the time (its finest run)\n",
@@ -439,12 +447,7 @@ static void work_precision(const mlpv_plant *p, const char *py, int quick)
             }
         }
         for (int i = 0; i < NR; i++) {
-            int best = -1;
-            for (int k = 0; k < ns; k++) {
-                int ok = 1;
-                for (int q = 0; q < 4; q++) ok &= es[k][q] <= em[i][q];
-                if (ok && (best < 0 || ts[k] < ts[best])) best = k;
-            }
+            int best = cheapest_as_accurate(ns, ts, (const double (*)[4])es, em[i]);
             if (best < 0)
                 printf("mlpv rtol %.0e: no SciPy run above is as accurate in all four errors\n", rtols[i]);
             else
@@ -455,14 +458,10 @@ static void work_precision(const mlpv_plant *p, const char *py, int quick)
 
     /* The perf issue's yardstick: the cheapest run of each whose two peak errors are both
      * within 5e-7. */
-    const double PEAK = 5e-7;
-    int bm = -1, bk = -1, bs = -1;
-    for (int i = 0; i < NR; i++)
-        if (em[i][0] <= PEAK && em[i][1] <= PEAK && (bm < 0 || tm[i] < tm[bm])) bm = i;
-    for (int k = 0; k < nk; k++)
-        if (ek[k][0] <= PEAK && ek[k][1] <= PEAK && (bk < 0 || tk[k] < tk[bk])) bk = k;
-    for (int k = 0; k < ns; k++)
-        if (es[k][0] <= PEAK && es[k][1] <= PEAK && (bs < 0 || ts[k] < ts[bs])) bs = k;
+    const double PEAK = 5e-7, peaks_only[4] = {PEAK, PEAK, INFINITY, INFINITY};
+    int bm = cheapest_as_accurate(NR, tm, (const double (*)[4])em, peaks_only);
+    int bk = cheapest_as_accurate(nk, tk, (const double (*)[4])ek, peaks_only);
+    int bs = cheapest_as_accurate(ns, ts, (const double (*)[4])es, peaks_only);
     if (bm < 0)
         printf("peaks to %.0e: no mlpv run reaches it\n", PEAK);
     else {

@@ -13,7 +13,7 @@
  * no memory traffic, no library), whose 2-thread speed-up is what these 2 cores give to
  * perfectly independent work (virtual CPUs may share a physical core or its frequency).
  * Usage: bench_threads [--crossings K] [--reps R] [--modes N] [--threads T] */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE /* getloadavg, wait4 (bench_process.h) */
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -22,17 +22,11 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_process.h"
 #include "mlpv/sim.h"
 #include "paper_platoon.h"
 
 static const double points[3] = {5.0, 10.0, 15.0};
-
-static double clock_s(clockid_t id)
-{
-    struct timespec ts;
-    clock_gettime(id, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void die(const char *what, const mlpv_error *e)
 {
@@ -97,16 +91,22 @@ static void *kernel_worker(void *arg)
     return NULL;
 }
 
+/* T threads of fn on arg, joined: wall and process CPU seconds. */
+static void timed_threads(int T, void *(*fn)(void *), void *arg, double *wall, double *cpu)
+{
+    pthread_t th[16];
+    double w0 = bench_now(), c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
+    for (int i = 0; i < T; i++)
+        if (pthread_create(&th[i], NULL, fn, arg)) die("pthread_create", NULL);
+    for (int i = 0; i < T; i++) pthread_join(th[i], NULL);
+    *wall = bench_now() - w0, *cpu = bench_clock(CLOCK_PROCESS_CPUTIME_ID) - c0;
+}
+
 static void run_kernel(int units, int T, double *wall, double *cpu)
 {
     kjob jb = {.units = units};
     atomic_init(&jb.next, 0);
-    pthread_t th[16];
-    double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    for (int i = 0; i < T; i++)
-        if (pthread_create(&th[i], NULL, kernel_worker, &jb)) die("pthread_create", NULL);
-    for (int i = 0; i < T; i++) pthread_join(th[i], NULL);
-    *wall = clock_s(CLOCK_MONOTONIC) - w0, *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    timed_threads(T, kernel_worker, &jb, wall, cpu);
 }
 
 /* K crossings on T threads: wall and process CPU seconds. */
@@ -115,25 +115,9 @@ static void run(int modes, int K, int T, double *wall, double *cpu, double wmax[
     job jb = {.modes = modes, .crossings = K, .wmax = {INFINITY, -INFINITY}};
     atomic_init(&jb.next, 0);
     pthread_mutex_init(&jb.lock, NULL);
-    pthread_t th[16];
-    double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    for (int i = 0; i < T; i++)
-        if (pthread_create(&th[i], NULL, worker, &jb)) die("pthread_create", NULL);
-    for (int i = 0; i < T; i++) pthread_join(th[i], NULL);
-    *wall = clock_s(CLOCK_MONOTONIC) - w0, *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    timed_threads(T, worker, &jb, wall, cpu);
     wmax[0] = jb.wmax[0], wmax[1] = jb.wmax[1];
     pthread_mutex_destroy(&jb.lock);
-}
-
-static double loadavg(void)
-{
-    double l = NAN;
-    FILE *f = fopen("/proc/loadavg", "r");
-    if (f) {
-        if (fscanf(f, "%lf", &l) != 1) l = NAN;
-        fclose(f);
-    }
-    return l;
 }
 
 int main(int argc, char **argv)
@@ -153,7 +137,7 @@ int main(int argc, char **argv)
     }
     printf("bench_threads: %d crossings of the paper's hard platoon (%d modes) per run, best of "
            "%d, threads 1..%d, load average %.2f at the start\n",
-           K, modes, reps, tmax, loadavg());
+           K, modes, reps, tmax, bench_load1());
     double base_wall = 0, base_cpu = 0, ref = NAN, kbase = 0;
     int fails = 0;
     for (int T = 1; T <= tmax; T++) { /* the hardware's ceiling first */
@@ -165,7 +149,7 @@ int main(int argc, char **argv)
         }
         if (T == 1) kbase = bw;
         printf("kernel  %2d: wall %8.3f s, CPU %8.3f s  speed-up %5.2fx (the hardware's), load %.2f\n",
-               T, bw, bc, kbase / bw, loadavg());
+               T, bw, bc, kbase / bw, bench_load1());
     }
     for (int T = 1; T <= tmax; T++) {
         double bw = INFINITY, bc = INFINITY, wm[2];
@@ -179,7 +163,7 @@ int main(int argc, char **argv)
         if (T == 1) base_wall = bw, base_cpu = bc;
         printf("threads %2d: wall %8.3f s (%7.1f crossings/s), CPU %8.3f s (%6.3f ms/crossing)"
                "  speed-up %5.2fx, CPU ratio %5.2f, load %.2f\n",
-               T, bw, K / bw, bc, 1e3 * bc / K, base_wall / bw, bc / base_cpu, loadavg());
+               T, bw, K / bw, bc, 1e3 * bc / K, base_wall / bw, bc / base_cpu, bench_load1());
     }
     printf("peak midspan deflection %.9g m in every crossing: %s\n", ref,
            fails ? "NO (threads changed a result)" : "yes");

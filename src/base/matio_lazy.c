@@ -35,11 +35,11 @@ static void load(void)
                  MLPV_MATIO_SONAME, e ? e : "cannot load it");
         return;
     }
-#define GET(field, name)                                                                  \
-    if (!(*(void **)&fn.field = dlsym(h, name))) {                                        \
-        snprintf(why, sizeof why, "%s has no %s", MLPV_MATIO_SONAME, name);               \
-        fn.Open = NULL, fn.CreateVer = NULL; /* the entry points: nothing else is reached */ \
-        return;                                                                           \
+    /* Mat_Open last: ready() reads it as "every one was found" */
+#define GET(field, name)                                                    \
+    if (!(*(void **)&fn.field = dlsym(h, name))) {                          \
+        snprintf(why, sizeof why, "%s has no %s", MLPV_MATIO_SONAME, name); \
+        return;                                                             \
     }
     GET(Close, "Mat_Close")
     GET(VarCreate, "Mat_VarCreate")
@@ -66,8 +66,7 @@ const char *mlpv__matio_error(void)
     return ready() ? NULL : why;
 }
 
-/* The two ways in load matio; every other call needs a mat_t or matvar_t that only they
- * (or Mat_VarCreate) make, so matio is there by then. */
+/* Each wrapper loads matio if need be and fails as matio would when it cannot. */
 mat_t *mlpv__Mat_Open(const char *matname, int mode)
 {
     return ready() ? fn.Open(matname, mode) : NULL;

@@ -73,23 +73,26 @@ int cli_stage_fail(mlpv__stage *st, mlpv_error *err)
     return CLI_FAILED;
 }
 
+static void say_nothing_kept(const char *dir)
+{
+    cli_error("%s: nothing of this run was kept (the folder holds what it held before)", dir);
+}
+
 int cli_stage_commit(mlpv__stage *st, const char *const *files)
 {
     mlpv_error err;
     mlpv_error_clear(&err);
     if (!mlpv__stage_commit(st, files, &err)) return CLI_OK;
     cli_report_error(NULL, &err);
-    cli_error("%s: nothing of this run was kept (the folder holds what it held before)", st->dir);
+    say_nothing_kept(st->dir);
     return CLI_FAILED;
 }
 
 void cli_stage_abandon(mlpv__stage *st)
 {
-    char dir[sizeof st->dir];
-    snprintf(dir, sizeof dir, "%s", st->dir);
     int was_open = st->open;
-    mlpv__stage_abort(st);
-    if (was_open) cli_error("%s: nothing of this run was kept (the folder holds what it held before)", dir);
+    mlpv__stage_abort(st); /* st->dir stays as it was */
+    if (was_open) say_nothing_kept(st->dir);
 }
 
 int cli_gnuplot(void)

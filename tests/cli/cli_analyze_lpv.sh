@@ -9,15 +9,8 @@
 #    mlpv analyze on the scenario itself (relative 1e-6: both norms to 1e-7);
 #  - bad files and flags: exit 2 with a message naming the file and what is wrong.
 # Usage: bash cli_analyze_lpv.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 PY=$(command -v python3 || true)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 "$MLPV" analyze "$SRC/examples/lpv_grid_analysis.json" -o ga >ga.out 2>&1 || fail "grid analysis example: exit $?"
 grep -q 'l2gain certified' ga.out || fail "l2gain not certified: $(cat ga.out)"
@@ -77,5 +70,4 @@ done
 "$MLPV" analyze "$SRC/examples/lpv_grid_analysis.json" --compute eig -o e -q || fail "--compute eig"
 [ ! -e e/certificate.json ] || fail "--compute eig wrote certificate.json"
 
-[ $fails -eq 0 ] && echo "cli_analyze_lpv: all checks passed"
-exit $((fails > 0))
+finish

@@ -7,14 +7,7 @@
 # not. The verdict now uses a tolerance relative to the spectrum's scale: stable where
 # abscissa < -1e-8 max|lambda| (analyze.h MLPV_STABILITY_RTOL), marginal within it.
 # Usage: bash cli_analyze_marginal.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 EX="$SRC/examples/tune_platoon.json" # its sprung mass, alone (platoon count 1)
 AN='analyze={"grid": {"from": -5, "to": 25, "count": 7}, "speeds": [5, 10, 15, 20], "compute": ["eig", "h2", "hinf"]}'
 
@@ -56,8 +49,4 @@ for x in (-5.0, 25.0):
 print("counts undamped", c, "damped", jd["counts"])
 EOF
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

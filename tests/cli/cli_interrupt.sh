@@ -5,14 +5,7 @@
 # SIGINT while it simulates. Neither leaves the staging folder. Before, the half-written
 # temporary file stayed (686 MB once). The signal still ends the process (exit 128 + N).
 # Usage: bash cli_interrupt.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 EX="$SRC/examples/paper_hard.json"
 
 "$MLPV" simulate "$EX" -o D -q --set simulate.output_step=0.01 || fail "first run: exit $?"
@@ -51,8 +44,4 @@ pid=$!
 sleep 1
 stop_and_check INT 130 "while simulating"
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

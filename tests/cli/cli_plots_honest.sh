@@ -9,14 +9,7 @@
 #  - piers marked on multi-span plots (positions.png, envelope.png);
 #  - a multiplot has a row per panel (envelope.png had a blank third row).
 # Usage: bash cli_plots_honest.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 "$MLPV" analyze "$SRC/examples/tune_platoon.json" -o H -q --set platoon.count=1 \
     --set 'analyze={"grid": {"from": 0, "to": 40, "count": 41}, "speeds": [10, 12, 20, 40, 45, 60], "compute": ["eig"]}' ||
@@ -89,8 +82,4 @@ if command -v gnuplot >/dev/null; then
     for f in H/heatmap.png H/rootloci.png Q/simulate.png P/positions.png P/envelope.png; do [ -s "$f" ] || fail "$f not drawn"; done
 fi
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

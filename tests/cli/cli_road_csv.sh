@@ -9,14 +9,7 @@
 # (seed 2024), 251e-6 (7), 255e-6 (99) for class C. A smooth road writes no road.csv, and
 # none is left from an earlier run.
 # Usage: bash cli_road_csv.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 EX="$SRC/examples/iso_road_class_c.json"
 LONG=(--set vehicles[0].position=-300 --set simulate.plots=false --set simulate.output_step=0.01)
 
@@ -60,8 +53,4 @@ mkdir -p S && echo old >S/road.csv
 "$MLPV" simulate "$SRC/examples/paper_hard.json" -o S -q --set simulate.plots=false || fail "smooth: exit $?"
 [ -e S/road.csv ] && fail "smooth road: road.csv left"
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

@@ -5,14 +5,7 @@
 # unless --large is given. The estimates are checked against real runs: the CSV bytes and
 # the peak memory per row of two smaller simulations, scaled to the refused one.
 # Usage: bash cli_size_limit.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 EX="$SRC/examples/paper_hard.json" # 5 vehicles, 3 points, 30 states, 3.67 s
 
 # --- a simulation of 3.67e7 rows (output_step 1e-7): refused at once ---
@@ -77,8 +70,4 @@ rc=$?
 grep -q "1000000 positions x 64 speeds (30 states) needs about" a.err || fail "big analyze: message: $(cat a.err)"
 [ -z "$(ls -A A 2>/dev/null)" ] || fail "big analyze: files written: $(ls -A A)"
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

@@ -19,15 +19,8 @@
 #  - bad input: no partition, D22 != 0, a partition that does not add up, non-finite
 #    entries, unknown flags, a scenario: exit 2, a message naming what and where, no output.
 # Usage: bash cli_synthesize.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 PY=$(command -v python3 || true)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 SMALL=$SRC/tests/cli/data/lpv_small_plant.json
 "$MLPV" synthesize "$SMALL" -o of >of.out 2>&1 || fail "small plant: exit $? ($(cat of.out))"
@@ -193,4 +186,4 @@ out=$("$MLPV" synthesize missing.json -o out_missing 2>&1)
 [ $? -eq 2 ] && echo "$out" | grep -q 'cannot read missing.json' || fail "missing file: $out"
 "$MLPV" synthesize --help | grep -q 'controller.h' || fail "--help does not list controller.h"
 
-[ $fails -eq 0 ] && echo "cli_synthesize: all checks passed"
+finish

@@ -4,14 +4,7 @@
 # 3 positions): the files, their key numbers against each other, and bad sections exit 2
 # naming the key without writing anything.
 # Usage: bash cli_synthesize_scenario.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 EX="$SRC/examples/synthesize_paper_hard.json"
 
 "$MLPV" synthesize "$EX" -o S >s.out 2>s.err || fail "synthesize: exit $? ($(cat s.err))"
@@ -67,5 +60,4 @@ bad rate "synthesize.rate" --set 'synthesize.rate=[0, 10]'
 "$MLPV" synthesize "$SRC/examples/paper_hard.json" -o N -q >n.out 2>n.err
 [ $? -eq 2 ] && grep -q "synthesize section" n.err || fail "no section: $(cat n.err)"
 
-[ $fails -eq 0 ] && echo "cli_synthesize_scenario: all passed"
-exit $((fails > 0))
+finish

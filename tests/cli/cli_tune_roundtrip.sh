@@ -5,14 +5,7 @@
 # road contact, simulate.csv has W columns for the road contacts only, and the peak tyre
 # force is a tyre's. The actuator's own force is a separate column and summary entry.
 # Usage: bash cli_tune_roundtrip.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 n=0
 for ex in "$SRC"/examples/tune_*.json; do
@@ -75,8 +68,4 @@ EOF
 done
 [ "$n" -ge 4 ] || fail "only $n tune examples found"
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed ($n examples)"
+finish "($n examples)"

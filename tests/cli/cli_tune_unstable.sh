@@ -11,14 +11,7 @@
 #  - the summary lists every tuned parameter and flags those that ended on a bound;
 #  - the dynamic structure law and velocity_feedback share a sign: D = gain > 0 damps.
 # Usage: bash cli_tune_unstable.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 EX="$SRC/examples/tune_platoon.json"
 ONE=(--set platoon.count=1 --set tune.max_evals=60)
 
@@ -103,8 +96,4 @@ print("D = gain = 2e5: abscissa %.6g (passive %.6g), hinf %.6g (passive %.6g)" %
     dy["abscissa"]["tuned"], dy["abscissa"]["passive"], dy["objective"]["tuned"], dy["objective"]["passive"]))
 EOF
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

@@ -1,5 +1,5 @@
-# Shared by the tests/security/*.sh scripts: the binary, a scratch folder, fail/ok.
-# Usage inside a script: source "$(dirname "$0")/common.sh" "$@"
+# Shared by tests/security/*.sh and the tests/cli/*.sh that source it: the binary, a scratch
+# folder, fail/ok/finish. Usage inside a script: source "$(dirname "$0")/common.sh" "$@"
 set -u
 MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
 SRC=$(cd "$2" && pwd)
@@ -14,7 +14,7 @@ finish() {
         echo "$fails failure(s)"
         exit 1
     fi
-    echo "all passed"
+    echo "all passed${1:+ $1}"
 }
 # A small scenario with NAME as its name (NAME: a JSON string body, already escaped).
 scenario() {
