@@ -155,6 +155,13 @@ target_include_directories(mlpv_cli PRIVATE ${MLPV_PRIVATE_INCLUDE_DIRS})
 target_compile_definitions(mlpv_cli PRIVATE MLPV_LAYER=${MLPV_LAYER_CLI} ${MLPV_LAYER_RANKS})
 target_link_libraries(mlpv_cli PRIVATE mlpv)
 
+# The installed targets carry in the build tree the search path they get when installed
+# (none: the system's directories). Otherwise CMake pads their build-tree RUNPATH with a
+# trailing ':' for the install-time rewrite, and the loader reads that empty element as the
+# working directory: a libcjson.so.1 left in a results folder ran inside `mlpv` started there
+# (tests/security/library_search_path.sh).
+set_target_properties(mlpv_cli mlpv_shared PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
+
 # make install PREFIX=... (SPEC "Installing the library")
 file(RELATIVE_PATH MLPV_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
 set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsdp -ldl -lm -lpthread")
