@@ -1,6 +1,8 @@
 /* The gridded LPV system: allocation, the checks a file's content must pass, points. */
 #include "mlpv/lpvsys.h"
 
+#include "util.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -114,10 +116,7 @@ static int first_bad(const double *v, size_t n, int npoints, int *point)
 
 static int bad_name(const char *name)
 {
-    if (!name[0]) return 1;
-    for (const unsigned char *c = (const unsigned char *)name; *c; c++)
-        if (*c < 0x20 || *c == 0x7f) return 1;
-    return 0;
+    return !name[0] || mlpv__has_control(name);
 }
 
 mlpv_status mlpv_lpvsys_check(const mlpv_lpvsys *s, mlpv_error *err)

@@ -21,4 +21,11 @@ char *mlpv__fmt_double(char *buf, unsigned long size, double x);
  * returns its length. */
 int mlpv__fmt_g(char *buf, double x, int P);
 
+/* Bytes of the control character at q: 1 for C0 and DEL, 2 for C1 (U+0080..U+009F in
+ * UTF-8), 0 for anything else. Names from files show on terminals and in titles. */
+int mlpv__control_bytes(const unsigned char *q);
+
+/* 1 if name holds a control character (mlpv__control_bytes), else 0. */
+int mlpv__has_control(const char *name);
+
 #endif

@@ -5,6 +5,8 @@
 
 #include <cjson/cJSON.h>
 #include <ctype.h>
+#include "util.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -142,8 +144,7 @@ static mlpv_status get_names(const mlpv__lpvf_ctx *c, const cJSON *o, const char
     {
         if (!cJSON_IsString(x) || !x->valuestring[0] || strlen(x->valuestring) >= MLPV_NAME_LEN)
             return BAD(c, "%s[%d] must be a name of 1 to %d characters", key, i, MLPV_NAME_LEN - 1);
-        for (const unsigned char *p = (const unsigned char *)x->valuestring; *p; p++)
-            if (*p < 0x20 || *p == 0x7f) return BAD(c, "%s[%d] has a control character", key, i);
+        if (mlpv__has_control(x->valuestring)) return BAD(c, "%s[%d] has a control character", key, i);
         snprintf(dst[i++], MLPV_NAME_LEN, "%s", x->valuestring);
     }
     return MLPV_OK;

@@ -7,6 +7,8 @@
 #include "input_file.h"
 
 #include <errno.h>
+#include "util.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -333,14 +335,6 @@ static mlpv_status parse_analyze(mlpv__scn_ctx *c, const cJSON *root, mlpv_scena
 
 /* ---- the document ------------------------------------------------------------------ */
 
-/* Bytes of the control character at q: 1 for C0 and DEL, 2 for C1 (U+0080..U+009F in
- * UTF-8), 0 for anything else. A name shows on terminals and in titles. */
-static int control_bytes(const unsigned char *q)
-{
-    if (*q < 0x20 || *q == 0x7f) return 1;
-    return q[0] == 0xc2 && q[1] >= 0x80 && q[1] <= 0x9f ? 2 : 0;
-}
-
 /* Default name: the origin's file name without its extension; "scenario" for text. */
 static void default_name(const char *origin, char *name, size_t size)
 {
@@ -363,7 +357,7 @@ static void default_name(const char *origin, char *name, size_t size)
     name[n] = '\0';
     /* the rules of an explicit name: no control character, no '\\' */
     for (unsigned char *q = (unsigned char *)name; *q;) {
-        int k = *q == '\\' ? 1 : control_bytes(q);
+        int k = *q == '\\' ? 1 : mlpv__control_bytes(q);
         if (!k) q++;
         while (k-- > 0) *q++ = '_';
     }
@@ -400,7 +394,7 @@ static mlpv_status parse_top(mlpv__scn_ctx *c, cJSON *root, const char *origin, 
         if (name[0] == '.')
             return mlpv__scn_fail(c, nn, "name", "must not start with '.' (a hidden or odd folder)");
         for (const unsigned char *q = (const unsigned char *)name; *q; q++)
-            if (control_bytes(q))
+            if (mlpv__control_bytes(q))
                 return mlpv__scn_fail(c, nn, "name",
                                       "must not contain control characters (byte %d is 0x%02x)",
                                       (int)(q - (const unsigned char *)name) + 1, *q);

@@ -228,6 +228,14 @@ static void test_malformed(void **state)
          "do not make npoints = 3"},
         {"{\"format\": \"mlpv-lpv\", \"format_version\": 2, \"parameters\": [{\"name\": \"a\","
          " \"values\": [0, 1", "not valid JSON"},
+        /* C1 controls (U+009B is a CSI on some terminals) in names, as C0 ones */
+        {"{\"format\": \"mlpv-lpv\", \"format_version\": 2, \"parameters\": [{\"name\": \"a\","
+         " \"values\": [0]}], \"A\": [[[-1]]], \"B\": [[[1]]], \"C\": [[[1]]], \"D\": [[[0]]],"
+         " \"states\": [\"x\\u009b2J\"]}",
+         "states[0] has a control character"},
+        {"{\"format\": \"mlpv-lpv\", \"format_version\": 2, \"parameters\": [{\"name\": \"a\\u009b2J\","
+         " \"values\": [0]}], \"A\": [[[-1]]], \"B\": [[[1]]], \"C\": [[[1]]], \"D\": [[[0]]]}",
+         "name"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         mlpv_lpvsys s;
