@@ -49,6 +49,9 @@ MLPV_API mlpv_status mlpv_plot_script(const char *dir, const char *script_name, 
  * curve's exact extremes among them; every sample of a curve of at most 2002), as native
  * float64 pairs (t, value), one curve after another. simulate.csv is not read. */
 #define MLPV_PLOT_MAX_LIFTOFFS 500
+/* A panel's legend lists at most this many curves: with more (a train's 50 axles) only the
+ * first and the last are named, "... N curves" between them, so the key fits its panel. */
+#define MLPV_PLOT_MAX_KEY 12
 #define MLPV_PLOT_DATA "simulate_plot.bin"
 MLPV_API mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_plant *p,
                                const mlpv_sim_result *res, int run, mlpv_error *err);

@@ -68,13 +68,20 @@ static void plot_curves(mlpv_gpbuf *b, mlpv__plot_data *d, const mlpv_plant *p,
         return;
     }
     mlpv__gp(b, "plot ");
+    int few = n <= MLPV_PLOT_MAX_KEY;
     for (int c = 0; c < n; c++) {
         char leg[80];
         title(p, res, c, leg, sizeof leg);
         mlpv__gp(b, "%s", c ? ", \\\n     " : "");
         mlpv__plot_data_curve(d, b, res->t, y + c, (size_t)stride, res->nt);
-        mlpv__gp(b, " using 1:%s with lines %s title ", expr, style);
-        mlpv__gp_string(b, leg);
+        mlpv__gp(b, " using 1:%s with lines %s ", expr, style);
+        if (few || c == 0 || c == n - 1) {
+            mlpv__gp(b, "title ");
+            mlpv__gp_string(b, leg);
+        } else
+            mlpv__gp(b, "notitle");
+        if (!few && c == 0) /* a key entry with no curve (NaN), its sample white on white */
+            mlpv__gp(b, ", \\\n     NaN with lines lc rgb \"white\" title \"... %d more\"", n - 2);
     }
     mlpv__gp(b, "\n");
 }

@@ -7,7 +7,8 @@
 #  - simulate.png: the deck acceleration at the output points, and the lift-off
 #    intervals shaded in the contact-force panel, as many as simulate.json counts;
 #  - piers marked on multi-span plots (positions.png, envelope.png);
-#  - a multiplot has a row per panel (envelope.png had a blank third row).
+#  - a multiplot has a row per panel (envelope.png had a blank third row);
+#  - a legend of many curves (a train's axles) fits its panel.
 # Usage: bash cli_plots_honest.sh MLPV_BINARY SOURCE_DIR
 source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
@@ -77,6 +78,22 @@ for f in sorted(glob.glob("[HQP]/*.gp")):
     panels = len(re.findall(r"^plot ", body, re.M))
     assert panels == int(m.group(1)), (f, "layout", m.group(1), "panels", panels)
     print(f, "rows", panels)
+EOF
+# a train's 50 axles: every axle drawn, the key names the first and the last and says how
+# many more (50 names overflowed the panel), in the force panel and in positions.png
+"$MLPV" simulate "$SRC/examples/train_hslm_a1.json" -o T -q || fail "train: exit $?"
+python3 - <<'EOF' || fail "train legends (above)"
+import re
+for f, start in (("T/simulate.gp", 'set ylabel "contact force'), ("T/positions.gp", "plot ")):
+    gp = open(f).read()
+    panel = gp[gp.index(start):]
+    panel = panel[panel.index("plot "):].split("unset multiplot")[0]
+    curves = re.findall(r"'simulate_plot.bin' [^\n]* with lines [^\n]*?(title '[^']*'|notitle)", panel)
+    named = [c for c in curves if c != "notitle"]
+    assert len(curves) == 50, (f, len(curves))
+    assert named == ["title 'W1: vehicle 1, axle 1'", "title 'W50: vehicle 1, axle 50'"], (f, named)
+    assert 'title "... 48 more"' in panel, f
+    print(f, "curves", len(curves), "named", len(named))
 EOF
 if command -v gnuplot >/dev/null; then
     for f in H/heatmap.png H/rootloci.png Q/simulate.png P/positions.png P/envelope.png; do [ -s "$f" ] || fail "$f not drawn"; done
