@@ -3,14 +3,7 @@
 # analyze.json, plots and scripts, bit-identical results for any --threads, inf where a norm
 # is unbounded, bad channels and flags rejected with exit 2, the paper example's defaults.
 # Usage: bash cli_analyze.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 have_gnuplot=0
 command -v gnuplot >/dev/null 2>&1 && have_gnuplot=1
 
@@ -173,8 +166,4 @@ grep -q '"linearization":.*"static_equilibrium"' lin0/analyze.json || fail "anal
 grep -q '"linearization":.*"linearize_at"' lin1/analyze.json || fail "analyze.json: linearize_at"
 cmp -s lin0/analyze.csv lin1/analyze.csv && fail "linearize_at did not change the frozen system"
 
-if [ $fails -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all cli_analyze checks passed"
+finish

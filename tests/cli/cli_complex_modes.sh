@@ -3,14 +3,7 @@
 # complex modes of damped_bridge.json's bridge, from a file) simulates and analyzes like
 # damped_bridge.json itself; a bad file is reported with file, line and column (exit 2).
 # Usage: bash cli_complex_modes.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 # Largest difference of each column of two CSVs with the same header and rows, relative
 # to that column's largest |value| in the second; fails above TOL.
@@ -82,8 +75,4 @@ grep -q 'bridge.file: .*damped_bridge_complex_modes.csv:10:3: mode 2: lambda_re 
     fail "bad file: message: $(cat bad.err)"
 [ -e bad ] && fail "bad file: output written"
 
-if [ $fails -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all cli_complex_modes checks passed"
+finish

@@ -2,13 +2,7 @@
 # mlpv demo: runs, exits 0, prints the table and the three claims (each PASS or FAIL with
 # its numbers), writes both runs; the embedded scenarios equal the example files.
 # Usage: bash cli_demo.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 "$MLPV" demo -o "$TMP/demo" >"$TMP/stdout" 2>"$TMP/stderr"
 rc=$?
@@ -48,8 +42,4 @@ out=$("$MLPV" demo -q -o "$TMP/demo_q" --set simulate.output_step=0.01 2>&1)
 [ -z "$out" ] || fail "demo -q printed: $out"
 "$MLPV" demo --help | grep -q -- '--print-scenario' || fail "demo --help"
 
-if [ $fails -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all cli_demo checks passed"
+finish

@@ -2,15 +2,8 @@
 # Bad scenarios and bad usage: exit status (2 usage/scenario, 1 work failed), the JSON
 # path and line in the message, and no result file left behind.
 # Usage: bash cli_errors.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 ncase=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 
 # A good scenario, one key a line, so that a case can break one line.
 cat >good.json <<'EOF'
@@ -154,8 +147,4 @@ check bad_into_good 2 'vehicles\[0\]\.mass' "" -- "$MLPV" simulate negative_mass
 [ "$(cat keep/simulate.csv keep/simulate.json | cksum)" = "$before" ] || fail "bad_into_good: result changed"
 
 echo "$ncase cases"
-if [ $fails -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all cli_errors checks passed"
+finish

@@ -14,13 +14,7 @@
 #   - pass/fail flips with the limit; the plots are PNGs;
 #   - bad rail sections: exit 2 naming the key, no file written.
 # Usage: bash cli_rail.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 # A10's axles from the geometry of EN 1991-2 Figure 6.12 (docs/rail.md, "HSLM-A trains")
 axles=$(python3 -c '
@@ -175,8 +169,4 @@ bad "selected train unknown" "rail.train" --set 'rail.train=A7'
 bad "bad axle" "rail.trains\[1\].axles" --set 'rail.trains[1].axles=[[1, 1e5]]'
 bad "bad track" "rail.track" --set 'rail.track=slab'
 
-if [ $fails -gt 0 ]; then
-    echo "$fails check(s) failed"
-    exit 1
-fi
-echo "cli_rail: all checks passed"
+finish

@@ -5,13 +5,7 @@
 # and the others complete (exit 1); a bad axis key is exit 2 before any case runs; a rerun
 # without --resume keeps an unfinished journal; simulate --no-plots.
 # Usage: bash cli_sweep.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 # The paper's hard platoon with a sweep section (the example's last line is its closing brace).
 scenario() { # FILE SWEEP_JSON
@@ -174,5 +168,4 @@ ls "$TMP/np2" | grep -q -E '\.(png|gp)$' && fail "simulate.plots=false drew plot
 ls "$TMP/s3" | grep -q -E '\.(png|gp|dat)$' && fail "sweep --no-plots left plots: $(ls "$TMP/s3")"
 cmp -s "$TMP/s3/sweep.csv" "$TMP/s3t1/sweep.csv" || fail "sweep.csv changed with --no-plots"
 
-[ $fails -eq 0 ] && echo "cli_sweep: all checks passed"
-exit $((fails > 0))
+finish

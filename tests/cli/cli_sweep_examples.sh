@@ -5,14 +5,7 @@
 # columns, the values of each case, the documented Monte Carlo draws, the same rows for
 # any --threads, sweep.json's statistics.
 # Usage: bash cli_sweep_examples.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 # run NAME OUT [ARGS...]: mlpv sweep examples/NAME.json -o OUT -q ARGS, exit 0, no journal
 run() {
@@ -112,8 +105,4 @@ want(max(a, key=a.get) == 390.8, "the peak is not at 390.8 km/h: %s" % a)
 want(a[390.8] > 3.5, "below the ballasted-track limit")
 ' && echo "ok: rail_hslm (A10 peaks at 390.8 km/h, 14.23 m/s^2)"
 
-if [ "$fails" -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

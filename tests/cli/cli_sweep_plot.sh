@@ -5,14 +5,7 @@
 # for one axis (and none left from an earlier run); simulate.plots = false and a missing
 # gnuplot draw nothing.
 # Usage: bash cli_sweep_plot.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 command -v gnuplot >/dev/null || { echo "gnuplot is missing (make installs gnuplot-nox)"; exit 1; }
 
 # A complete PNG: the signature first, an IEND chunk last.
@@ -131,8 +124,4 @@ for f in sweep.gp sweep.dat sweep_map.gp sweep_map.dat; do
 done
 ls nognuplot | grep -q '\.png$' && fail "without gnuplot: a PNG exists"
 
-if [ $fails -ne 0 ]; then
-    echo "$fails failure(s)"
-    exit 1
-fi
-echo "all passed"
+finish

@@ -3,14 +3,7 @@
 # tuned scenario running unchanged in simulate and analyze (and reproducing verify.json's
 # tuned peak), the exported header compiled and evaluated, and the error cases.
 # Usage: bash cli_tune.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-cd "$TMP" || exit 1
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
 # --- the platoon, shared passive suspension (a short budget: this checks the plumbing) ---
 "$MLPV" tune "$SRC/examples/tune_platoon.json" -o P -q --set tune.max_evals=30 \
@@ -174,5 +167,4 @@ else
     echo "FAIL: tune with a closed-loop certificate"; fails=$((fails + 1))
 fi
 
-[ $fails -eq 0 ] && echo "cli_tune: all checks passed"
-exit $((fails > 0))
+finish
