@@ -19,6 +19,7 @@
 #include "sim_linsol.h"
 #include "sim_modal.h"
 #include "sim_nvector.h"
+#include "sim_weights.h"
 #include "util.h"
 
 void mlpv_sim_options_default(mlpv_sim_options *o)
@@ -153,57 +154,6 @@ int mlpv__sim_stops(const mlpv_plant *p, double T, double **out)
         if (m == 0 || s[i] - s[m - 1] > 1e-12 * (1 + T)) s[m++] = s[i];
     *out = s;
     return m;
-}
-
-/* Absolute tolerances: rtol times the size of each kind of state: the static response of
- * the modes to the total weight at midspan (velocities frequency-scaled), the static
- * compression of the contact elements. Mode n's share is scaled by (w_1/w_n)^2 for its
- * displacement and w_1/w_n for its velocity, so every mode's error in the bridge
- * acceleration is alike (accel = 1: the Adams case, measured on the paper platoon with
- * 10 modes against rtol 1e-10: peak a within 1.2e-5, v 2.5e-8, w 2.1e-7, for 23 % more
- * steps); with many modes (BDF 2) that would triple the steps, so there the scaling is
- * w_1/w_n on displacements only (30 modes: peak a within 1.0e-4, w 5.6e-6). */
-static void set_atol(const mlpv_plant *p, double rtol, double atol_user, int accel, double *atol)
-{
-    int N = p->cont->nmodes, ns = p->ns;
-    if (atol_user > 0) {
-        for (int i = 0; i < p->nx; i++) atol[i] = atol_user;
-        return;
-    }
-    double Wtot = 0, s0max = 0;
-    for (int j = 0; j < p->ncontacts; j++) {
-        Wtot += p->d[j];
-        const mlpv_vehicle *v = &p->veh[p->contact_veh[j]];
-        int k = p->contact_local[j];
-        if (v->contact_k[k] > 0) s0max = fmax(s0max, p->d[j] / v->contact_k[k]);
-    }
-    if (Wtot <= 0) Wtot = 1e3;
-    double *bw = calloc((size_t)ns, sizeof *bw);
-    double S1 = 0, S2 = 0, w1 = sqrt(fabs(p->cont->a11[0] * p->cont->a22[0] - p->cont->a12[0] * p->cont->a21[0]));
-    if (bw) {
-        p->cont->eval(p->cont, mlpv_continuum_midspan(p->cont), bw, NULL, NULL, NULL);
-        for (int n = 0; n < N; n++) {
-            const mlpv_continuum *c = p->cont;
-            double det = c->a11[n] * c->a22[n] - c->a12[n] * c->a21[n];
-            if (det == 0) continue;
-            double u = -(c->a22[n] * bw[n] - c->a12[n] * bw[N + n]) / det * Wtot;
-            double v = -(-c->a21[n] * bw[n] + c->a11[n] * bw[N + n]) / det * Wtot;
-            S1 = fmax(S1, fabs(u));
-            S2 = fmax(S2, fabs(v));
-        }
-        free(bw);
-    }
-    if (S1 <= 0) S1 = 1e-3;
-    S2 = fmax(S2, w1 * S1);
-    double Sv = fmax(fmax(s0max, MLPV_SIM_ATOL_VEHICLE_MIN), MLPV_SIM_ATOL_VEHICLE_SHARE * S1);
-    for (int i = 0; i < N; i++) { /* mode n's share of an acceleration error ~ w_n^2 q_n */
-        const mlpv_continuum *c = p->cont;
-        double wn = sqrt(fabs(c->a11[i] * c->a22[i] - c->a12[i] * c->a21[i]));
-        double r = wn > w1 ? w1 / wn : 1;
-        atol[i] = rtol * S1 * (accel ? r * r : r);
-        atol[N + i] = rtol * S2 * (accel ? r : 1);
-    }
-    for (int i = ns; i < p->nx; i++) atol[i] = rtol * Sv;
 }
 
 /* The method, from the spread of the continuum's frequencies, measured on the paper's
@@ -458,7 +408,7 @@ static mlpv_status setup_arkode(sim_run *r)
     r->cv = ARKStepCreate(NULL, rhs_fn, 0.0, r->y, r->sun);
     if (!r->cv) return MLPV_FAIL(r->err, MLPV_ENOMEM, "ARKODE memory");
     mlpv__nvector_fast_ops(r->y), mlpv__nvector_fast_ops(r->av), mlpv__nvector_fast_ops(r->yk);
-    set_atol(r->p, r->rtol, o->atol, 0, N_VGetArrayPointer(r->av));
+    mlpv__sim_atol(r->p, r->rtol, o->atol, 0, N_VGetArrayPointer(r->av));
     mlpv_status s = mlpv__woodbury_create(r->p, &r->wb, r->err);
     if (s) return s;
     r->LS = mlpv__woodbury_sunlinsol(r->wb, r->cv, 1, c->in_contact, r->sun);
@@ -513,7 +463,7 @@ static mlpv_status setup_cvode(sim_run *r)
     if (!r->cv) return MLPV_FAIL(r->err, MLPV_ENOMEM, "CVODE memory");
     /* the fast vector kernels, for the vectors and their clones */
     mlpv__nvector_fast_ops(r->y), mlpv__nvector_fast_ops(r->av), mlpv__nvector_fast_ops(r->yk);
-    set_atol(r->p, r->rtol, o->atol, r->lmm == CV_ADAMS, N_VGetArrayPointer(r->av));
+    mlpv__sim_atol(r->p, r->rtol, o->atol, r->lmm == CV_ADAMS, N_VGetArrayPointer(r->av));
     mlpv_status s = mlpv__woodbury_create(r->p, &r->wb, r->err);
     if (s) return s;
     r->LS = mlpv__woodbury_sunlinsol(r->wb, r->cv, 0, c->in_contact, r->sun);
