@@ -7,7 +7,26 @@
 
 #include "defaults.h"
 #include "mlpv/continuum.h"
-#include "mlpv/vehicle.h"
+
+/* the shares of the bridge's and the vehicles' weights in the Adams case (history_weights) */
+#define MLPV_SIM_ATOL_BRIDGE_HISTORY 0.1
+#define MLPV_SIM_ATOL_VEHICLE_HISTORY 0.3
+
+/* The Adams case, tightened for the time history of the contact forces (issue "perf",
+ * item 4; bench/README.md, "Accuracy after entries and exits"). Measured on the paper's
+ * platoon at rtol 1e-6: a state's global error is 10-100x its step's local error for the
+ * bridge modes (a lightly damped mode keeps what each step leaves it: mode 10 for ~23
+ * steps, mode 1 for ~2000) and 5-12x for the vehicles, and the contact forces read the
+ * bridge velocity at the contacts (mode 10 and the contact compressions carried the worst
+ * rows, 1.78e-6 of the peak force, 8x the force's RMS error). Weights tightened in that
+ * proportion: worst force row 3.7e-7, RMS 4.8e-8, 17 % more steps. Tighter vehicle weights
+ * (0.1, or the contact spring's compression to rtol * d / k) spoil the stiff-axle limit of
+ * tests/sim/test_rail_validation.c (the acceleration's change from k = 1e11 to 1e12). */
+static void history_weights(const mlpv_plant *p, double *atol)
+{
+    for (int i = 0; i < p->ns; i++) atol[i] *= MLPV_SIM_ATOL_BRIDGE_HISTORY;
+    for (int i = p->ns; i < p->nx; i++) atol[i] *= MLPV_SIM_ATOL_VEHICLE_HISTORY;
+}
 
 /* Absolute tolerances: rtol times the size of each kind of state: the static response of
  * the modes to the total weight at midspan (velocities frequency-scaled), the static
@@ -58,4 +77,5 @@ void mlpv__sim_atol(const mlpv_plant *p, double rtol, double atol_user, int acce
         atol[N + i] = rtol * S2 * (accel ? r : 1);
     }
     for (int i = ns; i < p->nx; i++) atol[i] = rtol * Sv;
+    if (accel) history_weights(p, atol);
 }
