@@ -113,15 +113,25 @@ static void test_tolerance_many_modes(void **state)
  * 1e-11, 16e3 steps; measured against rtol 1e-12, its rows are within 1.6e-10 of the peak
  * deflection and 5.8e-9 of the peak force), compared row by row at the 1 ms outputs.
  *
- * Before the fix, the step that landed on an entry time evaluated the right-hand side at
- * the stop with the contact already on the span (x = 0 counts as on), so its dashpot was
- * driven by the slope during the whole step before the entry: a force error of 1.94e-4 of
- * the peak right at each entry, decaying over ~20 ms (the peaks: force 8.0e-6, deflection
- * 2.1e-7; the deflection history 2.5e-6). The integrator now sees the plant from inside
- * each segment (one-sided at the stops): the worst row is 1.8e-6 of the peak force and
- * 1.4e-7 of the peak deflection (measured; the peaks 7.9e-8 and 4.1e-9). The bounds below
- * are about 10x the measured errors (other compilers and libm round differently) and
- * below the old errors, so the test fails without the fix (checked: 2.45e-6 > 1.5e-6). */
+ * First fix: the step that landed on an entry time evaluated the right-hand side at the
+ * stop with the contact already on the span, its dashpot driven by the slope during the
+ * whole step before the entry (worst force row 1.94e-4 of the peak, right at an entry).
+ * With the plant seen from inside each segment the worst row was 1.78e-6 of the peak force
+ * (t = 2.422 s, mid-passage, no entry or exit near), RMS over all rows and contacts 1.87e-7: a global error of the
+ * lightly damped bridge modes (mode 10's velocity through the dampers) and the contact
+ * compressions, 10-100x the steps' local errors. Second fix: Adams' error weights tightened
+ * for it (src/sim/sim_weights.c): worst row 3.71e-7, RMS 4.08e-8 (measured). The bounds: the
+ * worst force row within rtol of the peak force and the RMS within rtol / 10: 2.7x and
+ * 2.5x the values measured here, 1.45x the largest worst row measured at rtols from 5e-7
+ * to 2e-6 around the default (it moves by 2x between neighbouring tolerances as the step
+ * sequence changes); the code before the second fix fails both (1.78e-6 > 1e-6, 1.87e-7 >
+ * 1e-7).
+ *
+ * Not asserted: "the worst row at most 3x the peak error". The peak error is the global
+ * error at one instant, of an error that changes sign every few ms: at the five contacts'
+ * peaks it was 1e-9 to 2.9e-7 of the peak force while each contact's worst row was 1.0e-6
+ * to 1.8e-6; the ratio moves between 9x and 120x for rtols from 1e-5 to 1e-7 with no trend
+ * (the test prints the errors at each contact's peak). */
 static const double history_points[3] = {5, 10, 15};
 
 static void simulate_history(const mlpv_plant *p, int tight, mlpv_sim_result *r)
@@ -143,7 +153,7 @@ static void test_history_to_the_tolerance(void **state)
     simulate_history(p, 1, &ref);
     assert_int_equal(a.nt, ref.nt);
     int m = a.ncontacts;
-    double wpk = 0, fpk = 0, wa = 0, fa = 0, ew = 0, ef = 0, t_ef = 0;
+    double wpk = 0, fpk = 0, wa = 0, fa = 0, ew = 0, ef = 0, t_ef = 0, ss = 0;
     for (int k = 0; k < a.nt; k++) {
         double w = a.w[(size_t)k * 3 + 1], wr = ref.w[(size_t)k * 3 + 1];
         wpk = fmax(wpk, fabs(wr)), wa = fmax(wa, fabs(w));
@@ -151,14 +161,29 @@ static void test_history_to_the_tolerance(void **state)
         for (int j = 0; j < m; j++) {
             double f = a.W[(size_t)k * m + j] - p->d[j], fr = ref.W[(size_t)k * m + j] - p->d[j];
             fpk = fmax(fpk, fabs(fr)), fa = fmax(fa, fabs(f));
+            ss += (f - fr) * (f - fr);
             if (fabs(f - fr) > ef) ef = fabs(f - fr), t_ef = a.t[k];
         }
     }
+    double rms = sqrt(ss / ((double)a.nt * m));
     print_message("peaks: deflection %.2e, dynamic force %.2e off the reference; worst row: "
-                  "deflection %.2e, force %.2e of the peak (at t = %.3f s)\n",
-                  fabs(wa / wpk - 1), fabs(fa / fpk - 1), ew / wpk, ef / fpk, t_ef);
+                  "deflection %.2e, force %.2e of the peak (at t = %.3f s); RMS force %.2e\n",
+                  fabs(wa / wpk - 1), fabs(fa / fpk - 1), ew / wpk, ef / fpk, t_ef, rms / fpk);
+    for (int j = 0; j < m; j++) { /* the error at each contact's own peak, and its worst */
+        int kp = 0;
+        double best = 0, worst = 0;
+        for (int k = 0; k < a.nt; k++) {
+            size_t at = (size_t)k * m + j;
+            if (fabs(ref.W[at] - p->d[j]) > best) best = fabs(ref.W[at] - p->d[j]), kp = k;
+            worst = fmax(worst, fabs(a.W[at] - ref.W[at]));
+        }
+        print_message("  contact %d: at its peak (t = %.3f s) %.2e, worst row %.2e of the peak\n",
+                      j, a.t[kp], fabs(a.W[(size_t)kp * m + j] - ref.W[(size_t)kp * m + j]) / fpk,
+                      worst / fpk);
+    }
     assert_true(ew <= 1.5e-6 * wpk);
-    assert_true(ef <= 2e-5 * fpk);
+    assert_true(ef <= 1e-6 * fpk);
+    assert_true(rms <= 1e-7 * fpk);
     mlpv_sim_result_clear(&a), mlpv_sim_result_clear(&ref);
     mlpv_plant_free(p);
 }
@@ -197,8 +222,8 @@ static void errors(const mlpv_plant *p, const mlpv_sim_result *a, const mlpv_sim
 
 /* Measured at 10 modes, order 4 (peak w, peak force, worst row w, worst row force), the
  * test prints them: rtol 1e-5: 9.8e-8, 1.8e-6, 2.3e-6, 5.5e-5 (1099 steps); the default
- * 1e-6: 6.6e-9, 1.3e-7, 4.5e-7, 3.9e-6 (2049 steps; CVODE's Adams 5: 4.1e-9, 7.9e-8,
- * 1.4e-7, 1.8e-6 in 5190 steps); 1e-7: 4.4e-10, 3.1e-8, 5.2e-8, 2.9e-7. The bounds at
+ * 1e-6: 6.6e-9, 1.3e-7, 4.5e-7, 3.9e-6 (2049 steps; CVODE's Adams 5: 2.8e-9, 3.3e-8,
+ * 9.1e-8, 3.7e-7 in 6084 steps); 1e-7: 4.4e-10, 3.1e-8, 5.2e-8, 2.9e-7. The bounds at
  * 1e-6 are about 10x the measured values (a change of method, order or solver that loses
  * an order of magnitude fails), and every error must fall from 1e-5 to 1e-7. */
 /* ARKODE's SDIRK 5-3-4 (MLPV_SIM_SDIRK, one exact Newton iteration per stage on this linear
