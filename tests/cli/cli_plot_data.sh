@@ -24,7 +24,7 @@ col = {h: i for i, h in enumerate(head)}
 t = [r[0] for r in data]
 tindex = {v: k for k, v in enumerate(t)}
 raw = open(d + "/simulate_plot.bin", "rb").read()
-src = r"'simulate_plot\.bin' binary skip=(\d+) record=(\d+) format='%float64%float64' using 1:\S+ with lines [^']*title '([^']*)'"
+src = r"'simulate_plot\.bin' binary skip=(\d+) record=(\d+) format='%float64%float64' using 1:\S+ with lines [^'\n]*?(?:title '([^']*)'|notitle)"
 checked = 0
 for gp in ("simulate.gp", "positions.gp"):
     curves = re.findall(src, open(d + "/" + gp).read())
@@ -32,7 +32,9 @@ for gp in ("simulate.gp", "positions.gp"):
     for skip, count, title in curves:
         skip, count = int(skip), int(count)
         name = title.split(":")[0]  # w@5, a@10, W3 (a legend 'W3: vehicle 1, axle 3')
-        if gp == "positions.gp": name = "pos" + name[1:]
+        if not title:  # a legend of many curves names the first and the last: the next W
+            name = re.sub(r"\d+$", lambda m: str(int(m.group()) + 1), names[-1])
+        elif gp == "positions.gp": name = "pos" + name[1:]
         names.append(name)
         j = col[name]
         pts = struct.unpack("<%dd" % (2 * count), raw[skip:skip + 16 * count])
