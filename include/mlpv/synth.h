@@ -144,6 +144,13 @@ typedef enum { MLPV_OBJ_HINF_MAX = 0, MLPV_OBJ_H2_MEAN, MLPV_OBJ_PEAK, MLPV_OBJ_
 MLPV_API const char *mlpv_objective_name(mlpv_objective o);
 MLPV_API int mlpv_objective_parse(const char *name);
 
+/* A caller's frozen objective (C API only, mlpv synthesize's comparison): the H-infinity
+ * norm at each of the spec's npos grid points (fk, +INFINITY where unstable) and the worst
+ * frozen abscissa of the law at parameter values x (NULL: no controller), computed by the
+ * caller on its own system instead of the closed loop of open on the spec's channels. */
+typedef mlpv_status (*mlpv_tune_frozen_fn)(void *ctx, const double *x, double *fk, double *abscissa,
+                                           mlpv_error *err);
+
 typedef struct {
     mlpv_controller k;                  /* laws and parameter names; values = the start */
     double lo[MLPV_SYNTH_MAX_PARAMS], hi[MLPV_SYNTH_MAX_PARAMS];
@@ -167,6 +174,10 @@ typedef struct {
     int gradient;                       /* MLPV_GRADIENT_ANALYTIC (0, default) or _FD */
     mlpv_sim_options sim;               /* the verification crossing (time-domain terms) */
     char note[256];                     /* free text, copied to tune.json */
+    /* NULL (default): the objective of the channels above. Set: objective hinf_max only (no
+     * crossing terms), the worst of frozen()'s points; gradients by finite differences. */
+    mlpv_tune_frozen_fn frozen;
+    void *frozen_ctx;
 } mlpv_tune_spec;
 
 enum { MLPV_GRADIENT_ANALYTIC = 0, MLPV_GRADIENT_FD = 1 };

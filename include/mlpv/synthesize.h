@@ -6,9 +6,14 @@
  *   inputs  [w; u]: w the disturbances (d, dK, road as in analyze) then one sensor noise
  *           per measurement (y += noise n_i), u one force per
  *           actuator f@X (N, downward, on the structure: B = bw(X), and a@X rows get
- *           D = cv(X_a)' bw(X) as for d);
+ *           D = cv(X_a)' bw(X) as for d), or fsusp.V, vehicle V's suspension actuator
+ *           (the force pair of the tune laws [K_L]: B = G in the vehicle's states plus
+ *           bw(zeta_j) h_j for its contacts j, mlpv_lpv_susp_actuator);
  *   outputs [z; y]: z the weighted performance outputs (weight x w@X or a@X), then
- *           effort x u (one row per actuator), y the measurements (v@X, w@X).
+ *           effort x u (one row per actuator), y the measurements (v@X, w@X, or susp.V:
+ *           vehicle V's suspension stroke). Suspension channels come alone: one actuator
+ *           fsusp.V and the one measurement susp.V of the same vehicle (the controller then
+ *           sits in that vehicle, mlpv/synth_lpv.h).
  * Every vehicle keeps its place relative to vehicle 1 at each grid point
  * (mlpv_analyze_contacts): the vehicles of a synthesis move together, at one constant speed,
  * so X1 fixes every contact, and the rate bound is that speed, [V, V] (or `rate`).
@@ -27,6 +32,7 @@
 #include "mlpv/lpvsyn.h"
 #include "mlpv/lpvsys.h"
 #include "mlpv/scenario.h"
+#include "mlpv/synth.h"
 #include "mlpv/synth_lpv.h"
 
 #ifdef __cplusplus
@@ -41,7 +47,9 @@ typedef struct {
     int nw;                                  /* disturbance channel names (each may expand) */
     char w[MLPV_SYN_MAX_CH][32];
     int nu;
-    double actuator[MLPV_SYN_MAX_CH];        /* f@X: X in m */
+    double actuator[MLPV_SYN_MAX_CH];        /* f@X: X in m (NAN for fsusp.V) */
+    int susp_vehicle;                        /* 0: f@X and v@X, w@X; V (1-based): fsusp.V and
+                                              * susp.V, the suspension of vehicle V */
     int nz;
     char z[MLPV_SYN_MAX_CH][32];             /* w@X, a@X */
     double z_weight[MLPV_SYN_MAX_CH];        /* default 1 */
@@ -50,7 +58,7 @@ typedef struct {
                                               * y += noise n_i (default 1e-6; 0: none). Without it
                                               * D21 = 0 and the problem is singular */
     int ny;
-    char y[MLPV_SYN_MAX_CH][32];             /* v@X, w@X */
+    char y[MLPV_SYN_MAX_CH][32];             /* v@X, w@X, susp.V */
     double from, to;                         /* grid of X1 (default the analyze grid's range) */
     int count;                               /* default 21 */
     double rate[2];                          /* X1' bounds (default [V, V]) */
@@ -59,7 +67,8 @@ typedef struct {
     mlpv_lpvnorm_basis basis;                /* default constant */
     int knots;                               /* pwl knots (default 5) */
     double backoff;                          /* default 0.02 */
-    int compare;                             /* tune the velocity-feedback comparison (default 1) */
+    int compare;                             /* tune the fixed-structure comparison (default 1) */
+    double compare_bounds[2];                /* its gain's bounds (default [0, 1e7]) */
 } mlpv_synthesize_spec;
 
 /* The section as a spec (checked when the scenario was loaded; MLPV_EINVAL if absent). */
@@ -85,6 +94,17 @@ MLPV_API mlpv_status mlpv_synthesize_controller(const mlpv_synthesize_spec *spec
                                                 const mlpv_lpvsyn_of_result *r, double rate,
                                                 mlpv_lpv_controller *K, double **buf, mlpv_error *err);
 
+/* The fixed-structure comparison: the law that fits the channels, tuned by mlpv_tune (the
+ * code `mlpv tune` runs) on sys's own objective (its grid, weighted z, noises and effort):
+ * f@X with v@Y, the structure's velocity_feedback f@X_1 = -gain v@Y (first actuator, first
+ * velocity measurement); fsusp.V with susp.V, the suspension law state_feedback with the one
+ * gain k_<stroke> of vehicle V (f = -k e; other vehicles' gains fixed at 0). The gain's
+ * bounds are s->compare_bounds, NLopt's derivative-free stages (gradient fd). ts receives
+ * the tune spec (laws, bounds, grid; frozen reset to NULL), res the result, *iy the
+ * measurement fed back. MLPV_EINVAL when no law fits (no velocity measurement). */
+MLPV_API mlpv_status mlpv_synthesize_tune(const mlpv_plant *p, const mlpv_synthesize_spec *s, const mlpv_lpvsys *sys,
+                                          mlpv_tune_spec *ts, mlpv_tune_result *res, int *iy, mlpv_error *err);
+
 /* Everything `mlpv synthesize SCENARIO` computes. */
 typedef struct {
     mlpv_synthesize_spec spec;
@@ -96,6 +116,7 @@ typedef struct {
     mlpv_lpv_controller K;           /* of: the scheduled controller */
     double *kbuf;
     mlpv_lpv_verification verify;    /* of: the crossing and the frozen comparisons */
+    mlpv_tune_result tuned;          /* the comparison (mlpv_synthesize_tune), if run */
     double seconds_synthesis, seconds_verify;
 } mlpv_synthesize_run;
 

@@ -75,22 +75,82 @@ static mlpv_status check_performance(mlpv__scn_ctx *c, const mlpv_plant *p, cons
     return check_point(c, p, e, path, s, "wa", "performance output");
 }
 
+/* The vehicle V of a suspension channel PREFIX.V ("fsusp.2", "susp.1"), checked against the
+ * plant: 0 when s is not of that form. */
+static mlpv_status susp_channel(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
+                                const char *s, const char *prefix, int *V)
+{
+    size_t n = strlen(prefix);
+    *V = 0;
+    if (strncmp(s, prefix, n) || s[n] != '.') return MLPV_OK;
+    char *end = NULL;
+    long v = s[n + 1] >= '0' && s[n + 1] <= '9' ? strtol(s + n + 1, &end, 10) : -1;
+    if (!end || *end || v < 1 || v > 1000)
+        return mlpv__scn_fail(c, e, path, "%s.V needs a vehicle number V (got \"%s\")", prefix, s);
+    if (v > p->nveh || !strcmp(p->veh[v - 1].model, "controller"))
+        return mlpv__scn_fail(c, e, path, "\"%s\": vehicle %ld is not one of the scenario's 1..%d", s, v,
+                              p->nveh - (p->nveh && !strcmp(p->veh[p->nveh - 1].model, "controller")));
+    double G[8], h[MLPV_MAX_CONTACTS];
+    int q;
+    if (!mlpv_lpv_susp_actuator(&p->veh[v - 1], G, h, &q))
+        return mlpv__scn_fail(c, e, path, "\"%s\": vehicle %ld (%s) has no suspension with one actuator "
+                              "(sprung_mass, quarter_car)", s, v, p->veh[v - 1].model);
+    if (p->veh[v - 1].nelem)
+        return mlpv__scn_fail(c, e, path, "\"%s\": vehicle %ld has a nonlinear element: the synthesis "
+                              "needs a linear suspension", s, v);
+    *V = (int)v;
+    return MLPV_OK;
+}
+
 static mlpv_status check_measurement(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
                                      const char *s)
 {
+    int V;
+    mlpv_status st = susp_channel(c, p, e, path, s, "susp", &V);
+    if (st || V) return st;
     return check_point(c, p, e, path, s, "vw", "measurement (an acceleration would feed the force "
-                                               "straight through: D22 != 0)");
+                                               "straight through: D22 != 0), or susp.V");
 }
 
 static mlpv_status check_actuator(mlpv__scn_ctx *c, const mlpv_plant *p, const cJSON *e, const char *path,
                                   const char *s)
 {
+    int V;
+    mlpv_status st = susp_channel(c, p, e, path, s, "fsusp", &V);
+    if (st || V) return st;
     char *end = NULL;
     double x = s[0] == 'f' && s[1] == '@' ? strtod(s + 2, &end) : NAN;
     if (!end || end == s + 2 || *end || !isfinite(x))
-        return mlpv__scn_fail(c, e, path, "an actuator is f@X, a force on the structure at X m (got \"%s\")", s);
+        return mlpv__scn_fail(c, e, path, "an actuator is f@X, a force on the structure at X m, or fsusp.V, "
+                              "vehicle V's suspension actuator (got \"%s\")", s);
     if (x < 0 || x > p->cont->length)
         return mlpv__scn_fail(c, e, path, "actuator at %g m is not on the span [0, %g]", x, p->cont->length);
+    return MLPV_OK;
+}
+
+/* Suspension channels come alone (the controller sits in that vehicle): the actuator
+ * fsusp.V and, for output feedback, the one measurement susp.V of the same V. */
+static mlpv_status susp_alone(mlpv__scn_ctx *c, const cJSON *sec, char (*act)[32], mlpv_synthesize_spec *s)
+{
+    int va = 0, vy = 0, nsa = 0, nsy = 0;
+    for (int i = 0; i < s->nu; i++)
+        if (act[i][0] == 'f' && act[i][1] == 's') va = atoi(act[i] + 6), nsa++;
+    for (int i = 0; i < s->ny; i++)
+        if (!strncmp(s->y[i], "susp.", 5)) vy = atoi(s->y[i] + 5), nsy++;
+    s->susp_vehicle = va;
+    if (!nsa && !nsy) return MLPV_OK;
+    const char *key = nsa ? "synthesize.measurements" : "synthesize.actuators";
+    const cJSON *at = cJSON_GetObjectItemCaseSensitive(sec, nsa ? "measurements" : "actuators");
+    if (nsa && (s->nu > 1))
+        return mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(sec, "actuators"), "synthesize.actuators",
+                              "a suspension actuator comes alone (the controller sits in that vehicle): "
+                              "got %d actuators", s->nu);
+    if (!nsa) return mlpv__scn_fail(c, at ? at : sec, key, "a susp.V measurement needs the actuator fsusp.V "
+                                    "alone (the controller sits in that vehicle)");
+    if (s->method == MLPV_SYN_STATE_FEEDBACK && !s->ny) return MLPV_OK;
+    if (s->ny != 1 || nsy != 1 || vy != va)
+        return mlpv__scn_fail(c, at ? at : sec, key, "the suspension actuator fsusp.%d needs the one "
+                              "measurement susp.%d (its stroke) and no other", va, va);
     return MLPV_OK;
 }
 
@@ -130,12 +190,33 @@ static mlpv_status same_motion(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_pl
     return MLPV_OK;
 }
 
+/* sec.key as [lo, hi]: two numbers, lo <= hi (absent: out unchanged, *given 0) */
+static mlpv_status pair(mlpv__scn_ctx *c, const cJSON *sec, const char *key, double out[2], int *given)
+{
+    char P[64];
+    snprintf(P, sizeof P, "synthesize.%s", key);
+    const cJSON *b = cJSON_GetObjectItemCaseSensitive(sec, key);
+    *given = b != NULL;
+    if (!b) return MLPV_OK;
+    mlpv_status st;
+    if ((st = mlpv__scn_check_array(c, b, P))) return st;
+    if (cJSON_GetArraySize(b) != 2) return mlpv__scn_fail(c, b, P, "must be [lo, hi]");
+    for (int i = 0; i < 2; i++) {
+        char pi[160];
+        mlpv__scn_path_index(pi, sizeof pi, P, i);
+        if ((st = mlpv__scn_check_number(c, cJSON_GetArrayItem(b, i), pi, 0, &out[i]))) return st;
+    }
+    if (out[0] > out[1])
+        return mlpv__scn_fail(c, b, P, "must be [lo, hi] with lo <= hi (got [%g, %g])", out[0], out[1]);
+    return MLPV_OK;
+}
+
 static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenario *sc,
                            mlpv_synthesize_spec *s)
 {
     static const char *const KEYS[] = {"disturbances", "actuators", "performance", "effort", "noise",
                                        "measurements", "grid", "rate", "modes", "method",
-                                       "basis", "knots", "backoff", "compare", NULL};
+                                       "basis", "knots", "backoff", "compare", "compare_bounds", NULL};
     static const char *const GRID_KEYS[] = {"from", "to", "count", NULL};
     static const char *const METHODS[] = {"of", "sf", NULL};
     static const char *const BASES[] = {"constant", "pwl", NULL};
@@ -146,6 +227,7 @@ static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenar
     s->from = sc->analyze.from, s->to = sc->analyze.to, s->count = 21;
     s->rate[0] = s->rate[1] = p->veh[0].speed;
     s->effort = 1e-6, s->noise = 1e-6, s->knots = 5, s->backoff = 0.02, s->compare = 1;
+    s->compare_bounds[0] = 0, s->compare_bounds[1] = 1e7;
     s->basis = MLPV_LPVNORM_CONSTANT;
     if ((st = mlpv__scn_check_object(c, sec, P)) || (st = mlpv__scn_check_keys(c, sec, P, KEYS, NULL, P)) ||
         (st = same_motion(c, sec, p)))
@@ -158,12 +240,13 @@ static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenar
         (st = mlpv__scn_get_number(c, sec, P, "effort", MLPV_SCN_NONNEG, 1e-6, &s->effort, NULL)) ||
         (st = mlpv__scn_get_number(c, sec, P, "noise", MLPV_SCN_NONNEG, 1e-6, &s->noise, NULL)))
         return st;
-    for (int i = 0; i < s->nu; i++) s->actuator[i] = strtod(act[i] + 2, NULL);
+    for (int i = 0; i < s->nu; i++) s->actuator[i] = act[i][1] == '@' ? strtod(act[i] + 2, NULL) : NAN;
     const char *method;
     if ((st = mlpv__scn_get_string(c, sec, P, "method", 0, "of", METHODS, NULL, &method))) return st;
     s->method = !strcmp(method, "sf") ? MLPV_SYN_STATE_FEEDBACK : MLPV_SYN_OUTPUT_FEEDBACK;
     if ((st = name_list(c, sec, "measurements", s->method == MLPV_SYN_OUTPUT_FEEDBACK, p,
-                        check_measurement, s->y, &s->ny)))
+                        check_measurement, s->y, &s->ny)) ||
+        (st = susp_alone(c, sec, act, s)))
         return st;
     const cJSON *g = cJSON_GetObjectItemCaseSensitive(sec, "grid");
     long v;
@@ -180,22 +263,12 @@ static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenar
             return mlpv__scn_fail(c, g, GP, "needs from < to for %d points (got %g, %g)", s->count,
                                   s->from, s->to);
     }
-    const cJSON *rt = cJSON_GetObjectItemCaseSensitive(sec, "rate");
-    if (rt) {
-        const char *RP = "synthesize.rate";
-        if ((st = mlpv__scn_check_array(c, rt, RP))) return st;
-        if (cJSON_GetArraySize(rt) != 2) return mlpv__scn_fail(c, rt, RP, "must be [lo, hi]");
-        for (int i = 0; i < 2; i++) {
-            char pi[160];
-            mlpv__scn_path_index(pi, sizeof pi, RP, i);
-            if ((st = mlpv__scn_check_number(c, cJSON_GetArrayItem(rt, i), pi, 0, &s->rate[i]))) return st;
-        }
-        if (s->rate[0] > s->rate[1])
-            return mlpv__scn_fail(c, rt, RP, "must be [lo, hi] with lo <= hi (got [%g, %g])", s->rate[0], s->rate[1]);
-        if (!(s->rate[0] <= p->veh[0].speed && p->veh[0].speed <= s->rate[1]))
-            return mlpv__scn_fail(c, rt, RP, "must contain vehicle 1's speed %g (got [%g, %g])",
-                                  p->veh[0].speed, s->rate[0], s->rate[1]);
-    }
+    int given;
+    if ((st = pair(c, sec, "rate", s->rate, &given))) return st;
+    if (given && !(s->rate[0] <= p->veh[0].speed && p->veh[0].speed <= s->rate[1]))
+        return mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(sec, "rate"), "synthesize.rate",
+                              "must contain vehicle 1's speed %g (got [%g, %g])", p->veh[0].speed, s->rate[0],
+                              s->rate[1]);
     const char *basis;
     if ((st = mlpv__scn_get_int(c, sec, P, "modes", 0, 1, p->cont->nmodes, 0, &v))) return st;
     s->modes = (int)v;
@@ -205,7 +278,8 @@ static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenar
     s->basis = !strcmp(basis, "pwl") ? MLPV_LPVNORM_PWL : MLPV_LPVNORM_CONSTANT;
     s->knots = (int)v;
     if ((st = mlpv__scn_get_number(c, sec, P, "backoff", MLPV_SCN_NONNEG, 0.02, &s->backoff, NULL)) ||
-        (st = mlpv__scn_get_bool(c, sec, P, "compare", 1, &s->compare)))
+        (st = mlpv__scn_get_bool(c, sec, P, "compare", 1, &s->compare)) ||
+        (st = pair(c, sec, "compare_bounds", s->compare_bounds, &given)))
         return st;
     if (s->backoff > 1) return mlpv__scn_fail(c, cJSON_GetObjectItemCaseSensitive(sec, "backoff"),
                                               "synthesize.backoff", "must be in [0, 1] (got %g)", s->backoff);

@@ -19,11 +19,34 @@ static double grid_value(const mlpv_synthesize_spec *s, int k)
     return s->count > 1 ? s->from + (s->to - s->from) * k / (s->count - 1) : s->from;
 }
 
-/* Point k of sys from the frozen system f (channels: w inputs, z then y outputs), the
- * actuator columns added, weights applied, states keep[0..nkeep). */
+/* Actuator a's column in the full state x (p->nx): f@X a force on the structure, bw(X); fsusp.V
+ * the suspension's force pair, G in vehicle V's states and bw(zeta_j) h_j for its contacts. */
+static void actuator_column(const mlpv_plant *p, const mlpv_synthesize_spec *s, int a, const double *zeta,
+                            double *b, double *bw)
+{
+    int ns = p->ns;
+    memset(b, 0, (size_t)p->nx * sizeof *b);
+    if (!s->susp_vehicle) {
+        p->cont->eval(p->cont, s->actuator[a], b, NULL, NULL, NULL);
+        return;
+    }
+    int v = s->susp_vehicle - 1, q;
+    double G[8], h[MLPV_MAX_CONTACTS];
+    mlpv_lpv_susp_actuator(&p->veh[v], G, h, &q);
+    for (int i = 0; i < p->veh[v].ns; i++) b[p->veh_offset[v] + i] = G[i];
+    for (int j = 0; j < p->ncontacts; j++) {
+        if (p->contact_veh[j] != v) continue;
+        p->cont->eval(p->cont, zeta[j], bw, NULL, NULL, NULL);
+        for (int i = 0; i < ns; i++) b[i] += bw[i] * h[p->contact_local[j]];
+    }
+}
+
+/* Point k of sys from the frozen system f (channels: w inputs, z then the bridge y outputs),
+ * the actuator columns and the stroke measurements added, weights applied, states
+ * keep[0..nkeep). */
 static void fill_point(const mlpv_plant *p, const mlpv_synthesize_spec *s, const mlpv_ss *f,
-                       const mlpv_lpv_channels *ch, const int *keep, int k, mlpv_lpvsys *sys, double *bw,
-                       double *cv)
+                       const mlpv_lpv_channels *ch, const int *keep, int k, const double *zeta,
+                       mlpv_lpvsys *sys, double *b, double *bw, double *cv)
 {
     int nx = sys->nx, nu = sys->nu, ny = sys->ny, nd = ch->nu, nz = s->nz, na = s->nu;
     int nw = sys->partition[0]; /* nd disturbances then the sensor noises */
@@ -40,18 +63,24 @@ static void fill_point(const mlpv_plant *p, const mlpv_synthesize_spec *s, const
         for (int j = 0; j < nx; j++) AT(C, ny, row, j) = wgt * MLPV_AT(&f->C, r, keep[j]);
         for (int j = 0; j < nd; j++) AT(D, ny, row, j) = wgt * MLPV_AT(&f->D, r, j);
     }
+    if (s->susp_vehicle) { /* y = the stroke state of vehicle V */
+        int v = s->susp_vehicle - 1, q;
+        double G[8], h[MLPV_MAX_CONTACTS];
+        mlpv_lpv_susp_actuator(&p->veh[v], G, h, &q);
+        for (int j = 0; j < nx; j++) AT(C, ny, nz + na, j) = keep[j] == p->veh_offset[v] + q;
+    }
     if (nw > nd)
         for (int i = 0; i < s->ny; i++) AT(D, ny, nz + na + i, nd + i) = s->noise;
     int ns = p->ns;
     for (int a = 0; a < na; a++) {
         int col = nw + a;
-        p->cont->eval(p->cont, s->actuator[a], bw, NULL, NULL, NULL);
-        for (int i = 0; i < nx; i++) AT(B, nx, i, col) = keep[i] < ns ? bw[keep[i]] : 0;
+        actuator_column(p, s, a, zeta, b, bw);
+        for (int i = 0; i < nx; i++) AT(B, nx, i, col) = b[keep[i]];
         for (int r = 0; r < ch->ny; r++) {
             if (ch->out_kind[r] != MLPV_OUT_A) continue; /* a force accelerates the deck at once */
             p->cont->eval(p->cont, ch->out_x[r], NULL, NULL, cv, NULL);
             double d = 0;
-            for (int i = 0; i < ns; i++) d += cv[i] * bw[i]; /* the full continuum: as for d */
+            for (int i = 0; i < ns; i++) d += cv[i] * b[i]; /* the full continuum: as for d */
             int row = r < nz ? r : r + na;
             AT(D, ny, row, col) = (r < nz ? s->z_weight[r] : 1) * d;
         }
@@ -66,9 +95,12 @@ static mlpv_status names(const mlpv_synthesize_spec *s, const mlpv_ss *f, const 
     int nw = sys->partition[0];
     for (int j = 0; j < ch->nu; j++) snprintf(sys->uname[j], MLPV_NAME_LEN, "%s", ch->uname[j]);
     for (int j = ch->nu; j < nw; j++) snprintf(sys->uname[j], MLPV_NAME_LEN, "noise%d", j - ch->nu + 1);
-    for (int a = 0; a < s->nu; a++) snprintf(sys->uname[nw + a], MLPV_NAME_LEN, "f@%.6g", s->actuator[a]);
+    for (int a = 0; a < s->nu; a++)
+        if (s->susp_vehicle) snprintf(sys->uname[nw + a], MLPV_NAME_LEN, "fsusp.%d", s->susp_vehicle);
+        else snprintf(sys->uname[nw + a], MLPV_NAME_LEN, "f@%.6g", s->actuator[a]);
     for (int r = 0; r < ch->ny; r++)
         snprintf(sys->yname[r < s->nz ? r : r + s->nu], MLPV_NAME_LEN, "%s", ch->yname[r]);
+    if (s->susp_vehicle && s->ny) snprintf(sys->yname[s->nz + s->nu], MLPV_NAME_LEN, "%s", s->y[0]);
     for (int a = 0; a < s->nu; a++) snprintf(sys->yname[s->nz + a], MLPV_NAME_LEN, "effort%d", a + 1);
     snprintf(sys->param[0].name, MLPV_NAME_LEN, "X1");
     return MLPV_OK;
@@ -86,20 +118,26 @@ mlpv_status mlpv_synthesize_plant(const mlpv_plant *p, const mlpv_synthesize_spe
     const char *in[MLPV_SYN_MAX_CH], *out[2 * MLPV_SYN_MAX_CH];
     for (int i = 0; i < s->nw; i++) in[i] = s->w[i];
     for (int i = 0; i < s->nz; i++) out[i] = s->z[i];
-    for (int i = 0; i < s->ny; i++) out[s->nz + i] = s->y[i];
+    int nyb = s->susp_vehicle ? 0 : s->ny; /* bridge measurements: channels of the LPV form */
+    for (int i = 0; i < nyb; i++) out[s->nz + i] = s->y[i];
     mlpv_lpv_channels ch;
     memset(&ch, 0, sizeof ch);
     int m = p->ncontacts, *keep = malloc((size_t)p->nx * sizeof *keep), nkeep = 0;
     double *zeta = malloc((size_t)(m + 1) * sizeof *zeta), *zd = malloc((size_t)(m + 1) * sizeof *zd);
     double *bw = malloc((size_t)p->ns * sizeof *bw), *cv = malloc((size_t)p->ns * sizeof *cv);
+    double *b = malloc((size_t)p->nx * sizeof *b);
     mlpv_ss f;
     memset(&f, 0, sizeof f);
     mlpv_status st = MLPV_OK;
-    if (!keep || !zeta || !zd || !bw || !cv) {
+    if (!keep || !zeta || !zd || !bw || !cv || !b) {
         st = MLPV_FAIL(err, MLPV_ENOMEM, "synthesis plant");
         goto done;
     }
-    if ((st = mlpv_lpv_channels_parse(p, in, s->nw, out, s->nz + s->ny, &ch, err)) ||
+    if (s->susp_vehicle && (s->nu != 1 || s->ny > 1 || s->susp_vehicle > p->nveh)) {
+        st = MLPV_FAIL(err, MLPV_EINVAL, "synthesize: a suspension actuator comes alone, with its stroke");
+        goto done;
+    }
+    if ((st = mlpv_lpv_channels_parse(p, in, s->nw, out, s->nz + nyb, &ch, err)) ||
         (st = mlpv_cert_keep_states(p, modes, keep, &nkeep, err)))
         goto done;
     int nw = ch.nu + (s->noise > 0 ? s->ny : 0), count = s->count;
@@ -114,7 +152,7 @@ mlpv_status mlpv_synthesize_plant(const mlpv_plant *p, const mlpv_synthesize_spe
             (st = mlpv_lpv_frozen(p, &ch, zeta, zd, &f, err)))
             break;
         if (k == 0) names(s, &f, &ch, keep, sys);
-        fill_point(p, s, &f, &ch, keep, k, sys, bw, cv);
+        fill_point(p, s, &f, &ch, keep, k, zeta, sys, b, bw, cv);
         mlpv_ss_clear(&f);
     }
     if (!st) st = mlpv_lpvsys_check(sys, err);
@@ -122,7 +160,7 @@ done:
     if (st) mlpv_lpvsys_clear(sys);
     mlpv_ss_clear(&f);
     mlpv_lpv_channels_clear(&ch);
-    free(keep), free(zeta), free(zd), free(bw), free(cv);
+    free(keep), free(zeta), free(zd), free(bw), free(cv), free(b);
     return st;
 }
 
@@ -249,8 +287,9 @@ mlpv_status mlpv_synthesize_controller(const mlpv_synthesize_spec *s, const mlpv
     }
     K->npoints = n, K->nk = nk, K->nu = nu, K->ny = ny;
     K->knots = kn, K->A = A, K->B = B, K->C = C, K->D = D;
-    for (int a = 0; a < nu; a++) K->actuator[a] = s->actuator[a];
-    for (int i = 0; i < ny; i++) {
+    K->susp_vehicle = s->susp_vehicle;
+    for (int a = 0; a < nu; a++) K->actuator[a] = s->susp_vehicle ? 0 : s->actuator[a];
+    for (int i = 0; i < ny && !s->susp_vehicle; i++) {
         K->sensor[i] = strtod(s->y[i] + 2, NULL);
         K->sensor_w[i] = s->y[i][0] == 'w';
     }

@@ -5,6 +5,7 @@
 
 #include "mlpv/synth.h"
 #include "cert_impl.h"
+#include "synthesize_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -67,86 +68,52 @@ static mlpv_status frozen_worst(const mlpv_lpvsys *cl, double *hinf, double *abs
     return MLPV_OK;
 }
 
-/* The static law u_1 = -g y_iv (other gains zero) as a controller of order 0. */
-static mlpv_status static_law(const mlpv_lpvsys *sys, int iv, double g, mlpv_lpvsyn_of_result *r, mlpv_error *err)
-{
-    memset(r, 0, sizeof *r);
-    int n = sys->npoints, nu = sys->partition[1], ny = sys->partition[3];
-    r->npoints = n, r->nu = nu, r->ny = ny, r->nx = 0, r->nparams = 1;
-    r->AK = calloc((size_t)n, sizeof *r->AK), r->BK = calloc((size_t)n, sizeof *r->BK);
-    r->CK = calloc((size_t)n, sizeof *r->CK), r->DK = calloc((size_t)n, sizeof *r->DK);
-    if (!r->AK || !r->BK || !r->CK || !r->DK) return MLPV_FAIL(err, MLPV_ENOMEM, "static law");
-    mlpv_status st = MLPV_OK;
-    for (int k = 0; k < n && !st; k++)
-        if (!(st = mlpv_mat_alloc(&r->AK[k], 0, 0, err)) && !(st = mlpv_mat_alloc(&r->BK[k], 0, ny, err)) &&
-            !(st = mlpv_mat_alloc(&r->CK[k], nu, 0, err)) && !(st = mlpv_mat_alloc(&r->DK[k], nu, ny, err)))
-            MLPV_AT(&r->DK[k], 0, iv) = -g;
-    return st;
-}
-
-static double static_objective(const mlpv_lpvsys *sys, int iv, double g, mlpv_error *err)
-{
-    mlpv_lpvsyn_of_result r;
-    mlpv_lpvsys cl;
-    memset(&cl, 0, sizeof cl);
-    double h = INFINITY, a;
-    if (!static_law(sys, iv, g, &r, err) && !mlpv_synthesize_close_frozen(sys, &r, 0, &cl, err))
-        if (frozen_worst(&cl, &h, &a, err)) h = INFINITY;
-    mlpv_lpvsys_clear(&cl);
-    mlpv_lpvsyn_of_result_clear(&r);
-    return h;
-}
-
-/* Velocity feedback u_1 = -g v (g >= 0) minimising the worst frozen norm of the weighted
- * plant: a scan of log g over 1e-2 .. 1e9 (45 points), then golden-section search around
- * the best bracket (to 1e-4 in log10 g). One parameter: a direct search is exact enough. */
-static double tune_gain(const mlpv_lpvsys *sys, int iv, double *best, mlpv_error *err)
-{
-    double lg[45], f[45];
-    int ib = 0;
-    for (int i = 0; i < 45; i++) {
-        lg[i] = -2 + 11.0 * i / 44;
-        f[i] = static_objective(sys, iv, pow(10, lg[i]), err);
-        if (f[i] < f[ib]) ib = i;
-    }
-    double a = lg[ib > 0 ? ib - 1 : 0], b = lg[ib < 44 ? ib + 1 : 44];
-    const double R = 0.6180339887498949;
-    double c = b - R * (b - a), d = a + R * (b - a);
-    double fc = static_objective(sys, iv, pow(10, c), err), fd = static_objective(sys, iv, pow(10, d), err);
-    while (b - a > 1e-4) {
-        if (fc < fd) b = d, d = c, fd = fc, c = b - R * (b - a), fc = static_objective(sys, iv, pow(10, c), err);
-        else a = c, c = d, fc = fd, d = a + R * (b - a), fd = static_objective(sys, iv, pow(10, d), err);
-    }
-    double gx = fc < fd ? c : d, fx = fc < fd ? fc : fd;
-    if (f[ib] < fx) gx = lg[ib], fx = f[ib];
-    *best = fx;
-    return pow(10, gx);
-}
-
-static mlpv_status compare_tuned(const mlpv_synthesize_spec *s, mlpv_synthesize_run *r, int *iv, mlpv_error *err)
+/* The comparison: the law tune finds (mlpv_synthesize_tune), its worst frozen norm and its
+ * rate-independent bound with one constant P (not below gamma_opt, synthesis.md). */
+static mlpv_status compare_tuned(const mlpv_plant *p, const mlpv_synthesize_spec *s, mlpv_synthesize_run *r,
+                                 int *iy, mlpv_error *err)
 {
     mlpv_lpv_verification *v = &r->verify;
-    *iv = -1;
-    for (int i = 0; i < s->ny; i++)
-        if (s->y[i][0] == 'v') {
-            *iv = i;
-            break;
-        }
-    if (*iv < 0) {
-        snprintf(v->tuned_what, sizeof v->tuned_what, "no velocity measurement: no velocity feedback to compare");
+    mlpv_tune_spec *ts = malloc(sizeof *ts);
+    if (!ts) return MLPV_FAIL(err, MLPV_ENOMEM, "comparison");
+    mlpv_error why;
+    mlpv_error_clear(&why);
+    mlpv_status e = mlpv_synthesize_tune(p, s, &r->sys, ts, &r->tuned, iy, &why);
+    if (e == MLPV_EINVAL && *iy < 0) { /* no law fits: said in the report, not an error */
+        snprintf(v->tuned_what, sizeof v->tuned_what, "%.255s", why.message);
+        free(ts);
         return MLPV_OK;
     }
-    v->tuned_gain = tune_gain(&r->sys, *iv, &v->tuned_hinf_max, err);
-    snprintf(v->tuned_what, sizeof v->tuned_what,
-             "velocity_feedback f@%g = -gain %s, gain minimising the worst frozen H-infinity norm of the "
-             "same weighted channels on the synthesis plant (%d grid points)",
-             s->actuator[0], s->y[*iv], r->sys.npoints);
-    /* its rate-independent bound with one constant P: not below gamma_opt (synthesis.md) */
-    mlpv_lpvsyn_of_result st;
+    if (e) {
+        *err = why;
+        free(ts);
+        return e;
+    }
+    const mlpv_controller *k = &r->tuned.k;
+    int ix = 0; /* the one free parameter (others are fixed at 0) */
+    while (ix < k->np - 1 && !(ts->hi[ix] > ts->lo[ix])) ix++;
+    v->tuned_gain = k->value[ix], v->tuned_hinf_max = r->tuned.tuned.objective;
+    v->tuned_open_hinf_max = r->tuned.passive.objective;
+    v->tuned_bounds[0] = ts->lo[ix], v->tuned_bounds[1] = ts->hi[ix];
+    v->tuned_evals = r->tuned.evals;
+    snprintf(v->tuned_param, sizeof v->tuned_param, "%s", k->name[ix]);
+    snprintf(v->tuned_algorithm, sizeof v->tuned_algorithm, "%s", r->tuned.algorithm);
+    snprintf(v->tuned_law, sizeof v->tuned_law, "%s",
+             s->susp_vehicle ? mlpv_susp_law_name(k->susp) : mlpv_struct_law_name(k->structure));
+    if (s->susp_vehicle)
+        snprintf(v->tuned_what, sizeof v->tuned_what,
+                 "suspension state_feedback fsusp.%d = -%s %s, tuned by mlpv_tune on the worst frozen "
+                 "H-infinity norm of the same weighted channels (%d grid points)",
+                 s->susp_vehicle, k->name[ix], s->y[*iy], r->sys.npoints);
+    else
+        snprintf(v->tuned_what, sizeof v->tuned_what,
+                 "velocity_feedback f@%g = -gain %s, tuned by mlpv_tune on the worst frozen H-infinity "
+                 "norm of the same weighted channels (%d grid points)",
+                 s->actuator[0], s->y[*iy], r->sys.npoints);
+    free(ts);
     mlpv_lpvsys cl;
     memset(&cl, 0, sizeof cl);
-    mlpv_status e = static_law(&r->sys, *iv, v->tuned_gain, &st, err);
-    if (!e) e = mlpv_synthesize_close_frozen(&r->sys, &st, 0, &cl, err);
+    e = mlpv__synthesize_static_close(&r->sys, 0, *iy, v->tuned_gain, &cl, err);
     if (!e) {
         mlpv_lpvnorm_options o;
         mlpv_lpvnorm_options_default(&o);
@@ -158,7 +125,6 @@ static mlpv_status compare_tuned(const mlpv_synthesize_spec *s, mlpv_synthesize_
         mlpv_lpvnorm_result_clear(&nr);
     }
     mlpv_lpvsys_clear(&cl);
-    mlpv_lpvsyn_of_result_clear(&st);
     return e;
 }
 
@@ -174,8 +140,58 @@ static void take_z(const mlpv_synthesize_spec *s, const mlpv_sim_result *res, do
     }
 }
 
+/* The LPV controller's force along a crossing of the closed plant q: the actuators' contact
+ * forces (the controller vehicle's contacts after the road's), or in vehicle V's suspension
+ * f = C_K x_K + D_K e, C_K, D_K interpolated at vehicle 1's front contact as the schedule is. */
+static void lpv_force(const mlpv_plant *q, const mlpv_lpv_controller *K, const mlpv_sim_result *res, double *u)
+{
+    int m = q->ncontacts, nu = K->nu;
+    if (!K->susp_vehicle) {
+        int m0 = mlpv_plant_road_contacts(q);
+        for (int t = 0; t < res->nt; t++)
+            for (int a = 0; a < nu; a++)
+                for (int j = m0; j < m; j++) /* sensor contacts carry no force */
+                    if (res->zeta[(size_t)t * m + j] == K->actuator[a]) u[(size_t)t * nu + a] += res->W[(size_t)t * m + j];
+        return;
+    }
+    int v = K->susp_vehicle - 1, nk = K->nk, n = K->npoints, ns = q->veh[v].ns - nk, qs = -1;
+    for (int i = 0; i < ns; i++) /* the stroke keeps its name and index in the closed vehicle */
+        if (!strcmp(q->veh[v].state_name[i], "e") || !strcmp(q->veh[v].state_name[i], "e_s")) qs = i;
+    for (int t = 0; t < res->nt && qs >= 0; t++) {
+        double X = mlpv_plant_schedule_front(q, v, res->zeta + (size_t)t * m), w = 0;
+        int k = 0;
+        if (n > 1 && X >= K->knots[n - 1]) k = n - 2, w = 1;
+        else if (n > 1 && X > K->knots[0]) {
+            while (X >= K->knots[k + 1]) k++;
+            w = (X - K->knots[k]) / (K->knots[k + 1] - K->knots[k]);
+        }
+        const double *x = res->x + (size_t)t * res->nx + q->veh_offset[v];
+        for (int p = 0; p < (n > 1 ? 2 : 1); p++) {
+            const double *Ck = K->C + (size_t)(k + p) * nk;
+            double fk = K->D[k + p] * x[qs];
+            for (int j = 0; j < nk; j++) fk += Ck[j] * x[ns + j];
+            u[t] += (p ? w : 1 - w) * fk;
+        }
+    }
+}
+
+/* The tuned law's force along its crossing: its actuator's column of
+ * mlpv_synth_actuator_forces (the structure's, or vehicle V's among the suspended ones). */
+static mlpv_status tuned_force(const mlpv_plant *open, const mlpv_controller *k, const mlpv_plant *closed,
+                               const mlpv_sim_result *res, int V, double *u, mlpv_error *err)
+{
+    double *f = NULL;
+    int na = 0, col = 0;
+    mlpv_status st = mlpv_synth_actuator_forces(open, k, closed, res, &f, &na, err);
+    for (int w = 0; w < V - 1; w++) col += mlpv_controller_vehicle_set(k, open, w, NULL) != 0;
+    if (!st && col >= na) st = MLPV_FAIL(err, MLPV_EINVAL, "the tuned law has no actuator %d", col + 1);
+    for (int t = 0; !st && t < res->nt; t++) u[t] = f[(size_t)t * na + col];
+    free(f);
+    return st;
+}
+
 static mlpv_status crossings(const mlpv_scenario *sc, const mlpv_synthesize_spec *s, mlpv_synthesize_run *r,
-                             int iv, mlpv_error *err)
+                             int iy, mlpv_error *err)
 {
     mlpv_lpv_verification *v = &r->verify;
     mlpv_sim_options o = sc->sim;
@@ -191,17 +207,8 @@ static mlpv_status crossings(const mlpv_scenario *sc, const mlpv_synthesize_spec
     const mlpv_plant *open = sc->plant;
     mlpv_plant *cl[3] = {NULL, NULL, NULL};
     mlpv_status st = mlpv_synth_close_lpv(open, &r->K, &cl[1], err);
-    mlpv_controller *k = NULL;
-    if (!st && iv >= 0) {
-        if (!(k = malloc(sizeof *k))) st = MLPV_FAIL(err, MLPV_ENOMEM, "tuned controller");
-        if (!st) {
-            mlpv_controller_init(k);
-            st = mlpv_controller_set_structure(k, open, MLPV_STRUCT_VELOCITY_FEEDBACK, 0,
-                                               strtod(s->y[iv] + 2, NULL), s->actuator[0], err);
-        }
-        if (!st) k->value[k->nsusp] = v->tuned_gain;
-        if (!st) st = mlpv_synth_close(open, k, &cl[2], err);
-    }
+    const mlpv_controller *k = iy >= 0 ? &r->tuned.k : NULL;
+    if (!st && k) st = mlpv_synth_close(open, k, &cl[2], err);
     mlpv_sim_result res[3];
     memset(res, 0, sizeof res);
     for (int run = 0; run < 3 && !st; run++) {
@@ -226,20 +233,12 @@ static mlpv_status crossings(const mlpv_scenario *sc, const mlpv_synthesize_spec
             break;
         }
         take_z(s, &res[run], v->z[run]);
-        /* the controller contacts are the last ones; weightless, so W is the force; sensor
-         * contacts carry none, so the force at an actuator's point is that actuator's */
-        const mlpv_plant *q = cl[run];
-        int m = q ? q->ncontacts : 0, m0 = q ? mlpv_plant_road_contacts(q) : 0;
-        for (int t = 0; q && t < v->nt; t++)
-            for (int a = 0; a < nu; a++)
-                for (int j = m0; j < m; j++)
-                    if (run == 2 || res[run].zeta[(size_t)t * m + j] == s->actuator[a])
-                        v->u[run][(size_t)t * nu + a] += res[run].W[(size_t)t * m + j];
+        if (run == 1) lpv_force(cl[1], &r->K, &res[1], v->u[1]);
+        if (run == 2) st = tuned_force(open, k, cl[2], &res[2], s->susp_vehicle, v->u[2], err);
     }
     for (int run = 0; run < 3; run++) mlpv_sim_result_clear(&res[run]);
     mlpv_synth_closed_free(cl[1]);
     mlpv_synth_closed_free(cl[2]);
-    free(k);
     return st;
 }
 
@@ -278,11 +277,11 @@ mlpv_status mlpv_synthesize_scenario(const mlpv_scenario *sc, const mlpv_synthes
         st = frozen_worst(&cl, &v->full_hinf_max, &v->full_abscissa_max, err);
     mlpv_lpvsys_clear(&cl);
     v->full_stable = isfinite(v->full_hinf_max);
-    int iv = -1;
+    int iy = -1;
     if (!st) st = mlpv_synthesize_controller(s, &r->sys, &r->of, r->rate, &r->K, &r->kbuf, err);
-    if (!st && s->compare) st = compare_tuned(s, r, &iv, err);
+    if (!st && s->compare) st = compare_tuned(sc->plant, s, r, &iy, err);
     v->nz = s->nz, v->nu = s->nu;
     for (int i = 0; i < s->nz; i++) snprintf(v->zname[i], sizeof v->zname[i], "%s", s->z[i]);
-    if (!st && simulate) st = crossings(sc, s, r, iv, err);
+    if (!st && simulate) st = crossings(sc, s, r, iy, err);
     return st;
 }

@@ -180,6 +180,28 @@ done:
     return s;
 }
 
+/* The caller's frozen objective (mlpv_tune_spec.frozen): hinf_max over its points. */
+static mlpv_status caller_frozen(const mlpv_tune_spec *spec, const double *x, mlpv_tune_value *val,
+                                 double *fk, double *wk, mlpv_error *err)
+{
+    if (spec->objective != MLPV_OBJ_HINF_MAX || spec->has_force || spec->has_stroke)
+        return MLPV_FAIL(err, MLPV_EINVAL, "a caller's frozen objective is hinf_max without crossing terms");
+    double *f = fk ? fk : malloc((size_t)spec->npos * sizeof *f);
+    if (!f) return MLPV_FAIL(err, MLPV_ENOMEM, "objective");
+    mlpv_status s = spec->frozen(spec->frozen_ctx, x, f, &val->abscissa, err);
+    if (!s) {
+        val->objective = 0;
+        for (int k = 0; k < spec->npos; k++) {
+            val->objective = isfinite(f[k]) ? fmax(val->objective, f[k]) : INFINITY;
+            if (wk) wk[k] = NAN;
+        }
+        val->evals_analysis++;
+        val->feasible = isfinite(val->objective) && (!spec->has_abscissa || val->abscissa <= spec->abscissa_max);
+    }
+    if (f != fk) free(f);
+    return s;
+}
+
 mlpv_status mlpv_tune_evaluate(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
                                mlpv_tune_value *val, mlpv_error *err)
 {
@@ -194,6 +216,7 @@ mlpv_status mlpv__synth_evaluate_points(const mlpv_plant *open, const mlpv_tune_
     memset(val, 0, sizeof *val);
     val->objective = val->abscissa = val->force = val->stroke = NAN;
     if (spec->npos < 1) return MLPV_FAIL(err, MLPV_EINVAL, "the grid needs at least one position");
+    if (spec->frozen) return caller_frozen(spec, x, val, fk, wk, err);
     mlpv_controller *k = NULL;
     mlpv_plant *closed = NULL;
     mlpv_lpv_channels ch;

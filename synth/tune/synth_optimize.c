@@ -156,7 +156,8 @@ static void fd_grad(tctx *c, const double *z, double f0, double *grad, int which
 static int norm_rows(tctx *c, const double *z)
 {
     mlpv_objective ob = c->spec->objective;
-    if ((ob != MLPV_OBJ_HINF_MAX && ob != MLPV_OBJ_H2_MEAN) || c->spec->gradient != MLPV_GRADIENT_ANALYTIC)
+    if ((ob != MLPV_OBJ_HINF_MAX && ob != MLPV_OBJ_H2_MEAN) || c->spec->gradient != MLPV_GRADIENT_ANALYTIC ||
+        c->spec->frozen)
         return 0;
     if (!eval_z(c, z)) return 0;
     double x[MLPV_SYNTH_MAX_PARAMS];
@@ -442,7 +443,7 @@ mlpv_status mlpv_tune(const mlpv_plant *open, const mlpv_tune_spec *spec, const 
     } else {
         /* the frozen norms have analytic gradients: polish with them (hinf_max in the
          * minimax form, h2_mean, which is smooth, by L-BFGS) */
-        int an = spec->gradient == MLPV_GRADIENT_ANALYTIC && !c->ncons;
+        int an = spec->gradient == MLPV_GRADIENT_ANALYTIC && !c->ncons && !spec->frozen;
         const char *local = an && spec->objective == MLPV_OBJ_HINF_MAX  ? "LD_MMA"
                             : an && spec->objective == MLPV_OBJ_H2_MEAN ? "LD_LBFGS"
                             : c->ncons                                  ? "LN_COBYLA"
