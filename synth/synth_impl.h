@@ -3,6 +3,7 @@
 #define MLPV_SYNTH_IMPL_H
 
 #include "mlpv/synth.h"
+#include "mlpv/synth_lpv.h"
 
 /* Suspended vehicle models (synth_vehicle.c): 0 for any other vehicle. */
 enum { MLPV_SYNTH_SPRUNG = 1, MLPV_SYNTH_QUARTER, MLPV_SYNTH_HALF };
@@ -44,5 +45,11 @@ mlpv_status mlpv__synth_channels(const mlpv_plant *open, const mlpv_tune_spec *s
 mlpv_status mlpv__synth_norm_gradient(const mlpv_plant *open, const mlpv_tune_spec *spec, const double *x,
                                      const double *fk, const double *wk, int n, const int *idx,
                                      double *grad, mlpv_error *err);
+
+/* The numbers of verify.json (synth_lpv_verify.c): peaks of the three crossings, forces,
+ * the full-order frozen check, gamma, the tuned law and its gap; synthesize.json of a
+ * scenario has them as "comparison". NULL when out of memory. */
+struct cJSON;
+struct cJSON *mlpv__lpv_verification_json(const mlpv_lpv_verification *v);
 
 #endif

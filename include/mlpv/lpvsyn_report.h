@@ -11,6 +11,7 @@
 
 #include "mlpv/api.h"
 #include "mlpv/lpvsyn.h"
+#include "mlpv/synth_lpv.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -30,6 +31,10 @@ typedef struct {
  * and the re-verification. Numbers with 17 digits, non-finite ones null. */
 MLPV_API mlpv_status mlpv_lpvsyn_write_json(const char *dir, const mlpv_lpvsyn_report *rep,
                                             mlpv_error *err);
+/* The same for a scenario, with "comparison": the crossings and the tuned fixed-structure
+ * law (the numbers of verify.json, mlpv/synth_lpv.h; verify may be NULL: none). */
+MLPV_API mlpv_status mlpv_lpvsyn_write_json_compared(const char *dir, const mlpv_lpvsyn_report *rep,
+                                                     const mlpv_lpv_verification *verify, mlpv_error *err);
 
 #ifdef __cplusplus
 }

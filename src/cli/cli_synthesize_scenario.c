@@ -27,7 +27,7 @@ static mlpv_status write_all(const char *w, const mlpv_scenario *sc, const mlpv_
     o.basis = r->spec.basis, o.knots = r->spec.knots, o.backoff = r->spec.backoff;
     int of = r->spec.method == MLPV_SYN_OUTPUT_FEEDBACK;
     mlpv_lpvsyn_report rep = {sc->path[0] ? sc->path : sc->name, &r->sys, &o, of ? NULL : &r->sf, of ? &r->of : NULL};
-    mlpv_status s = mlpv_lpvsyn_write_json(w, &rep, err);
+    mlpv_status s = mlpv_lpvsyn_write_json_compared(w, &rep, of ? &r->verify : NULL, err);
     mlpv_cert_status cs = of ? r->of.status : r->sf.status;
     if (!s && cs == MLPV_CERT_CERTIFIED) {
         mlpv_lpvctrl c;
@@ -56,8 +56,8 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_synthesize_run *r,
         printf("  full-order plant, frozen: %s, worst H-infinity %.6g, worst abscissa %.4g 1/s\n",
                v->full_stable ? "stable" : "NOT stable", v->full_hinf_max, v->full_abscissa_max);
     if (isfinite(v->tuned_gain))
-        printf("  tuned velocity feedback: gain %.6g, worst frozen H-infinity %.6g (gap to gamma %+.6g)\n",
-               v->tuned_gain, v->tuned_hinf_max, v->tuned_hinf_max - v->gamma);
+        printf("  tuned %s: %s %.6g, worst frozen H-infinity %.6g (gap to gamma %+.6g)\n", v->tuned_law,
+               v->tuned_param, v->tuned_gain, v->tuned_hinf_max, v->tuned_hinf_max - v->gamma);
     for (int i = 0; v->t && i < v->nz; i++)
         printf("  peak |%s|: open %.6g, LPV %.6g, tuned %.6g\n", v->zname[i], mlpv_lpv_verification_peak(v, 0, i),
                mlpv_lpv_verification_peak(v, 1, i), mlpv_lpv_verification_peak(v, 2, i));

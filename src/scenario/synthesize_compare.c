@@ -81,7 +81,15 @@ static mlpv_status law(const mlpv_plant *p, const mlpv_synthesize_spec *s, mlpv_
         char gain[MLPV_SYNTH_NAME];
         snprintf(gain, sizeof gain, "k_%s", p->veh[v].state_name[q]);
         const char *g[1] = {gain};
-        mlpv_status st = mlpv_controller_set_suspension(k, p, MLPV_SUSP_STATE_FEEDBACK, 0, 1, g, 0, NULL, err);
+        /* shared when V is the only suspended vehicle (the gain is then "k_e", as a tune
+         * section names it), else one set per vehicle */
+        mlpv_status st = mlpv_controller_set_suspension(k, p, MLPV_SUSP_STATE_FEEDBACK, 1, 1, g, 0, NULL, err);
+        int nsusp = 0;
+        for (int w = 0; !st && w < p->nveh; w++) nsusp += mlpv_controller_vehicle_set(k, p, w, NULL) != 0;
+        if (!st && nsusp > 1) {
+            mlpv_controller_init(k);
+            st = mlpv_controller_set_suspension(k, p, MLPV_SUSP_STATE_FEEDBACK, 0, 1, g, 0, NULL, err);
+        }
         if (st) return st;
         if (!mlpv_controller_vehicle_set(k, p, v, &set))
             return MLPV_FAIL(err, MLPV_EINVAL, "vehicle %d is not under the suspension law", v + 1);

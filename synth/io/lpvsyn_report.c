@@ -1,6 +1,8 @@
 /* synthesize.json (mlpv/lpvsyn_report.h): one state- or output-feedback synthesis. */
 #include "mlpv/lpvsyn_report.h"
 
+#include "synth_impl.h"
+
 #include "json_out.h"
 
 #include <math.h>
@@ -92,6 +94,12 @@ static cJSON *controller(const mlpv_lpvsyn_report *r)
 
 mlpv_status mlpv_lpvsyn_write_json(const char *dir, const mlpv_lpvsyn_report *r, mlpv_error *err)
 {
+    return mlpv_lpvsyn_write_json_compared(dir, r, NULL, err);
+}
+
+mlpv_status mlpv_lpvsyn_write_json_compared(const char *dir, const mlpv_lpvsyn_report *r,
+                                            const mlpv_lpv_verification *verify, mlpv_error *err)
+{
     if (!dir || !r || !r->plant || !r->opts || !r->sf == !r->of)
         return MLPV_FAIL(err, MLPV_EINVAL, "synthesize.json: bad arguments");
     const mlpv_lpvsys *s = r->plant;
@@ -117,6 +125,7 @@ mlpv_status mlpv_lpvsyn_write_json(const char *dir, const mlpv_lpvsyn_report *r,
     ok = ok && mlpv__json_add(o, "verification", verification(r));
     ok = ok && mlpv__json_add(o, "controller", controller(r));
     ok = ok && mlpv__json_add(o, "seconds", mlpv__json_num(r->of ? r->of->seconds : r->sf->seconds));
+    if (verify) ok = ok && mlpv__json_add(o, "comparison", mlpv__lpv_verification_json(verify));
     if (!ok) cJSON_Delete(o), o = NULL;
     return mlpv__json_write(dir, "synthesize.json", o, err);
 }

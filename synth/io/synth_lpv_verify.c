@@ -1,6 +1,8 @@
 /* verify.csv, verify.json and verify.png of a full-order LPV synthesis (mlpv/synth_lpv.h):
- * the crossing open loop, with the LPV controller and with the tuned velocity feedback. */
+ * the crossing open loop, with the LPV controller and with the tuned fixed-structure law. */
 #include "mlpv/synth_lpv.h"
+
+#include "synth_impl.h"
 
 #include "mlpv/plot.h"
 #include "mlpv/report.h"
@@ -62,7 +64,7 @@ static mlpv_status write_csv(const char *dir, const mlpv_lpv_verification *v, ml
     return mlpv__afile_commit(&f, err);
 }
 
-static mlpv_status write_json(const char *dir, const mlpv_lpv_verification *v, mlpv_error *err)
+cJSON *mlpv__lpv_verification_json(const mlpv_lpv_verification *v)
 {
     cJSON *root = cJSON_CreateObject(), *pk = cJSON_AddObjectToObject(root, "peaks");
     for (int i = 0; i < v->nz; i++) {
@@ -90,11 +92,26 @@ static mlpv_status write_json(const char *dir, const mlpv_lpv_verification *v, m
     mlpv__json_add(root, "gamma_opt", mlpv__json_num(v->gamma_opt));
     cJSON *tu = cJSON_AddObjectToObject(root, "tuned");
     cJSON_AddStringToObject(tu, "controller", v->tuned_what);
+    if (v->tuned_law[0]) {
+        cJSON_AddStringToObject(tu, "law", v->tuned_law);
+        cJSON_AddStringToObject(tu, "parameter", v->tuned_param);
+        cJSON *b = cJSON_AddArrayToObject(tu, "bounds");
+        for (int i = 0; b && i < 2; i++) cJSON_AddItemToArray(b, mlpv__json_num(v->tuned_bounds[i]));
+        cJSON_AddStringToObject(tu, "algorithm", v->tuned_algorithm);
+        cJSON_AddNumberToObject(tu, "evaluations", v->tuned_evals);
+        mlpv__json_add(tu, "open_loop_hinf_max", mlpv__json_num(v->tuned_open_hinf_max));
+    }
     mlpv__json_add(tu, "gain", mlpv__json_num(v->tuned_gain));
     mlpv__json_add(tu, "frozen_hinf_max", mlpv__json_num(v->tuned_hinf_max));
     mlpv__json_add(tu, "constant_p_bound", mlpv__json_num(v->tuned_bound));
     mlpv__json_add(tu, "gap_to_gamma", mlpv__json_num(v->tuned_hinf_max - v->gamma));
-    char *text = cJSON_Print(root);
+    return root;
+}
+
+static mlpv_status write_json(const char *dir, const mlpv_lpv_verification *v, mlpv_error *err)
+{
+    cJSON *root = mlpv__lpv_verification_json(v);
+    char *text = root ? cJSON_Print(root) : NULL;
     mlpv_status s = text ? mlpv_report_write_text(dir, "verify.json", text, err)
                          : MLPV_FAIL(err, MLPV_ENOMEM, "verify.json");
     cJSON_free(text);
