@@ -82,6 +82,21 @@ static void spectrum(const mlpv_mat *A, double tiny, double *absc, int *nzero)
     free(re), free(im);
 }
 
+/* |f(jw)| = |g(jw)| / weight at 2, 12.6, 50, 200 rad/s to 1e-8 relative (printed if label). */
+static void same_response(const mlpv_ss *f, const mlpv_ss *g, double weight, const char *label)
+{
+    const double w[4] = {2, 12.6, 50, 200};
+    mlpv_error err;
+    for (int i = 0; i < 4; i++) {
+        double s1, s2;
+        assert_int_equal(mlpv_sigma_max(f, w[i], &s1, &err), MLPV_OK);
+        assert_int_equal(mlpv_sigma_max(g, w[i], &s2, &err), MLPV_OK);
+        s2 /= weight;
+        if (label) printf("  |%s/d| at %g rad/s: %.12g (plant) %.12g (block formula)\n", label, w[i], s1, s2);
+        assert_true(fabs(s1 - s2) <= 1e-8 * fmax(s1, 1e-300) || (s1 == 0 && s2 == 0));
+    }
+}
+
 static void test_two_formulations(void **state)
 {
     (void)state;
@@ -195,14 +210,7 @@ static void test_mimo_deflection_sensor(void **state)
                a1, z1, a2, z2);
         assert_int_equal(z1, z2 + 1);
         assert_true(fabs(a1 - a2) <= 1e-6 * fmax(1, fabs(a2)));
-        const double w[4] = {2, 12.6, 50, 200};
-        for (int i = 0; i < 4; i++) {
-            double s1, s2;
-            assert_int_equal(mlpv_sigma_max(&f, w[i], &s1, &err), MLPV_OK);
-            assert_int_equal(mlpv_sigma_max(&g, w[i], &s2, &err), MLPV_OK);
-            s2 /= s.z_weight[0];
-            assert_true(fabs(s1 - s2) <= 1e-8 * fmax(s1, 1e-300) || (s1 == 0 && s2 == 0));
-        }
+        same_response(&f, &g, s.z_weight[0], NULL);
         mlpv_ss_clear(&f), mlpv_ss_clear(&g);
     }
     mlpv_lpv_channels_clear(&ch);
@@ -284,15 +292,7 @@ static void test_suspension_two_formulations(void **state)
             printf("susp X1 = %g, %s: abscissa %.9g (plant) %.9g (block formula)\n", r.sys.param[0].values[k],
                    s.z[z], a1, a2);
             assert_true(fabs(a1 - a2) <= 1e-8 * fmax(1, fabs(a2)));
-            const double w[4] = {2, 12.6, 50, 200};
-            for (int i = 0; i < 4; i++) {
-                double s1, s2;
-                assert_int_equal(mlpv_sigma_max(&f, w[i], &s1, &err), MLPV_OK);
-                assert_int_equal(mlpv_sigma_max(&g, w[i], &s2, &err), MLPV_OK);
-                s2 /= s.z_weight[z];
-                if (k == 1) printf("  |%s/d| at %g rad/s: %.12g (plant) %.12g (block formula)\n", s.z[z], w[i], s1, s2);
-                assert_true(fabs(s1 - s2) <= 1e-8 * s1);
-            }
+            same_response(&f, &g, s.z_weight[z], k == 1 ? s.z[z] : NULL);
             mlpv_ss_clear(&f), mlpv_ss_clear(&g);
         }
         mlpv_lpv_channels_clear(&ch);
