@@ -109,6 +109,7 @@ mlpv_status mlpv_synthesize_tune(const mlpv_plant *p, const mlpv_synthesize_spec
 {
     if (!p || !s || !sys || !ts || !res || !iy) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(res, 0, sizeof *res);
+    *iy = -1;
     mlpv_tune_spec_default(ts, p);
     law_ctx *c = malloc(sizeof *c);
     if (!c) return MLPV_FAIL(err, MLPV_ENOMEM, "comparison");

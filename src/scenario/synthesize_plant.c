@@ -63,7 +63,7 @@ static void fill_point(const mlpv_plant *p, const mlpv_synthesize_spec *s, const
         for (int j = 0; j < nx; j++) AT(C, ny, row, j) = wgt * MLPV_AT(&f->C, r, keep[j]);
         for (int j = 0; j < nd; j++) AT(D, ny, row, j) = wgt * MLPV_AT(&f->D, r, j);
     }
-    if (s->susp_vehicle) { /* y = the stroke state of vehicle V */
+    if (s->susp_vehicle && s->ny) { /* y = the stroke state of vehicle V */
         int v = s->susp_vehicle - 1, q;
         double G[8], h[MLPV_MAX_CONTACTS];
         mlpv_lpv_susp_actuator(&p->veh[v], G, h, &q);
