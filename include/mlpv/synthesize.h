@@ -120,8 +120,9 @@ typedef struct {
     double seconds_synthesis, seconds_verify;
 } mlpv_synthesize_run;
 
-/* Synthesise, then (output feedback) verify: frozen on the full plant, the tuned velocity
- * feedback on the same weighted channels, and the three crossings (scenario's simulate
+/* Synthesise, then (output feedback) verify: frozen on the full plant, the fixed-structure
+ * law tuned on the same weighted channels (mlpv_synthesize_tune; r->tuned), and the three
+ * crossings (scenario's simulate
  * options, its points replaced by the performance outputs' points). r is always filled
  * (clear it); errors: the spec against the plant (MLPV_EINVAL naming the channel), solvers. */
 MLPV_API mlpv_status mlpv_synthesize_scenario(const mlpv_scenario *sc, const mlpv_synthesize_spec *spec,

@@ -1,6 +1,7 @@
 /* `mlpv synthesize SCENARIO` as a library call (mlpv/synthesize.h): the synthesis on the
  * (reduced) generalized plant, the controller's frozen closed loop on the full plant, the
- * velocity feedback tuned on the same weighted channels, and the three crossings. */
+ * fixed-structure law tuned on the same weighted channels (synthesize_compare.c), and the
+ * three crossings. */
 #include "mlpv/synthesize.h"
 
 #include "mlpv/synth.h"

@@ -127,7 +127,7 @@ static mlpv_status plot(const char *dir, const char *title, const mlpv_lpv_verif
     mlpv_gpbuf b = {0};
     char leg[96];
     mlpv__gp(&b, "# Drawn by mlpv synthesize: open loop (dashed), LPV controller (solid), tuned\n"
-                "# velocity feedback (dotted). Reads verify.csv; rerun with: gnuplot verify.gp\n");
+                "# fixed-structure law (dotted). Reads verify.csv; rerun with: gnuplot verify.gp\n");
     mlpv__gp_preamble(&b, "verify.png", 1000, 800);
     mlpv__gp(&b, "set multiplot layout 2,1 title ");
     mlpv__gp_string2(&b, title ? title : "synthesize", ": open loop, LPV and tuned controllers");
