@@ -22,7 +22,7 @@
  *    is allowed. Over a grid the two are not ordered: gamma bounds every scheduled motion,
  *    a frozen norm is only a lower bound of the tuned loop's own rate-bounded bound;
  *  - the suspension channels (fsusp.1, susp.1: the vehicle's active-suspension force pair and
- *    its stroke): the controller closed inside the vehicle (mlpv_synth_close_lpv) against the
+ *    its stroke; the paper's sprung mass, and a quarter car): the controller closed inside the vehicle (mlpv_synth_close_lpv) against the
  *    block formula, abscissae and frequency responses d -> w@10 and d -> a@10 (1e-8, as
  *    above); a static gain closed that way is the tune law state_feedback k_e closed by
  *    mlpv_synth_close (the same actuator: frozen matrices equal to 1e-12 relative, rounding
@@ -253,12 +253,12 @@ static void frozen_at(const mlpv_plant *open, const mlpv_plant *q, const mlpv_lp
     assert_int_equal(mlpv_lpv_frozen(q, ch, zeta, zd, f, &err), MLPV_OK);
 }
 
-static void test_suspension_two_formulations(void **state)
+/* The controller inside vehicle 1's suspension (vehicle: a --set of vehicles[0], or NULL). */
+static void suspension_two_formulations(const char *vehicle)
 {
-    (void)state;
-    const char *sets[4] = {SUSP[0], SUSP[1], SUSP[2],
-                           "synthesize.performance=[{\"output\": \"w@10\", \"weight\": 1e6}, \"a@10\"]"};
-    mlpv_scenario *sc = load_with(sets, 4);
+    const char *sets[5] = {SUSP[0], SUSP[1], SUSP[2],
+                           "synthesize.performance=[{\"output\": \"w@10\", \"weight\": 1e6}, \"a@10\"]", vehicle};
+    mlpv_scenario *sc = load_with(sets, vehicle ? 5 : 4);
     mlpv_synthesize_spec s;
     mlpv_error err;
     assert_int_equal(mlpv_scenario_synthesize_spec(sc, &s, &err), MLPV_OK);
@@ -307,6 +307,20 @@ static void test_suspension_two_formulations(void **state)
     mlpv_lpvsys_clear(&cl);
     mlpv_synthesize_run_clear(&r);
     mlpv_scenario_free(sc);
+}
+
+static void test_suspension_two_formulations(void **state)
+{
+    (void)state;
+    suspension_two_formulations(NULL); /* sprung_mass: the reaction on the contact */
+}
+
+static void test_suspension_quarter_car(void **state)
+{
+    (void)state; /* the reaction on the axle, stroke e_s */
+    suspension_two_formulations("vehicles[0]={\"model\": \"quarter_car\", \"body_mass\": 2.7e4, \"axle_mass\": 3e3, "
+                                "\"suspension_stiffness\": 1e7, \"suspension_damping\": 2e5, \"tyre_stiffness\": 1e9, "
+                                "\"tyre_damping\": 1e5, \"position\": 0, \"speed\": 30}");
 }
 
 /* A static stroke gain closed in the vehicle is tune's state_feedback k_e: the same actuator. */
@@ -436,6 +450,7 @@ int main(void)
                                        cmocka_unit_test(test_mimo_deflection_sensor),
                                        cmocka_unit_test(test_one_point_optimum),
                                        cmocka_unit_test(test_suspension_two_formulations),
+                                       cmocka_unit_test(test_suspension_quarter_car),
                                        cmocka_unit_test(test_suspension_is_the_tune_actuator),
                                        cmocka_unit_test(test_suspension_one_point),
                                        cmocka_unit_test(test_comparison_is_mlpv_tune)};
