@@ -73,6 +73,26 @@ MLPV_API mlpv_status mlpv_lpvctrl_write_mat(const char *dir, const char *source,
 MLPV_API mlpv_status mlpv_lpvctrl_write_header(const char *dir, const char *source,
                                                const mlpv_lpvctrl *c, mlpv_error *err);
 
+/* The same as dir/name (a plain file name) with every name of the header carrying prefix
+ * instead of "lpvctrl": PREFIX_eval, static tables PREFIX_A .., macros PREFIX_NK .. and the
+ * include guard upper-cased, so that controllers with different prefixes link into one
+ * program. mlpv_lpvctrl_write_header is this with "controller.h" and MLPV_LPVCTRL_PREFIX.
+ * A prefix that mlpv_lpvctrl_prefix_valid refuses is MLPV_EINVAL (nothing written). */
+#define MLPV_LPVCTRL_PREFIX "lpvctrl"
+#define MLPV_LPVCTRL_PREFIX_MAX 32
+#define MLPV_LPVCTRL_PREFIX_RULE                                                                  \
+    "1 to 32 of a-z, 0-9 and '_', starting with a letter, not ending with '_', no \"__\"; not "  \
+    "starting with a name C reserves (is, to, str, mem, wcs, sig, pri, scn, e + a letter or "    \
+    "digit) or mlpv, and not lc, atomic, cnd, mtx, thrd or tss"
+MLPV_API mlpv_status mlpv_lpvctrl_write_header_as(const char *dir, const char *name,
+                                                  const char *source, const mlpv_lpvctrl *c,
+                                                  const char *prefix, mlpv_error *err);
+
+/* 1 if prefix may name a header's identifiers (MLPV_LPVCTRL_PREFIX_RULE): lower case only, so
+ * that two valid prefixes never give the same upper-case macros; the starts C11 reserves for
+ * its library (7.31) once "_eval" or "_NPARAMS" follows are refused. */
+MLPV_API int mlpv_lpvctrl_prefix_valid(const char *prefix);
+
 #ifdef __cplusplus
 }
 #endif

@@ -19,8 +19,10 @@
 static void usage(FILE *f)
 {
     fputs("usage: mlpv synthesize LPVFILE [-o DIR] [--method sf|of] [--basis constant|file|pwl]\n"
-          "                        [--ybasis constant|file] [--knots N] [--backoff B] [-q]\n"
-          "       mlpv synthesize SCENARIO [-o DIR] [--set PATH=VALUE] [-q]   (its synthesize section)\n"
+          "                        [--ybasis constant|file] [--knots N] [--backoff B]\n"
+          "                        [--prefix NAME] [-q]\n"
+          "       mlpv synthesize SCENARIO [-o DIR] [--set PATH=VALUE] [--prefix NAME] [-q]\n"
+          "                        (the scenario's synthesize section says the rest)\n"
           "\n"
           "Full-order LPV controller synthesis on a gridded, rate-bounded system: the controller\n"
           "x_K' = A_K x_K + B_K y, u = C_K x_K + D_K y (output feedback) or u = K x (state\n"
@@ -36,7 +38,9 @@ static void usage(FILE *f)
           "                    (keys A, B, C, D per grid point, A_rate when it depends on rho')\n"
           "  controller.mat    the same as MAT 5 variables\n"
           "  controller.h      a C header: lpvctrl_eval(rho, rate, A, B, C, D) evaluates the\n"
-          "                    interpolated controller matrices (multilinear, clamped)\n"
+          "                    interpolated controller matrices (multilinear, clamped);\n"
+          "                    with --prefix NAME its names are NAME_eval, NAME_A, NAME_NK ..\n"
+          "                    (mlpv export controller.json --header writes it again)\n"
           "\n"
           "flags:\n"
           "  -o, --output DIR      output folder (default out/<file name>)\n"
@@ -50,12 +54,23 @@ static void usage(FILE *f)
           "  --knots N             pwl: knots per parameter (2..1000, default 5)\n"
           "  --backoff B           output feedback: gamma fixed at (1 + B) gamma_opt for a\n"
           "                        well-conditioned controller (0..10, default 0.02)\n"
+          "  --prefix NAME         the names of controller.h (default lpvctrl): lower-case\n"
+          "                        letters, digits and '_', so that two controllers link\n"
+          "                        into one program (docs/guide.md has the whole rule)\n"
           "  -q, --quiet           print nothing but errors\n"
           "  -h, --help            this help\n"
           "\n"
           "exit status: 0 certified, 1 the synthesis ran but nothing was certified (or writing\n"
           "failed; synthesize.json still says why), 2 bad usage or a bad file\n",
           f);
+}
+
+int cli_check_prefix(const char *cmd, const char *prefix)
+{
+    if (!prefix || mlpv_lpvctrl_prefix_valid(prefix)) return CLI_OK;
+    cli_error("%s: --prefix '%.80s': not a prefix for the C header's names (%s)", cmd, prefix,
+              MLPV_LPVCTRL_PREFIX_RULE);
+    return CLI_USAGE;
 }
 
 /* The flags of a file source, as given (NULL: not given). */
@@ -151,7 +166,7 @@ static const char *const synthesize_files[] = {"synthesize.json", "controller.js
 /* Every result file of a synthesis, into dir (the one place that writes): staged and moved
  * into dir together (src/io/stage.h); synthesize.json always, the controller files only for
  * a certified controller. Returns an exit status. */
-static int write_results(const char *dir, const mlpv_lpvsyn_report *rep)
+static int write_results(const char *dir, const mlpv_lpvsyn_report *rep, const char *prefix)
 {
     mlpv_error err;
     mlpv_error_clear(&err);
@@ -166,7 +181,7 @@ static int write_results(const char *dir, const mlpv_lpvsyn_report *rep)
                      : mlpv_lpvctrl_from_sf(rep->plant, rep->sf, &c, &err);
         if (!st) st = mlpv_lpvctrl_write_json(p, rep->source, &c, &err);
         if (!st) st = mlpv_lpvctrl_write_mat(p, rep->source, &c, &err);
-        if (!st) st = mlpv_lpvctrl_write_header(p, rep->source, &c, &err);
+        if (!st) st = mlpv_lpvctrl_write_header_as(p, "controller.h", rep->source, &c, prefix, &err);
         mlpv_lpvctrl_clear(&c);
     }
     if (st) return cli_stage_fail(&stage, &err);
@@ -199,7 +214,7 @@ static void print_result(const char *path, const mlpv_lpvsys *s, const mlpv_lpvs
 }
 
 /* SOURCE is an mlpv-lpv file. */
-static int synthesize_file(const char *path, const cli_args *a, const syn_flags *fl)
+static int synthesize_file(const char *path, const cli_args *a, const syn_flags *fl, const char *prefix)
 {
     mlpv_error err;
     mlpv_error_clear(&err);
@@ -243,7 +258,7 @@ static int synthesize_file(const char *path, const cli_args *a, const syn_flags 
     else cli_default_outdir(dir, sizeof dir, name);
     if ((rc = cli_prepare_outdir(dir, sizeof dir))) goto done;
     mlpv_lpvsyn_report rep = {path, &s, &o, use_of ? NULL : &sf, use_of ? &of : NULL};
-    if ((rc = write_results(dir, &rep))) goto done;
+    if ((rc = write_results(dir, &rep, prefix))) goto done;
     if (!a->quiet) print_result(path, &s, &rep, dir);
     if ((use_of ? of.status : sf.status) != MLPV_CERT_CERTIFIED) {
         cli_error("%s: the synthesis found no certified controller (%s); see %s/synthesize.json",
@@ -260,18 +275,22 @@ done:
 int cli_synthesize(int argc, char **argv)
 {
     syn_flags fl = {NULL, NULL, NULL, NULL, NULL};
+    const char *prefix = NULL;
     cli_extra_flag extra[] = {{"--method", 1, &fl.method},
                               {"--basis", 1, &fl.basis},
                               {"--ybasis", 1, &fl.ybasis},
                               {"--knots", 1, &fl.knots},
-                              {"--backoff", 1, &fl.backoff}};
+                              {"--backoff", 1, &fl.backoff},
+                              {"--prefix", 1, &prefix}};
     cli_args a;
-    int rc = cli_parse("synthesize", argc, argv, extra, 5, &a);
+    int rc = cli_parse("synthesize", argc, argv, extra, 6, &a);
     if (rc) return rc;
     if (a.help) {
         usage(stdout);
         return CLI_OK;
     }
+    if ((rc = cli_check_prefix("synthesize", prefix))) return rc;
+    if (!prefix) prefix = MLPV_LPVCTRL_PREFIX;
     if (a.npos != 1) {
         cli_error("synthesize: %s (see mlpv synthesize --help)",
                   a.npos ? "expected one SOURCE (an mlpv-lpv file or a scenario)" : "missing SOURCE");
@@ -282,7 +301,7 @@ int cli_synthesize(int argc, char **argv)
             cli_error("synthesize: --set applies to scenarios, not to the LPV file %s", a.pos[0]);
             return CLI_USAGE;
         }
-        return synthesize_file(a.pos[0], &a, &fl);
+        return synthesize_file(a.pos[0], &a, &fl, prefix);
     }
     /* ---- SOURCE is a scenario: its synthesize section names the generalized plant ---- */
     if (strcmp(a.pos[0], "-") && access(a.pos[0], R_OK) != 0) {
@@ -297,5 +316,5 @@ int cli_synthesize(int argc, char **argv)
                       "(e.g. --set synthesize.%s=...)", names[i], names[i] + 2);
             return CLI_USAGE;
         }
-    return cli_synthesize_scenario(&a); /* cli_synthesize_scenario.c */
+    return cli_synthesize_scenario(&a, prefix); /* cli_synthesize_scenario.c */
 }

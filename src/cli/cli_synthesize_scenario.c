@@ -20,7 +20,7 @@ static const char *const FILES[] = {"synthesize.json", "controller.json", "contr
                                     NULL};
 
 static mlpv_status write_all(const char *w, const mlpv_scenario *sc, const mlpv_synthesize_run *r, int plot,
-                             mlpv_error *err)
+                             const char *prefix, mlpv_error *err)
 {
     mlpv_lpvsyn_options o;
     mlpv_lpvsyn_options_default(&o);
@@ -35,7 +35,7 @@ static mlpv_status write_all(const char *w, const mlpv_scenario *sc, const mlpv_
         s = of ? mlpv_lpvctrl_from_of(&r->sys, &r->of, &c, err) : mlpv_lpvctrl_from_sf(&r->sys, &r->sf, &c, err);
         if (!s) s = mlpv_lpvctrl_write_json(w, sc->name, &c, err);
         if (!s) s = mlpv_lpvctrl_write_mat(w, sc->name, &c, err);
-        if (!s) s = mlpv_lpvctrl_write_header(w, sc->name, &c, err);
+        if (!s) s = mlpv_lpvctrl_write_header_as(w, "controller.h", sc->name, &c, prefix, err);
         mlpv_lpvctrl_clear(&c);
     }
     if (!s && r->verify.t) s = mlpv_lpv_write_verify(w, sc->name, &r->verify, plot, err);
@@ -64,7 +64,7 @@ static void print_summary(const mlpv_scenario *sc, const mlpv_synthesize_run *r,
     printf("  wrote %s\n", dir);
 }
 
-int cli_synthesize_scenario(const cli_args *a)
+int cli_synthesize_scenario(const cli_args *a, const char *prefix)
 {
     mlpv_scenario *sc = NULL;
     char dir[1024];
@@ -100,7 +100,7 @@ int cli_synthesize_scenario(const cli_args *a)
     mlpv__stage st;
     rc = CLI_FAILED;
     if (cli_stage_open(&st, dir)) goto done;
-    if ((s = write_all(st.path, sc, r, cli_gnuplot(), &err))) {
+    if ((s = write_all(st.path, sc, r, cli_gnuplot(), prefix, &err))) {
         cli_stage_fail(&st, &err);
         goto done;
     }
