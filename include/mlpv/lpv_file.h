@@ -21,6 +21,7 @@
 #endif
 
 #include "mlpv/api.h"
+#include "mlpv/lpvctrl.h"
 #include "mlpv/lpvsys.h"
 
 #ifdef __cplusplus
@@ -39,6 +40,16 @@ MLPV_API mlpv_status mlpv_lpv_file_read(const char *path, mlpv_lpvsys *s, mlpv_e
 /* The same from JSON text (len bytes); name is the file name for messages. */
 MLPV_API mlpv_status mlpv_lpv_file_parse_json(const char *text, size_t len, const char *name,
                                               mlpv_lpvsys *s, mlpv_error *err);
+
+/* A controller file: controller.json as mlpv synthesize writes it ("kind": "controller",
+ * format 2: parameters, "states", "inputs", "outputs" whose counts are the sizes, A, B, C, D
+ * per point, optional A_rate [npoints][nparams][nk][nk]) into c (free with
+ * mlpv_lpvctrl_clear), and its "source" into *source (malloc'd, "" when absent; free it).
+ * .mat controllers are refused (their .json holds the same numbers). Errors: MLPV_EIO,
+ * MLPV_ESCENARIO naming the file, the key, the point and the entry; MLPV_ENOMEM. On error c
+ * is zeroed and *source NULL. */
+MLPV_API mlpv_status mlpv_lpvctrl_read(const char *path, mlpv_lpvctrl *c, char **source,
+                                       mlpv_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,7 @@
-/* mlpv export TUNED --schedule FILE, and SCENARIO --lpv FILE (cli_export_lpv.c). */
+/* mlpv export TUNED --schedule FILE, SCENARIO --lpv FILE (cli_export_lpv.c) and CONTROLLER
+ * --header [FILE] (cli_export_header.c). */
 #include "cli.h"
+#include "cli_export_header.h"
 #include "cli_export_lpv.h"
 #include "cli_tune.h"
 #include "input_file.h"
@@ -32,6 +34,8 @@ static void usage(FILE *f)
           "exit status: 0 success, 1 writing failed, 2 bad usage or a bad TUNED file\n\n",
           f);
     cli_export_lpv_usage(f);
+    fputc('\n', f);
+    cli_export_header_usage(f);
 }
 
 /* ".csv", ".json" or ".h" (what mlpv_schedule_write accepts); 0 otherwise. */
@@ -57,14 +61,31 @@ static int check_tuned_scenario(const char *text, const char *file)
 
 int cli_export(int argc, char **argv)
 {
-    const char *sched = NULL, *lpv = NULL, *symbol = NULL;
-    cli_extra_flag extra[] = {{"--schedule", 1, &sched}, {"--lpv", 1, &lpv}, {"--symbol", 1, &symbol}};
+    const char *sched = NULL, *lpv = NULL, *symbol = NULL, *header = NULL, *prefix = NULL;
+    cli_extra_flag extra[] = {{"--schedule", 1, &sched}, {"--lpv", 1, &lpv}, {"--symbol", 1, &symbol},
+                              {"--header", 0, &header},  {"--prefix", 1, &prefix}};
     cli_args a;
-    int rc = cli_parse("export", argc, argv, extra, 3, &a);
+    int rc = cli_parse("export", argc, argv, extra, 5, &a);
     if (rc) return rc;
     if (a.help) {
         usage(stdout);
         return CLI_OK;
+    }
+    if (header) { /* CONTROLLER [FILE]: the header's file is the optional second argument */
+        if (lpv || sched || symbol || a.nsets) {
+            cli_error("export: --header takes a controller file; not with %s",
+                      lpv ? "--lpv" : sched ? "--schedule" : symbol ? "--symbol" : "--set");
+            return CLI_USAGE;
+        }
+        if (a.npos < 1 || a.npos > 2) {
+            cli_error("export: --header: expected CONTROLLER [FILE.h] (see mlpv export --help)");
+            return CLI_USAGE;
+        }
+        return cli_export_header(a.pos[0], a.npos == 2 ? a.pos[1] : NULL, prefix, a.quiet);
+    }
+    if (prefix) {
+        cli_error("export: --prefix is for --header (the C header of a controller)");
+        return CLI_USAGE;
     }
     if (lpv && sched) {
         cli_error("export: give --lpv or --schedule, not both");
