@@ -13,6 +13,11 @@
  *    bound 1e-15 of the matrix's largest entry leaves room for a compiler that contracts
  *    w * m + out into one FMA), for a bilinear 2-parameter rate-dependent controller, the
  *    synthesised 5-point one and a static state feedback (no controller states);
+ *  - headers with different prefixes (and one with the default names), each in its own
+ *    translation unit, link into one program and each gives what the library gives for its
+ *    controller (1e-15 as above); hostile prefixes are refused with nothing written;
+ *  - controller.json read back by mlpv_lpvctrl_read (mlpv export --header) holds the
+ *    controller bit for bit and gives the same header bytes as the library's controller;
  *  - mlpv synthesize on tests/cli/data/lpv_small_plant.json (the small plant of
  *    test_lpvsyn_of.c, read back and compared entry for entry), and on the same plant as a
  *    format 2 .mat file written here, finds the library call's
@@ -231,50 +236,51 @@ static int make_points(const mlpv_lpvctrl *c, double *pts, int max)
     return m;
 }
 
+/* One controller's part of the test program: run_I reads "rho rate .." lines from in and
+ * prints the matrices, through the header written with prefix P (LPVCTRL_ and lpvctrl_ below
+ * are replaced by P's spelling, @H@ by the header's name, @I@ by the index). */
 static const char driver[] =
-    "#include <stdio.h>\n#include \"controller.h\"\n"
-    "int main(void)\n{\n"
+    "#include <stdio.h>\n#include \"@H@\"\n"
+    "void run_@I@(FILE *in, FILE *out);\n"
+    "void run_@I@(FILE *in, FILE *out)\n{\n"
     "    double rho[LPVCTRL_NPARAMS], rate[LPVCTRL_NPARAMS], A[LPVCTRL_NK * LPVCTRL_NK + 1];\n"
     "    double B[LPVCTRL_NK * LPVCTRL_NY + 1], C[LPVCTRL_NU * LPVCTRL_NK + 1], D[LPVCTRL_NU * LPVCTRL_NY + 1];\n"
     "    for (;;) {\n"
     "        for (int i = 0; i < LPVCTRL_NPARAMS; i++)\n"
-    "            if (scanf(\"%lf %lf\", &rho[i], &rate[i]) != 2) return 0;\n"
+    "            if (fscanf(in, \"%lf %lf\", &rho[i], &rate[i]) != 2) return;\n"
     "        lpvctrl_eval(rho, rate, A, B, C, D);\n"
-    "        for (int e = 0; e < LPVCTRL_NK * LPVCTRL_NK; e++) printf(\"%.17g \", A[e]);\n"
-    "        for (int e = 0; e < LPVCTRL_NK * LPVCTRL_NY; e++) printf(\"%.17g \", B[e]);\n"
-    "        for (int e = 0; e < LPVCTRL_NU * LPVCTRL_NK; e++) printf(\"%.17g \", C[e]);\n"
-    "        for (int e = 0; e < LPVCTRL_NU * LPVCTRL_NY; e++) printf(\"%.17g \", D[e]);\n"
-    "        printf(\"\\n\");\n"
+    "        for (int e = 0; e < LPVCTRL_NK * LPVCTRL_NK; e++) fprintf(out, \"%.17g \", A[e]);\n"
+    "        for (int e = 0; e < LPVCTRL_NK * LPVCTRL_NY; e++) fprintf(out, \"%.17g \", B[e]);\n"
+    "        for (int e = 0; e < LPVCTRL_NU * LPVCTRL_NK; e++) fprintf(out, \"%.17g \", C[e]);\n"
+    "        for (int e = 0; e < LPVCTRL_NU * LPVCTRL_NY; e++) fprintf(out, \"%.17g \", D[e]);\n"
+    "        fprintf(out, \"\\n\");\n"
     "    }\n}\n";
 
-/* Compile controller.h of c with the driver, run it on the points, compare with the library:
- * returns the worst difference relative to each matrix's largest entry over the grid. */
-static double header_against_library(const mlpv_lpvctrl *c, int *npoints)
+/* The driver for controller i with prefix p (header h<i>.h) into dir/u<i>.c. */
+static void write_driver(const char *dir, int i, const char *p)
 {
-    char dir[] = "/tmp/test_lpvctrl_h.XXXXXX", path[300], cmd[1200];
-    assert_non_null(mkdtemp(dir));
-    mlpv_error err;
-    assert_int_equal(mlpv_lpvctrl_write_header(dir, "test", c, &err), MLPV_OK);
-    snprintf(path, sizeof path, "%s/driver.c", dir);
+    char path[300], up[64];
+    size_t n = strlen(p);
+    assert_true(n < sizeof up);
+    for (size_t e = 0; e <= n; e++) up[e] = (char)(p[e] >= 'a' && p[e] <= 'z' ? p[e] - 'a' + 'A' : p[e]);
+    snprintf(path, sizeof path, "%s/u%d.c", dir, i);
     FILE *f = fopen(path, "w");
     assert_non_null(f);
-    fputs(driver, f);
+    for (const char *c = driver; *c;)
+        if (!strncmp(c, "LPVCTRL_", 8)) fprintf(f, "%s_", up), c += 8;
+        else if (!strncmp(c, "lpvctrl_", 8)) fprintf(f, "%s_", p), c += 8;
+        else if (!strncmp(c, "@H@", 3)) fprintf(f, "h%d.h", i), c += 3;
+        else if (!strncmp(c, "@I@", 3)) fprintf(f, "%d", i), c += 3;
+        else fputc(*c++, f);
     fclose(f);
-    snprintf(cmd, sizeof cmd, "cd '%s' && cc -std=c11 -O2 -Wall -Wextra -pedantic -Werror driver.c -o driver", dir);
-    assert_int_equal(system(cmd), 0);
-    static double pts[4096];
-    int n = make_points(c, pts, (int)(sizeof pts / sizeof pts[0]) / (2 * c->nparams));
-    snprintf(path, sizeof path, "%s/points.txt", dir);
-    assert_non_null(f = fopen(path, "w"));
-    for (int m = 0; m < n; m++) {
-        for (int i = 0; i < 2 * c->nparams; i++) fprintf(f, "%.17g ", pts[(size_t)m * 2 * c->nparams + i]);
-        fputc('\n', f);
-    }
-    fclose(f);
-    snprintf(cmd, sizeof cmd, "cd '%s' && ./driver <points.txt >values.txt", dir);
-    assert_int_equal(system(cmd), 0);
-    snprintf(path, sizeof path, "%s/values.txt", dir);
-    assert_non_null(f = fopen(path, "r"));
+}
+
+/* The values the program printed for controller c (values<i>.txt) against the library at
+ * the same points: the worst difference relative to each matrix's largest entry. */
+static double compare_values(const char *path, const mlpv_lpvctrl *c, const double *pts, int n)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
     size_t size[4] = {(size_t)c->nk * c->nk, (size_t)c->nk * c->ny, (size_t)c->nu * c->nk, (size_t)c->nu * c->ny};
     const double *stack[4] = {c->A, c->B, c->C, c->D};
     double scale[4] = {0, 0, 0, 0}, worst = 0, out[4][64];
@@ -296,11 +302,68 @@ static double header_against_library(const mlpv_lpvctrl *c, int *npoints)
                 worst = fmax(worst, fabs(h - out[k][e]) / fmax(scale[k], 1e-300));
             }
     }
+    double extra;
+    assert_int_equal(fscanf(f, "%lf", &extra), EOF); /* no more values than points */
     fclose(f);
+    return worst;
+}
+
+/* The headers of nc controllers, written with prefixes pre[i] (each as h<i>.h, with its
+ * driver in its own translation unit u<i>.c), compiled and linked into one program, run on
+ * each controller's points, compared with the library: worst[i] as in compare_values. */
+static void headers_against_library(const mlpv_lpvctrl *const *cs, const char *const *pre, int nc, double *worst,
+                                    int *npoints)
+{
+    char dir[] = "/tmp/test_lpvctrl_h.XXXXXX", path[300], cmd[1600], name[32];
+    assert_non_null(mkdtemp(dir));
+    mlpv_error err;
+    snprintf(path, sizeof path, "%s/main.c", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("#include <stdio.h>\n", f);
+    for (int i = 0; i < nc; i++) fprintf(f, "void run_%d(FILE *in, FILE *out);\n", i);
+    fputs("int main(void)\n{\n    char p[32], v[32];\n", f);
+    for (int i = 0; i < nc; i++)
+        fprintf(f, "    {\n        snprintf(p, sizeof p, \"points%d.txt\"), snprintf(v, sizeof v, \"values%d.txt\");\n"
+                   "        FILE *in = fopen(p, \"r\"), *out = fopen(v, \"w\");\n"
+                   "        if (!in || !out) return 1;\n        run_%d(in, out);\n        fclose(in), fclose(out);\n    }\n",
+                i, i, i);
+    fputs("    return 0;\n}\n", f);
+    fclose(f);
+    size_t used = (size_t)snprintf(cmd, sizeof cmd, "cd '%s' && cc -std=c11 -O2 -Wall -Wextra -pedantic -Werror main.c", dir);
+    static double pts[8][4096];
+    for (int i = 0; i < nc; i++) {
+        assert_true(i < 8);
+        snprintf(name, sizeof name, "h%d.h", i);
+        assert_int_equal(mlpv_lpvctrl_write_header_as(dir, name, "test", cs[i], pre[i], &err), MLPV_OK);
+        write_driver(dir, i, pre[i]);
+        used += (size_t)snprintf(cmd + used, sizeof cmd - used, " u%d.c", i);
+        npoints[i] = make_points(cs[i], pts[i], (int)(sizeof pts[i] / sizeof pts[i][0]) / (2 * cs[i]->nparams));
+        snprintf(path, sizeof path, "%s/points%d.txt", dir, i);
+        assert_non_null(f = fopen(path, "w"));
+        for (int m = 0; m < npoints[i]; m++) {
+            for (int e = 0; e < 2 * cs[i]->nparams; e++) fprintf(f, "%.17g ", pts[i][(size_t)m * 2 * cs[i]->nparams + e]);
+            fputc('\n', f);
+        }
+        fclose(f);
+    }
+    snprintf(cmd + used, sizeof cmd - used, " -o driver && ./driver");
+    assert_int_equal(system(cmd), 0);
+    for (int i = 0; i < nc; i++) {
+        snprintf(path, sizeof path, "%s/values%d.txt", dir, i);
+        worst[i] = compare_values(path, cs[i], pts[i], npoints[i]);
+    }
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     assert_int_equal(system(cmd), 0);
-    *npoints = n;
-    return worst;
+}
+
+/* One controller with the default prefix (the names users of controller.h have today). */
+static double header_against_library(const mlpv_lpvctrl *c, int *npoints)
+{
+    const char *pre = MLPV_LPVCTRL_PREFIX;
+    double w;
+    headers_against_library(&c, &pre, 1, &w, npoints);
+    return w;
 }
 
 static void test_header_against_library(void **state)
@@ -333,6 +396,119 @@ static void test_header_against_library(void **state)
     printf("controller.h, state feedback (static gain): %d points, worst %.3g\n", n, w);
     assert_true(w <= 1e-15);
     mlpv_lpvctrl_clear(&c);
+    mlpv_lpvsyn_sf_result_clear(&sf);
+    mlpv_lpvsyn_of_result_clear(&r);
+    mlpv_lpvsys_clear(&s);
+}
+
+/* Two controllers (and a third with the default names) in one program: their headers with
+ * different prefixes, each in its own translation unit, link together (no symbol is defined
+ * twice: before the prefix both defined lpvctrl_eval) and each gives what the library gives
+ * for its own controller (bit for bit expected, 1e-15 as above). */
+static void test_prefixes_link_together(void **state)
+{
+    (void)state;
+    if (system("command -v cc >/dev/null 2>&1") != 0) skip();
+    mlpv_lpvctrl c[3];
+    mlpv_error err;
+    bilinear_controller(&c[0]);
+    mlpv_lpvsys s;
+    mlpv_lpvsyn_of_result r;
+    gridded_result(&s, &r);
+    assert_int_equal(mlpv_lpvctrl_from_of(&s, &r, &c[1], &err), MLPV_OK);
+    mlpv_lpvsyn_sf_result sf;
+    mlpv_lpvsyn_options o;
+    mlpv_lpvsyn_options_default(&o);
+    assert_int_equal(mlpv_lpvsyn_state_feedback(&s, &o, &sf, &err), MLPV_OK);
+    assert_int_equal(mlpv_lpvctrl_from_sf(&s, &sf, &c[2], &err), MLPV_OK);
+    const mlpv_lpvctrl *cs[3] = {&c[0], &c[1], &c[2]};
+    const char *pre[3] = {"ctrl_a", "span2_b", MLPV_LPVCTRL_PREFIX};
+    double w[3];
+    int n[3];
+    headers_against_library(cs, pre, 3, w, n);
+    for (int i = 0; i < 3; i++) {
+        printf("prefix %s in one program with the others: %d points, worst difference %.3g\n", pre[i], n[i], w[i]);
+        assert_true(w[i] <= 1e-15);
+    }
+    for (int i = 0; i < 3; i++) mlpv_lpvctrl_clear(&c[i]);
+    mlpv_lpvsyn_sf_result_clear(&sf);
+    mlpv_lpvsyn_of_result_clear(&r);
+    mlpv_lpvsys_clear(&s);
+}
+
+/* The prefix reaches code: what the rule admits, and hostile or clashing ones refused by the
+ * writer with nothing written. */
+static void test_prefix_rule(void **state)
+{
+    (void)state;
+    const char *good[] = {"lpvctrl", "a", "ctrl_a", "span2_b", "k0", "bridge_12", "e", "e_1", NULL};
+    const char *bad[] = {"", "A", "Ctrl", "1a", "_a", "a_", "a__b", "a-b", "a b", "a;b", "a/*", "a\n#define",
+                         "lpvctrl_eval(){}int x", "mlpv", "mlpvx", "is_k", "total", "strong", "memo", "sig", "signal",
+                         "e1", "ex", "lc", "atomic", "mtx", "pri", "scn", "wcs_k", "thrd",
+                         "abcdefghijklmnopqrstuvwxyz0123456", NULL};
+    for (int i = 0; good[i]; i++) assert_true(mlpv_lpvctrl_prefix_valid(good[i]));
+    for (int i = 0; bad[i]; i++) {
+        if (mlpv_lpvctrl_prefix_valid(bad[i])) fail_msg("prefix '%s' accepted", bad[i]);
+    }
+    assert_false(mlpv_lpvctrl_prefix_valid(NULL));
+    assert_true(mlpv_lpvctrl_prefix_valid("abcdefghijklmnopqrstuvwxyz012345")); /* 32: the longest */
+    mlpv_lpvctrl c;
+    mlpv_error err;
+    bilinear_controller(&c);
+    char dir[] = "/tmp/test_lpvctrl_p.XXXXXX", path[300];
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(mlpv_lpvctrl_write_header_as(dir, "x.h", "test", &c, "x;system(\"id\");int y", &err), MLPV_EINVAL);
+    assert_non_null(strstr(err.message, "prefix"));
+    snprintf(path, sizeof path, "%s/x.h", dir);
+    assert_int_equal(access(path, F_OK), -1);
+    assert_int_equal(rmdir(dir), 0); /* nothing left behind, no temporary either */
+    mlpv_lpvctrl_clear(&c);
+}
+
+/* controller.json read back by mlpv_lpvctrl_read (what mlpv export --header does) holds the
+ * controller bit for bit, and the header written from it is the same bytes as the header
+ * written from the library's controller (the same prefix): for the rate-dependent 5-point
+ * controller and the static gain (no controller states). */
+static void test_header_from_json(void **state)
+{
+    (void)state;
+    mlpv_lpvsys s;
+    mlpv_lpvsyn_of_result r;
+    mlpv_lpvsyn_sf_result sf;
+    mlpv_lpvsyn_options o;
+    mlpv_error err;
+    gridded_result(&s, &r);
+    mlpv_lpvsyn_options_default(&o);
+    assert_int_equal(mlpv_lpvsyn_state_feedback(&s, &o, &sf, &err), MLPV_OK);
+    for (int which = 0; which < 2; which++) {
+        mlpv_lpvctrl c, b;
+        assert_int_equal(which ? mlpv_lpvctrl_from_sf(&s, &sf, &c, &err) : mlpv_lpvctrl_from_of(&s, &r, &c, &err),
+                         MLPV_OK);
+        char dir[] = "/tmp/test_lpvctrl_x.XXXXXX", path[300];
+        assert_non_null(mkdtemp(dir));
+        assert_int_equal(mlpv_lpvctrl_write_json(dir, "plant */ x", &c, &err), MLPV_OK);
+        assert_int_equal(mlpv_lpvctrl_write_header_as(dir, "one.h", "plant */ x", &c, "beam", &err), MLPV_OK);
+        char *source = NULL;
+        snprintf(path, sizeof path, "%s/controller.json", dir);
+        if (mlpv_lpvctrl_read(path, &b, &source, &err)) fail_msg("%s", err.message);
+        assert_string_equal(source, "plant */ x");
+        assert_int_equal(b.nk, c.nk), assert_int_equal(b.ny, c.ny), assert_int_equal(b.nu, c.nu);
+        assert_int_equal(b.npoints, c.npoints), assert_int_equal(b.nparams, c.nparams);
+        size_t N = (size_t)c.npoints;
+        assert_memory_equal(b.A, c.A, N * c.nk * c.nk * sizeof *c.A + 0);
+        assert_memory_equal(b.D, c.D, N * c.nu * c.ny * sizeof *c.D);
+        assert_int_equal(!b.A_rate, !c.A_rate);
+        if (c.A_rate) assert_memory_equal(b.A_rate, c.A_rate, N * c.nparams * c.nk * c.nk * sizeof *c.A_rate);
+        assert_int_equal(mlpv_lpvctrl_write_header_as(dir, "two.h", source, &b, "beam", &err), MLPV_OK);
+        char cmd[700];
+        snprintf(cmd, sizeof cmd, "cmp -s '%s/one.h' '%s/two.h'", dir, dir);
+        assert_int_equal(system(cmd), 0);
+        printf("%s controller: read back exactly, header the same bytes\n", which ? "static-gain" : "rate-dependent");
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+        assert_int_equal(system(cmd), 0);
+        free(source);
+        mlpv_lpvctrl_clear(&b), mlpv_lpvctrl_clear(&c);
+    }
     mlpv_lpvsyn_sf_result_clear(&sf);
     mlpv_lpvsyn_of_result_clear(&r);
     mlpv_lpvsys_clear(&s);
@@ -434,6 +610,9 @@ int main(void)
         cmocka_unit_test(test_eval_multilinear),
         cmocka_unit_test(test_json_reads_back),
         cmocka_unit_test(test_header_against_library),
+        cmocka_unit_test(test_prefixes_link_together),
+        cmocka_unit_test(test_prefix_rule),
+        cmocka_unit_test(test_header_from_json),
         cmocka_unit_test(test_cli_equals_library),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
