@@ -2,7 +2,10 @@
 # mlpv synthesize writes controller.h from a file whose names are hostile: a parameter name
 # that closes a C comment and defines a function, channel names with "*/", a preprocessor
 # line and a trigraph. The header must compile, define lpvctrl_eval and nothing else, and
-# contain none of those strings (names reach it only through the comment filter).
+# contain none of those strings (names reach it only through the comment filter). The prefix
+# of the header's names (--prefix) is the one input that reaches code: hostile ones (code,
+# a comment or a directive in it, upper case that would clash, reserved names) exit 2
+# naming --prefix and write nothing, for synthesize and for export --header.
 # Usage: bash controller_header_injection.sh MLPV_BINARY SOURCE_DIR
 source "$(dirname "$0")/common.sh" "$@"
 cat >hostile.json <<'JSON'
@@ -35,4 +38,19 @@ if command -v cc >/dev/null; then
     cc main.o -o main && ./main || fail "the program does not run"
     ok "controller.h compiles; defined: $funs"
 fi
+for p in 'x(){return 1;}int y' 'a*/b' 'k
+#define lpvctrl_eval inj' 'Beam' 'a b' '__k' 'mlpv' 'is_k' '../k' "\$(touch pwned)"; do
+    rm -rf bad
+    "$MLPV" synthesize hostile.json -o bad --prefix "$p" -q 2>err.txt
+    rc=$?
+    [ $rc -eq 2 ] || fail "synthesize --prefix '$p' exited $rc (expected 2)"
+    grep -qF -- '--prefix' err.txt || fail "synthesize --prefix '$p': message '$(cat err.txt)' does not name --prefix"
+    [ -e bad ] && fail "synthesize --prefix '$p' wrote $(ls bad)"
+    "$MLPV" export out/controller.json --header bad.h --prefix "$p" -q 2>err.txt
+    rc=$?
+    [ $rc -eq 2 ] && grep -qF -- '--prefix' err.txt || fail "export --prefix '$p': exit $rc, '$(cat err.txt)'"
+    [ -e bad.h ] && fail "export --prefix '$p' wrote bad.h"
+done
+[ -e pwned ] && fail "a shell command in a prefix ran"
+ok "hostile prefixes refused"
 finish
