@@ -91,11 +91,13 @@ MLPV_API mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv
  *   D_K = Dh, B_K = N^-1 (Bh - Y B2 D_K), C_K = (Ch - D_K C2 X) M'^-1,
  *   A_K = N^-1 (Ah - Y A X - N B_K C2 X - Y B2 Ch - Y' X) M'^-1
  * (LU solves, no inverse formed; cond(M') reported). The check: the closed
- * loop's frozen eigenvalues, and its bounded-real LMI with P = Pi2 Pi1^-1 formed from the
- * computed A_K .. D_K as Pi1' (.) Pi1 (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 N'], so no P is
- * inverted; Pi2' Acl Pi1, whose terms cancel when P is ill-conditioned, accumulated in long
- * double with its rounding bound in that precision), with the certificates' scale-free test,
- * at every point and rate vertex. As solved: the plant's states scaled diagonally by a first solution (x = T x~,
+ * loop's frozen eigenvalues, and its bounded-real LMI with the exact symmetric completion
+ * P = [Y N; N' N'(Y - X^-1)^-1 N] of X, Y, N (never formed) and its rate term, from the
+ * computed A_K .. D_K, as Pi1' (.) Pi1 (Pi1 = [X I; M' 0], P Pi1 = Pi2 = [I Y; 0 N'] exactly
+ * for the exact M' = N^-1 (I - Y X)), in long double, with an elementwise bound on every
+ * rounding (the closed loop's, the products', the distance of the computed M' from the exact
+ * one) and on the eigensolver's, at every point and rate vertex; certified only if the
+ * largest eigenvalue plus the bound is below -min_margin (docs/synthesis.md). As solved: the plant's states scaled diagonally by a first solution (x = T x~,
  * t_i = (X_ii / Y_ii)^1/4), then both SDPs and the check on the scaled plant (the controller
  * from y to u is the same for both). */
 typedef struct {
@@ -113,6 +115,8 @@ typedef struct {
     mlpv_mat *AK_rate;   /* npoints nparams (NULL unless rate_dependent) */
     int sdp_vars, sdp_blocks, sdp_size, csdp_code, csdp_code2;
     double sdp_seconds, seconds;
+    double check_bound;  /* the largest rounding bound inside check (scale-free; check is
+                            lambda_max + this bound at its point) */
 } mlpv_lpvsyn_of_result;
 
 MLPV_API void mlpv_lpvsyn_of_result_clear(mlpv_lpvsyn_of_result *r);

@@ -56,6 +56,7 @@ static cJSON *verification(const mlpv_lpvsyn_report *r)
     ok = ok && mlpv__json_add(v, "max_abscissa", mlpv__json_num(r->of ? r->of->max_abscissa : r->sf->max_abscissa));
     if (r->of) {
         ok = ok && mlpv__json_add(v, "coupling_check", mlpv__json_num(r->of->coupling_check));
+        ok = ok && mlpv__json_add(v, "check_bound", mlpv__json_num(r->of->check_bound));
         ok = ok && mlpv__json_add(v, "max_cond_i_minus_yx", mlpv__json_num(r->of->max_cond_m));
     } else {
         ok = ok && mlpv__json_add(v, "max_cond_x", mlpv__json_num(r->sf->max_cond_x));

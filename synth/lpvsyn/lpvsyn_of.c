@@ -322,7 +322,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     if (!r) return MLPV_FAIL(err, MLPV_EINVAL, "result is NULL");
     memset(r, 0, sizeof *r);
     r->status = MLPV_CERT_FAILED, r->csdp_code = r->csdp_code2 = -1;
-    r->gamma = r->gamma_opt = r->check = r->max_abscissa = r->max_cond_m = r->coupling_check = NAN;
+    r->gamma = r->gamma_opt = r->check = r->max_abscissa = r->max_cond_m = r->coupling_check = r->check_bound = NAN;
     mlpv_lpvsyn_options o;
     mlpv_lpvsyn_options_default(&o);
     if (opts) o = *opts;
@@ -415,7 +415,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     }
     /* the controller and our check, point by point */
     double *X = work, *Y = X + n * n, *Xd = Y + n * n, *Yd = Xd + n * n, *Z = Yd + n * n, *AKc = Z + n * n;
-    double worst = -INFINITY, absc = -INFINITY, cmax = 0, cpl = -INFINITY, one = 1;
+    double worst = -INFINITY, absc = -INFINITY, cmax = 0, cpl = -INFINITY, one = 1, bmax = 0;
     int fail = 0, bad = -1, pp = v.per_point;
     /* the controller's coordinates: N constant (chosen at the middle point), M' = N^-1 (I - Y X) */
     double *Nm = malloc((size_t)n * n * sizeof *Nm), *Mt = malloc((size_t)n * n * sizeof *Mt);
@@ -484,18 +484,19 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
             memcpy(AKc, r->AK[k].data, (size_t)n * n * sizeof *AKc);
             for (int i = 0; ny_b && i < np; i++)
                 for (int e = 0; e < n * n; e++) AKc[e] += rate[i] * r->AK_rate[(size_t)k * np + i].data[e];
-            double cp, ab;
+            double cp, ab, bd;
             double w = mlpv__of_check(&p, X, Y, Xd, Yd, AKc, r->BK[k].data, r->CK[k].data, r->DK[k].data,
-                                      gam, &cp, &ab, &fail);
+                                      gam, &cp, &ab, &bd, &fail);
             if (w > worst) worst = w, bad = k;
+            if (!(bd <= bmax)) bmax = bd; /* the largest rounding bound (NaN, Inf kept) */
             cpl = fmax(cpl, cp);
         }
         /* frozen eigenvalues: the controller at rho' = 0 (the rate term is not a frozen
          * quantity: at a rate vertex the LMI holds with P' and need not give a stable A) */
         memset(Xd, 0, (size_t)n * n * sizeof *Xd), memset(Yd, 0, (size_t)n * n * sizeof *Yd);
-        double cp, ab;
+        double cp, ab, bd;
         mlpv__of_check(&p, X, Y, Xd, Yd, r->AK[k].data, r->BK[k].data, r->CK[k].data, r->DK[k].data, gam,
-                       &cp, &ab, &fail);
+                       &cp, &ab, &bd, &fail);
         absc = fmax(absc, ab);
     }
     free(Nm), free(Mt);
@@ -504,6 +505,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     if (!st && fail) st = MLPV_FAIL(err, MLPV_ENUMERIC, "eigenvalue routine failed in the closed-loop check");
     if (st) goto done;
     r->check = worst, r->max_abscissa = absc, r->max_cond_m = cmax, r->coupling_check = cpl;
+    r->check_bound = bmax;
     if (r->status == MLPV_CERT_NOT_CERTIFIED) goto done;
     if (worst < -o.min_margin && cpl < -o.min_margin && (absc < 0 || !zero_rate)) {
         r->gamma = gam;

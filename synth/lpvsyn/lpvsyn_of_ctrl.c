@@ -1,13 +1,12 @@
-/* Output-feedback LPV synthesis: the controller at one grid point from the SDP's variables, and
- * our check of the closed loop it makes (mlpv/lpvsyn.h states the formulas). */
+/* Output-feedback LPV synthesis: the controller at one grid point from the SDP's variables
+ * (mlpv/lpvsyn.h states the formulas); our check of the closed loop it makes is
+ * lpvsyn_of_check.c. */
 #include "lpvsyn_of_impl.h"
 
-#include "cert_impl.h"
 #include "lapack.h"
 #include "lapack_models.h"
 #include "mlpv/matrix.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -106,150 +105,4 @@ int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *
 done:
     free(lu), free(sv), free(s), free(w), free(work), free(T), free(T2), free(ipiv);
     return info;
-}
-
-double mlpv__of_check(const mlpv__of_plant *p, const double *X, const double *Y, const double *Xd,
-                      const double *Yd, const double *AK, const double *BK, const double *CK,
-                      const double *DK, double gamma, double *coupling, double *absc, int *fail)
-{
-    int n = p->n, nw = p->nw, nu = p->nu, nz = p->nz, ny = p->ny, ld = p->ldc;
-    int n2 = 2 * n, N = n2 + nw + nz;
-    size_t NN = (size_t)N * N, mm2 = (size_t)n2 * n2;
-    double *M = calloc(NN, sizeof *M), *E = calloc(NN, sizeof *E), *wk = malloc((3 * NN + N) * sizeof *wk);
-    double *Acl = calloc(mm2, sizeof *Acl), *Bcl = calloc((size_t)n2 * nw, sizeof *Bcl);
-    double *Ccl = calloc((size_t)nz * n2, sizeof *Ccl), *Dcl = calloc((size_t)nz * nw + 1, sizeof *Dcl);
-    double *P1 = calloc(mm2, sizeof *P1), *P2 = calloc(mm2, sizeof *P2);
-    double *T = calloc((size_t)N * n2, sizeof *T), *TE = calloc((size_t)N * n2, sizeof *TE), *t = calloc((size_t)n * n + (size_t)nu * (n + nw) + 1, sizeof *t);
-    size_t ts = (size_t)n * n + (size_t)nu * (n + nw) + 1;
-    double *re = malloc((size_t)n2 * sizeof *re), *im = malloc((size_t)n2 * sizeof *im), worst = INFINITY;
-    *coupling = *absc = INFINITY;
-    if (!M || !E || !wk || !Acl || !Bcl || !Ccl || !Dcl || !P1 || !P2 || !T || !TE || !t || !re || !im) {
-        *fail = 1;
-        goto done;
-    }
-    /* the closed loop */
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            MLPV__EL(Acl, i, j, n2) = MLPV__EL(p->A, i, j, n);
-            MLPV__EL(Acl, n + i, n + j, n2) = MLPV__EL(AK, i, j, n);
-        }
-    double *DC = t; /* D_K C2 (nu x n), then D_K D21 (nu x nw) */
-    memset(DC, 0, ts * sizeof *DC);
-    mm(nu, ny, n, DK, nu, 0, p->C2, ld, DC, nu, 1.0, NULL);
-    mm(n, nu, n, p->B2, n, 0, DC, nu, Acl, n2, 1.0, NULL);
-    mm(n, nu, n, p->B2, n, 0, CK, nu, Acl + (size_t)n * n2, n2, 1.0, NULL);
-    mm(n, ny, n, BK, n, 0, p->C2, ld, Acl + n, n2, 1.0, NULL);
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < nz; i++) MLPV__EL(Ccl, i, j, nz) = MLPV__EL(p->C1, i, j, ld);
-    mm(nz, nu, n, p->D12, ld, 0, DC, nu, Ccl, nz, 1.0, NULL);
-    mm(nz, nu, n, p->D12, ld, 0, CK, nu, Ccl + (size_t)n * nz, nz, 1.0, NULL);
-    memset(DC, 0, ts * sizeof *DC);
-    mm(nu, ny, nw, DK, nu, 0, p->D21, ld, DC, nu, 1.0, NULL);
-    for (int j = 0; j < nw; j++) {
-        for (int i = 0; i < n; i++) MLPV__EL(Bcl, i, j, n2) = MLPV__EL(p->B1, i, j, n);
-        for (int i = 0; i < nz; i++) MLPV__EL(Dcl, i, j, nz) = MLPV__EL(p->D11, i, j, ld);
-    }
-    mm(n, nu, nw, p->B2, n, 0, DC, nu, Bcl, n2, 1.0, NULL);
-    mm(n, ny, nw, BK, n, 0, p->D21, ld, Bcl + n, n2, 1.0, NULL);
-    mm(nz, nu, nw, p->D12, ld, 0, DC, nu, Dcl, nz, 1.0, NULL);
-    /* Pi1 = [X I; M' 0], M' = N^-1 (I - Y X); Pi2 = [I Y; 0 N'] */
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            MLPV__EL(P1, i, j, n2) = MLPV__EL(X, i, j, n);
-            MLPV__EL(P1, n + i, j, n2) = i == j;
-            MLPV__EL(P2, i, n + j, n2) = MLPV__EL(Y, i, j, n);
-        }
-    for (int i = 0; i < n; i++) MLPV__EL(P1, i, n + i, n2) = 1, MLPV__EL(P2, i, i, n2) = 1;
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            MLPV__EL(P2, n + i, n + j, n2) = p->N ? MLPV__EL(p->N, j, i, n) : i == j;
-            if (p->Mt) MLPV__EL(P1, n + i, j, n2) = MLPV__EL(p->Mt, i, j, n);
-        }
-    if (!p->Mt) mm(n, n, n, Y, n, 0, X, n, P1 + n, n2, -1.0, NULL);
-    /* Q = Pi2' Acl Pi1 into M's top-left block as Q + Q'. Formed in long double: with
-     * cond(P) ~ 1e10 (Grid_Synthesis) its terms cancel by 1e14, and the rounding bound of that
-     * cancellation, not the LMI, decided our check in double. The bound below is the same
-     * expression in the precision used (LDBL_EPSILON; DBL_EPSILON where long double is
-     * double), plus the final rounding of Q + Q' to double. */
-    mm(n2, n2, n2, Acl, n2, 0, P1, n2, T, n2, 1.0, TE);
-    long double *Tl = calloc(mm2, sizeof *Tl), *Ql = calloc(mm2, sizeof *Ql);
-    double *QE = calloc(mm2, sizeof *QE), *aP2 = malloc(mm2 * sizeof *aP2);
-    if (!Tl || !Ql || !QE || !aP2) {
-        free(Tl), free(Ql), free(QE), free(aP2);
-        *fail = 1;
-        goto done;
-    }
-    for (int j = 0; j < n2; j++)
-        for (int i = 0; i < n2; i++) {
-            long double v = 0;
-            for (int l = 0; l < n2; l++) v += (long double)MLPV__EL(Acl, i, l, n2) * MLPV__EL(P1, l, j, n2);
-            Tl[i + (size_t)j * n2] = v;
-        }
-    for (int j = 0; j < n2; j++)
-        for (int i = 0; i < n2; i++) {
-            long double v = 0;
-            for (int l = 0; l < n2; l++) v += (long double)MLPV__EL(P2, l, i, n2) * Tl[l + (size_t)j * n2];
-            Ql[i + (size_t)j * n2] = v;
-        }
-    for (size_t i = 0; i < mm2; i++) aP2[i] = fabs(P2[i]);
-    mm(n2, n2, n2, aP2, n2, 1, TE, n2, QE, n2, 1.0, NULL);
-    double c = 4.0 * (2 * n2 + 4) * DBL_EPSILON, cl = 4.0 * (2 * n2 + 4) * (double)LDBL_EPSILON;
-    for (int j = 0; j < n2; j++)
-        for (int i = 0; i < n2; i++) {
-            double q = (double)(Ql[i + (size_t)j * n2] + Ql[j + (size_t)i * n2]);
-            M[i + (size_t)j * N] = q;
-            E[i + (size_t)j * N] = cl * (MLPV__EL(QE, i, j, n2) + MLPV__EL(QE, j, i, n2)) * (1 + DBL_EPSILON) +
-                                   DBL_EPSILON * fabs(q);
-        }
-    free(Tl), free(Ql), free(QE), free(aP2);
-    /* + Pi1' P' Pi1 = [-X', X Y'; Y' X, Y'] */
-    double *YX = t;
-    memset(YX, 0, ts * sizeof *YX);
-    mm(n, n, n, Yd, n, 0, X, n, YX, n, 1.0, NULL);
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            M[i + (size_t)j * N] -= MLPV__EL(Xd, i, j, n);
-            M[(n + i) + (size_t)(n + j) * N] += MLPV__EL(Yd, i, j, n);
-            M[(n + i) + (size_t)j * N] += MLPV__EL(YX, i, j, n);
-            M[j + (size_t)(n + i) * N] += MLPV__EL(YX, i, j, n);
-        }
-    /* rows w: Bcl' Pi2; rows z: Ccl Pi1 and Dcl; -gamma on their diagonal */
-    memset(T, 0, (size_t)N * n2 * sizeof *T), memset(TE, 0, (size_t)N * n2 * sizeof *TE);
-    mm(nw, n2, n2, Bcl, n2, 1, P2, n2, T, nw, 1.0, TE);
-    for (int j = 0; j < n2; j++)
-        for (int i = 0; i < nw; i++) {
-            M[(n2 + i) + (size_t)j * N] = M[j + (size_t)(n2 + i) * N] = MLPV__EL(T, i, j, nw);
-            E[(n2 + i) + (size_t)j * N] = E[j + (size_t)(n2 + i) * N] = c * MLPV__EL(TE, i, j, nw);
-        }
-    memset(T, 0, (size_t)N * n2 * sizeof *T), memset(TE, 0, (size_t)N * n2 * sizeof *TE);
-    mm(nz, n2, n2, Ccl, nz, 0, P1, n2, T, nz, 1.0, TE);
-    for (int j = 0; j < n2; j++)
-        for (int i = 0; i < nz; i++) {
-            M[(n2 + nw + i) + (size_t)j * N] = M[j + (size_t)(n2 + nw + i) * N] = MLPV__EL(T, i, j, nz);
-            E[(n2 + nw + i) + (size_t)j * N] = E[j + (size_t)(n2 + nw + i) * N] = c * MLPV__EL(TE, i, j, nz);
-        }
-    for (int j = 0; j < nw; j++)
-        for (int i = 0; i < nz; i++)
-            M[(n2 + nw + i) + (size_t)(n2 + j) * N] = M[(n2 + j) + (size_t)(n2 + nw + i) * N] = MLPV__EL(Dcl, i, j, nz);
-    for (int i = n2; i < N; i++) M[i + (size_t)i * N] = -gamma;
-    worst = mlpv__cert_definite_value(N, M, E, 1, wk, fail);
-    /* [X I; I Y] > 0 */
-    memset(M, 0, mm2 * sizeof *M);
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            M[i + (size_t)j * n2] = MLPV__EL(X, i, j, n);
-            M[(n + i) + (size_t)(n + j) * n2] = MLPV__EL(Y, i, j, n);
-        }
-    for (int i = 0; i < n; i++) M[(n + i) + (size_t)i * n2] = M[i + (size_t)(n + i) * n2] = 1;
-    *coupling = mlpv__cert_definite_value(n2, M, NULL, -1, wk, fail);
-    mlpv_mat Am = {n2, n2, n2, Acl};
-    if (mlpv_mat_eig(&Am, re, im, NULL)) *fail = 1;
-    else {
-        *absc = -INFINITY;
-        for (int i = 0; i < n2; i++) *absc = fmax(*absc, re[i]);
-    }
-done:
-    free(M), free(E), free(wk), free(Acl), free(Bcl), free(Ccl), free(Dcl), free(P1), free(P2);
-    free(T), free(TE), free(t), free(re), free(im);
-    return *fail ? INFINITY : worst;
 }

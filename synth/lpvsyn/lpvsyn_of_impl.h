@@ -25,14 +25,23 @@ int mlpv__of_controller(const mlpv__of_plant *p, const double *X, const double *
                         const double *Bh, const double *Ch, const double *Dh, double *AK,
                         double *BK, double *CK, double *DK, double *Z, double *condm);
 
-/* Our check at one point and rate vertex: the closed loop's bounded-real LMI with P = Pi2 Pi1^-1
- * (Pi1 = [X I; M' 0], Pi2 = [I Y; 0 N'])
- * (as Pi1' (.) Pi1, Xd = X', Yd = Y') and gamma, formed from the computed controller (AK
- * including its rate term); the scale-free value (< 0 holds), +INFINITY if unusable. Also
- * [X I; I Y]'s own value (sign -1: > 0 holds when negative) in *coupling, and the frozen
- * closed-loop abscissa in *absc. *fail on an eigenvalue failure. */
+/* W (n x n) near M' = N^-1 (I - Y X) (N NULL: I; X, Y symmetric), refined from W0 (NULL:
+ * I - Y X) in double-double, and eb with |W - M'| <= eb elementwise (lpvsyn_of_mexact.c).
+ * Returns 0, or -1 when N is singular, too ill-conditioned for a bound, or memory is short. */
+int mlpv__of_exact_m(int n, const double *X, const double *Y, const double *N, const double *W0, long double *W,
+                     double *eb);
+
+/* Our check at one point and rate vertex (lpvsyn_of_check.c): the closed loop's bounded-real
+ * LMI, formed from the computed controller (AK including its rate term) and gamma, with the
+ * exact symmetric completion P of X, Y and N (Xd = X', Yd = Y' its rate term), after the
+ * congruence Pi1 = [X I; M' 0]; every rounding bounded. Returns the scale-free value (< 0
+ * holds, the bound included), +INFINITY if unusable; *bound: the bound's part of it (the
+ * rounding of forming the LMI and of the eigensolver, scale-free). Also [X I; I Y]'s value
+ * (P > 0; sign -1: holds when negative) in *coupling and the frozen closed-loop abscissa in
+ * *absc. *fail on an eigenvalue or memory failure. */
 double mlpv__of_check(const mlpv__of_plant *p, const double *X, const double *Y, const double *Xd,
                       const double *Yd, const double *AK, const double *BK, const double *CK,
-                      const double *DK, double gamma, double *coupling, double *absc, int *fail);
+                      const double *DK, double gamma, double *coupling, double *absc, double *bound,
+                      int *fail);
 
 #endif
