@@ -201,9 +201,11 @@ static void print_result(const char *path, const mlpv_lpvsys *s, const mlpv_lpvs
            of ? of->gamma_opt : sf->sdp_objective, of ? of->sdp_vars : sf->sdp_vars,
            of ? of->sdp_blocks : sf->sdp_blocks, of ? of->sdp_size : sf->sdp_size,
            of ? of->sdp_seconds : sf->sdp_seconds);
-    if (st == MLPV_CERT_CERTIFIED)
-        printf("  certified: induced L2 gain <= %.8g (check %.3g)\n", of ? of->gamma : sf->gamma,
-               of ? of->check : sf->check);
+    if (st == MLPV_CERT_CERTIFIED && of)
+        printf("  certified: induced L2 gain <= %.8g (check %.3g, its rounding bound %.3g)\n", of->gamma, of->check,
+               of->check_bound);
+    else if (st == MLPV_CERT_CERTIFIED)
+        printf("  certified: induced L2 gain <= %.8g (check %.3g)\n", sf->gamma, sf->check);
     else
         printf("  NOT certified (%s): no controller is written\n", mlpv_cert_status_name(st));
     printf("  %s\n", of ? of->message : sf->message);

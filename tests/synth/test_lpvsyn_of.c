@@ -133,8 +133,9 @@ static void test_single_point_dgkf(void **state)
     mlpv_lpvsyn_of_result r;
     mlpv_error err;
     assert_int_equal(mlpv_lpvsyn_output_feedback(&s, &o, &r, &err), MLPV_OK);
-    printf("one point: gamma_opt %.8g (DGKF %.8g, rel %.2e), certified %.8g, check %.3g, cond(M') %.3g, %s\n",
-           r.gamma_opt, hi, r.gamma_opt / hi - 1, r.gamma, r.check, r.max_cond_m, r.message);
+    printf("one point: gamma_opt %.8g (DGKF %.8g, rel %.2e), certified %.8g, check %.3g (bound %.3g), cond(M') "
+           "%.3g, %s\n", r.gamma_opt, hi, r.gamma_opt / hi - 1, r.gamma, r.check, r.check_bound, r.max_cond_m,
+           r.message);
     /* the SDP optimum sits eps (1e-7) and CSDP's 1e-8 tolerance above the true optimum */
     assert_true(r.gamma_opt >= hi * (1 - 1e-6) && r.gamma_opt <= hi * (1 + 1e-4));
     assert_int_equal(r.status, MLPV_CERT_CERTIFIED);
@@ -277,9 +278,9 @@ static void test_lpvtools_grid_synthesis(void **state)
     mlpv_lpvsyn_of_result r;
     mlpv_error err;
     assert_int_equal(mlpv_lpvsyn_output_feedback(&s, &o, &r, &err), MLPV_OK);
-    printf("Grid_Synthesis: gamma_opt %.6g, x 1.02 = %.6g (published 0.9250 = 1.02 x %.6g), check %.3g, "
-           "cond(M') %.3g, SDP %d vars %d blocks size %d, %.2f s, CSDP %d/%d; %s\n", r.gamma_opt,
-           r.gamma_opt * 1.02, 0.9250 / 1.02, r.check, r.max_cond_m, r.sdp_vars, r.sdp_blocks, r.sdp_size,
+    printf("Grid_Synthesis: gamma_opt %.6g, x 1.02 = %.6g (published 0.9250 = 1.02 x %.6g), check %.3g "
+           "(rounding bound in it %.3g), cond(M') %.3g, SDP %d vars %d blocks size %d, %.2f s, CSDP %d/%d; %s\n",
+           r.gamma_opt, r.gamma_opt * 1.02, 0.9250 / 1.02, r.check, r.check_bound, r.max_cond_m, r.sdp_vars, r.sdp_blocks, r.sdp_size,
            r.sdp_seconds, r.csdp_code, r.csdp_code2, r.message);
     /* LPVTools reports the gamma fixed in its back-off stage, 1.02 times LMI Lab's minimum; mincx
      * stops within its relative accuracy 1e-2 ABOVE the optimum (Grid_Analysis: 1.0024 for the
