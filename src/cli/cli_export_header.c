@@ -19,7 +19,8 @@ void cli_export_header_usage(FILE *f)
           "Writes the C header of a synthesised controller (CONTROLLER: the controller.json\n"
           "of mlpv synthesize) without running the synthesis again: FILE (ending in .h,\n"
           "default controller.h beside CONTROLLER) is what mlpv synthesize wrote as\n"
-          "controller.h with the same --prefix (default lpvctrl: NAME_eval, NAME_A, NAME_NK ..).\n",
+          "controller.h with the same --prefix (default lpvctrl: NAME_eval, NAME_A ..,\n"
+          "macros NAME_NK .. upper-cased).\n",
           f);
 }
 

@@ -39,7 +39,7 @@ static void usage(FILE *f)
           "  controller.mat    the same as MAT 5 variables\n"
           "  controller.h      a C header: lpvctrl_eval(rho, rate, A, B, C, D) evaluates the\n"
           "                    interpolated controller matrices (multilinear, clamped);\n"
-          "                    with --prefix NAME its names are NAME_eval, NAME_A, NAME_NK ..\n"
+          "                    with --prefix NAME: NAME_eval, NAME_A .., macros upper-cased\n"
           "                    (mlpv export controller.json --header writes it again)\n"
           "\n"
           "flags:\n"

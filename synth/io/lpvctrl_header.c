@@ -44,10 +44,10 @@ int mlpv_lpvctrl_prefix_valid(const char *prefix)
 /* The header's names: lower for functions and tables, upper for macros. */
 typedef struct {
     char lo[MLPV_LPVCTRL_PREFIX_MAX + 1], up[MLPV_LPVCTRL_PREFIX_MAX + 1];
-} names_t;
+} header_names;
 
 /* Code text with the tool's spelling "lpvctrl_" / "LPVCTRL_" written with the prefix. */
-static void code(FILE *f, const names_t *nm, const char *text)
+static void code(FILE *f, const header_names *nm, const char *text)
 {
     for (const char *c = text; *c;) {
         if (!strncmp(c, "lpvctrl_", 8) || !strncmp(c, "LPVCTRL_", 8)) {
@@ -58,14 +58,14 @@ static void code(FILE *f, const names_t *nm, const char *text)
     }
 }
 
-static void codef(FILE *f, const names_t *nm, const char *fmt, ...)
+static void codef(FILE *f, const header_names *nm, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
-static void codef(FILE *f, const names_t *nm, const char *fmt, ...)
+static void codef(FILE *f, const header_names *nm, const char *fmt, ...)
 {
-    char buf[512];
+    char buf[1024]; /* the longest use, the #define block, is under 400 bytes */
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
@@ -74,7 +74,7 @@ static void codef(FILE *f, const names_t *nm, const char *fmt, ...)
 }
 
 /* 17 digits: each double reads back exactly. n = 0: one 0 (C has no empty arrays). */
-static void put_array(FILE *f, const names_t *nm, const char *type, const char *name, const double *v, size_t n)
+static void put_array(FILE *f, const header_names *nm, const char *type, const char *name, const double *v, size_t n)
 {
     codef(f, nm, "static const %s lpvctrl_%s[%zu] = {", type, name, n ? n : 1);
     for (size_t e = 0; e < n; e++) fprintf(f, "%s%s%.17g", e ? "," : "", e % 4 ? " " : "\n    ", v[e]);
@@ -159,7 +159,7 @@ mlpv_status mlpv_lpvctrl_write_header_as(const char *dir, const char *name, cons
         return MLPV_FAIL(err, MLPV_EINVAL, "controller.h: bad arguments");
     if (!mlpv_lpvctrl_prefix_valid(prefix))
         return MLPV_FAIL(err, MLPV_EINVAL, "controller.h: the prefix is not a valid name (%s)", MLPV_LPVCTRL_PREFIX_RULE);
-    names_t nm;
+    header_names nm;
     size_t len = strlen(prefix);
     for (size_t i = 0; i <= len; i++)
         nm.lo[i] = prefix[i], nm.up[i] = (char)(prefix[i] >= 'a' && prefix[i] <= 'z' ? prefix[i] - 'a' + 'A' : prefix[i]);
