@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # mlpv export CONTROLLER --header [FILE] [--prefix NAME]: the header that mlpv synthesize wrote,
-# again from controller.json, the same bytes for the same prefix (default and --prefix), the
+# again from controller.json, the same bytes for the same prefix (default and --prefix, an LPV
+# file and a scenario source), the
 # default FILE beside the controller; and bad input exits 2 with a message naming what and
 # where, writing nothing.
 # Usage: bash cli_export_header.sh MLPV_BINARY SOURCE_DIR
@@ -13,6 +14,12 @@ cmp -s syn/controller.h again.h && ok "default prefix: the same bytes" || fail "
 "$MLPV" export synp/controller.json --header again_b.h --prefix span_b -q || fail "export --prefix exited $?"
 cmp -s synp/controller.h again_b.h && ok "--prefix span_b: the same bytes" || fail "again_b.h differs"
 grep -q '^void span_b_eval(' again_b.h || fail "span_b_eval not defined"
+# a scenario source takes --prefix too (its synthesize section names the plant)
+"$MLPV" synthesize "$SRC/examples/synthesize_paper_hard.json" -o scn --prefix paper_hard -q ||
+    fail "synthesize SCENARIO --prefix exited $?"
+grep -q '^void paper_hard_eval(' scn/controller.h || fail "scenario: paper_hard_eval not defined"
+"$MLPV" export scn/controller.json --header scn_again.h --prefix paper_hard -q || fail "export (scenario) exited $?"
+cmp -s scn/controller.h scn_again.h && ok "scenario source: the same bytes" || fail "scn_again.h differs"
 mkdir beside && cp syn/controller.json beside/ && "$MLPV" export beside/controller.json --header -q ||
     fail "export --header without FILE exited $?"
 cmp -s syn/controller.h beside/controller.h && ok "no FILE: controller.h beside the controller" ||
