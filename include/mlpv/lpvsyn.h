@@ -40,12 +40,19 @@ typedef struct {
     double min_margin;        /* our check (default 1e-10) */
     mlpv_sdp_options sdp;
     /* Output feedback only: Y(rho)'s basis, CONSTANT (default: the controller does not depend
-     * on rho') or the same as `basis` when that is FILE_BASIS (the controller's A then has a
-     * term linear in rho'); and the back-off: gamma fixed at (1 + backoff) g_opt in a second
+     * on rho') or the same as `basis` when that is FILE_BASIS or PWL (the controller's A then
+     * has a term linear in rho'; with PWL no grid point may be an interior knot, where Y would
+     * have two slopes); and the back-off: gamma fixed at (1 + backoff) g_opt in a second
      * SDP that maximises the coupling margin (default 0.02, LPVTools' BackOffFactor 1.02).
      * State feedback: the largest back-off of its check (no second SDP). */
     mlpv_lpvnorm_basis ybasis;
     double backoff;
+    /* Output feedback only: the SDP's controller variables Ah .. Dh free at every grid point (0,
+     * the default), or on piecewise-linear hats with this many knots per parameter (>= 2):
+     * fewer variables (121 per point on a 10-state bridge plant, per knot instead), a
+     * restriction of the same LMIs (gamma can only rise), the controller still reconstructed
+     * and checked point by point. */
+    int ctrl_knots;
 } mlpv_lpvsyn_options;
 
 MLPV_API void mlpv_lpvsyn_options_default(mlpv_lpvsyn_options *o);

@@ -38,9 +38,37 @@ static mlpv__of_plant plant_at(const mlpv_lpvsys *s, int k)
 /* The SDP's variables. */
 typedef struct {
     mlpv_lmi_sym *X, *Y;
-    int *var; /* per point: Ah (n n), Bh (n ny), Ch (nu n), Dh (nu ny), column-major */
+    int *var; /* per point (or per function of cval): Ah (n n), Bh (n ny), Ch (nu n), Dh (nu ny), column-major */
     int g, sigma, t, per_point;
+    int ncv;            /* the controller variables' hat functions (0: free at every point) */
+    const double *cval; /* their values at the points (npoints x ncv) */
 } vars;
+
+/* The controller variable e at point k: free there, or sum_f h_f(rho_k) var_f on the hats. */
+static mlpv_status add_ctrl(mlpv_lmi *L, const vars *v, int k, int blk, int r0, int c0, int e,
+                            const mlpv_mat *T, int size, double coef, mlpv_error *err)
+{
+    if (!v->ncv) return mlpv_lmi_add_scalar(L, blk, r0, c0, v->var[(size_t)k * v->per_point + e], T, size, coef, err);
+    mlpv_status st = MLPV_OK;
+    for (int f = 0; f < v->ncv && !st; f++) {
+        double h = v->cval[(size_t)k * v->ncv + f];
+        if (h != 0) st = mlpv_lmi_add_scalar(L, blk, r0, c0, v->var[(size_t)f * v->per_point + e], T, size, coef * h, err);
+    }
+    return st;
+}
+
+/* The SDP's value of controller variable block [e, e + m) at point k into h. */
+static void ctrl_value(const vars *v, const double *y, int k, int m, double *h)
+{
+    for (int e = 0; e < m; e++) {
+        if (!v->ncv) {
+            h[e] = y[v->var[(size_t)k * v->per_point + e]];
+            continue;
+        }
+        h[e] = 0;
+        for (int f = 0; f < v->ncv; f++) h[e] += v->cval[(size_t)k * v->ncv + f] * y[v->var[(size_t)f * v->per_point + e]];
+    }
+}
 
 /* A matrix with one entry set: E(i, j) = 1 ... as the outer product u v' of two columns. */
 static void outer(mlpv_mat *T, const double *u, int su, const double *v, int sv)
@@ -64,7 +92,7 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
     mlpv_status st = MLPV_OK;
     for (int f = 0; f < nb && !st; f++) st = mlpv_lmi_symmetric(L, n, &v->X[f], err);
     for (int f = 0; f < nyb && !st; f++) st = mlpv_lmi_symmetric(L, n, &v->Y[f], err);
-    for (int e = 0; e < N * v->per_point && !st; e++) st = mlpv_lmi_scalar(L, &v->var[e], err);
+    for (int e = 0; e < (v->ncv ? v->ncv : N) * v->per_point && !st; e++) st = mlpv_lmi_scalar(L, &v->var[e], err);
     if (!st) st = mlpv_lmi_scalar(L, &v->g, err);
     if (!st) st = mlpv_lmi_scalar(L, &v->sigma, err);
     if (!st) st = mlpv_lmi_scalar(L, &v->t, err);
@@ -96,8 +124,7 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
     for (int k = 0; k < N && !st; k++) {
         mlpv__of_plant p = plant_at(s, k);
         const double *vk = val + (size_t)k * nb;
-        const int *var = v->var + (size_t)k * v->per_point, *vA = var, *vB = var + n * n;
-        const int *vC = vB + n * ny, *vD = vC + nu * n;
+        const int eB = n * n, eC = eB + n * ny, eD = eC + nu * n; /* Ah at 0 */
         for (int j = 0; j < n; j++)
             for (int i = 0; i < n; i++) MLPV_AT(&At, i, j) = MLPV__EL(p.A, j, i, n);
         /* [X I; I Y] - t I >= 0; X, Y <= sigma I */
@@ -142,40 +169,40 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
                 for (int i = 0; i < n && !st; i++) {
                     mlpv_mat_zero(&Tnn);
                     MLPV_AT(&Tnn, i, j) = 1;
-                    st = mlpv_lmi_add_scalar(L, blk, n, 0, vA[i + j * n], &Tnn, n, 1.0, err);
+                    st = add_ctrl(L, v, k, blk, n, 0, i + j * n, &Tnn, n, 1.0, err);
                 }
             for (int j = 0; j < n && !st; j++)
                 for (int i = 0; i < nu && !st; i++) {
                     double e1[1] = {1};
-                    int var1 = vC[i + j * nu];
+                    int var1 = eC + i + j * nu;
                     mlpv_mat_zero(&Tnn), mlpv_mat_zero(&Tzn);
                     for (int l = 0; l < n; l++) MLPV_AT(&Tnn, l, j) = MLPV__EL(p.B2, l, i, n);
                     for (int l = 0; l < nz; l++) MLPV_AT(&Tzn, l, j) = MLPV__EL(p.D12, l, i, p.ldc) * e1[0];
-                    st = mlpv_lmi_add_scalar(L, blk, 0, 0, var1, &Tnn, n, 2.0, err);
-                    if (!st) st = mlpv_lmi_add_scalar(L, blk, oz, 0, var1, &Tzn, n, 1.0, err);
+                    st = add_ctrl(L, v, k, blk, 0, 0, var1, &Tnn, n, 2.0, err);
+                    if (!st) st = add_ctrl(L, v, k, blk, oz, 0, var1, &Tzn, n, 1.0, err);
                 }
             for (int j = 0; j < ny && !st; j++)
                 for (int i = 0; i < n && !st; i++) {
-                    int var1 = vB[i + j * n];
+                    int var1 = eB + i + j * n;
                     mlpv_mat_zero(&Tnn), mlpv_mat_zero(&Twn);
                     for (int l = 0; l < n; l++) MLPV_AT(&Tnn, i, l) = MLPV__EL(p.C2, j, l, p.ldc);
                     for (int l = 0; l < nw; l++) MLPV_AT(&Twn, l, i) = MLPV__EL(p.D21, j, l, p.ldc);
-                    st = mlpv_lmi_add_scalar(L, blk, n, n, var1, &Tnn, n, 2.0, err);
-                    if (!st) st = mlpv_lmi_add_scalar(L, blk, ow, n, var1, &Twn, n, 1.0, err);
+                    st = add_ctrl(L, v, k, blk, n, n, var1, &Tnn, n, 2.0, err);
+                    if (!st) st = add_ctrl(L, v, k, blk, ow, n, var1, &Twn, n, 1.0, err);
                 }
             /* Dh(a, b): (B2 E C2)' at (y, x), (B2 E D21)' at (w, x), D12 E C2 at (z, y),
              * D12 E D21 at (z, w) */
             for (int bb = 0; bb < ny && !st; bb++)
                 for (int a = 0; a < nu && !st; a++) {
-                    int var1 = vD[a + bb * nu];
+                    int var1 = eD + a + bb * nu;
                     outer(&Tnn, p.C2 + bb, p.ldc, p.B2 + (size_t)a * n, 1);
                     outer(&Twn, p.D21 + bb, p.ldc, p.B2 + (size_t)a * n, 1);
                     outer(&Tzn, p.D12 + (size_t)a * p.ldc, 1, p.C2 + bb, p.ldc);
                     outer(&Tzw, p.D12 + (size_t)a * p.ldc, 1, p.D21 + bb, p.ldc);
-                    st = mlpv_lmi_add_scalar(L, blk, n, 0, var1, &Tnn, n, 1.0, err);
-                    if (!st) st = mlpv_lmi_add_scalar(L, blk, ow, 0, var1, &Twn, n, 1.0, err);
-                    if (!st) st = mlpv_lmi_add_scalar(L, blk, oz, n, var1, &Tzn, n, 1.0, err);
-                    if (!st) st = mlpv_lmi_add_scalar(L, blk, oz, ow, var1, &Tzw, nw, 1.0, err);
+                    st = add_ctrl(L, v, k, blk, n, 0, var1, &Tnn, n, 1.0, err);
+                    if (!st) st = add_ctrl(L, v, k, blk, ow, 0, var1, &Twn, n, 1.0, err);
+                    if (!st) st = add_ctrl(L, v, k, blk, oz, n, var1, &Tzn, n, 1.0, err);
+                    if (!st) st = add_ctrl(L, v, k, blk, oz, ow, var1, &Tzw, nw, 1.0, err);
                 }
             /* constants: A' at (y, x), B1' at (w, x), C1 at (z, y), D11 at (z, w) */
             for (int j = 0; j < n && !st; j++)
@@ -281,7 +308,7 @@ static void i_minus_yx(int n, const double *X, const double *Y, double *out)
  * Y~ = T Y T; t_i = (X_ii / Y_ii)^1/4, X_ii, Y_ii geometric means over the points), applied to
  * s's A, B, C into As, Bs, Cs. The controller from y to u does not depend on the plant's state
  * coordinates, so the one designed on the scaled plant serves the original. */
-static void scale_plant(const mlpv_lpvsys *s, const vars *v, int nb, int ny_b, const double *val,
+static void scale_plant(const mlpv_lpvsys *s, double c, const vars *v, int nb, int ny_b, const double *val,
                         const double *y, double *work, double *As, double *Bs, double *Cs)
 {
     int n = s->nx, N = s->npoints;
@@ -293,7 +320,7 @@ static void scale_plant(const mlpv_lpvsys *s, const vars *v, int nb, int ny_b, c
         for (int i = 0; i < n; i++)
             lx[i] += log(fmax(X[i + (size_t)i * n], 1e-300)) / N, ly[i] += log(fmax(Y[i + (size_t)i * n], 1e-300)) / N;
     }
-    for (int i = 0; i < n; i++) lx[i] = exp(0.25 * (lx[i] - ly[i])); /* t_i */
+    for (int i = 0; i < n; i++) lx[i] = c * exp(0.25 * (lx[i] - ly[i])); /* t_i */
     mlpv__lpvsyn_scale_states(s, lx, As, Bs, Cs);
 }
 
@@ -326,24 +353,25 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     mlpv_lpvsyn_options o;
     mlpv_lpvsyn_options_default(&o);
     if (opts) o = *opts;
-    mlpv__lpvn_basis b;
-    memset(&b, 0, sizeof b);
+    mlpv__lpvn_basis b, cb;
+    memset(&b, 0, sizeof b), memset(&cb, 0, sizeof cb);
     vars v = {0};
     int *ncombo = NULL;
     double *y = NULL, *val = NULL, **coef = NULL, *grad = NULL, *tmp = NULL, *work = NULL;
-    double *As = NULL, *Bs = NULL, *Cs = NULL;
+    double *As = NULL, *Bs = NULL, *Cs = NULL, *cval = NULL, *cgrad = NULL;
     char note[200] = "";
     mlpv_status st = mlpv_lpvsys_check(s, err);
     int ny_b = o.ybasis != MLPV_LPVNORM_CONSTANT;
     if (!st && (s->partition[0] < 1 || s->partition[1] < 1 || s->partition[2] < 1 || s->partition[3] < 1))
         st = MLPV_FAIL(err, MLPV_EINVAL, "output feedback needs a partition with disturbances, controls, "
                        "performance outputs and measurements");
-    if (!st && !(o.eps >= 0 && o.eps < 1e-2 && o.min_margin >= 0 && o.min_margin < 1 && o.backoff >= 0 && o.backoff <= 10))
-        st = MLPV_FAIL(err, MLPV_EINVAL, "bad synthesis options (eps %g, min_margin %g, backoff %g)", o.eps,
-                       o.min_margin, o.backoff);
-    if (!st && ny_b && (o.ybasis != o.basis || o.basis != MLPV_LPVNORM_FILE_BASIS))
+    if (!st && !(o.eps >= 0 && o.eps < 1e-2 && o.min_margin >= 0 && o.min_margin < 1 && o.backoff >= 0 &&
+                 o.backoff <= 10 && (o.ctrl_knots == 0 || (o.ctrl_knots >= 2 && o.ctrl_knots <= MLPV_LPVSYS_MAX_BASIS))))
+        st = MLPV_FAIL(err, MLPV_EINVAL, "bad synthesis options (eps %g, min_margin %g, backoff %g, ctrl_knots %d)",
+                       o.eps, o.min_margin, o.backoff, o.ctrl_knots);
+    if (!st && ny_b && (o.ybasis != o.basis || (o.basis != MLPV_LPVNORM_FILE_BASIS && o.basis != MLPV_LPVNORM_PWL)))
         st = MLPV_FAIL(err, MLPV_EINVAL, "Y(rho) may be constant or use X's basis when that is the file's basis "
-                       "(a rate-dependent controller needs one slope per point)");
+                       "or pwl (a rate-dependent controller needs one slope per point)");
     for (int k = 0; !st && k < s->npoints; k++) {
         mlpv__of_plant p = plant_at(s, k);
         for (int j = 0; j < p.nu; j++)
@@ -368,7 +396,29 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     r->CK = calloc((size_t)N, sizeof *r->CK), r->DK = calloc((size_t)N, sizeof *r->DK);
     if (ny_b) r->AK_rate = calloc((size_t)N * np, sizeof *r->AK_rate);
     v.X = calloc((size_t)nb, sizeof *v.X), v.Y = calloc((size_t)nyb, sizeof *v.Y);
-    v.var = malloc(((size_t)N * (n * n + n * ny + nu * n + nu * ny)) * sizeof *v.var);
+    if (o.ctrl_knots) { /* the controller variables' hats */
+        mlpv_lpvnorm_options co;
+        mlpv_lpvnorm_options_default(&co);
+        co.basis = MLPV_LPVNORM_PWL, co.knots = o.ctrl_knots;
+        char cnote[200];
+        if ((st = mlpv__lpvn_basis_make(s, &co, &cb, cnote, sizeof cnote, err))) {
+            MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "controller basis");
+            goto done;
+        }
+        v.ncv = cb.nb;
+        if (!(cval = malloc((size_t)N * cb.nb * sizeof *cval)) || !(cgrad = malloc((size_t)np * 2 * cb.nb * sizeof *cgrad))) {
+            st = MLPV_FAIL(err, MLPV_ENOMEM, "controller basis");
+            goto done;
+        }
+        for (int k = 0; k < N; k++) {
+            double rho[MLPV_LPVSYS_MAX_PARAMS];
+            int nsides[MLPV_LPVSYS_MAX_PARAMS];
+            mlpv_lpvsys_point(s, k, rho);
+            mlpv__lpvn_basis_eval(&cb, rho, cval + (size_t)k * cb.nb, cgrad, nsides);
+        }
+        v.cval = cval;
+    }
+    v.var = malloc(((size_t)(v.ncv ? v.ncv : N) * (n * n + n * ny + nu * n + nu * ny)) * sizeof *v.var);
     val = malloc((size_t)N * nb * sizeof *val), coef = calloc((size_t)N, sizeof *coef);
     ncombo = calloc((size_t)N, sizeof *ncombo);
     grad = malloc((size_t)N * np * 2 * nb * sizeof *grad);
@@ -384,23 +434,35 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
         int nsides[MLPV_LPVSYS_MAX_PARAMS];
         mlpv_lpvsys_point(s, k, rho);
         mlpv__lpvn_basis_eval(&b, rho, val + (size_t)k * nb, grad + (size_t)k * np * 2 * nb, nsides);
+        for (int i = 0; ny_b && i < np && !st; i++)
+            if (nsides[i] != 1) {
+                char where[200];
+                mlpv_lpvsys_point_label(s, k, where, sizeof where);
+                st = MLPV_FAIL(err, MLPV_EINVAL, "Y(rho) on pwl hats: point %d (%s) is a knot of parameter %d, "
+                               "where Y has two slopes and the controller no single rate term (choose knots "
+                               "between the grid points)", k + 1, where, i + 1);
+            }
         ncombo[k] = mlpv__lpvn_rate_terms(&b, grad + (size_t)k * np * 2 * nb, nsides, tmp);
         if (!(coef[k] = malloc((size_t)ncombo[k] * nb * sizeof(double))))
             st = MLPV_FAIL(err, MLPV_ENOMEM, "rate terms");
         else memcpy(coef[k], tmp, (size_t)ncombo[k] * nb * sizeof(double));
     }
     int ok = 0;
-    if (!st) st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, &ok, err);
-    if (st || !ok) goto done;
-    /* again on the plant scaled by the first solution (then every step on the scaled plant) */
     mlpv_lpvsys sc = *s;
-    if (!(As = malloc((size_t)N * n * n * sizeof *As)) || !(Bs = malloc((size_t)N * n * s->nu * sizeof *Bs)) ||
-        !(Cs = malloc((size_t)N * s->ny * n * sizeof *Cs))) {
+    if (!st && (!(As = malloc((size_t)N * n * n * sizeof *As)) || !(Bs = malloc((size_t)N * n * s->nu * sizeof *Bs)) ||
+        !(Cs = malloc((size_t)N * s->ny * n * sizeof *Cs)))) {
         st = MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
         goto done;
     }
-    scale_plant(s, &v, nb, ny_b, val, y, work, As, Bs, Cs);
+    /* the first SDP on the plant scaled uniformly (X and Y of one size), then again on the
+     * plant scaled state by state from its solution (every step after on that plant) */
+    double c0 = mlpv__lpvsyn_gramian_scale(s), *t = work;
+    for (int i = 0; i < n; i++) t[i] = c0;
+    mlpv__lpvsyn_scale_states(s, t, As, Bs, Cs);
     sc.A = As, sc.B = Bs, sc.C = Cs;
+    if (!st) st = solve(&sc, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, &ok, err);
+    if (st || !ok) goto done;
+    scale_plant(s, c0, &v, nb, ny_b, val, y, work, As, Bs, Cs);
     s = &sc;
     st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, &ok, err);
     if (st || !ok) goto done;
@@ -444,7 +506,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
             st = MLPV_FAIL(err, MLPV_ENOMEM, "controller");
             break;
         }
-        for (int e = 0; e < pp; e++) h[e] = y[v.var[(size_t)k * pp + e]];
+        ctrl_value(&v, y, k, pp, h);
         st = mlpv_mat_alloc(&r->AK[k], n, n, err);
         if (!st) st = mlpv_mat_alloc(&r->BK[k], n, ny, err);
         if (!st) st = mlpv_mat_alloc(&r->CK[k], nu, n, err);
@@ -522,8 +584,9 @@ done:
     if (st) MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", err ? err->message : "error");
     for (int k = 0; coef && k < s->npoints; k++) free(coef[k]);
     free(coef), free(ncombo), free(val), free(grad), free(tmp), free(work), free(y);
-    free(v.X), free(v.Y), free(v.var), free(As), free(Bs), free(Cs);
+    free(v.X), free(v.Y), free(v.var), free(As), free(Bs), free(Cs), free(cval), free(cgrad);
     mlpv__lpvn_basis_clear(&b);
+    mlpv__lpvn_basis_clear(&cb);
     r->seconds = mlpv__now() - start;
     return st;
 }
