@@ -97,6 +97,8 @@ typedef struct {
     double pobj, dobj; /* CSDP primal and dual objectives (dobj = c'y) */
     double seconds;    /* wall time inside CSDP, including waiting for the lock */
     int nvars, nblocks, total_size;
+    int iterations;    /* CSDP's iterations (counted through its per-iteration hook user_exit;
+                        * -1 when not known: CSDP did not run, or another user_exit bound first) */
 } mlpv_sdp_info;
 
 MLPV_API void mlpv_sdp_options_default(mlpv_sdp_options *o);

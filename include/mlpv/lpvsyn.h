@@ -124,6 +124,9 @@ typedef struct {
     double sdp_seconds, seconds;
     double check_bound;  /* the largest rounding bound inside check (scale-free; check is
                             lambda_max + this bound at its point) */
+    /* CSDP's iterations in each SDP (mlpv_sdp_info.iterations): the first, the one on the
+     * plant scaled by its solution, the back-off (-1: not run or not known) */
+    int sdp_iterations[3];
 } mlpv_lpvsyn_of_result;
 
 MLPV_API void mlpv_lpvsyn_of_result_clear(mlpv_lpvsyn_of_result *r);

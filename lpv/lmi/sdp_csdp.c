@@ -25,6 +25,29 @@
 
 static pthread_mutex_t csdp_lock = PTHREAD_MUTEX_INITIALIZER;
 
+/* CSDP's iteration count. sdp() does not return it, but calls user_exit() (CSDP's hook that a
+ * program may replace to stop the solver; libsdp's own returns 0) at the start of every pass of
+ * its main loop with the iterate's y, and near the end also once per pass with a trial point's
+ * y (its affine step). Ours returns 0, as libsdp's does, so the solver runs unchanged, and
+ * counts the calls made with our y: the iterations. It binds instead of libsdp's because it is
+ * exported (default visibility) and libsdp calls it through its PLT. Written and read only
+ * under csdp_lock. When another library's user_exit binds first, nothing is counted and the
+ * count is reported as unknown (-1). */
+static int csdp_iterations;
+static const double *csdp_y;
+
+__attribute__((visibility("default"))) int user_exit(int n, int k, struct blockmatrix C, double *a,
+                                                     double dobj, double pobj, double constant_offset,
+                                                     struct constraintmatrix *constraints,
+                                                     struct blockmatrix X, double *y,
+                                                     struct blockmatrix Z, struct paramstruc params)
+{
+    (void)n, (void)k, (void)C, (void)a, (void)dobj, (void)pobj, (void)constant_offset;
+    (void)constraints, (void)X, (void)Z, (void)params;
+    csdp_iterations += y == csdp_y;
+    return 0;
+}
+
 void mlpv_sdp_options_default(mlpv_sdp_options *o)
 {
     if (!o) return;
@@ -189,7 +212,7 @@ static void free_fill(struct constraintmatrix fill)
 /* Everything below runs under csdp_lock. CSDP's allocators exit() on failure: the size check
  * before makes that as unlikely as any malloc failure elsewhere. */
 static int run_csdp(csdp_prob *p, const mlpv_sdp_options *o, double *y, double *pobj,
-                    double *dobj)
+                    double *dobj, int *iterations)
 {
     struct paramstruc par;
     par.axtol = o->tol, par.atytol = o->tol, par.objtol = o->tol;
@@ -211,12 +234,14 @@ static int run_csdp(csdp_prob *p, const mlpv_sdp_options *o, double *y, double *
     if (wv && kv && O && y0) {
         makefill(k, p->C, p->cons, &fill, work1, printlevel);
         sort_entries(k, p->C, p->cons);
+        csdp_iterations = 0, csdp_y = y0;
         ret = sdp(n, k, p->C, p->a, 0.0, p->cons, p->byblocks, fill, X, y0, Z, cholxinv,
                   cholzinv, pobj, dobj, work1, work2, work3, wv, wv + nv, wv + 2 * nv,
                   wv + 3 * nv, wv + 4 * nv, wv + 5 * nv, wv + 6 * nv, wv + 7 * nv, wv + 8 * nv,
                   bestx, kv, bestz, Zi, O, kv + (k + 1), dZ, dX, kv + 2 * (k + 1),
                   kv + 3 * (k + 1), kv + 4 * (k + 1), printlevel, par);
         for (int i = 0; i < k; i++) y[i] = y0[i + 1];
+        *iterations = csdp_iterations > 0 ? csdp_iterations : -1;
     } else {
         ret = -1;
     }
@@ -240,7 +265,7 @@ mlpv_status mlpv_lmi_solve(mlpv_lmi *lmi, const mlpv_sdp_options *opts, double *
         return MLPV_FAIL(err, MLPV_EINVAL, "bad SDP options (max_iter %d, tol %g)", o.max_iter,
                          o.tol);
     mlpv_sdp_info inf = {MLPV_SDP_FAILED, -1, NAN, NAN, 0, lmi->nvars, lmi->nblocks,
-                         mlpv_lmi_total_size(lmi)};
+                         mlpv_lmi_total_size(lmi), -1};
     if (info) *info = inf;
     if (lmi->nvars < 1 || lmi->nblocks < 1)
         return MLPV_FAIL(err, MLPV_EINVAL, "empty problem (%d variables, %d blocks)",
@@ -261,12 +286,12 @@ mlpv_status mlpv_lmi_solve(mlpv_lmi *lmi, const mlpv_sdp_options *opts, double *
     }
     double t0 = mlpv__now(), pobj = NAN, dobj = NAN;
     pthread_mutex_lock(&csdp_lock);
-    int ret = run_csdp(&p, &o, y, &pobj, &dobj);
+    int iterations = -1, ret = run_csdp(&p, &o, y, &pobj, &dobj, &iterations);
     pthread_mutex_unlock(&csdp_lock);
     inf.seconds = mlpv__now() - t0;
     free_prob_data(&p);
     if (ret < 0) return MLPV_FAIL(err, MLPV_ENOMEM, "CSDP workspace");
-    inf.code = ret, inf.pobj = pobj, inf.dobj = dobj;
+    inf.code = ret, inf.pobj = pobj, inf.dobj = dobj, inf.iterations = iterations;
     inf.outcome = ret == 0   ? MLPV_SDP_SOLVED
                   : ret == 1 ? MLPV_SDP_UNBOUNDED
                   : ret == 2 ? MLPV_SDP_INFEASIBLE

@@ -250,6 +250,7 @@ static mlpv_status solve(const mlpv_lpvsys *s, const mlpv__lpvn_basis *b, int ny
         r->sdp_seconds += info.seconds;
         if (isnan(gfix)) r->csdp_code = info.code;
         else r->csdp_code2 = info.code;
+        r->sdp_iterations[!isnan(gfix) ? 2 : r->sdp_iterations[0] < 0 ? 0 : 1] = info.iterations;
         if (st == MLPV_EINVAL) {
             MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", serr.message);
             st = MLPV_OK;
@@ -349,6 +350,7 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
     if (!r) return MLPV_FAIL(err, MLPV_EINVAL, "result is NULL");
     memset(r, 0, sizeof *r);
     r->status = MLPV_CERT_FAILED, r->csdp_code = r->csdp_code2 = -1;
+    r->sdp_iterations[0] = r->sdp_iterations[1] = r->sdp_iterations[2] = -1;
     r->gamma = r->gamma_opt = r->check = r->max_abscissa = r->max_cond_m = r->coupling_check = r->check_bound = NAN;
     mlpv_lpvsyn_options o;
     mlpv_lpvsyn_options_default(&o);

@@ -121,6 +121,42 @@ static void test_lyapunov(void **state)
     mlpv_lmi_free(L);
 }
 
+/* CSDP's iteration count (counted through its user_exit hook): the same problem solved again
+ * with maxiter set to that count is solved in as many iterations, and with one fewer CSDP stops
+ * at its limit (code 4, or 3 when its best point has reduced accuracy) after that many. A count
+ * that is not CSDP's iterations (0, a constant, every call of the hook: near the end CSDP calls
+ * it twice per iteration) fails one of these. Checked once by hand against CSDP's own printout
+ * (printlevel 1): "Iter: 11" on this problem, the count 11. */
+static void test_iterations(void **state)
+{
+    const double a[4] = {-1, 0, 5, -2};
+    mlpv_lmi *L;
+    mlpv_lmi_sym P;
+    int t;
+    build_lyap(&L, &P, &t, a, 10);
+    mlpv_error e;
+    double y[4];
+    mlpv_sdp_info info;
+    assert_int_equal(mlpv_lmi_solve(L, NULL, y, &info, &e), 0);
+    assert_int_equal(info.outcome, MLPV_SDP_SOLVED);
+    int it = info.iterations;
+    print_message("CSDP: %d iterations\n", it);
+    assert_true(it >= 2 && it <= 100);
+    mlpv_sdp_options o;
+    mlpv_sdp_options_default(&o);
+    o.max_iter = it;
+    assert_int_equal(mlpv_lmi_solve(L, &o, y, &info, &e), 0);
+    print_message("maxiter %d: code %d, %d iterations\n", o.max_iter, info.code, info.iterations);
+    assert_int_equal(info.code, 0);
+    assert_int_equal(info.iterations, it);
+    o.max_iter = it - 1;
+    assert_int_equal(mlpv_lmi_solve(L, &o, y, &info, &e), 0);
+    print_message("maxiter %d: code %d, %d iterations\n", o.max_iter, info.code, info.iterations);
+    assert_true(info.code == 3 || info.code == 4);
+    assert_int_equal(info.iterations, it - 1);
+    mlpv_lmi_free(L);
+}
+
 /* P >= I and P <= -I cannot both hold. */
 static void test_infeasible(void **state)
 {
@@ -206,7 +242,7 @@ static void test_threads(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_lambda_max), cmocka_unit_test(test_lyapunov),
+        cmocka_unit_test(test_lambda_max), cmocka_unit_test(test_lyapunov), cmocka_unit_test(test_iterations),
         cmocka_unit_test(test_infeasible), cmocka_unit_test(test_refused),
         cmocka_unit_test(test_threads),
     };
