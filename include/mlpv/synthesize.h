@@ -66,6 +66,9 @@ typedef struct {
     mlpv_syn_method method;                  /* default output feedback */
     mlpv_lpvnorm_basis basis;                /* default constant */
     int knots;                               /* pwl knots (default 5) */
+    mlpv_lpvnorm_basis ybasis;               /* output feedback: Y constant (default) or pwl as X */
+    int ctrl_knots;                          /* output feedback: the SDP's controller variables
+                                              * on this many hats (0, default: free per point) */
     double backoff;                          /* default 0.02 */
     int compare;                             /* tune the fixed-structure comparison (default 1) */
     double compare_bounds[2];                /* its gain's bounds (default [0, 1e7]) */

@@ -211,12 +211,35 @@ static mlpv_status pair(mlpv__scn_ctx *c, const cJSON *sec, const char *key, dou
     return MLPV_OK;
 }
 
+/* ybasis: "pwl" puts Y(rho) on X's hats, which needs X on hats and no grid point on an interior
+ * knot (Y would have two slopes there, the controller no single rate term). */
+static mlpv_status y_basis(mlpv__scn_ctx *c, const cJSON *sec, mlpv_synthesize_spec *s)
+{
+    static const char *const BASES[] = {"constant", "pwl", NULL};
+    const char *yb;
+    mlpv_status st = mlpv__scn_get_string(c, sec, "synthesize", "ybasis", 0, "constant", BASES, NULL, &yb);
+    if (st) return st;
+    s->ybasis = !strcmp(yb, "pwl") ? MLPV_LPVNORM_PWL : MLPV_LPVNORM_CONSTANT;
+    if (s->ybasis == MLPV_LPVNORM_CONSTANT) return MLPV_OK;
+    const cJSON *at = cJSON_GetObjectItemCaseSensitive(sec, "ybasis");
+    if (s->method != MLPV_SYN_OUTPUT_FEEDBACK || s->basis != MLPV_LPVNORM_PWL)
+        return mlpv__scn_fail(c, at, "synthesize.ybasis", "\"pwl\" needs method \"of\" and basis \"pwl\"");
+    for (int j = 1; j < s->knots - 1; j++)
+        if ((long)(s->count - 1) * j % (s->knots - 1) == 0)
+            return mlpv__scn_fail(c, at, "synthesize.ybasis",
+                                  "\"pwl\": grid point %g is knot %d of %d, where Y would have two slopes "
+                                  "(choose knots so that no grid point is an interior knot)",
+                                  s->from + (s->to - s->from) * j / (s->knots - 1), j + 1, s->knots);
+    return MLPV_OK;
+}
+
 static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenario *sc,
                            mlpv_synthesize_spec *s)
 {
     static const char *const KEYS[] = {"disturbances", "actuators", "performance", "effort", "noise",
                                        "measurements", "grid", "rate", "modes", "method",
-                                       "basis", "knots", "backoff", "compare", "compare_bounds", NULL};
+                                       "basis", "knots", "ybasis", "controller_knots", "backoff", "compare",
+                                       "compare_bounds", NULL};
     static const char *const GRID_KEYS[] = {"from", "to", "count", NULL};
     static const char *const METHODS[] = {"of", "sf", NULL};
     static const char *const BASES[] = {"constant", "pwl", NULL};
@@ -277,6 +300,9 @@ static mlpv_status section(mlpv__scn_ctx *c, const cJSON *sec, const mlpv_scenar
         return st;
     s->basis = !strcmp(basis, "pwl") ? MLPV_LPVNORM_PWL : MLPV_LPVNORM_CONSTANT;
     s->knots = (int)v;
+    if ((st = y_basis(c, sec, s)) || (st = mlpv__scn_get_int(c, sec, P, "controller_knots", 0, 2, 1000, 0, &v)))
+        return st;
+    s->ctrl_knots = (int)v;
     if ((st = mlpv__scn_get_number(c, sec, P, "backoff", MLPV_SCN_NONNEG, 0.02, &s->backoff, NULL)) ||
         (st = mlpv__scn_get_bool(c, sec, P, "compare", 1, &s->compare)) ||
         (st = pair(c, sec, "compare_bounds", s->compare_bounds, &given)))

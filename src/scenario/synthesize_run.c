@@ -261,6 +261,7 @@ mlpv_status mlpv_synthesize_scenario(const mlpv_scenario *sc, const mlpv_synthes
     mlpv_lpvsyn_options o;
     mlpv_lpvsyn_options_default(&o);
     o.basis = s->basis, o.knots = s->knots, o.backoff = s->backoff;
+    o.ybasis = s->ybasis, o.ctrl_knots = s->ctrl_knots;
     if (s->method == MLPV_SYN_STATE_FEEDBACK) {
         st = mlpv_lpvsyn_state_feedback(&r->sys, &o, &r->sf, err);
         r->seconds_synthesis = r->sf.seconds;
