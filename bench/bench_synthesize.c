@@ -1,5 +1,5 @@
 /* Full-order LPV output-feedback synthesis on the bridge (issue lpv-synthesis item 7): the
- * seed paper's single hard vehicle (examples/synthesize_paper_hard.json), midspan actuator
+ * seed paper's single hard vehicle (examples/synthesize_paper_hard_grid.json), midspan actuator
  * and velocity sensor, 4 modes, 21 positions of vehicle 1, X and Y on the example's hats.
  * Prints, per run, the wall and CPU time, the SDP's sizes, CSDP's codes and iterations, against
  * a baseline measured in the same run: the same synthesis at one position (midspan, an LTI
@@ -42,7 +42,7 @@ int main(int argc, char **argv)
     const char *src = argc > 1 ? argv[1] : ".";
     int count = argc > 2 ? atoi(argv[2]) : 21;
     char path[1024];
-    snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard.json", src);
+    snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard_grid.json", src);
     mlpv_scenario *sc = NULL;
     mlpv_error err;
     if (mlpv_scenario_load(path, NULL, 0, &sc, &err)) {

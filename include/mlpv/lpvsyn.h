@@ -104,7 +104,10 @@ MLPV_API mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv
  * for the exact M' = N^-1 (I - Y X)), in long double, with an elementwise bound on every
  * rounding (the closed loop's, the products', the distance of the computed M' from the exact
  * one) and on the eigensolver's, at every point and rate vertex; certified only if the
- * largest eigenvalue plus the bound is below -min_margin (docs/synthesis.md). As solved: the plant's states scaled diagonally by a first solution (x = T x~,
+ * largest eigenvalue plus the bound is below -min_margin (docs/synthesis.md). As solved: a
+ * first SDP on the plant scaled uniformly (x = c x~, c^4 the ratio of the summed traces of the
+ * Gramians of (A, B1) and (A, C1), rounded to a power of 2; on the plant as given if that SDP
+ * fails), then the states scaled diagonally by its solution (x = T x~,
  * t_i = (X_ii / Y_ii)^1/4), then both SDPs and the check on the scaled plant (the controller
  * from y to u is the same for both). */
 typedef struct {

@@ -1,11 +1,11 @@
 /* Full-order LPV output feedback on the seed paper's bridge over a grid of positions
- * (examples/synthesize_paper_hard.json: its hard vehicle, a midspan force actuator and
+ * (examples/synthesize_paper_hard_grid.json: its hard vehicle, a midspan force actuator and
  * velocity sensor, 4 of 10 modes) on the smallest grid that failed before: 5 positions
  * (0, 5, .., 20 m). There a constant X, Y does not exist (CSDP code 2), X on hats with a
  * constant Y stopped CSDP (codes 5, 7), Y on hats was refused, and X, Y on hats without the
  * synthesis's uniform pre-scaling stop it too (code 7). With X and Y on 2 hats and the rate
- * box [0, 30] m/s the controller must be certified, and gamma is held to bounds computed
- * here without CSDP:
+ * box [0, 30] m/s (the example's controller_knots 5: on 5 points its hats are the per-point
+ * variables) the controller must be certified, and gamma is held to bounds computed here:
  *  - rho' = 0 is in the rate box, so every frozen position is an admissible motion: gamma_opt
  *    is at least the LTI H-infinity optimum at each grid point (the infimum over every
  *    controller of that LTI plant; a one-point synthesis, 234 SDP variables). Tolerance 1e-5
@@ -36,7 +36,7 @@ static mlpv_scenario *load_grid(int count)
 {
     const char *src = getenv("MLPV_SOURCE_DIR");
     char path[1024], grid[128];
-    snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard.json", src ? src : "..");
+    snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard_grid.json", src ? src : "..");
     snprintf(grid, sizeof grid, "synthesize.grid={\"from\": 0, \"to\": 20, \"count\": %d}", count);
     const char *sets[5] = {grid, "synthesize.rate=[0, 30]", "synthesize.basis=\"pwl\"", "synthesize.knots=2",
                            "synthesize.ybasis=\"pwl\""};
