@@ -87,22 +87,38 @@ static void build_lyap(mlpv_lmi **out, mlpv_lmi_sym *P, int *t, const double *a4
     *out = L;
 }
 
-static void test_lyapunov(void **state)
-{
-    const double a[4] = {-1, 0, 5, -2}; /* column-major [-1 5; 0 -2] */
+/* build_lyap on [-1 5; 0 -2] (column-major a), solved with the default options. */
+static const double LYAP_A[4] = {-1, 0, 5, -2};
+
+typedef struct {
     mlpv_lmi *L;
     mlpv_lmi_sym P;
     int t;
-    build_lyap(&L, &P, &t, a, 10);
-    mlpv_error e;
     double y[4];
     mlpv_sdp_info info;
-    assert_int_equal(mlpv_lmi_solve(L, NULL, y, &info, &e), 0);
-    assert_int_equal(info.outcome, MLPV_SDP_SOLVED);
+} lyap_run;
+
+static void solve_lyap(lyap_run *r)
+{
+    mlpv_error e;
+    build_lyap(&r->L, &r->P, &r->t, LYAP_A, 10);
+    assert_int_equal(mlpv_lmi_solve(r->L, NULL, r->y, &r->info, &e), 0);
+    assert_int_equal(r->info.outcome, MLPV_SDP_SOLVED);
+}
+
+static void test_lyapunov(void **state)
+{
+    const double *a = LYAP_A;
+    lyap_run r;
+    solve_lyap(&r);
+    mlpv_lmi *L = r.L;
+    const double *y = r.y;
+    int t = r.t;
+    mlpv_error e;
     assert_true(y[t] < -0.1);
     /* our own check: A'P + P A < 0 and P > 0 from the returned P */
     mlpv_mat Pv = {0}, F = {0};
-    assert_int_equal(mlpv_lmi_sym_value(P, y, &Pv, &e), 0);
+    assert_int_equal(mlpv_lmi_sym_value(r.P, y, &Pv, &e), 0);
     double m00 = 2 * (a[0] * MLPV_AT(&Pv, 0, 0) + a[1] * MLPV_AT(&Pv, 1, 0));
     double m11 = 2 * (a[2] * MLPV_AT(&Pv, 0, 1) + a[3] * MLPV_AT(&Pv, 1, 1));
     double m01 = a[0] * MLPV_AT(&Pv, 0, 1) + a[1] * MLPV_AT(&Pv, 1, 1) +
@@ -129,16 +145,12 @@ static void test_lyapunov(void **state)
  * (printlevel 1): "Iter: 11" on this problem, the count 11. */
 static void test_iterations(void **state)
 {
-    const double a[4] = {-1, 0, 5, -2};
-    mlpv_lmi *L;
-    mlpv_lmi_sym P;
-    int t;
-    build_lyap(&L, &P, &t, a, 10);
+    lyap_run r;
+    solve_lyap(&r);
+    mlpv_lmi *L = r.L;
+    double *y = r.y;
+    mlpv_sdp_info info = r.info;
     mlpv_error e;
-    double y[4];
-    mlpv_sdp_info info;
-    assert_int_equal(mlpv_lmi_solve(L, NULL, y, &info, &e), 0);
-    assert_int_equal(info.outcome, MLPV_SDP_SOLVED);
     int it = info.iterations;
     print_message("CSDP: %d iterations\n", it);
     assert_true(it >= 2 && it <= 100);

@@ -50,6 +50,18 @@ static mlpv_scenario *load_grid(int count)
  * H-infinity problem; its SDP minimum is checked against a DGKF bisection in
  * tests/synth/test_lpvsyn_of.c and against the tuned velocity feedback in
  * test_synthesize_scenario.c). */
+/* The synthesis without the crossings, certified. */
+static void certified(const mlpv_scenario *sc, const mlpv_synthesize_spec *s, mlpv_synthesize_run *r)
+{
+    mlpv_error err;
+    assert_int_equal(mlpv_synthesize_scenario(sc, s, 0, r, &err), MLPV_OK);
+    printf("%d positions: %s; gamma_opt %.9g, gamma %.9g; SDP %d variables, CSDP codes %d/%d, iterations "
+           "%d/%d/%d, %.2f s\n", r->of.npoints, r->of.message, r->of.gamma_opt, r->of.gamma, r->of.sdp_vars,
+           r->of.csdp_code, r->of.csdp_code2, r->of.sdp_iterations[0], r->of.sdp_iterations[1],
+           r->of.sdp_iterations[2], r->of.seconds);
+    assert_int_equal(r->of.status, MLPV_CERT_CERTIFIED);
+}
+
 static double lti_optimum(const mlpv_scenario *sc, const mlpv_synthesize_spec *s, double X)
 {
     mlpv_synthesize_spec one = *s;
@@ -57,9 +69,7 @@ static double lti_optimum(const mlpv_scenario *sc, const mlpv_synthesize_spec *s
     one.basis = one.ybasis = MLPV_LPVNORM_CONSTANT;
     one.ctrl_knots = 0;
     mlpv_synthesize_run r;
-    mlpv_error err;
-    assert_int_equal(mlpv_synthesize_scenario(sc, &one, 0, &r, &err), MLPV_OK);
-    assert_int_equal(r.of.status, MLPV_CERT_CERTIFIED);
+    certified(sc, &one, &r);
     double g = r.of.gamma_opt;
     mlpv_synthesize_run_clear(&r);
     return g;
@@ -126,11 +136,7 @@ static void test_five_positions(void **state)
     assert_int_equal(mlpv_scenario_synthesize_spec(sc, &s, &err), MLPV_OK);
     s.compare = 0;
     mlpv_synthesize_run r;
-    assert_int_equal(mlpv_synthesize_scenario(sc, &s, 0, &r, &err), MLPV_OK);
-    printf("5 positions: %s; gamma_opt %.9g, gamma %.9g; SDP %d variables, CSDP codes %d/%d, iterations "
-           "%d/%d/%d, %.2f s\n", r.of.message, r.of.gamma_opt, r.of.gamma, r.of.sdp_vars, r.of.csdp_code,
-           r.of.csdp_code2, r.of.sdp_iterations[0], r.of.sdp_iterations[1], r.of.sdp_iterations[2], r.of.seconds);
-    assert_int_equal(r.of.status, MLPV_CERT_CERTIFIED);
+    certified(sc, &s, &r);
     assert_true(r.of.sdp_iterations[0] > 0 && r.of.sdp_iterations[1] > 0 && r.of.sdp_iterations[2] > 0);
     /* the LTI optimum at each grid point: a lower bound of gamma_opt */
     double lti_max = 0;
