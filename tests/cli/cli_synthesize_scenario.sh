@@ -93,6 +93,8 @@ bad susp_mixed "synthesize.measurements" --set 'synthesize.actuators=["fsusp.1"]
 bad susp_not_alone "synthesize.actuators" --set 'synthesize.actuators=["fsusp.1", "f@10"]' \
     --set 'synthesize.measurements=["susp.1"]'
 bad compare_bounds "synthesize.compare_bounds" --set 'synthesize.compare_bounds=[1, 0]'
+bad ybasis_constant_x "synthesize.ybasis" --set 'synthesize.ybasis="pwl"'
+bad ybasis_knot_on_point "synthesize.ybasis" --set 'synthesize.basis="pwl"' --set synthesize.knots=3 --set 'synthesize.ybasis="pwl"'
 "$MLPV" synthesize "$EX" -o F -q --method sf >f.out 2>f.err
 [ $? -eq 2 ] && grep -q "synthesize.method" f.err || fail "--method on a scenario: $(cat f.err)"
 "$MLPV" synthesize "$SRC/examples/paper_hard.json" -o N -q >n.out 2>n.err
