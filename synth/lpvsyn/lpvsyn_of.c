@@ -230,7 +230,7 @@ static mlpv_status build(mlpv_lmi *L, const mlpv_lpvsys *s, const mlpv__lpvn_bas
 static mlpv_status solve(const mlpv_lpvsys *s, const mlpv__lpvn_basis *b, int ny_b, const double *val,
                          double *const *coef, const int *ncombo, double eps, double gfix,
                          double sigcap, const mlpv_sdp_options *so, vars *v, double **y, mlpv_lpvsyn_of_result *r,
-                         int *ok, mlpv_error *err)
+                         int stage, int *ok, mlpv_error *err)
 {
     mlpv_lmi *L = NULL;
     *ok = 0;
@@ -250,7 +250,7 @@ static mlpv_status solve(const mlpv_lpvsys *s, const mlpv__lpvn_basis *b, int ny
         r->sdp_seconds += info.seconds;
         if (isnan(gfix)) r->csdp_code = info.code;
         else r->csdp_code2 = info.code;
-        r->sdp_iterations[!isnan(gfix) ? 2 : r->sdp_iterations[0] < 0 ? 0 : 1] = info.iterations;
+        r->sdp_iterations[stage] = info.iterations;
         if (st == MLPV_EINVAL) {
             MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "%s", serr.message);
             st = MLPV_OK;
@@ -457,23 +457,29 @@ mlpv_status mlpv_lpvsyn_output_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_
         goto done;
     }
     /* the first SDP on the plant scaled uniformly (X and Y of one size), then again on the
-     * plant scaled state by state from its solution (every step after on that plant) */
+     * plant scaled state by state from its solution (every step after on that plant). When the
+     * pre-scaled SDP fails, the first SDP runs on the plant as given (a suspension actuator on
+     * the bridge example: code 5 with c = 2^-10, certified without) */
     double c0 = mlpv__lpvsyn_gramian_scale(s), *t = work;
     for (int i = 0; i < n; i++) t[i] = c0;
     mlpv__lpvsyn_scale_states(s, t, As, Bs, Cs);
     sc.A = As, sc.B = Bs, sc.C = Cs;
-    if (!st) st = solve(&sc, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, &ok, err);
+    if (!st) st = solve(&sc, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, 0, &ok, err);
+    if (!st && !ok && c0 != 1) {
+        c0 = 1, r->status = MLPV_CERT_FAILED, r->message[0] = 0;
+        st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, 0, &ok, err);
+    }
     if (st || !ok) goto done;
     scale_plant(s, c0, &v, nb, ny_b, val, y, work, As, Bs, Cs);
     s = &sc;
-    st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, &ok, err);
+    st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, NAN, 0, &o.sdp, &v, &y, r, 1, &ok, err);
     if (st || !ok) goto done;
     r->gamma_opt = y[v.g];
     double gam = y[v.g];
     if (o.backoff > 0) {
         gam = y[v.g] * (1 + o.backoff);
         double sigcap = 10 * y[v.sigma];
-        if (!(st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, gam, sigcap, &o.sdp, &v, &y, r, &ok, err)) && !ok)
+        if (!(st = solve(s, &b, ny_b, val, coef, ncombo, o.eps, gam, sigcap, &o.sdp, &v, &y, r, 2, &ok, err)) && !ok)
             goto done;
         if (st) goto done;
     }
