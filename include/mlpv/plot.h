@@ -47,7 +47,8 @@ MLPV_API mlpv_status mlpv_plot_script(const char *dir, const char *script_name, 
  * Both read DIR/MLPV_PLOT_DATA, written here from res: plot-sized data, per curve the
  * smallest and the largest sample of each of 1000 equal time bins in time order (the
  * curve's exact extremes among them; every sample of a curve of at most 2002), as native
- * float64 pairs (t, value), one curve after another. simulate.csv is not read. */
+ * float64 pairs (t, value), one curve after another, each value in its axis's unit
+ * (deflection mm, acceleration m/s^2, force kN, position m). simulate.csv is not read. */
 #define MLPV_PLOT_MAX_LIFTOFFS 500
 /* A panel's legend lists at most this many curves: with more (a train's 50 axles) only the
  * first and the last are named, "... N curves" between them, so the key fits its panel. */

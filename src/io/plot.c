@@ -54,14 +54,14 @@ static void contact_legend(const mlpv_plant *p, int j, char *buf, size_t size)
         snprintf(buf, size, "W%d: vehicle %d, contact %d", j + 1, v + 1, k + 1);
 }
 
-/* One line per curve of the plot data: y[k * stride + first + c] for c < n, through
- * `expr` (gnuplot's using 1:EXPR), titled by title(c). "plot 0" when there are none. */
+/* One line per curve of the plot data: y[k * stride + first + c] * mul / div for c < n
+ * (in the plot's unit, plot_data.h), titled by title(c). "plot 0" when there are none. */
 typedef void (*title_fn)(const mlpv_plant *p, const mlpv_sim_result *res, int c, char *buf,
                          size_t size);
 
 static void plot_curves(mlpv_gpbuf *b, mlpv__plot_data *d, const mlpv_plant *p,
                         const mlpv_sim_result *res, const double *y, int stride, int n,
-                        const char *expr, const char *style, title_fn title)
+                        double mul, double div, const char *style, title_fn title)
 {
     if (n == 0) {
         mlpv__gp(b, "plot 0 notitle\n");
@@ -73,8 +73,8 @@ static void plot_curves(mlpv_gpbuf *b, mlpv__plot_data *d, const mlpv_plant *p,
         char leg[80];
         title(p, res, c, leg, sizeof leg);
         mlpv__gp(b, "%s", c ? ", \\\n     " : "");
-        mlpv__plot_data_curve(d, b, res->t, y + c, (size_t)stride, res->nt);
-        mlpv__gp(b, " using 1:%s with lines %s ", expr, style);
+        mlpv__plot_data_curve(d, b, res->t, y + c, (size_t)stride, res->nt, mul, div);
+        mlpv__gp(b, " using 1:2 with lines %s ", style);
         if (few || c == 0 || c == n - 1) {
             mlpv__gp(b, "title ");
             mlpv__gp_string(b, leg);
@@ -174,8 +174,9 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
 
     mlpv__gp(&b, "# Drawn by mlpv: bridge deflection above, deck acceleration in the middle,\n"
                 "# contact forces below. Reads " MLPV_PLOT_DATA " in this directory (per curve\n"
-                "# the smallest and largest value of each of %d time bins, peaks exact; all the\n"
-                "# rows are in simulate.csv); restyle and rerun with: gnuplot simulate.gp\n",
+                "# the smallest and largest value of each of %d time bins, peaks exact, in the\n"
+                "# axes' units: mm, m/s^2, kN; all the rows are in simulate.csv, in SI units);\n"
+                "# restyle and rerun with: gnuplot simulate.gp\n",
              MLPV__PLOT_BINS);
     mlpv__gp_preamble(&b, "simulate.png", 1000, 800);
     mlpv__gp(&b, "set multiplot layout %d,1 title ", np > 0 ? 3 : 2);
@@ -185,17 +186,17 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
               "set xrange [0:%.10g]\n",
               T);
     mlpv__gp(&b, "set ylabel \"deflection w (mm, down +)\"\nset format x \"\"\n");
-    plot_curves(&b, &d, p, res, res->w, np, np, "(1000*$2)", "lw 1.5", title_w);
+    plot_curves(&b, &d, p, res, res->w, np, np, 1000, 1, "lw 1.5", title_w);
     if (np > 0) { /* the deck acceleration at the same points (the a@X columns) */
         mlpv__gp(&b, "set ylabel \"deck acceleration a (m/s^2, down +)\"\n");
-        plot_curves(&b, &d, p, res, res->a, np, np, "2", "lw 1.2", title_a);
+        plot_curves(&b, &d, p, res, res->a, np, np, 1, 1, "lw 1.2", title_a);
     }
     mlpv__gp(&b,
               "set format x \"%%g\"\nset xlabel \"t (s)\"\nset ylabel \"contact force W (kN)\"\n");
     int nlift = liftoff_bands(&b, p, res);
     if (nlift) /* a legend entry for the shading */
         mlpv__gp(&b, "set key title 'shaded: lift-off'\n");
-    plot_curves(&b, &d, p, res, res->W, nm, m, "($2/1000)", "lw 1.2", title_contact);
+    plot_curves(&b, &d, p, res, res->W, nm, m, 1, 1000, "lw 1.2", title_contact);
     mlpv__gp(&b, "unset multiplot\n");
 
     mlpv__gp(&q, "# Drawn by mlpv: contact positions against time; the span 0..L is shaded,\n"
@@ -223,7 +224,7 @@ mlpv_status mlpv_plot_simulate(const char *dir, const char *title, const mlpv_pl
                   "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead lw 2 "
                   "lc rgb \"#404040\"\nset label \"pier\" at graph 0.02, first %.10g offset 0,0.6\n",
                   pier[i], pier[i], pier[i]);
-    plot_curves(&q, &d, p, res, res->zeta, nm, m, "2", "lw 1.5", title_contact);
+    plot_curves(&q, &d, p, res, res->zeta, nm, m, 1, 1, "lw 1.5", title_contact);
     if (b.bad || q.bad) {
         mlpv__plot_data_abort(&d);
         s = MLPV_FAIL(err, MLPV_ENOMEM, "plot script");

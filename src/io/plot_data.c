@@ -14,7 +14,7 @@ mlpv_status mlpv__plot_data_open(mlpv__plot_data *d, const char *dir, const char
 
 static void put(mlpv__plot_data *d, double t, double y, long *count)
 {
-    double p[2] = {t, y};
+    double p[2] = {t, y * d->mul / d->div};
     if (fwrite(p, sizeof p[0], 2, d->f.f) != 2) d->bad = 1;
     d->bytes += (long)sizeof p, (*count)++;
 }
@@ -29,9 +29,10 @@ static void put_pair(mlpv__plot_data *d, const double *t, const double *y, size_
 }
 
 void mlpv__plot_data_curve(mlpv__plot_data *d, mlpv_gpbuf *b, const double *t, const double *y,
-                           size_t stride, long n)
+                           size_t stride, long n, double mul, double div)
 {
     long skip = d->bytes, count = 0, last = -1;
+    d->mul = mul, d->div = div;
     if (n > 0 && n <= 2 * MLPV__PLOT_BINS + 2) { /* few enough: every sample */
         for (long k = 0; k < n; k++) put(d, t[k], y[(size_t)k * stride], &count);
     } else if (n > 0) {

@@ -7,7 +7,10 @@
 # increasing, every point is a row of the CSV (its time, its value), and each curve's
 # maximum and minimum are exactly the CSV column's. The CSV has 10 significant digits
 # (%.10g) and the data file the doubles themselves, so "equal" is the CSV's rounding: half
-# a unit in the 10th digit, at most 5e-10 of the value (bound 5.01e-10 |value|).
+# a unit in the 10th digit, at most 5e-10 of the value (bound 5.01e-10 |value|). The data
+# file holds each curve in its axis's unit (deflection mm, force kN: the CSV's m and N
+# times 1000 and over 1000, one more rounding of 1.1e-16, inside the bound), and every
+# curve is read as `using 1:2` (no per-point expression for gnuplot to evaluate).
 # Usage: bash cli_plot_data.sh MLPV_BINARY SOURCE_DIR
 source "$(dirname "$0")/../security/common.sh" "$@" # the binary, a scratch folder, fail/finish
 
@@ -24,7 +27,7 @@ col = {h: i for i, h in enumerate(head)}
 t = [r[0] for r in data]
 tindex = {v: k for k, v in enumerate(t)}
 raw = open(d + "/simulate_plot.bin", "rb").read()
-src = r"'simulate_plot\.bin' binary skip=(\d+) record=(\d+) format='%float64%float64' using 1:\S+ with lines [^'\n]*?(?:title '([^']*)'|notitle)"
+src = r"'simulate_plot\.bin' binary skip=(\d+) record=(\d+) format='%float64%float64' using 1:2 with lines [^'\n]*?(?:title '([^']*)'|notitle)"
 checked = 0
 for gp in ("simulate.gp", "positions.gp"):
     curves = re.findall(src, open(d + "/" + gp).read())
@@ -41,7 +44,8 @@ for gp in ("simulate.gp", "positions.gp"):
         ts, ys = pts[0::2], pts[1::2]
         assert count <= 2002 or len(t) <= 2002, (name, count)
         assert all(a < b for a, b in zip(ts, ts[1:])), (name, "times not increasing")
-        col_v = [r[j] for r in data]
+        unit = 1000.0 if name.startswith("w@") else 1e-3 if name.startswith("W") else 1.0
+        col_v = [r[j] * unit for r in data]
         same = lambda a, b: abs(a - b) <= 5.01e-10 * abs(a)
         for tt, yy in zip(ts, ys):  # a real row: its time and its value
             k = tindex.get(float("%.10g" % tt))
