@@ -1,6 +1,7 @@
 /* mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [-q] */
 #include "cli.h"
 
+#include "gnuplot_run.h"
 #include "mlpv/plot.h"
 
 #include <stdio.h>
@@ -69,6 +70,15 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
     int rc = CLI_FAILED, have_sum = 0;
     const mlpv_plant *p = sc->plant;
 
+    mlpv__stage st;
+    if ((rc = cli_stage_open(&st, dir))) goto done;
+    rc = CLI_FAILED;
+    const char *w = st.path; /* every file goes there first, then into dir together */
+    int plotted = sc->plots && cli_gnuplot();
+    /* gnuplot loads its libraries while the crossing is computed and draws the scripts
+     * once they are written (a failure to start it here: the plots start it themselves) */
+    if (plotted) mlpv__gnuplot_prestart(w, &err), mlpv_error_clear(&err);
+
     cli_progress *prog = cli_progress_start(label ? label : "simulating", quiet);
     mlpv_sim_options opt = sc->sim;
     opt.progress = progress_cb;
@@ -76,20 +86,17 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
     mlpv_status s = mlpv_simulate(p, &opt, &res, &err);
     cli_progress_done(prog);
     if (s) {
+        mlpv__stage_abort(&st);
         cli_error("%s: simulation failed: %s", sc->name,
                   err.message[0] ? err.message : mlpv_status_string(s));
         goto done;
     }
     if ((s = mlpv_sim_summarize(p, &res, &sum, &err))) {
+        mlpv__stage_abort(&st);
         cli_report_error(sc->name, &err);
         goto done;
     }
     have_sum = 1;
-    mlpv__stage st;
-    if ((rc = cli_stage_open(&st, dir))) goto done;
-    rc = CLI_FAILED;
-    const char *w = st.path; /* every file goes there first, then into dir together */
-    int plotted = sc->plots && cli_gnuplot();
     int envelope = res.npoints >= MLPV_PLOT_ENVELOPE_MIN_POINTS;
     /* the plots first: gnuplot draws them from their own plot-sized data while simulate.csv
      * and the rest are written; the commit waits for it */

@@ -2,6 +2,7 @@
 #include "gnuplot_run.h"
 
 #include "afile.h"
+#include "gpbuf.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -10,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,14 +20,25 @@
 
 enum { FREE = 0, RUNNING, CLAIMED, DONE };
 
+/* One PNG a job draws: its temporary file, its final name, the script that draws it. */
+typedef struct {
+    int tmp_slot;
+    char tmp[1200], final[1200], script[256], png[256];
+} plot;
+
+/* One gnuplot process: started for one script (its argument), or started early reading
+ * its commands from `in` and fed scripts as they are written (a session, prestart). */
 typedef struct {
     int state;
     long seq; /* start order */
     pid_t pid;
     int fd;   /* gnuplot's messages */
-    int child_slot, tmp_slot;
-    char tmp[1200], final[1200], script[256], png[256];
-    mlpv_status s; /* once DONE */
+    int in;   /* a session's command socket; -1: none, or closed */
+    int child_slot;
+    int nplots;
+    plot plots[MLPV__GNUPLOT_SESSION_PLOTS];
+    char dir[1200]; /* a session's folder */
+    mlpv_status s;  /* once DONE */
     mlpv_error err;
 } job;
 
@@ -70,12 +83,22 @@ static int png_complete(const char *path)
     return ok;
 }
 
-/* Reap j (read its messages to the end first), check the PNG and rename it into place. */
+/* The first of j's plots whose PNG is not complete (the one a failure stopped), else 0. */
+static int first_incomplete(const job *j)
+{
+    for (int i = 0; i < j->nplots; i++)
+        if (!png_complete(j->plots[i].tmp)) return i;
+    return 0;
+}
+
+/* Reap j (end a session's input, read its messages to the end first), check its PNGs and
+ * rename them into place: all of them, or none when gnuplot failed or one is incomplete. */
 static void collect(job *j)
 {
     char out[400] = "", buf[256];
     size_t used = 0;
     ssize_t k;
+    if (j->in >= 0) close(j->in), j->in = -1; /* end of input: gnuplot exits after the last */
     while ((k = read(j->fd, buf, sizeof buf)) != 0) { /* keep the first messages */
         if (k < 0) {
             if (errno == EINTR) continue;
@@ -91,24 +114,31 @@ static void collect(job *j)
     mlpv__tmp_child_release(j->child_slot);
     mlpv_error_clear(&j->err);
     j->s = MLPV_OK;
+    int bad = j->nplots ? first_incomplete(j) : 0;
     if (rc != 0) {
         while (used > 0 && (out[used - 1] == '\n' || out[used - 1] == ' ')) out[--used] = '\0';
         for (char *c = out; *c; c++)
             if ((unsigned char)*c < 0x20 || *c == 0x7f) *c = ' ';
-        j->s = MLPV_FAIL(&j->err, MLPV_EIO, "gnuplot %s failed (status %d)%s%s", j->script,
-                         WIFEXITED(rc) ? WEXITSTATUS(rc) : rc, out[0] ? ": " : "", out);
-    } else if (!png_complete(j->tmp)) {
+        j->s = MLPV_FAIL(&j->err, MLPV_EIO, "gnuplot %s failed (status %d)%s%s",
+                         j->nplots ? j->plots[bad].script : "", WIFEXITED(rc) ? WEXITSTATUS(rc) : rc,
+                         out[0] ? ": " : "", out);
+    } else if (j->nplots && !png_complete(j->plots[bad].tmp)) {
         j->s = MLPV_FAIL(&j->err, MLPV_EIO, "gnuplot %s wrote an incomplete %s (disk full?)",
-                         j->script, j->png);
-    } else {
-        mlpv__tmp_stage_note(j->final); /* before the rename: a signal in between finds it */
-        if (rename(j->tmp, j->final) != 0)
-            j->s = MLPV_FAIL(&j->err, MLPV_EIO, "cannot rename onto %s: %s", j->final, strerror(errno));
-        else
-            j->tmp[0] = '\0';
+                         j->plots[bad].script, j->plots[bad].png);
     }
-    if (j->tmp[0]) unlink(j->tmp);
-    mlpv__tmp_release(j->tmp_slot);
+    for (int i = 0; i < j->nplots; i++) {
+        plot *q = &j->plots[i];
+        if (!j->s) {
+            mlpv__tmp_stage_note(q->final); /* before the rename: a signal in between finds it */
+            if (rename(q->tmp, q->final) != 0)
+                j->s = MLPV_FAIL(&j->err, MLPV_EIO, "cannot rename onto %s: %s", q->final,
+                                 strerror(errno));
+            else
+                q->tmp[0] = '\0';
+        }
+        if (q->tmp[0]) unlink(q->tmp);
+        mlpv__tmp_release(q->tmp_slot);
+    }
 }
 
 /* The oldest running job, claimed for collecting (NULL: none). Under mu. */
@@ -128,8 +158,9 @@ static int running(void)
     return n;
 }
 
-/* Fork and exec gnuplot for j (child: async-signal-safe calls only until exec). */
-static int spawn(job *j, const char *exe, const char *dir, const char *arg)
+/* Fork and exec gnuplot for j with argv (child: async-signal-safe calls only until exec);
+ * its standard input from in (-1: /dev/null). */
+static int spawn(job *j, const char *exe, const char *dir, char *const *argv, int in)
 {
     int fds[2];
     if (pipe(fds) != 0) return -1;
@@ -149,11 +180,10 @@ static int spawn(job *j, const char *exe, const char *dir, const char *arg)
     }
     if (pid == 0) {
         sigprocmask(SIG_SETMASK, &old, NULL);
-        int nul = open("/dev/null", O_RDONLY);
+        int nul = in >= 0 ? in : open("/dev/null", O_RDONLY);
         if (nul >= 0) dup2(nul, 0);
         dup2(fds[1], 1), dup2(fds[1], 2);
         if (chdir(dir) != 0) _exit(126);
-        char *argv[] = {"gnuplot", "-e", (char *)arg, j->script, NULL};
         execv(exe, argv);
         _exit(127);
     }
@@ -164,13 +194,10 @@ static int spawn(job *j, const char *exe, const char *dir, const char *arg)
     return 0;
 }
 
-int mlpv__gnuplot_start(const char *dir, const char *script, const char *png, mlpv_error *err)
+/* A FREE job claimed (CLAIMED, a new seq), after waiting for the oldest while
+ * MLPV__GNUPLOT_RUNNING run. NULL with err set when all JOBS are taken. */
+static job *claim_free(mlpv_error *err)
 {
-    char exe[1024], arg[300];
-    if (!mlpv__gnuplot_find(exe, sizeof exe)) {
-        MLPV_FAIL(err, MLPV_EIO, "cannot run gnuplot: %s", strerror(ENOENT));
-        return -1;
-    }
     pthread_mutex_lock(&mu);
     while (running() >= MLPV__GNUPLOT_RUNNING) { /* the cores are few: wait for the oldest */
         job *o = claim_oldest();
@@ -186,41 +213,156 @@ int mlpv__gnuplot_start(const char *dir, const char *script, const char *png, ml
     if (!j) {
         pthread_mutex_unlock(&mu);
         MLPV_FAIL(err, MLPV_EIO, "more than %d plots waiting", JOBS);
-        return -1;
+        return NULL;
     }
     memset(j, 0, sizeof *j);
-    j->state = CLAIMED, j->seq = next_seq++, j->tmp_slot = -1, j->child_slot = -1;
+    j->state = CLAIMED, j->seq = next_seq++, j->child_slot = -1, j->in = -1, j->fd = -1;
     pthread_mutex_unlock(&mu);
-    int n1 = snprintf(j->tmp, sizeof j->tmp, "%s/.%s.tmp.XXXXXX", dir, png);
-    int n2 = snprintf(j->final, sizeof j->final, "%s/%s", dir, png);
-    int n3 = snprintf(j->script, sizeof j->script, "%s", script);
-    int n4 = snprintf(j->png, sizeof j->png, "%s", png);
-    int fd = -1;
-    if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof j->tmp || (size_t)n2 >= sizeof j->final ||
-        n3 < 0 || n4 < 0 || (size_t)n3 >= sizeof j->script || (size_t)n4 >= sizeof j->png) {
+    return j;
+}
+
+static void set_state(job *j, int state)
+{
+    pthread_mutex_lock(&mu);
+    j->state = state;
+    pthread_mutex_unlock(&mu);
+}
+
+/* The temporary PNG of q (dir/.PNG.tmp.XXXXXX, registered for the signal handler). */
+static int make_tmp(plot *q, const char *dir, const char *script, const char *png, mlpv_error *err)
+{
+    q->tmp_slot = -1;
+    int n1 = snprintf(q->tmp, sizeof q->tmp, "%s/.%s.tmp.XXXXXX", dir, png);
+    int n2 = snprintf(q->final, sizeof q->final, "%s/%s", dir, png);
+    int n3 = snprintf(q->script, sizeof q->script, "%s", script);
+    int n4 = snprintf(q->png, sizeof q->png, "%s", png);
+    if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof q->tmp || (size_t)n2 >= sizeof q->final ||
+        n3 < 0 || n4 < 0 || (size_t)n3 >= sizeof q->script || (size_t)n4 >= sizeof q->png) {
         MLPV_FAIL(err, MLPV_EINVAL, "output path is too long");
-    } else if ((fd = mkstemp(j->tmp)) < 0) {
-        MLPV_FAIL(err, MLPV_EIO, "cannot create %s: %s", j->final, strerror(errno));
+        return -1;
+    }
+    int fd = mkstemp(q->tmp);
+    if (fd < 0) {
+        MLPV_FAIL(err, MLPV_EIO, "cannot create %s: %s", q->final, strerror(errno));
+        return -1;
+    }
+    q->tmp_slot = mlpv__tmp_register(q->tmp);
+    (void)fchmod(fd, 0644);
+    close(fd);
+    return 0;
+}
+
+static void drop_tmp(plot *q)
+{
+    unlink(q->tmp);
+    mlpv__tmp_release(q->tmp_slot);
+}
+
+int mlpv__gnuplot_prestart(const char *dir, mlpv_error *err)
+{
+    char exe[1024];
+    if (!mlpv__gnuplot_find(exe, sizeof exe)) {
+        MLPV_FAIL(err, MLPV_EIO, "cannot run gnuplot: %s", strerror(ENOENT));
+        return -1;
+    }
+    job *j = claim_free(err);
+    if (!j) return -1;
+    int sv[2] = {-1, -1};
+    if ((size_t)snprintf(j->dir, sizeof j->dir, "%s", dir) >= sizeof j->dir) {
+        MLPV_FAIL(err, MLPV_EINVAL, "output path is too long");
+    } else if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
+        MLPV_FAIL(err, MLPV_EIO, "cannot run gnuplot: %s", strerror(errno));
     } else {
-        j->tmp_slot = mlpv__tmp_register(j->tmp);
-        (void)fchmod(fd, 0644);
-        close(fd);
-        /* ".NAME.png.tmp.XXXXXX": png is a plain name from the writers, no quote inside */
-        snprintf(arg, sizeof arg, "outfile='%s'", strrchr(j->tmp, '/') + 1);
-        if (spawn(j, exe, dir, arg) == 0) {
-            pthread_mutex_lock(&mu);
-            j->state = RUNNING;
-            int id = (int)(j - jobs);
-            pthread_mutex_unlock(&mu);
-            return id;
+        char *argv[] = {"gnuplot", NULL}; /* commands from the socket: a stream, no terminal */
+        int e = spawn(j, exe, dir, argv, sv[1]) == 0 ? 0 : errno;
+        close(sv[1]);
+        if (!e) {
+            j->in = sv[0];
+            set_state(j, RUNNING);
+            return (int)(j - jobs);
+        }
+        close(sv[0]);
+        MLPV_FAIL(err, MLPV_EIO, "cannot run gnuplot: %s", strerror(e));
+    }
+    set_state(j, FREE);
+    return -1;
+}
+
+/* The open session of dir with the fewest plots, claimed; NULL if none. */
+static job *claim_session(const char *dir)
+{
+    job *best = NULL;
+    pthread_mutex_lock(&mu);
+    for (int i = 0; i < JOBS; i++) {
+        job *j = &jobs[i];
+        if (j->state == RUNNING && j->in >= 0 && j->nplots < MLPV__GNUPLOT_SESSION_PLOTS &&
+            !strcmp(j->dir, dir) && (!best || j->nplots < best->nplots))
+            best = j;
+    }
+    if (best) best->state = CLAIMED;
+    pthread_mutex_unlock(&mu);
+    return best;
+}
+
+/* Hand script to session j: a fresh state (reset), outfile, the script, the PNG closed. 0 if
+ * gnuplot took it; -1 if it is gone (the session is closed, the PNG not made). */
+static int feed(job *j, const char *script, const char *png, mlpv_error *err)
+{
+    plot *q = &j->plots[j->nplots];
+    if (make_tmp(q, j->dir, script, png, err)) return 1;
+    mlpv_gpbuf b = {0};
+    mlpv__gp(&b, "reset\noutfile = ");
+    mlpv__gp_string(&b, strrchr(q->tmp, '/') + 1);
+    mlpv__gp(&b, "\nload ");
+    mlpv__gp_string(&b, script);
+    mlpv__gp(&b, "\nunset output\n");
+    size_t done = 0;
+    while (!b.bad && done < b.n) { /* MSG_NOSIGNAL: a gnuplot that died is no SIGPIPE */
+        ssize_t k = send(j->in, b.s + done, b.n - done, MSG_NOSIGNAL);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) break;
+        done += (size_t)k;
+    }
+    int ok = !b.bad && done == b.n;
+    free(b.s);
+    if (ok) {
+        j->nplots++;
+        return 0;
+    }
+    drop_tmp(q);
+    close(j->in), j->in = -1; /* no more scripts for it; its messages tell at the wait */
+    return -1;
+}
+
+int mlpv__gnuplot_start(const char *dir, const char *script, const char *png, mlpv_error *err)
+{
+    job *j;
+    while ((j = claim_session(dir))) { /* a gnuplot already waiting in dir */
+        int r = feed(j, script, png, err);
+        set_state(j, RUNNING);
+        if (r == 0) return (int)(j - jobs);
+        if (r > 0) return -1; /* err set */
+    }
+    char exe[1024];
+    if (!mlpv__gnuplot_find(exe, sizeof exe)) {
+        MLPV_FAIL(err, MLPV_EIO, "cannot run gnuplot: %s", strerror(ENOENT));
+        return -1;
+    }
+    if (!(j = claim_free(err))) return -1;
+    plot *q = &j->plots[0];
+    if (make_tmp(q, dir, script, png, err) == 0) {
+        char arg[300]; /* ".NAME.png.tmp.XXXXXX": png is a plain name from the writers */
+        snprintf(arg, sizeof arg, "outfile='%s'", strrchr(q->tmp, '/') + 1);
+        char *argv[] = {"gnuplot", "-e", arg, q->script, NULL};
+        j->nplots = 1;
+        if (spawn(j, exe, dir, argv, -1) == 0) {
+            set_state(j, RUNNING);
+            return (int)(j - jobs);
         }
         MLPV_FAIL(err, MLPV_EIO, "cannot run gnuplot: %s", strerror(errno));
-        unlink(j->tmp);
-        mlpv__tmp_release(j->tmp_slot);
+        drop_tmp(q);
     }
-    pthread_mutex_lock(&mu);
-    j->state = FREE;
-    pthread_mutex_unlock(&mu);
+    set_state(j, FREE);
     return -1;
 }
 

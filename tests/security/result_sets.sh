@@ -35,11 +35,18 @@ if [ -n "$REAL_GNUPLOT" ]; then
     ok "the kept .gp scripts still draw from DIR"
 
     # --- a plot that fails: every gnuplot but the first exits 1 (they run at the same
-    # time: mkdir, atomic, picks the first) ---
+    # time: mkdir, atomic, picks the first); a gnuplot started early and fed the scripts
+    # on its standard input (simulate: gnuplot_run.h, a session) draws the first script
+    # and gets an unknown command instead of the second ---
     mkdir fake
     cat >fake/gnuplot <<EOF
 #!/bin/sh
 touch "$TMP/fake/ran.\$\$"
+if [ \$# -eq 0 ]; then
+    awk '/^load /{ if (++n == 2) { print "fake_gnuplot_refuses_a_second_plot"; next } } { print; fflush() }' |
+        "$REAL_GNUPLOT"
+    exit
+fi
 mkdir "$TMP/fake/first" 2>/dev/null && exec "$REAL_GNUPLOT" "\$@"
 echo "fake gnuplot: refusing a second plot" >&2
 exit 1
@@ -49,9 +56,8 @@ EOF
     PATH="$TMP/fake:$PATH" "$MLPV" simulate s.json -o D --set vehicles[0].speed=15 -q 2>plot.err
     rc=$?
     [ $rc -eq 1 ] || fail "failed plot: exit $rc, expected 1 ($(cat plot.err))"
-    grep -q 'gnuplot' plot.err || fail "failed plot: the message does not say gnuplot: $(cat plot.err)"
-    runs=$(ls fake | grep -c '^ran\.')
-    [ "$runs" -ge 2 ] || fail "the fake gnuplot ran $runs time(s)"
+    grep -q 'gnuplot positions.gp failed' plot.err ||
+        fail "failed plot: the message does not name gnuplot and the second script: $(cat plot.err)"
     [ "$(state D)" = "$before" ] || fail "a failed plot changed D: $(diff <(echo "$before") <(state D))"
     if grep -q 'mlpv-run' plot.err; then fail "the message names the staging folder: $(cat plot.err)"; fi
     rm -rf fake/ran.* fake/first
