@@ -7,12 +7,16 @@ if(NOT CMOCKA_FOUND)
 endif()
 file(GLOB MLPV_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.c)
 file(GLOB MLPV_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.c)
+if(NOT MLPV_HAVE_MPI) # MPI's loader is built with MPI only
+  list(FILTER MLPV_TESTS EXCLUDE REGEX "/test_lazy_mpi\\.c$")
+endif()
 foreach(src ${MLPV_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${MLPV_TEST_SUPPORT})
   target_include_directories(${name} PRIVATE ${MLPV_PRIVATE_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
   # PkgConfig::MATIO: the tests that write or read .mat files with matio themselves
   target_link_libraries(${name} PRIVATE mlpv PkgConfig::CMOCKA PkgConfig::MATIO)
+  target_include_directories(${name} PRIVATE ${MPI_C_INCLUDE_DIRS}) # test_lazy_mpi: <mpi.h>
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "MLPV_SOURCE_DIR=${CMAKE_SOURCE_DIR};MLPV_BINARY_DIR=${CMAKE_BINARY_DIR};CMOCKA_MESSAGE_OUTPUT=stdout")

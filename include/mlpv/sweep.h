@@ -116,7 +116,9 @@ MLPV_API mlpv_status mlpv_sweep_run(const mlpv_sweep *sw, const mlpv_sweep_run_o
  * MPI errors abort the job (MPI's default handler on MPI_COMM_WORLD): a rank that dies
  * ends the run, and the rows delivered before are all the callback sees. The ranks
  * exchange rows as bytes: one byte order and floating-point format (a homogeneous
- * cluster). */
+ * cluster). The library does not link MPI: it loads the MPI it was built with (dlopen of
+ * its soname, e.g. libmpi.so.40) on this call, which is the caller's own, already loaded,
+ * MPI; when it cannot be loaded the call fails (MLPV_EINVAL, the message names it). */
 MLPV_API mlpv_status mlpv_sweep_run_mpi(const mlpv_sweep *sw, const mlpv_sweep_run_opts *o,
                                         mlpv_error *err);
 #endif

@@ -15,7 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 #ifdef MLPV_HAVE_MPI
-#include <mpi.h>
+#include "lazy_mpi.h" /* loaded only under a launcher */
 #endif
 
 static void usage(FILE *f)
@@ -436,6 +436,12 @@ int cli_sweep(int argc, char **argv)
     sweep_job job = {0, 0, 0};
     if (!under_launcher()) return sweep_main(argc, argv, &job);
 #ifdef MLPV_HAVE_MPI
+    const char *why = mlpv__mpi_load();
+    if (why) {
+        cli_error("sweep: started by an MPI launcher, but %s: install it, or run mlpv sweep "
+                  "without mpirun", why);
+        return CLI_USAGE;
+    }
     int provided = 0;
     MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &job.rank);

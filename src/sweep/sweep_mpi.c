@@ -16,7 +16,7 @@
  * and floating point format: a homogeneous cluster). */
 #include "sweep_impl.h"
 
-#include <mpi.h>
+#include "lazy_mpi.h" /* MPI loaded when a sweep runs under a launcher */
 #include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -417,6 +417,8 @@ mlpv_status mlpv_sweep_run_mpi(const mlpv_sweep *sw, const mlpv_sweep_run_opts *
 {
     mlpv_error_clear(err);
     int inited = 0, level = 0, is_main = 0;
+    const char *why = mlpv__mpi_load();
+    if (why) return MLPV_FAIL(err, MLPV_EINVAL, "%s", why);
     MPI_Initialized(&inited);
     if (!inited) return MLPV_FAIL(err, MLPV_EINVAL, "MPI is not initialized (MPI_Init_thread)");
     MPI_Query_thread(&level);

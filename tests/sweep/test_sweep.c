@@ -287,12 +287,32 @@ static void test_check_names_case(void **state)
     mlpv_sweep_free(sw);
 }
 
+#ifdef MLPV_HAVE_MPI
+/* The library does not link MPI (src/sweep/lazy_mpi.h): this program neither, so the call
+ * must load it (dlopen) to find that MPI is not initialized; a load that failed would say
+ * "cannot be loaded" instead. */
+static void test_mpi_loaded_on_call(void **state)
+{
+    (void)state;
+    mlpv_sweep *sw = make("{ \"axes\": [ { \"key\": \"vehicles[0].speed\", \"values\": [10, 20] } ] }");
+    assert_non_null(sw);
+    mlpv_sweep_run_opts o = {0};
+    mlpv_error err;
+    assert_int_equal(mlpv_sweep_run_mpi(sw, &o, &err), MLPV_EINVAL);
+    assert_non_null(strstr(err.message, "MPI is not initialized"));
+    mlpv_sweep_free(sw);
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_product_and_zip),  cmocka_unit_test(test_section_errors),
         cmocka_unit_test(test_draws),            cmocka_unit_test(test_threads_identical),
         cmocka_unit_test(test_failed_case),      cmocka_unit_test(test_check_names_case),
+#ifdef MLPV_HAVE_MPI
+        cmocka_unit_test(test_mpi_loaded_on_call),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
