@@ -14,7 +14,14 @@ add_dependencies(bench_sweep mlpv_cli)
 # bench_rail runs the rail check and its baseline through the command of this build.
 target_compile_definitions(bench_rail PRIVATE MLPV_BENCH_CLI="$<TARGET_FILE:mlpv_cli>")
 add_dependencies(bench_rail mlpv_cli)
-# bench_plots times the command of this build on two examples, with and without plots.
+# bench_plots times the command of this build on two examples, with and without plots,
+# beside the floor of a process: process_floor links the command's libraries, does nothing.
+add_executable(process_floor process_floor.c)
+target_link_options(process_floor PRIVATE -Wl,--no-as-needed)
+# the command's own NEEDED list (readelf -d build/mlpv): the SUNDIALS vector and dense
+# parts are linked into libsundials_cvode/arkode, the command does not name them
+target_link_libraries(process_floor PRIVATE PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON
+  PkgConfig::NLOPT SUNDIALS::cvode SUNDIALS::arkode ${CSDP_LIBRARY} m)
 target_compile_definitions(bench_plots PRIVATE MLPV_BENCH_CLI="$<TARGET_FILE:mlpv_cli>"
-  MLPV_BENCH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
-add_dependencies(bench_plots mlpv_cli)
+  MLPV_BENCH_FLOOR="$<TARGET_FILE:process_floor>" MLPV_BENCH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
+add_dependencies(bench_plots mlpv_cli process_floor)

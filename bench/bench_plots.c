@@ -3,14 +3,17 @@
  *   - the integration in this process (mlpv_simulate, the result's rows filled),
  *   - the process without plots (`mlpv simulate EX -q --no-plots`: load, integrate,
  *     summarise, write simulate.csv and simulate.json through the staging folder),
- *   - the process with plots (gnuplot drawing simulate.png, positions.png from the
- *     plot-sized simulate_plot.bin while simulate.csv is written),
- *   - the old way's plotting, as the baseline of the plots: gnuplot on a script that draws
- *     the same curves of simulate.png from the full simulate.csv (one read per curve).
+ *   - the process with plots (one gnuplot started before the integration, fed
+ *     simulate.gp, positions.gp as they are written, drawing while simulate.csv is),
+ *   - with --old, the old way's plotting as the baseline of the plots: gnuplot on a script
+ *     that draws the same curves of simulate.png from the full simulate.csv.
  * The train once more at a 0.25 ms output step (24006 rows, a 24 MB simulate.csv: the
- * case measured at 24 s with plots before). 
- * Wall times (CLOCK_MONOTONIC) and the processes' CPU (children included); ratios are to
- * the integration measured in the same run. The targets of the issue: a process at most
+ * case measured at 24 s with plots before). And the floor of any process: process_floor
+ * (links the command's libraries, does nothing) and `mlpv --version`.
+ * Wall times (CLOCK_MONOTONIC) and CPU (the processes' with their children, gnuplot
+ * included; the integration's CLOCK_PROCESS_CPUTIME_ID), the best of each; ratios are to
+ * the integration measured in the same run, wall to wall and CPU to CPU (on a loaded
+ * machine the CPU ratios are the steadier). The targets of the issue: a process at most
  * 2x its integration without plots, 5x with. */
 #define _GNU_SOURCE
 #include "bench_process.h"
@@ -19,12 +22,14 @@
 #include "mlpv/scenario.h"
 #include "mlpv/sim.h"
 
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Best wall time of reps integrations of the scenario in this process. */
-static double integrate(const char *file, const char *set, int reps, int *rows)
+/* Best wall and CPU time of reps integrations of the scenario in this process. */
+static void integrate(const char *file, const char *set, int reps, int *rows, double *wall,
+                      double *cpu)
 {
     mlpv_scenario *sc = NULL;
     mlpv_error err;
@@ -33,31 +38,31 @@ static double integrate(const char *file, const char *set, int reps, int *rows)
         fprintf(stderr, "%s: %s\n", file, err.message);
         exit(1);
     }
-    double best = INFINITY;
+    *wall = *cpu = INFINITY;
     for (int r = 0; r < reps; r++) {
         mlpv_sim_result res;
         memset(&res, 0, sizeof res);
-        double t0 = bench_now();
+        double t0 = bench_now(), c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
         if (mlpv_simulate(sc->plant, &sc->sim, &res, &err)) {
             fprintf(stderr, "%s: %s\n", file, err.message);
             exit(1);
         }
-        best = fmin(best, bench_now() - t0);
+        *wall = fmin(*wall, bench_now() - t0);
+        *cpu = fmin(*cpu, bench_clock(CLOCK_PROCESS_CPUTIME_ID) - c0);
         *rows = res.nt;
         mlpv_sim_result_clear(&res);
     }
     mlpv_scenario_free(sc);
-    return best;
 }
 
-/* Best wall (and its CPU) of reps runs of argv. */
+/* Best wall and best CPU of reps runs of argv. */
 static void run_best(char *const *argv, int reps, double *wall, double *cpu)
 {
-    *wall = INFINITY, *cpu = NAN;
+    *wall = *cpu = INFINITY;
     for (int r = 0; r < reps; r++) {
         double w, c;
         if (bench_run(argv, &w, &c)) exit(1);
-        if (w < *wall) *wall = w, *cpu = c;
+        *wall = fmin(*wall, w), *cpu = fmin(*cpu, c);
     }
 }
 
@@ -97,12 +102,13 @@ static void write_old_script(const char *dir, char *path, size_t size)
 int main(int argc, char **argv)
 {
     const char *mlpv = MLPV_BENCH_CLI;
-    int reps = 5;
+    int reps = 5, old = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--reps") && i + 1 < argc) reps = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--mlpv") && i + 1 < argc) mlpv = argv[++i];
+        else if (!strcmp(argv[i], "--old")) old = 1;
         else {
-            fprintf(stderr, "usage: bench_plots [--reps N] [--mlpv PATH]\n");
+            fprintf(stderr, "usage: bench_plots [--reps N] [--mlpv PATH] [--old]\n");
             return 2;
         }
     }
@@ -111,39 +117,49 @@ int main(int argc, char **argv)
     if (!mkdtemp(dir)) return perror("mkdtemp"), 2;
     printf("bench_plots: best of %d; load %.1f, %ld cores\n", reps, bench_load1(),
            sysconf(_SC_NPROCESSORS_ONLN));
-    printf("%-20s %6s %10s %20s %20s %22s\n", "example", "rows", "integrate",
-           "process, no plots", "process, plots", "old plots (full CSV)");
+    double fw, fc, vw, vc;
+    char *floor_argv[] = {MLPV_BENCH_FLOOR, NULL}, *version_argv[] = {(char *)mlpv, "--version", NULL};
+    run_best(floor_argv, 4 * reps, &fw, &fc);
+    int out = dup(1), nul = open("/dev/null", O_WRONLY); /* --version prints */
+    fflush(stdout), dup2(nul, 1);
+    run_best(version_argv, 4 * reps, &vw, &vc);
+    dup2(out, 1), close(out), close(nul);
+    printf("floor (links the command's libraries, does nothing): %.1f ms wall, %.1f ms cpu; "
+           "mlpv --version: %.1f ms wall, %.1f ms cpu\n",
+           1e3 * fw, 1e3 * fc, 1e3 * vw, 1e3 * vc);
+    printf("%-20s %6s %19s %24s %24s%s\n", "example", "rows", "integrate wall/cpu",
+           "no plots wall/cpu (x)", "plots wall/cpu (x)", old ? "   old plots (full CSV)" : "");
     const char *ex[] = {"paper_hard.json", "train_hslm_a1.json", "train_hslm_a1.json"};
     const char *set[] = {NULL, NULL, "simulate.output_step=2.5e-4"};
     const char *label[] = {"paper_hard", "train_hslm_a1", "train, 0.25 ms step"};
     for (int e = 0; e < 3; e++) {
-        char file[600], out[600], gp[700];
+        char file[600], outdir[600], gp[700];
         snprintf(file, sizeof file, "%s/%s", MLPV_BENCH_EXAMPLES, ex[e]);
-        snprintf(out, sizeof out, "%s/%d", dir, e);
+        snprintf(outdir, sizeof outdir, "%s/%d", dir, e);
         int rows = 0;
-        double ti = integrate(file, set[e], reps, &rows), w0, c0, w1, c1, w2, c2;
-        char *a0[] = {(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", out, "--set",
+        double tw, tc, w0, c0, w1, c1, w2 = NAN, c2 = NAN;
+        integrate(file, set[e], reps, &rows, &tw, &tc);
+        char *a0[] = {(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", outdir, "--set",
                       (char *)set[e], NULL};
-        char *a1[] = {(char *)mlpv, "simulate", file, "-q", "-o", out, "--set", (char *)set[e], NULL};
+        char *a1[] = {(char *)mlpv, "simulate", file, "-q", "-o", outdir, "--set", (char *)set[e], NULL};
         if (!set[e]) a0[7] = a1[6] = NULL;
         run_best(a0, reps, &w0, &c0);
         run_best(a1, reps, &w1, &c1);
-        write_old_script(out, gp, sizeof gp);
         char gnuplot[1024];
-        if (!mlpv__gnuplot_find(gnuplot, sizeof gnuplot)) {
-            printf("(no gnuplot: the plots were not drawn)\n");
-            w2 = c2 = NAN;
-        } else {
+        if (old && mlpv__gnuplot_find(gnuplot, sizeof gnuplot)) {
+            write_old_script(outdir, gp, sizeof gp);
             char cd[800];
-            snprintf(cd, sizeof cd, "cd '%s'", out); /* out: our own mkdtemp name */
+            snprintf(cd, sizeof cd, "cd '%s'", outdir); /* outdir: our own mkdtemp name */
             char *a3[] = {gnuplot, "-e", cd, gp, NULL};
             run_best(a3, reps, &w2, &c2);
         }
-        printf("%-20s %6d %8.1f ms %8.1f ms %5.1fx %8.1f ms %5.1fx %9.1f ms %5.1fx\n", label[e], rows,
-               1e3 * ti, 1e3 * w0, w0 / ti, 1e3 * w1, w1 / ti, 1e3 * w2, w2 / ti);
-        printf("%-20s %6s %11s %8.1f ms cpu %11.1f ms cpu %14.1f ms cpu\n", "", "", "", 1e3 * c0,
-               1e3 * c1, 1e3 * c2);
+        printf("%-20s %6d %8.1f/%5.1f ms %7.1f/%6.1f ms %4.1f/%3.1fx %7.1f/%6.1f ms %4.1f/%3.1fx", label[e],
+               rows, 1e3 * tw, 1e3 * tc, 1e3 * w0, 1e3 * c0, w0 / tw, c0 / tc, 1e3 * w1, 1e3 * c1,
+               w1 / tw, c1 / tc);
+        if (old) printf(" %8.1f/%6.1f ms %4.0fx", 1e3 * w2, 1e3 * c2, w2 / tw);
+        printf("\n");
     }
+    printf("(x: process over integration, wall over wall / cpu over cpu)\n");
     char rm[64];
     snprintf(rm, sizeof rm, "rm -rf %s", dir); /* our own mkdtemp name */
     if (system(rm) != 0) fprintf(stderr, "could not remove %s\n", dir);
