@@ -1,7 +1,7 @@
 /* Numbers as text without printf per number (util.h): the text of printf's "%.Pg", byte
  * for byte, from a fast path that knows when it is right, and the shortest round-trip
- * form. A result file has ~1e5 numbers; snprintf costs ~0.3-0.5 us each, the fast path
- * ~0.05 us (bench: tests/base/test_number_text.c prints both).
+ * form. A result file has ~1e5 numbers (a long train's 2.5e6); snprintf costs ~0.25 us
+ * each, the fast path ~0.035 us (bench: tests/base/test_number_text.c prints both).
  *
  * The fast path: x = m 2^e scaled by 10^s in 80-bit long double (64-bit mantissa; 10^s
  * exact for |s| <= 27) is one rounding, relative error <= 2^-64, so v = |x| 10^s is known
@@ -48,6 +48,23 @@ static const long double P10L[28] = {1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1
 #define FAST_PATH 0
 #endif
 
+/* v (0 <= v < 2^63) rounded to the nearest integer (a tie either way: the caller gives
+ * ties to snprintf). On x87 by adding 2^63, whose ulp is 1, and reading the significand:
+ * a cast truncates, and GCC switches the x87 rounding mode twice for it (fldcw, slow). */
+#if FAST_PATH
+static uint64_t nearest(long double v)
+{
+#if (defined(__x86_64__) || defined(__i386__)) && LDBL_MANT_DIG == 64
+    long double w = v + 0x1p63L;
+    uint64_t sig;
+    memcpy(&sig, &w, sizeof sig); /* the 64-bit significand, explicit leading bit 2^63 */
+    return sig - (1ull << 63);
+#else
+    return (uint64_t)(v + 0.5L);
+#endif
+}
+#endif
+
 /* ax > 0 finite rounded to P significant digits: *n (P digits: 10^(P-1) <= n < 10^P) and
  * the decimal exponent *X of its first digit. 0 when the fast path cannot be sure. */
 static int round_digits(double ax, int P, uint64_t *n, int *X)
@@ -56,16 +73,19 @@ static int round_digits(double ax, int P, uint64_t *n, int *X)
     uint64_t bits;
     memcpy(&bits, &ax, sizeof bits);
     int e2 = (int)(bits >> 52) - 1022; /* frexp's exponent for normal ax; subnormals: < -1021 */
-    /* within 1 of floor(log10 ax) (floor by the shift: e2 - 1 may be negative) */
-    int x10 = (int)(((int64_t)(e2 - 1) * 1262611) >> 22); /* 1262611 / 2^22 = log10(2) - 1e-8 */
+    /* floor(log10 ax), or one less near a power of 10 (the loop raises it; a guess above
+     * would round to P - 1 digits): log2 of ax from below as e2 - 1 plus its significand's
+     * fraction f (f <= log2(1 + f), at most 0.086 less), times log10(2), less 1e-9 for the
+     * roundings of this sum; +400 makes the truncation a floor (ax >= 2^-1074 > 10^-324) */
+    double frac = (double)(bits & ((1ull << 52) - 1)) * 0x1p-52;
+    int x10 = (int)(((double)(e2 - 1) + frac) * 0.30102999566398120 - 1e-9 + 400.0) - 400;
     for (int iter = 0; iter < 4; iter++) {
         int s = P - 1 - x10;
         if (s > 27 || s < -27) return 0;
         long double v = s >= 0 ? (long double)ax * P10L[s] : (long double)ax / P10L[-s];
-        uint64_t fl = (uint64_t)v; /* v < 10^19 < 2^64 */
-        long double frac = v - (long double)fl, tol = v * 0x1p-62L;
-        if (fabsl(frac - 0.5L) <= tol) return 0; /* a tie, or too close to tell */
-        uint64_t r = fl + (frac > 0.5L);
+        uint64_t r = nearest(v);
+        long double dist = fabsl(v - (long double)(int64_t)r), tol = v * 0x1p-62L; /* <= 1/2 */
+        if (0.5L - dist <= tol) return 0; /* a tie, or too close to tell */
         if (r >= P10[P]) x10++; /* the guess was low, or v rounded up to 10^P */
         else if (r < P10[P - 1]) x10--;
         else {
@@ -82,8 +102,14 @@ static int round_digits(double ax, int P, uint64_t *n, int *X)
  * bare point dropped; scientific below 1e-4 and from 10^P). Returns the length. */
 static int layout(char *buf, int neg, uint64_t n, int X, int P)
 {
+    static const char pairs[] = "00010203040506070809101112131415161718192021222324"
+                                "25262728293031323334353637383940414243444546474849"
+                                "50515253545556575859606162636465666768697071727374"
+                                "75767778798081828384858687888990919293949596979899";
     char d[20];
-    for (int i = P - 1; i >= 0; i--) d[i] = (char)('0' + n % 10), n /= 10;
+    int left = P; /* digits still to write, from the last */
+    for (; left >= 2; left -= 2, n /= 100) memcpy(d + left - 2, pairs + 2 * (n % 100), 2);
+    if (left == 1) d[0] = (char)('0' + n);
     int nd = P;
     while (nd > 1 && d[nd - 1] == '0') nd--;
     char *o = buf;
