@@ -120,8 +120,8 @@ static void collect(job *j)
         for (char *c = out; *c; c++)
             if ((unsigned char)*c < 0x20 || *c == 0x7f) *c = ' ';
         j->s = MLPV_FAIL(&j->err, MLPV_EIO, "gnuplot %s failed (status %d)%s%s",
-                         j->nplots ? j->plots[bad].script : "", WIFEXITED(rc) ? WEXITSTATUS(rc) : rc,
-                         out[0] ? ": " : "", out);
+                         j->nplots ? j->plots[bad].script : "(started before its scripts)",
+                         WIFEXITED(rc) ? WEXITSTATUS(rc) : rc, out[0] ? ": " : "", out);
     } else if (j->nplots && !png_complete(j->plots[bad].tmp)) {
         j->s = MLPV_FAIL(&j->err, MLPV_EIO, "gnuplot %s wrote an incomplete %s (disk full?)",
                          j->plots[bad].script, j->plots[bad].png);
