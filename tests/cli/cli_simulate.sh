@@ -133,7 +133,14 @@ EOF
 rm -rf fakebin trunc && mkdir -p fakebin trunc
 cat >fakebin/gnuplot <<'FAKE'
 #!/bin/sh
-# writes the PNG signature only, then reports success
+# writes the PNG signature only, then reports success; started early (no arguments), it
+# is fed "outfile = '...'" per script on its standard input (src/io/gnuplot_run.h)
+if [ $# -eq 0 ]; then
+    while read -r line; do
+        case $line in "outfile = "*) f=$(printf '%s' "${line#outfile = }" | tr -d "'"); printf '\211PNG\r\n' >"$f" ;; esac
+    done
+    exit 0
+fi
 for a in "$@"; do
     case $a in outfile=*) f=${a#outfile=}; f=$(printf '%s' "$f" | tr -d "'") ;; esac
 done
