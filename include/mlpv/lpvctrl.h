@@ -83,7 +83,7 @@ MLPV_API mlpv_status mlpv_lpvctrl_write_header(const char *dir, const char *sour
 #define MLPV_LPVCTRL_PREFIX_RULE                                                                  \
     "1 to 32 of a-z, 0-9 and '_', starting with a letter, not ending with '_', no \"__\"; not "  \
     "starting with a name C reserves (is, to, str, mem, wcs, sig, pri, scn, e + a letter or "    \
-    "digit) or mlpv, and not lc, atomic, cnd, mtx, thrd or tss"
+    "digit) or mlpv, and not lc, fe, atomic, cnd, mtx, thrd or tss, alone or followed by '_'"
 MLPV_API mlpv_status mlpv_lpvctrl_write_header_as(const char *dir, const char *name,
                                                   const char *source, const mlpv_lpvctrl *c,
                                                   const char *prefix, mlpv_error *err);

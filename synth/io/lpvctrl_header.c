@@ -15,16 +15,19 @@
 
 /* Starts of names that C11 reserves for the library's future (7.31) once the prefix is
  * followed by "_eval" or, upper-cased, by "_NPARAMS": is/to/str/mem/wcs + a letter
- * (functions), E + a letter or digit, SIG + a letter or '_', LC_, PRI/SCN + a letter,
+ * (functions), E + a letter or digit, SIG + a letter or '_', LC_, FE_, PRI/SCN + a letter,
  * ATOMIC_, cnd_/mtx_/thrd_/tss_; and mlpv, the library's own. */
 static int reserved_start(const char *p)
 {
     static const char *const starts[] = {"is", "to", "str", "mem", "wcs", "sig", "pri", "scn", "mlpv", NULL};
     for (int i = 0; starts[i]; i++)
         if (!strncmp(p, starts[i], strlen(starts[i]))) return 1;
-    static const char *const whole[] = {"lc", "atomic", "cnd", "mtx", "thrd", "tss", NULL};
-    for (int i = 0; whole[i]; i++)
-        if (!strcmp(p, whole[i])) return 1;
+    /* alone or followed by '_': "lc_x" gives LC_X_NPARAMS, "cnd_x" gives cnd_x_eval */
+    static const char *const word[] = {"lc", "fe", "atomic", "cnd", "mtx", "thrd", "tss", NULL};
+    for (int i = 0; word[i]; i++) {
+        size_t n = strlen(word[i]);
+        if (!strncmp(p, word[i], n) && (p[n] == '\0' || p[n] == '_')) return 1;
+    }
     return p[0] == 'e' && p[1] != '_' && p[1] != 0;
 }
 

@@ -441,10 +441,12 @@ static void test_prefixes_link_together(void **state)
 static void test_prefix_rule(void **state)
 {
     (void)state;
-    const char *good[] = {"lpvctrl", "a", "ctrl_a", "span2_b", "k0", "bridge_12", "e", "e_1", NULL};
+    const char *good[] = {"lpvctrl", "a", "ctrl_a", "span2_b", "k0", "bridge_12", "e", "e_1", "lcd", "fen", "tssk", NULL};
     const char *bad[] = {"", "A", "Ctrl", "1a", "_a", "a_", "a__b", "a-b", "a b", "a;b", "a/*", "a\n#define",
                          "lpvctrl_eval(){}int x", "mlpv", "mlpvx", "is_k", "total", "strong", "memo", "sig", "signal",
                          "e1", "ex", "lc", "atomic", "mtx", "pri", "scn", "wcs_k", "thrd",
+                         /* C11 7.31: LC_X_.., FE_.., ATOMIC_X_.. and cnd_x_eval, mtx_k_eval .. */
+                         "lc_x", "fe", "fe_k", "atomic_k", "cnd_x", "mtx_k", "thrd_a", "tss_b",
                          "abcdefghijklmnopqrstuvwxyz0123456", NULL};
     for (int i = 0; good[i]; i++) assert_true(mlpv_lpvctrl_prefix_valid(good[i]));
     for (int i = 0; bad[i]; i++) {
