@@ -36,7 +36,9 @@ MLPV_API int mlpv_plot_gnuplot_available(void);
  * succeeded and the PNG is complete. Scripts should start with:
  * if (!exists("outfile")) outfile = 'NAME.png'. The PNG is in place on return, except in
  * the staging folder of an mlpv command (its private src/io/stage.h), where gnuplot draws
- * in the background while the command writes on, and the command waits for it. */
+ * in the background while the command writes on, and the command waits for it.
+ * script_name and png_name are plain names (letters, digits, '.', '_', '-', not starting
+ * with '.' or '-'): anything else is MLPV_EINVAL, nothing written or run. */
 MLPV_API mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
                              const char *png_name, int run, mlpv_error *err);
 

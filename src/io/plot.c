@@ -24,11 +24,28 @@ int mlpv_plot_gnuplot_available(void)
     return mlpv__gnuplot_find(buf, sizeof buf);
 }
 
+/* A name gnuplot gets inside 'outfile=...' and as its script argument: letters, digits, '.',
+ * '_', '-', not starting with '.' or '-' (no quote to close the string, no option). */
+static int plain_name(const char *s)
+{
+    if (!s[0] || s[0] == '.' || s[0] == '-') return 0;
+    for (; *s; s++)
+        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
+              *s == '.' || *s == '_' || *s == '-'))
+            return 0;
+    return 1;
+}
+
 mlpv_status mlpv_plot_script(const char *dir, const char *script_name, const char *text,
                              const char *png_name, int run, mlpv_error *err)
 {
     if (!dir || !script_name || !text || !png_name)
         return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    if (!plain_name(script_name) || !plain_name(png_name))
+        return MLPV_FAIL(err, MLPV_EINVAL,
+                         "plot file names must be plain (letters, digits, '.', '_', '-'): %s, %s",
+                         plain_name(script_name) ? "script ok" : "bad script name",
+                         plain_name(png_name) ? "png ok" : "bad png name");
     mlpv_status s = mlpv_report_write_text(dir, script_name, text, err);
     if (s || !run) return s;
     int id = mlpv__gnuplot_start(dir, script_name, png_name, err);
