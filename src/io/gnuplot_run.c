@@ -160,11 +160,15 @@ static int running(void)
 
 /* Fork and exec gnuplot for j with argv (child: async-signal-safe calls only until exec);
  * its standard input from in (-1: /dev/null). */
-static int spawn(job *j, const char *exe, const char *dir, char *const *argv, int in)
+static pthread_mutex_t spawn_mu = PTHREAD_MUTEX_INITIALIZER;
+
+static int spawn_locked(job *j, const char *exe, const char *dir, char *const *argv, int in)
 {
     int fds[2];
     if (pipe(fds) != 0) return -1;
-    fcntl(fds[0], F_SETFD, FD_CLOEXEC); /* later children must not hold it open */
+    /* no other child may hold either end: one holding the write end keeps this job's read
+     * from ending (a session, waiting for its input to end, would never let it end) */
+    fcntl(fds[0], F_SETFD, FD_CLOEXEC), fcntl(fds[1], F_SETFD, FD_CLOEXEC);
     fflush(NULL);
     sigset_t block, old; /* no signal between the fork and the child's registration */
     sigemptyset(&block);
@@ -183,6 +187,9 @@ static int spawn(job *j, const char *exe, const char *dir, char *const *argv, in
         int nul = in >= 0 ? in : open("/dev/null", O_RDONLY);
         if (nul >= 0) dup2(nul, 0);
         dup2(fds[1], 1), dup2(fds[1], 2);
+        /* dup2 onto itself keeps FD_CLOEXEC (the pipe or socket got 0..2 when the caller had
+         * closed them): clear it, gnuplot needs all three */
+        fcntl(0, F_SETFD, 0), fcntl(1, F_SETFD, 0), fcntl(2, F_SETFD, 0);
         if (chdir(dir) != 0) _exit(126);
         execv(exe, argv);
         _exit(127);
@@ -192,6 +199,18 @@ static int spawn(job *j, const char *exe, const char *dir, char *const *argv, in
     j->child_slot = mlpv__tmp_child_register((int)pid);
     pthread_sigmask(SIG_SETMASK, &old, NULL);
     return 0;
+}
+
+/* One spawn at a time: another thread's fork between our pipe() and close(fds[1]) would
+ * hand its gnuplot our pipe's write end (this library's only fork). */
+static int spawn(job *j, const char *exe, const char *dir, char *const *argv, int in)
+{
+    pthread_mutex_lock(&spawn_mu);
+    int r = spawn_locked(j, exe, dir, argv, in);
+    int e = errno;
+    pthread_mutex_unlock(&spawn_mu);
+    errno = e;
+    return r;
 }
 
 /* A FREE job claimed (CLAIMED, a new seq), after waiting for the oldest while
