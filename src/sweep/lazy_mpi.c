@@ -29,6 +29,7 @@ static void load(void)
 #define GET(name)                                                                            \
     if (!(*(void **)&f.name = dlsym(h, "MPI_" #name))) {                                     \
         snprintf(why, sizeof why, "%s has no MPI_%s", MLPV_MPI_SONAME, #name);               \
+        dlclose(h); /* nothing of it is used */                                              \
         return;                                                                              \
     }
     MLPV__MPI_FUNCTIONS(GET)
