@@ -31,7 +31,7 @@ static void usage(FILE *f)
           "  -q, --quiet       print nothing but errors\n"
           "  -h, --help        this help\n"
           "\n"
-          "exit status: 0 success, 1 writing failed, 2 bad usage or a bad TUNED file\n\n",
+          "exit status: 0 success, 1 writing failed, 2 bad usage or a bad TUNED or CONTROLLER file\n\n",
           f);
     cli_export_lpv_usage(f);
     fputc('\n', f);
