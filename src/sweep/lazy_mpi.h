@@ -1,7 +1,7 @@
 /* Private: MPI, loaded when a sweep runs under an MPI launcher, not when mlpv starts.
  * Open MPI and its eight libraries (hwloc, libevent, udev, ...) cost every mlpv process
- * start-up time whatever the command: 1.3 ms of CPU of a program that links mlpv's
- * libraries and does nothing (bench/README.md, "The process"). A file that talks MPI
+ * start-up time whatever the command: 3-4 ms of CPU (bench/README.md, "The process":
+ * `mlpv --version` 14.9-16.5 -> 11.1-12.3 ms CPU once it was no longer linked). A file that talks MPI
  * includes this header instead of <mpi.h>: the types and constants are MPI's own, each
  * MPI_* function it uses is a pointer filled by mlpv__mpi_load() (dlopen of
  * MLPV_MPI_SONAME, found at configure time, RTLD_GLOBAL as Open MPI's plugins need), and
