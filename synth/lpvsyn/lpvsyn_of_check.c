@@ -236,6 +236,7 @@ double mlpv__of_check(const mlpv__of_plant *p, const double *X0, const double *Y
     bm_mul(&Q, 0, 0, n2, n2, n2, whole(&Pi2, 1), whole(&T, 0), 1);
     bmat YX = {0};
     if (!bm_new(&YX, n, n)) {
+        bm_free(&YX); /* one of its two arrays may be there */
         *fail = 1;
         goto done;
     }
