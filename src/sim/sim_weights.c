@@ -19,7 +19,7 @@
  * steps, mode 1 for ~2000) and 5-12x for the vehicles, and the contact forces read the
  * bridge velocity at the contacts (mode 10 and the contact compressions carried the worst
  * rows, 1.78e-6 of the peak force, 8x the force's RMS error). Weights tightened in that
- * proportion: worst force row 3.7e-7, RMS 4.8e-8, 17 % more steps. Tighter vehicle weights
+ * proportion: worst force row 3.7e-7, RMS 4.1e-8, 17 % more steps. Tighter vehicle weights
  * (0.1, or the contact spring's compression to rtol * d / k) spoil the stiff-axle limit of
  * tests/sim/test_rail_validation.c (the acceleration's change from k = 1e11 to 1e12). */
 static void history_weights(const mlpv_plant *p, double *atol)
