@@ -374,41 +374,72 @@ done:
     return st;
 }
 
-/* A first SDP on the plant as given; its X gives the diagonal state scaling t_i = sqrt(X_ii)
- * (geometric means over the points), then the SDP, the gains and the check again on the scaled
- * plant, whose K~ and X~ are mapped back: K = K~ T^-1, X_b = T X~_b T (the closed loop
- * A + B2 K = T (A~ + B2~ K~) T^-1, and the check's scale-free value is invariant under the
- * diagonal congruence). */
+/* r's gains and X from the plant in the coordinates x = T x~ back to the plant's own: K = K~ T^-1,
+ * X_b = T X~_b T. */
+static void unscale_result(mlpv_lpvsyn_sf_result *r, const double *t)
+{
+    int n = r->nx;
+    for (int k = 0; r->K && k < r->npoints; k++)
+        for (int j = 0; r->K[k].data && j < n; j++)
+            for (int i = 0; i < r->nu; i++) MLPV_AT(&r->K[k], i, j) /= t[j];
+    for (int b = 0; r->X && b < r->nbasis; b++)
+        for (int j = 0; r->X[b].data && j < n; j++)
+            for (int i = 0; i < n; i++) MLPV_AT(&r->X[b], i, j) *= t[i] * t[j];
+}
+
+/* sf_solve on s in the coordinates x = T x~ (As, Bs, Cs: room for s's arrays), r mapped back. */
+static mlpv_status sf_solve_scaled(const mlpv_lpvsys *s, const double *t, const mlpv_lpvsyn_options *opts,
+                                   double *As, double *Bs, double *Cs, mlpv_lpvsyn_sf_result *r, double *xdiag,
+                                   mlpv_error *err)
+{
+    mlpv__lpvsyn_scale_states(s, t, As, Bs, Cs);
+    mlpv_lpvsys sc = *s;
+    sc.A = As, sc.B = Bs, sc.C = Cs;
+    mlpv_status st = sf_solve(&sc, opts, r, xdiag, err);
+    unscale_result(r, t);
+    return st;
+}
+
+/* A first SDP on the plant scaled uniformly, x = c x~ with c from the Gramians (as the output
+ * feedback: on the bridge example X ~ 1e-11 as given, 1e4 below eps = 1e-7, and CSDP stopped
+ * with code 5 at gamma 578 against 0.1), on the plant as given when that one fails; its X gives
+ * the diagonal state scaling t_i = c sqrt(X~_ii) (geometric means over the points), then the
+ * SDP, the gains and the check again on the plant scaled by t, whose K~ and X~ are mapped back:
+ * K = K~ T^-1, X_b = T X~_b T (the closed loop A + B2 K = T (A~ + B2~ K~) T^-1, and the check's
+ * scale-free value is invariant under the diagonal congruence). */
 mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
                                        mlpv_lpvsyn_sf_result *r, mlpv_error *err)
 {
     double start = mlpv__now();
-    double *t = s && s->nx > 0 ? malloc((size_t)s->nx * sizeof *t) : NULL;
-    mlpv_status st = sf_solve(s, opts, r, t, err);
-    if (st || !t || !isfinite(r->sdp_objective)) {
-        free(t);
+    if (!s || mlpv_lpvsys_check(s, NULL) || s->partition[0] < 1 || s->partition[1] < 1 || s->partition[2] < 1)
+        return sf_solve(s, opts, r, NULL, err); /* which says what is wrong */
+    int n = s->nx, N = s->npoints;
+    double *t = malloc((size_t)n * sizeof *t), *As = malloc((size_t)N * n * n * sizeof *As);
+    double *Bs = malloc((size_t)N * n * s->nu * sizeof *Bs), *Cs = malloc(((size_t)N * s->ny * n + 1) * sizeof *Cs);
+    mlpv_status st;
+    if (!t || !As || !Bs || !Cs) {
+        free(t), free(As), free(Bs), free(Cs);
+        if (r) memset(r, 0, sizeof *r);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
+    }
+    double c = mlpv__lpvsyn_gramian_scale(s);
+    for (int i = 0; i < n; i++) t[i] = c;
+    st = sf_solve_scaled(s, t, opts, As, Bs, Cs, r, t, err);
+    if (!st && c != 1 && !isfinite(r->sdp_objective)) {
+        mlpv_lpvsyn_sf_result_clear(r);
+        c = 1;
+        st = sf_solve(s, opts, r, t, err);
+    }
+    if (st || !isfinite(r->sdp_objective)) {
+        free(t), free(As), free(Bs), free(Cs);
+        r->seconds = mlpv__now() - start;
         return st;
     }
-    int n = s->nx, N = s->npoints;
-    double *As = malloc((size_t)N * n * n * sizeof *As), *Bs = malloc((size_t)N * n * s->nu * sizeof *Bs);
-    double *Cs = malloc((size_t)N * s->ny * n * sizeof *Cs);
     mlpv_lpvsyn_sf_result r2;
     memset(&r2, 0, sizeof r2);
-    if (!As || !Bs || !Cs) st = MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
+    for (int i = 0; i < n; i++) t[i] = c * sqrt(t[i]);
+    st = sf_solve_scaled(s, t, opts, As, Bs, Cs, &r2, NULL, err);
     if (!st) {
-        for (int i = 0; i < n; i++) t[i] = sqrt(t[i]);
-        mlpv__lpvsyn_scale_states(s, t, As, Bs, Cs);
-        mlpv_lpvsys sc = *s;
-        sc.A = As, sc.B = Bs, sc.C = Cs;
-        st = sf_solve(&sc, opts, &r2, NULL, err);
-    }
-    if (!st) {
-        for (int k = 0; r2.K && k < r2.npoints; k++)
-            for (int j = 0; r2.K[k].data && j < n; j++)
-                for (int i = 0; i < r2.nu; i++) MLPV_AT(&r2.K[k], i, j) /= t[j];
-        for (int b = 0; r2.X && b < r2.nbasis; b++)
-            for (int j = 0; r2.X[b].data && j < n; j++)
-                for (int i = 0; i < n; i++) MLPV_AT(&r2.X[b], i, j) *= t[i] * t[j];
         r2.sdp_seconds += r->sdp_seconds;
         mlpv_lpvsyn_sf_result_clear(r);
         *r = r2;
