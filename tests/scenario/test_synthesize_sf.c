@@ -1,0 +1,108 @@
+/* State feedback on the bridge (examples/synthesize_paper_hard.json with synthesize.method=sf:
+ * the seed paper's bridge, its hard vehicle, a midspan force actuator, 4 of 10 modes, 3
+ * positions of vehicle 1), against two independent quantities on the same synthesis plant:
+ *  - the output feedback's certified gamma: a state-feedback controller sees the whole state
+ *    (the measurement is a function of it plus noise the state feedback does not face), so
+ *    every closed loop proven by the output feedback's X, Y has a state-feedback counterpart
+ *    with the same constant basis (X = Y^-1 block of its Lyapunov matrix): gamma_SF <=
+ *    gamma_OF must hold. Asserted with 1e-5 relative: the SDPs' slack (eps = 1e-7 margins, the
+ *    size terms, CSDP's 1e-8 tolerance; test_tune_vs_sf.c measured 2.3e-7 for the same bound);
+ *  - the frozen closed loops A + B2 K_k, B1, C1 + D12 K_k, D11 formed here from the returned
+ *    gains, their H-infinity norms by the library's level-set method (relative tolerance 1e-9):
+ *    a Lyapunov certificate of level gamma bounds each frozen norm, so max_k ||T_k|| <= gamma
+ *    (1e-7 relative allowed: the norm's tolerance and the rounding of K, which the check
+ *    itself proves at gamma with margin min_margin).
+ * On main before the Gramian pre-scale the same call stopped with CSDP code 5 (no gains). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mlpv/norms.h"
+#include "mlpv/synthesize.h"
+
+static void synthesize(const char *method, mlpv_synthesize_run *r)
+{
+    const char *src = getenv("MLPV_SOURCE_DIR");
+    char path[1024], set[64];
+    snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard.json", src ? src : "..");
+    snprintf(set, sizeof set, "synthesize.method=%s", method);
+    const char *sets[1] = {set};
+    mlpv_scenario *sc = NULL;
+    mlpv_synthesize_spec s;
+    mlpv_error err;
+    assert_int_equal(mlpv_scenario_load(path, sets, 1, &sc, &err), MLPV_OK);
+    assert_int_equal(mlpv_scenario_synthesize_spec(sc, &s, &err), MLPV_OK);
+    assert_int_equal(mlpv_synthesize_scenario(sc, &s, 0, r, &err), MLPV_OK);
+    mlpv_scenario_free(sc);
+}
+
+/* ||T_k||_inf of the frozen state-feedback loop at point k of the synthesis plant. */
+static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, int k)
+{
+    int n = p->nx, NU = p->nu, NY = p->ny, nw = p->partition[0], nu = p->partition[1], nz = p->partition[2];
+    const double *A = p->A + (size_t)k * n * n, *B = p->B + (size_t)k * n * NU;
+    const double *C = p->C + (size_t)k * NY * n, *D = p->D + (size_t)k * NY * NU;
+    mlpv_ss cl;
+    mlpv_error err;
+    assert_int_equal(mlpv_ss_alloc(&cl, n, nw, nz, &err), MLPV_OK);
+    for (int j = 0; j < n; j++) {
+        for (int i = 0; i < n; i++) {
+            double a = A[i + (size_t)j * n];
+            for (int l = 0; l < nu; l++) a += B[i + (size_t)(nw + l) * n] * MLPV_AT(K, l, j);
+            MLPV_AT(&cl.A, i, j) = a;
+        }
+        for (int i = 0; i < nz; i++) {
+            double c = C[i + (size_t)j * NY];
+            for (int l = 0; l < nu; l++) c += D[i + (size_t)(nw + l) * NY] * MLPV_AT(K, l, j);
+            MLPV_AT(&cl.C, i, j) = c;
+        }
+    }
+    for (int j = 0; j < nw; j++) {
+        for (int i = 0; i < n; i++) MLPV_AT(&cl.B, i, j) = B[i + (size_t)j * n];
+        for (int i = 0; i < nz; i++) MLPV_AT(&cl.D, i, j) = D[i + (size_t)j * NY];
+    }
+    double h;
+    assert_int_equal(mlpv_hinf_norm(&cl, 1e-9, 0, &h, NULL, &err), MLPV_OK);
+    mlpv_ss_clear(&cl);
+    return h;
+}
+
+static void test_sf_below_of_above_frozen(void **state)
+{
+    (void)state;
+    mlpv_synthesize_run sf, of;
+    synthesize("sf", &sf);
+    printf("state feedback: %s (CSDP %d): gamma %.8g, SDP %.8g, %s\n", mlpv_cert_status_name(sf.sf.status),
+           sf.sf.csdp_code, sf.sf.gamma, sf.sf.sdp_objective, sf.sf.message);
+    assert_int_equal(sf.sf.status, MLPV_CERT_CERTIFIED);
+    synthesize("of", &of);
+    printf("output feedback: %s: gamma %.8g, gamma_opt %.8g\n", mlpv_cert_status_name(of.of.status), of.of.gamma,
+           of.of.gamma_opt);
+    assert_int_equal(of.of.status, MLPV_CERT_CERTIFIED);
+    assert_true(sf.sf.gamma <= of.of.gamma * (1 + 1e-5));
+    assert_true(sf.sf.sdp_objective <= of.of.gamma_opt * (1 + 1e-5));
+    double worst = 0;
+    for (int k = 0; k < sf.sys.npoints; k++) {
+        double h = frozen_norm(&sf.sys, &sf.sf.K[k], k);
+        printf("  point %d: frozen closed-loop H-infinity norm %.12g\n", k + 1, h);
+        worst = fmax(worst, h);
+    }
+    assert_true(worst <= sf.sf.gamma * (1 + 1e-7));
+    assert_true(worst > 0);
+    mlpv_synthesize_run_clear(&sf);
+    mlpv_synthesize_run_clear(&of);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sf_below_of_above_frozen),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
