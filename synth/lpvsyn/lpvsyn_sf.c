@@ -406,7 +406,9 @@ static mlpv_status sf_solve_scaled(const mlpv_lpvsys *s, const double *t, const 
  * the diagonal state scaling t_i = c sqrt(X~_ii) (geometric means over the points), then the
  * SDP, the gains and the check again on the plant scaled by t, whose K~ and X~ are mapped back:
  * K = K~ T^-1, X_b = T X~_b T (the closed loop A + B2 K = T (A~ + B2~ K~) T^-1, and the check's
- * scale-free value is invariant under the diagonal congruence). */
+ * scale-free value is invariant under the diagonal congruence). When the second's closed loop
+ * fails our check and the first's passed, the first is returned (the suspension actuator on
+ * the bridge example: first certified at 5.98057, second's SDP 5.98043 failing by 8.4e-6). */
 mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_options *opts,
                                        mlpv_lpvsyn_sf_result *r, mlpv_error *err)
 {
@@ -439,11 +441,14 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     memset(&r2, 0, sizeof r2);
     for (int i = 0; i < n; i++) t[i] = c * sqrt(t[i]);
     st = sf_solve_scaled(s, t, opts, As, Bs, Cs, &r2, NULL, err);
-    if (!st) {
+    if (!st && (r2.status == MLPV_CERT_CERTIFIED || r->status != MLPV_CERT_CERTIFIED)) {
         r2.sdp_seconds += r->sdp_seconds;
         mlpv_lpvsyn_sf_result_clear(r);
         *r = r2;
-    } else mlpv_lpvsyn_sf_result_clear(&r2);
+    } else { /* the first SDP's gains, certified by the same check, are kept */
+        r->sdp_seconds += r2.sdp_seconds;
+        mlpv_lpvsyn_sf_result_clear(&r2);
+    }
     free(t), free(As), free(Bs), free(Cs);
     r->seconds = mlpv__now() - start;
     return st;

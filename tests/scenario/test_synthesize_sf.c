@@ -12,7 +12,8 @@
  *    a Lyapunov certificate of level gamma bounds each frozen norm, so max_k ||T_k|| <= gamma
  *    (1e-7 relative allowed: the norm's tolerance and the rounding of K, which the check
  *    itself proves at gamma with margin min_margin).
- * On main before the Gramian pre-scale the same call stopped with CSDP code 5 (no gains). */
+ * Two actuators: the midspan force (before the Gramian pre-scale CSDP stopped with code 5, no
+ * gains) and the vehicle's suspension force pair (before: code 7). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -26,17 +27,19 @@
 #include "mlpv/norms.h"
 #include "mlpv/synthesize.h"
 
-static void synthesize(const char *method, mlpv_synthesize_run *r)
+/* The example with synthesize.method = method and, when suspension, the vehicle's
+ * active-suspension force pair and its stroke as actuator and measurement. */
+static void synthesize(const char *method, int suspension, mlpv_synthesize_run *r)
 {
     const char *src = getenv("MLPV_SOURCE_DIR");
     char path[1024], set[64];
     snprintf(path, sizeof path, "%s/examples/synthesize_paper_hard.json", src ? src : "..");
     snprintf(set, sizeof set, "synthesize.method=%s", method);
-    const char *sets[1] = {set};
+    const char *sets[3] = {set, "synthesize.actuators=[\"fsusp.1\"]", "synthesize.measurements=[\"susp.1\"]"};
     mlpv_scenario *sc = NULL;
     mlpv_synthesize_spec s;
     mlpv_error err;
-    assert_int_equal(mlpv_scenario_load(path, sets, 1, &sc, &err), MLPV_OK);
+    assert_int_equal(mlpv_scenario_load(path, sets, suspension ? 3 : 1, &sc, &err), MLPV_OK);
     assert_int_equal(mlpv_scenario_synthesize_spec(sc, &s, &err), MLPV_OK);
     assert_int_equal(mlpv_synthesize_scenario(sc, &s, 0, r, &err), MLPV_OK);
     mlpv_scenario_free(sc);
@@ -73,15 +76,14 @@ static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, int k)
     return h;
 }
 
-static void test_sf_below_of_above_frozen(void **state)
+static void sf_below_of_above_frozen(int suspension)
 {
-    (void)state;
     mlpv_synthesize_run sf, of;
-    synthesize("sf", &sf);
+    synthesize("sf", suspension, &sf);
     printf("state feedback: %s (CSDP %d): gamma %.8g, SDP %.8g, %s\n", mlpv_cert_status_name(sf.sf.status),
            sf.sf.csdp_code, sf.sf.gamma, sf.sf.sdp_objective, sf.sf.message);
     assert_int_equal(sf.sf.status, MLPV_CERT_CERTIFIED);
-    synthesize("of", &of);
+    synthesize("of", suspension, &of);
     printf("output feedback: %s: gamma %.8g, gamma_opt %.8g\n", mlpv_cert_status_name(of.of.status), of.of.gamma,
            of.of.gamma_opt);
     assert_int_equal(of.of.status, MLPV_CERT_CERTIFIED);
@@ -99,10 +101,26 @@ static void test_sf_below_of_above_frozen(void **state)
     mlpv_synthesize_run_clear(&of);
 }
 
+/* The midspan force actuator: as given CSDP stopped with code 5 (the Gramian pre-scale). */
+static void test_midspan_actuator(void **state)
+{
+    (void)state;
+    sf_below_of_above_frozen(0);
+}
+
+/* The suspension force pair: as given code 7; pre-scaled the first SDP's gains pass the check,
+ * the second's (after the diagonal scaling) do not (the first is kept). */
+static void test_suspension_actuator(void **state)
+{
+    (void)state;
+    sf_below_of_above_frozen(1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sf_below_of_above_frozen),
+        cmocka_unit_test(test_midspan_actuator),
+        cmocka_unit_test(test_suspension_actuator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
