@@ -413,24 +413,28 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
                                        mlpv_lpvsyn_sf_result *r, mlpv_error *err)
 {
     double start = mlpv__now();
-    if (!s || mlpv_lpvsys_check(s, NULL) || s->partition[0] < 1 || s->partition[1] < 1 || s->partition[2] < 1)
+    if (!r || !s || mlpv_lpvsys_check(s, NULL) || s->partition[0] < 1 || s->partition[1] < 1 || s->partition[2] < 1)
         return sf_solve(s, opts, r, NULL, err); /* which says what is wrong */
     int n = s->nx, N = s->npoints;
-    double *t = malloc((size_t)n * sizeof *t), *As = malloc((size_t)N * n * n * sizeof *As);
+    double *t = malloc(2 * (size_t)n * sizeof *t), *xd = t + n, *As = malloc((size_t)N * n * n * sizeof *As);
     double *Bs = malloc((size_t)N * n * s->nu * sizeof *Bs), *Cs = malloc(((size_t)N * s->ny * n + 1) * sizeof *Cs);
     mlpv_status st;
     if (!t || !As || !Bs || !Cs) {
         free(t), free(As), free(Bs), free(Cs);
-        if (r) memset(r, 0, sizeof *r);
-        return MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
+        mlpv_status e = MLPV_FAIL(err, MLPV_ENOMEM, "scaled plant");
+        memset(r, 0, sizeof *r); /* as sf_solve leaves a failed result: status 0 reads as certified */
+        r->csdp_code = -1;
+        r->gamma = r->sdp_objective = r->check = r->max_abscissa = r->max_cond_x = NAN;
+        MLPV__LPVN_MSG(r, MLPV_CERT_FAILED, "out of memory (scaled plant)");
+        return e;
     }
     double c = mlpv__lpvsyn_gramian_scale(s);
     for (int i = 0; i < n; i++) t[i] = c;
-    st = sf_solve_scaled(s, t, opts, As, Bs, Cs, r, t, err);
+    st = sf_solve_scaled(s, t, opts, As, Bs, Cs, r, xd, err);
     if (!st && c != 1 && !isfinite(r->sdp_objective)) {
         mlpv_lpvsyn_sf_result_clear(r);
         c = 1;
-        st = sf_solve(s, opts, r, t, err);
+        st = sf_solve(s, opts, r, xd, err);
     }
     if (st || !isfinite(r->sdp_objective)) {
         free(t), free(As), free(Bs), free(Cs);
@@ -439,7 +443,7 @@ mlpv_status mlpv_lpvsyn_state_feedback(const mlpv_lpvsys *s, const mlpv_lpvsyn_o
     }
     mlpv_lpvsyn_sf_result r2;
     memset(&r2, 0, sizeof r2);
-    for (int i = 0; i < n; i++) t[i] = c * sqrt(t[i]);
+    for (int i = 0; i < n; i++) t[i] = c * sqrt(xd[i]);
     st = sf_solve_scaled(s, t, opts, As, Bs, Cs, &r2, NULL, err);
     if (!st && (r2.status == MLPV_CERT_CERTIFIED || r->status != MLPV_CERT_CERTIFIED)) {
         r2.sdp_seconds += r->sdp_seconds;

@@ -11,7 +11,9 @@
  *    gains, their H-infinity norms by the library's level-set method (relative tolerance 1e-9):
  *    a Lyapunov certificate of level gamma bounds each frozen norm, so max_k ||T_k|| <= gamma
  *    (1e-7 relative allowed: the norm's tolerance and the rounding of K, which the check
- *    itself proves at gamma with margin min_margin).
+ *    itself proves at gamma with margin min_margin); their largest spectral abscissa is the
+ *    synthesis's max_abscissa (of its scaled loop: similar matrices), which checks that the
+ *    gains are mapped back to the plant's coordinates.
  * Two actuators: the midspan force (before the Gramian pre-scale CSDP stopped with code 5, no
  * gains) and the vehicle's suspension force pair (before: code 7). */
 #include <setjmp.h>
@@ -45,8 +47,9 @@ static void synthesize(const char *method, int suspension, mlpv_synthesize_run *
     mlpv_scenario_free(sc);
 }
 
-/* ||T_k||_inf of the frozen state-feedback loop at point k of the synthesis plant. */
-static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, int k)
+/* ||T_k||_inf of the frozen state-feedback loop at point k of the synthesis plant; *absc its
+ * spectral abscissa. */
+static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, int k, double *absc)
 {
     int n = p->nx, NU = p->nu, NY = p->ny, nw = p->partition[0], nu = p->partition[1], nz = p->partition[2];
     const double *A = p->A + (size_t)k * n * n, *B = p->B + (size_t)k * n * NU;
@@ -70,7 +73,11 @@ static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, int k)
         for (int i = 0; i < n; i++) MLPV_AT(&cl.B, i, j) = B[i + (size_t)j * n];
         for (int i = 0; i < nz; i++) MLPV_AT(&cl.D, i, j) = D[i + (size_t)j * NY];
     }
-    double h;
+    double h, *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im);
+    assert_int_equal(mlpv_mat_eig(&cl.A, re, im, &err), MLPV_OK);
+    *absc = -INFINITY;
+    for (int i = 0; i < n; i++) *absc = fmax(*absc, re[i]);
+    free(re), free(im);
     assert_int_equal(mlpv_hinf_norm(&cl, 1e-9, 0, &h, NULL, &err), MLPV_OK);
     mlpv_ss_clear(&cl);
     return h;
@@ -89,12 +96,16 @@ static void sf_below_of_above_frozen(int suspension)
     assert_int_equal(of.of.status, MLPV_CERT_CERTIFIED);
     assert_true(sf.sf.gamma <= of.of.gamma * (1 + 1e-5));
     assert_true(sf.sf.sdp_objective <= of.of.gamma_opt * (1 + 1e-5));
-    double worst = 0;
+    double worst = 0, absc = -INFINITY;
     for (int k = 0; k < sf.sys.npoints; k++) {
-        double h = frozen_norm(&sf.sys, &sf.sf.K[k], k);
-        printf("  point %d: frozen closed-loop H-infinity norm %.12g\n", k + 1, h);
-        worst = fmax(worst, h);
+        double a, h = frozen_norm(&sf.sys, &sf.sf.K[k], k, &a);
+        printf("  point %d: frozen closed-loop H-infinity norm %.12g, abscissa %.12g\n", k + 1, h, a);
+        worst = fmax(worst, h), absc = fmax(absc, a);
     }
+    /* the library's abscissa is of its scaled loop T^-1 (A + B2 K) T: the same spectrum, so a
+     * gain mapped back wrongly shows here (1e-6 relative: eigenvalues of a 10 x 10 matrix) */
+    printf("  abscissa %.12g, the synthesis's %.12g\n", absc, sf.sf.max_abscissa);
+    assert_true(fabs(absc - sf.sf.max_abscissa) <= 1e-6 * fabs(sf.sf.max_abscissa));
     assert_true(worst <= sf.sf.gamma * (1 + 1e-7));
     assert_true(worst > 0);
     mlpv_synthesize_run_clear(&sf);
