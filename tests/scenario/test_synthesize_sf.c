@@ -13,7 +13,11 @@
  *    (1e-7 relative allowed: the norm's tolerance and the rounding of K, which the check
  *    itself proves at gamma with margin min_margin); their largest spectral abscissa is the
  *    synthesis's max_abscissa (of its scaled loop: similar matrices), which checks that the
- *    gains are mapped back to the plant's coordinates.
+ *    gains are mapped back to the plant's coordinates; and the returned constant X with each
+ *    returned K_k satisfies (A + B2 K_k) X + X (A + B2 K_k)' < 0 (the bounded-real LMI's first
+ *    block, its other terms semidefinite), evaluated scale-free as D (..) D, D = diag(X_ii^-1/2):
+ *    measured -0.52 .. -0.85 and -0.006 .. -0.30; with the gains and X of a wrong mapping back
+ *    (the uniform scale overwritten, as once on this branch) it was +2e6.
  * Two actuators: the midspan force (before the Gramian pre-scale CSDP stopped with code 5, no
  * gains) and the vehicle's suspension force pair (before: code 7). */
 #include <setjmp.h>
@@ -47,9 +51,31 @@ static void synthesize(const char *method, int suspension, mlpv_synthesize_run *
     mlpv_scenario_free(sc);
 }
 
+/* The largest eigenvalue of D (Acl X + X Acl') D, D = diag(X_ii^-1/2) (symmetric: real). */
+static double lyapunov_value(const mlpv_mat *Acl, const mlpv_mat *X)
+{
+    int n = Acl->rows;
+    mlpv_mat L;
+    mlpv_error err;
+    assert_int_equal(mlpv_mat_alloc(&L, n, n, &err), MLPV_OK);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double v = 0;
+            for (int l = 0; l < n; l++) v += MLPV_AT(Acl, i, l) * MLPV_AT(X, l, j) + MLPV_AT(X, i, l) * MLPV_AT(Acl, j, l);
+            MLPV_AT(&L, i, j) = v / sqrt(MLPV_AT(X, i, i) * MLPV_AT(X, j, j));
+        }
+    double *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im), mx = -INFINITY;
+    assert_int_equal(mlpv_mat_eig(&L, re, im, &err), MLPV_OK);
+    for (int i = 0; i < n; i++) mx = fmax(mx, re[i]);
+    free(re), free(im);
+    mlpv_mat_clear(&L);
+    return mx;
+}
+
 /* ||T_k||_inf of the frozen state-feedback loop at point k of the synthesis plant; *absc its
- * spectral abscissa. */
-static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, int k, double *absc)
+ * spectral abscissa, *lyap lyapunov_value with the returned constant X. */
+static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, const mlpv_mat *X, int k, double *absc,
+                          double *lyap)
 {
     int n = p->nx, NU = p->nu, NY = p->ny, nw = p->partition[0], nu = p->partition[1], nz = p->partition[2];
     const double *A = p->A + (size_t)k * n * n, *B = p->B + (size_t)k * n * NU;
@@ -73,6 +99,7 @@ static double frozen_norm(const mlpv_lpvsys *p, const mlpv_mat *K, int k, double
         for (int i = 0; i < n; i++) MLPV_AT(&cl.B, i, j) = B[i + (size_t)j * n];
         for (int i = 0; i < nz; i++) MLPV_AT(&cl.D, i, j) = D[i + (size_t)j * NY];
     }
+    *lyap = lyapunov_value(&cl.A, X);
     double h, *re = malloc((size_t)n * sizeof *re), *im = malloc((size_t)n * sizeof *im);
     assert_int_equal(mlpv_mat_eig(&cl.A, re, im, &err), MLPV_OK);
     *absc = -INFINITY;
@@ -90,6 +117,7 @@ static void sf_below_of_above_frozen(int suspension)
     printf("state feedback: %s (CSDP %d): gamma %.8g, SDP %.8g, %s\n", mlpv_cert_status_name(sf.sf.status),
            sf.sf.csdp_code, sf.sf.gamma, sf.sf.sdp_objective, sf.sf.message);
     assert_int_equal(sf.sf.status, MLPV_CERT_CERTIFIED);
+    assert_int_equal(sf.sf.nbasis, 1); /* the example's constant basis: X is X[0] */
     synthesize("of", suspension, &of);
     printf("output feedback: %s: gamma %.8g, gamma_opt %.8g\n", mlpv_cert_status_name(of.of.status), of.of.gamma,
            of.of.gamma_opt);
@@ -98,9 +126,11 @@ static void sf_below_of_above_frozen(int suspension)
     assert_true(sf.sf.sdp_objective <= of.of.gamma_opt * (1 + 1e-5));
     double worst = 0, absc = -INFINITY;
     for (int k = 0; k < sf.sys.npoints; k++) {
-        double a, h = frozen_norm(&sf.sys, &sf.sf.K[k], k, &a);
-        printf("  point %d: frozen closed-loop H-infinity norm %.12g, abscissa %.12g\n", k + 1, h, a);
+        double a, l, h = frozen_norm(&sf.sys, &sf.sf.K[k], &sf.sf.X[0], k, &a, &l);
+        printf("  point %d: frozen closed-loop H-infinity norm %.12g, abscissa %.12g, Lyapunov %.3g\n", k + 1,
+               h, a, l);
         worst = fmax(worst, h), absc = fmax(absc, a);
+        assert_true(l < 0);
     }
     /* the library's abscissa is of its scaled loop T^-1 (A + B2 K) T: the same spectrum, so a
      * gain mapped back wrongly shows here (1e-6 relative: eigenvalues of a 10 x 10 matrix) */
