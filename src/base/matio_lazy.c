@@ -39,6 +39,7 @@ static void load(void)
 #define GET(field, name)                                                    \
     if (!(*(void **)&fn.field = dlsym(h, name))) {                          \
         snprintf(why, sizeof why, "%s has no %s", MLPV_MATIO_SONAME, name); \
+        dlclose(h); /* Mat_Open stays NULL: nothing of it is used */        \
         return;                                                             \
     }
     GET(Close, "Mat_Close")

@@ -232,9 +232,7 @@ static mlpv_status parse_compute(mlpv__scn_ctx *c, const cJSON *sec, mlpv_scenar
     return MLPV_OK;
 }
 
-/* A [lo, hi] pair of finite numbers with lo <= hi. */
-static mlpv_status parse_pair(mlpv__scn_ctx *c, const cJSON *a, const char *P, int flags,
-                              double v[2])
+mlpv_status mlpv__scn_pair(mlpv__scn_ctx *c, const cJSON *a, const char *P, int flags, double v[2])
 {
     mlpv_status st;
     if ((st = mlpv__scn_check_array(c, a, P))) return st;
@@ -324,7 +322,7 @@ static mlpv_status parse_analyze(mlpv__scn_ctx *c, const cJSON *root, mlpv_scena
     }
     const cJSON *rt = cJSON_GetObjectItemCaseSensitive(sec, "rate");
     if (rt) {
-        if ((st = parse_pair(c, rt, "analyze.rate", 0, a->rate))) return st;
+        if ((st = mlpv__scn_pair(c, rt, "analyze.rate", 0, a->rate))) return st;
         a->rate_given = 1;
     }
     /* nonlinear elements: where the frozen analysis linearises them (default: at rest) */

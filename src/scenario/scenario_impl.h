@@ -86,6 +86,9 @@ enum {
     MLPV_SCN_RATIO = 8,    /* in [0, 1) */
     MLPV_SCN_NONZERO = 16  /* != 0 */
 };
+/* node at path as a [lo, hi] pair of numbers (check_number's flags) with lo <= hi. */
+mlpv_status mlpv__scn_pair(mlpv__scn_ctx *c, const cJSON *node, const char *path, int flags,
+                           double v[2]);
 mlpv_status mlpv__scn_check_number(mlpv__scn_ctx *c, const cJSON *node, const char *path, int flags,
                                   double *out);
 /* Member `key` of obj as a number; absent: *out = def (or "is required"). *given (may be

@@ -197,18 +197,7 @@ static mlpv_status pair(mlpv__scn_ctx *c, const cJSON *sec, const char *key, dou
     snprintf(P, sizeof P, "synthesize.%s", key);
     const cJSON *b = cJSON_GetObjectItemCaseSensitive(sec, key);
     *given = b != NULL;
-    if (!b) return MLPV_OK;
-    mlpv_status st;
-    if ((st = mlpv__scn_check_array(c, b, P))) return st;
-    if (cJSON_GetArraySize(b) != 2) return mlpv__scn_fail(c, b, P, "must be [lo, hi]");
-    for (int i = 0; i < 2; i++) {
-        char pi[160];
-        mlpv__scn_path_index(pi, sizeof pi, P, i);
-        if ((st = mlpv__scn_check_number(c, cJSON_GetArrayItem(b, i), pi, 0, &out[i]))) return st;
-    }
-    if (out[0] > out[1])
-        return mlpv__scn_fail(c, b, P, "must be [lo, hi] with lo <= hi (got [%g, %g])", out[0], out[1]);
-    return MLPV_OK;
+    return b ? mlpv__scn_pair(c, b, P, 0, out) : MLPV_OK;
 }
 
 /* ybasis: "pwl" puts Y(rho) on X's hats, which needs X on hats and no grid point on an interior
