@@ -70,9 +70,18 @@ mlpv_require_pc(MATIO matio libmatio-dev)
 find_library(MLPV_MATIO_FILE NAMES matio HINTS ${MATIO_LIBRARY_DIRS})
 mlpv_soname(MLPV_MATIO_SONAME "${MLPV_MATIO_FILE}" "libmatio.so")
 message(STATUS "matio: loaded at first use as ${MLPV_MATIO_SONAME}")
-set(MLPV_DEPS PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON PkgConfig::NLOPT
+# BLAS, LAPACK and CSDP are loaded at their first call (src/base/lapack.c, lpv/lmi/sdp_csdp.c),
+# not linked: OpenBLAS took 6.4 of the 9.7 ms a process spent loading the command's libraries,
+# and a crossing calls none of them. Their sonames, as for matio.
+find_library(MLPV_LAPACK_FILE NAMES lapack HINTS ${LAPACK_LIBRARY_DIRS})
+mlpv_soname(MLPV_LAPACK_SONAME "${MLPV_LAPACK_FILE}" "liblapack.so.3")
+find_library(MLPV_BLAS_FILE NAMES blas HINTS ${BLAS_LIBRARY_DIRS})
+mlpv_soname(MLPV_BLAS_SONAME "${MLPV_BLAS_FILE}" "libblas.so.3")
+mlpv_soname(MLPV_CSDP_SONAME "${CSDP_LIBRARY}" "libsdp.so.0")
+message(STATUS "BLAS, LAPACK, CSDP: loaded at first use as ${MLPV_BLAS_SONAME}, ${MLPV_LAPACK_SONAME}, ${MLPV_CSDP_SONAME}")
+set(MLPV_DEPS PkgConfig::CJSON PkgConfig::NLOPT
   SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
-  ${CSDP_LIBRARY} ${CMAKE_DL_LIBS} m pthread)
+  ${CMAKE_DL_LIBS} m pthread)
 # MPI is optional: without it mlpv sweep runs in one process (src/sweep/sweep_mpi.c is left out)
 set(MLPV_HAVE_MPI OFF)
 if(MLPV_MPI)
@@ -137,7 +146,9 @@ foreach(layer IN LISTS MLPV_LAYERS)
   target_include_directories(mlpv_${layer} PRIVATE ${MLPV_PUBLIC_INCLUDE} ${MLPV_PRIVATE_INCLUDE_DIRS}
     ${CSDP_INCLUDE_DIR} ${MATIO_INCLUDE_DIRS} ${MPI_C_INCLUDE_DIRS})
   target_compile_definitions(mlpv_${layer} PRIVATE MLPV_LAYER=${rank} ${MLPV_LAYER_RANKS}
-    MLPV_MATIO_SONAME="${MLPV_MATIO_SONAME}" MLPV_MPI_SONAME="${MLPV_MPI_SONAME}")
+    MLPV_MATIO_SONAME="${MLPV_MATIO_SONAME}" MLPV_MPI_SONAME="${MLPV_MPI_SONAME}"
+    MLPV_LAPACK_SONAME="${MLPV_LAPACK_SONAME}" MLPV_BLAS_SONAME="${MLPV_BLAS_SONAME}"
+    MLPV_CSDP_SONAME="${MLPV_CSDP_SONAME}")
   target_link_libraries(mlpv_${layer} PRIVATE ${MLPV_DEPS})
   list(APPEND MLPV_OBJECTS $<TARGET_OBJECTS:mlpv_${layer}>)
   math(EXPR rank "${rank} + 1")
@@ -155,6 +166,9 @@ foreach(t mlpv mlpv_shared)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endforeach()
 target_link_libraries(mlpv PUBLIC ${MLPV_DEPS})
+# CSDP, loaded later, must bind its per-iteration hook user_exit to mlpv's
+# (lpv/lmi/sdp_csdp.c): a program linking libmlpv.a exports it. libmlpv.so exports it itself.
+target_link_options(mlpv INTERFACE "LINKER:--export-dynamic-symbol=user_exit")
 target_link_libraries(mlpv_shared PRIVATE ${MLPV_DEPS})
 
 file(GLOB MLPV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
@@ -173,7 +187,7 @@ set_target_properties(mlpv_cli mlpv_shared PROPERTIES BUILD_WITH_INSTALL_RPATH O
 
 # make install PREFIX=... (SPEC "Installing the library")
 file(RELATIVE_PATH MLPV_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
-set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsdp -ldl -lm -lpthread")
+set(MLPV_PC_PRIVATE_LIBS "-lsundials_cvode -lsundials_arkode -lsundials_nvecserial -lsundials_sunlinsoldense -lsundials_sunmatrixdense -ldl -lm -lpthread -Wl,--export-dynamic-symbol=user_exit")
 configure_file(cmake/mlpv.pc.in ${CMAKE_BINARY_DIR}/mlpv.pc @ONLY)
 install(TARGETS mlpv mlpv_shared EXPORT mlpvTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -19,9 +19,10 @@ add_dependencies(bench_rail mlpv_cli)
 add_executable(process_floor process_floor.c)
 target_link_options(process_floor PRIVATE -Wl,--no-as-needed)
 # the command's own NEEDED list (readelf -d build/mlpv): the SUNDIALS vector and dense
-# parts are linked into libsundials_cvode/arkode, the command does not name them
-target_link_libraries(process_floor PRIVATE PkgConfig::LAPACK PkgConfig::BLAS PkgConfig::CJSON
-  PkgConfig::NLOPT SUNDIALS::cvode SUNDIALS::arkode ${CSDP_LIBRARY} m)
+# parts are linked into libsundials_cvode/arkode, the command does not name them; BLAS,
+# LAPACK and CSDP are loaded at first use, not linked
+target_link_libraries(process_floor PRIVATE PkgConfig::CJSON
+  PkgConfig::NLOPT SUNDIALS::cvode SUNDIALS::arkode m)
 target_compile_definitions(bench_plots PRIVATE MLPV_BENCH_CLI="$<TARGET_FILE:mlpv_cli>"
   MLPV_BENCH_FLOOR="$<TARGET_FILE:process_floor>" MLPV_BENCH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 add_dependencies(bench_plots mlpv_cli process_floor)

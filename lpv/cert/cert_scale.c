@@ -3,7 +3,7 @@
  * solver with I <= P <= kappa I would otherwise spend kappa on units. */
 #include "cert_impl.h"
 
-#include "lapack_cert.h"
+#include "lapack.h"
 #include "mlpv/lyap.h"
 
 #include <math.h>

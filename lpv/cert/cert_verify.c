@@ -8,7 +8,7 @@
  * (Weyl: the exact M differs from fl(M) by at most E; 8 size eps covers dsyev itself). */
 #include "cert_impl.h"
 
-#include "lapack_cert.h"
+#include "lapack.h"
 
 #include <float.h>
 #include <math.h>

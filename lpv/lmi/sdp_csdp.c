@@ -17,6 +17,10 @@
 #include "util.h"
 
 #include <csdp/declarations.h>
+#include <dlfcn.h>
+#include <stdio.h>
+
+#include "lapack.h" /* after CSDP's header, which declares BLAS routines itself */
 
 #include <math.h>
 #include <pthread.h>
@@ -24,6 +28,53 @@
 #include <string.h>
 
 static pthread_mutex_t csdp_lock = PTHREAD_MUTEX_INITIALIZER;
+
+#ifndef MLPV_CSDP_SONAME
+#define MLPV_CSDP_SONAME "libsdp.so.0"
+#endif
+
+/* CSDP is loaded at the first solve, not linked: it needs LAPACK, which costs a process that
+ * solves no SDP most of its start-up (src/base/lapack.c). LAPACK is loaded first, so OpenBLAS
+ * is on one thread before CSDP uses it. The routines used, called through these pointers. */
+#define CSDP_ROUTINES(X)                                                                    \
+    X(initsoln) X(alloc_mat) X(alloc_mat_packed) X(makefill) X(sort_entries) X(sdp) \
+    X(free_mat) X(free_mat_packed)
+static struct {
+#define CSDP_FIELD(name) __typeof__(name) *name;
+    CSDP_ROUTINES(CSDP_FIELD)
+#undef CSDP_FIELD
+} csdp;
+static char csdp_why[512];
+static pthread_once_t csdp_once = PTHREAD_ONCE_INIT;
+
+static void csdp_load(void)
+{
+    mlpv__lapack();
+    /* RTLD_LOCAL: its own user_exit stays behind ours (below), which binds first when this
+     * program exports it (the command and libmlpv.so do) */
+    void *h = dlopen(MLPV_CSDP_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        const char *e = dlerror();
+        snprintf(csdp_why, sizeof csdp_why, "CSDP (%s, Debian package libsdp0) cannot be loaded: %s",
+                 MLPV_CSDP_SONAME, e ? e : "unknown error");
+        return;
+    }
+#define CSDP_GET(name)                                                                      \
+    if (!(*(void **)&csdp.name = dlsym(h, #name))) {                                        \
+        snprintf(csdp_why, sizeof csdp_why, "CSDP (%s) has no %s", MLPV_CSDP_SONAME, #name); \
+        return;                                                                             \
+    }
+    CSDP_ROUTINES(CSDP_GET)
+#undef CSDP_GET
+    csdp_why[0] = 0;
+}
+
+/* NULL once CSDP is ready, else why not. */
+static const char *csdp_error(void)
+{
+    pthread_once(&csdp_once, csdp_load);
+    return csdp.free_mat_packed && !csdp_why[0] ? NULL : csdp_why;
+}
 
 /* CSDP's iteration count. sdp() does not return it, but calls user_exit() (CSDP's hook that a
  * program may replace to stop the solver; libsdp's own returns 0) at the start of every pass of
@@ -224,18 +275,18 @@ static int run_csdp(csdp_prob *p, const mlpv_sdp_options *o, double *y, double *
     struct blockmatrix X, Z, work1, work2, work3, bestx, bestz, cholxinv, cholzinv, Zi, dZ, dX;
     struct constraintmatrix fill = {NULL};
     double *y0 = NULL;
-    initsoln(n, k, p->C, p->a, p->cons, &X, &y0, &Z);
-    alloc_mat(p->C, &work1), alloc_mat(p->C, &work2), alloc_mat(p->C, &work3);
-    alloc_mat_packed(p->C, &bestx), alloc_mat_packed(p->C, &bestz);
-    alloc_mat_packed(p->C, &cholxinv), alloc_mat_packed(p->C, &cholzinv);
-    alloc_mat(p->C, &Zi), alloc_mat(p->C, &dZ), alloc_mat(p->C, &dX);
+    csdp.initsoln(n, k, p->C, p->a, p->cons, &X, &y0, &Z);
+    csdp.alloc_mat(p->C, &work1), csdp.alloc_mat(p->C, &work2), csdp.alloc_mat(p->C, &work3);
+    csdp.alloc_mat_packed(p->C, &bestx), csdp.alloc_mat_packed(p->C, &bestz);
+    csdp.alloc_mat_packed(p->C, &cholxinv), csdp.alloc_mat_packed(p->C, &cholzinv);
+    csdp.alloc_mat(p->C, &Zi), csdp.alloc_mat(p->C, &dZ), csdp.alloc_mat(p->C, &dX);
     double *wv = malloc((size_t)nv * 9 * sizeof *wv), *kv = malloc((size_t)(k + 1) * 5 * sizeof *kv);
     double *O = malloc((size_t)ldam * ldam * sizeof *O);
     if (wv && kv && O && y0) {
-        makefill(k, p->C, p->cons, &fill, work1, printlevel);
-        sort_entries(k, p->C, p->cons);
+        csdp.makefill(k, p->C, p->cons, &fill, work1, printlevel);
+        csdp.sort_entries(k, p->C, p->cons);
         csdp_iterations = 0, csdp_y = y0;
-        ret = sdp(n, k, p->C, p->a, 0.0, p->cons, p->byblocks, fill, X, y0, Z, cholxinv,
+        ret = csdp.sdp(n, k, p->C, p->a, 0.0, p->cons, p->byblocks, fill, X, y0, Z, cholxinv,
                   cholzinv, pobj, dobj, work1, work2, work3, wv, wv + nv, wv + 2 * nv,
                   wv + 3 * nv, wv + 4 * nv, wv + 5 * nv, wv + 6 * nv, wv + 7 * nv, wv + 8 * nv,
                   bestx, kv, bestz, Zi, O, kv + (k + 1), dZ, dX, kv + 2 * (k + 1),
@@ -247,10 +298,10 @@ static int run_csdp(csdp_prob *p, const mlpv_sdp_options *o, double *y, double *
     }
     free_fill(fill);
     free(wv), free(kv), free(O), free(y0);
-    free_mat(X), free_mat(Z), free_mat(work1), free_mat(work2), free_mat(work3);
-    free_mat_packed(bestx), free_mat_packed(bestz);
-    free_mat_packed(cholxinv), free_mat_packed(cholzinv);
-    free_mat(Zi), free_mat(dZ), free_mat(dX);
+    csdp.free_mat(X), csdp.free_mat(Z), csdp.free_mat(work1), csdp.free_mat(work2), csdp.free_mat(work3);
+    csdp.free_mat_packed(bestx), csdp.free_mat_packed(bestz);
+    csdp.free_mat_packed(cholxinv), csdp.free_mat_packed(cholzinv);
+    csdp.free_mat(Zi), csdp.free_mat(dZ), csdp.free_mat(dX);
     return ret;
 }
 
@@ -277,6 +328,8 @@ mlpv_status mlpv_lmi_solve(mlpv_lmi *lmi, const mlpv_sdp_options *opts, double *
                          "%.0f MB)",
                          lmi->nvars, bytes / 1e6, MLPV_LMI_MAX_VARS,
                          (double)MLPV_LMI_MAX_BYTES / 1e6);
+    const char *why = csdp_error();
+    if (why) return MLPV_FAIL(err, MLPV_ESOLVER, "%s", why);
     csdp_prob p;
     memset(&p, 0, sizeof p);
     mlpv_status s = build(lmi, &p, err);

@@ -2,7 +2,7 @@
 #include "mlpv/norms.h"
 #include "norms_impl.h"
 
-#include "lapack_lpv.h"
+#include "lapack.h"
 #include "util.h"
 
 #include <complex.h>

@@ -1,7 +1,7 @@
 /* Continuous Lyapunov equations by Bartels-Stewart on the real Schur form. */
 #include "mlpv/lyap.h"
 
-#include "lapack_lpv.h"
+#include "lapack.h"
 
 #include <float.h>
 #include <math.h>

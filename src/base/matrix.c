@@ -1,7 +1,6 @@
 /* Dense matrices: allocation and thin checked wrappers over BLAS/LAPACK. */
 #include "mlpv/matrix.h"
 
-#include "blas_threads.h"
 #include "lapack.h"
 
 #include <math.h>
@@ -11,7 +10,6 @@
 mlpv_status mlpv_mat_alloc(mlpv_mat *m, int rows, int cols, mlpv_error *err)
 {
     if (!m) return MLPV_FAIL(err, MLPV_EINVAL, "matrix is NULL");
-    mlpv__blas_one_thread();
     memset(m, 0, sizeof *m);
     if (rows < 0 || cols < 0) return MLPV_FAIL(err, MLPV_EINVAL, "negative size %d x %d", rows, cols);
     size_t n = (size_t)rows * (size_t)cols;

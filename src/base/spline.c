@@ -3,7 +3,7 @@
  * a clamped end of a mode shape). */
 #include "spline.h"
 
-#include "lapack_models.h"
+#include "lapack.h"
 
 #include <stdlib.h>
 

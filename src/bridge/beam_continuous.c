@@ -10,7 +10,7 @@
  * coefficients are the null vector (SVD) of the assembled end and support conditions:
  * pinned ends (w = w'' = 0), at each inner support w = 0 on both sides, slope and moment
  * EI w'' continuous. Mass normalisation is analytic (Gram matrix of the basis). */
-#include "lapack_models.h"
+#include "lapack.h"
 #include "mlpv/continuum.h"
 
 #include <float.h>

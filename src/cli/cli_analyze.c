@@ -1,4 +1,5 @@
 /* mlpv analyze SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
+#include "lapack.h"
 #include "cli_analyze.h"
 #include "cli.h"
 #include "cli_analyze_lpv.h"
@@ -21,7 +22,6 @@
  * two oversubscribe the cores (seen: 40x slower with 5 workers on 2 cores). The command owns
  * the process, so it asks OpenBLAS, when that is the BLAS, to stay on the calling thread. */
 #if defined(__GNUC__)
-extern void openblas_set_num_threads(int n) __attribute__((weak));
 #endif
 
 static void usage(FILE *f)
@@ -206,9 +206,7 @@ int cli_run_analyze(const mlpv_scenario *sc, const char *dir, int quiet, int thr
      * analyze.compute without "eig" only drops eig.csv and the root loci (skipping the
      * matching of the curves would save 0.14 % of a sweep: bench/README.md, bench_analyze_eig) */
     o.eig = 1, o.h2 = a->h2, o.hinf = a->hinf, o.lyap = a->lyap, o.threads = threads;
-#if defined(__GNUC__)
-    if (threads > 1 && openblas_set_num_threads) openblas_set_num_threads(1);
-#endif
+    if (threads > 1) mlpv__blas_single();
     cli_progress *prog = cli_progress_start(label ? label : "analyzing", quiet);
     o.progress = prog ? on_progress : NULL, o.progress_ctx = prog;
     s = mlpv_analyze(p, &ch, &o, &r, &err);

@@ -1,4 +1,5 @@
 /* mlpv tune SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
+#include "lapack.h"
 #include "cli.h"
 #include "cli_certify.h"
 #include "cli_tune.h"
@@ -14,7 +15,6 @@
 
 /* see cli_analyze.c: OpenBLAS threads on top of ours oversubscribe the cores */
 #if defined(__GNUC__)
-extern void openblas_set_num_threads(int n) __attribute__((weak));
 #endif
 
 static void usage(FILE *f)
@@ -159,9 +159,7 @@ int cli_run_tune(const mlpv_scenario *sc, const char *dir, int quiet, int thread
     }
     if (threads > 0) spec->threads = threads;
     else if (spec->threads <= 0) spec->threads = DEFAULT_THREADS;
-#if defined(__GNUC__)
-    if (openblas_set_num_threads) openblas_set_num_threads(1);
-#endif
+    mlpv__blas_single();
     tune_progress tp = {cli_progress_start("tuning", quiet), ""};
     mlpv_tune_opts o = {progress_cb, &tp};
     s = mlpv_tune(sc->plant, spec, &o, r, &err);

@@ -7,6 +7,7 @@
 #include "mlpv/version.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void usage(FILE *f)
@@ -70,6 +71,10 @@ int main(int argc, char **argv)
             printf("mlpv %s\n", mlpv_version());
             return CLI_OK;
         }
+    /* mlpv owns the threads (docs/guide.md, "Threads"): OpenBLAS, loaded at its first call,
+     * then starts no pool of its own (ending it costs ~1.5 ms). Still single-threaded here,
+     * so setenv is safe; a value the user set is kept. */
+    setenv("OPENBLAS_NUM_THREADS", "1", 0);
     cli_cleanup_on_signals();
     if (!strcmp(cmd, "simulate")) return cli_simulate(argc - 1, argv + 1);
     if (!strcmp(cmd, "demo")) return cli_demo(argc - 1, argv + 1);

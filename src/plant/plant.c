@@ -1,7 +1,6 @@
 /* The LPV plant: interconnection of Eqs. (9)-(20) in the SPEC realization. */
 #include "mlpv/plant.h"
 
-#include "blas_threads.h"
 #include "mlpv/element.h"
 #include "plant_impl.h"
 
@@ -69,7 +68,6 @@ mlpv_status mlpv_plant_create(mlpv_continuum *cont, mlpv_vehicle *veh, int nveh,
 {
     if (!out) return MLPV_FAIL(err, MLPV_EINVAL, "output pointer is NULL");
     *out = NULL;
-    mlpv__blas_one_thread();
     if (!cont || !cont->eval || cont->nmodes < 1)
         return MLPV_FAIL(err, MLPV_EINVAL, "continuum is missing or has no modes");
     if (nveh < 0 || (nveh > 0 && !veh)) return MLPV_FAIL(err, MLPV_EINVAL, "vehicles are missing");

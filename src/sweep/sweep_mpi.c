@@ -14,6 +14,7 @@
  *   DONE (r -> 0)       int status + mlpv_error: r's last message
  * The rows are bytes of doubles, so rank 0 gets them bit for bit (ranks of one byte order
  * and floating point format: a homogeneous cluster). */
+#include "lapack.h"
 #include "sweep_impl.h"
 
 #include "lazy_mpi.h" /* MPI loaded when a sweep runs under a launcher */
@@ -23,7 +24,6 @@
 #include <string.h>
 #include <time.h>
 
-extern void openblas_set_num_threads(int n) __attribute__((weak));
 
 enum { TAG_REQ = 7301, TAG_WORK, TAG_ROW, TAG_DONE };
 
@@ -438,7 +438,7 @@ mlpv_status mlpv_sweep_run_mpi(const mlpv_sweep *sw, const mlpv_sweep_run_opts *
                                            "metrics differ): do all read the same scenario?");
     int nt = o->threads > 0 ? o->threads : 1;
     if (nt > 1024) nt = 1024;
-    if (openblas_set_num_threads) openblas_set_num_threads(1); /* the cases are the parallelism */
+    mlpv__blas_single(); /* the cases are the parallelism */
     local l = {.sw = sw, .o = o, .master = rank == 0, .ncases = mlpv_sweep_ncases(sw),
                .nslots = 2 * nt, .qcap = nt};
     mlpv_status s = MLPV_OK;

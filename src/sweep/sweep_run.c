@@ -2,13 +2,13 @@
  * hand the row over through a ring of slots allocated once; the calling thread passes the
  * rows to the callback one at a time, so the callback needs no lock and a slow one (a
  * journal's fdatasync) does not stop the workers until the ring is full. */
+#include "lapack.h"
 #include "sweep_impl.h"
 
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
-extern void openblas_set_num_threads(int n) __attribute__((weak));
 
 typedef struct {
     long index;
@@ -118,7 +118,7 @@ mlpv_status mlpv_sweep_run(const mlpv_sweep *sw, const mlpv_sweep_run_opts *o, m
     if (!sw || !o) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     int nt = o->threads > 0 ? o->threads : 1;
     if (nt > 1024) nt = 1024;
-    if (openblas_set_num_threads) openblas_set_num_threads(1); /* the cases are the parallelism */
+    mlpv__blas_single(); /* the cases are the parallelism */
     /* room for the rows that finish while the callback waits on a slow disk (an fdatasync
      * can take 50 ms), so the workers rarely wait for it */
     pool p = {.sw = sw, .o = o, .ncases = mlpv_sweep_ncases(sw), .nslots = 16 * nt + 64};

@@ -6,7 +6,6 @@
 #include "lpvsyn_impl.h"
 #include "lpvsyn_of_impl.h"
 #include "lapack.h"
-#include "lapack_models.h"
 #include "util.h"
 
 #include <math.h>

@@ -4,7 +4,6 @@
 #include "lpvsyn_of_impl.h"
 
 #include "lapack.h"
-#include "lapack_models.h"
 #include "mlpv/matrix.h"
 
 #include <math.h>

@@ -3,7 +3,7 @@
 #include "mlpv/lpvsyn.h"
 
 #include "cert_impl.h"
-#include "lapack_syn.h"
+#include "lapack.h"
 #include "lpvsyn_impl.h"
 #include "util.h"
 

@@ -23,11 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "lapack_lpv.h"
-
-void zgetrf_(const int *m, const int *n, double _Complex *a, const int *lda, int *ipiv, int *info);
-void zgetrs_(const char *trans, const int *n, const int *nrhs, const double _Complex *a,
-             const int *lda, const int *ipiv, double _Complex *b, const int *ldb, int *info);
+#include "lapack.h"
 
 typedef double _Complex cplx;
 

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "lapack_lpv.h"
+#include "lapack.h"
 
 static int stable_sel(const double *wr, const double *wi)
 {
