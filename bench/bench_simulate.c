@@ -280,19 +280,28 @@ static int run_scipy_rows(const char *py, const mlpv_plant *p, const char *metho
     return 0;
 }
 
+/* The rows of the work-precision runs, reused (mlpv_simulate_into, as a sweep's worker runs
+ * its crossings): what is timed is the crossing, not the first touch of 1.3 MB of fresh rows,
+ * which this VM charges 11-14 us a page (~330 pages, ~4 ms; bench/README). The reference run
+ * comes first and touches them. fresh: a result of its own instead, for the one line that
+ * shows that cost. */
+static mlpv_sim_result rows_res;
+
 /* One mlpv crossing with the method and rtol given (0: the defaults), its rows kept;
  * returns the best CPU time of reps runs. */
-static double mlpv_rows(const mlpv_plant *p, mlpv_sim_method method, int max_order, double rtol,
-                        int reps, trace *keep, long *steps)
+static double mlpv_rows_as(const mlpv_plant *p, mlpv_sim_method method, int max_order,
+                           double rtol, int reps, int fresh, trace *keep, long *steps)
 {
     mlpv_sim_options o;
     mlpv_sim_options_default(&o);
     o.points = points, o.npoints = 3, o.method = method, o.max_order = max_order, o.rtol = rtol;
     double best = INFINITY;
     for (int r = 0; r < reps; r++) {
-        mlpv_sim_result res;
+        mlpv_sim_result own, *rp = fresh ? &own : &rows_res;
         mlpv_error e;
-        if (mlpv_simulate(p, &o, &res, &e)) die("mlpv_simulate", &e);
+        if (fresh ? mlpv_simulate(p, &o, &own, &e) : mlpv_simulate_into(p, &o, &rows_res, &e))
+            die("mlpv_simulate", &e);
+        const mlpv_sim_result res = *rp;
         best = fmin(best, res.stats.cpu_seconds);
         if (r == reps - 1) {
             int nt = res.nt, m = res.ncontacts;
@@ -303,9 +312,15 @@ static double mlpv_rows(const mlpv_plant *p, mlpv_sim_method method, int max_ord
             memcpy(keep->W, res.W, (size_t)nt * m * sizeof(double));
             *steps = res.stats.steps;
         }
-        mlpv_sim_result_clear(&res);
+        if (fresh) mlpv_sim_result_clear(&own);
     }
     return best;
+}
+
+static double mlpv_rows(const mlpv_plant *p, mlpv_sim_method method, int max_order, double rtol,
+                        int reps, trace *keep, long *steps)
+{
+    return mlpv_rows_as(p, method, max_order, rtol, reps, 0, keep, steps);
 }
 
 /* Errors of a run against the reference, relative to the reference's peaks: the peak
@@ -367,6 +382,12 @@ static void work_precision(const mlpv_plant *p, const char *py, int quick)
         errors(p, &a, &ref, em[i]);
         printf("| mlpv rtol %.0e | %.2f | %ld | %.1e | %.1e | %.1e | %.1e |\n", rtols[i], 1e3 * tm[i],
                steps, em[i][0], em[i][1], em[i][2], em[i][3]);
+        trace_free(&a);
+    }
+    {
+        trace a;
+        double t = mlpv_rows_as(p, MLPV_SIM_AUTO, 0, 1e-6, 1, 1, &a, &steps);
+        printf("| (mlpv rtol 1e-06 into fresh rows) | %.2f | %ld | | | | |\n", 1e3 * t, steps);
         trace_free(&a);
     }
     /* mlpv's other implicit family: ARKODE's SDIRK 5-3-4 (MLPV_SIM_SDIRK), not the default */
@@ -615,5 +636,6 @@ int main(int argc, char **argv)
         printf("| %5d | %7.2f | %9.4g | %6.1f | %7.1fx | %8s | %10s | %s |\n", r->modes,
                1e3 * r->t_mlpv, r->h_rk4, 1e3 * r->t_rk4, r->t_rk4 / r->t_mlpv, sp, sr, tg);
     }
+    mlpv_sim_result_clear(&rows_res);
     return fails ? 1 : 0;
 }
