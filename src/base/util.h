@@ -28,4 +28,10 @@ int mlpv__control_bytes(const unsigned char *q);
 /* 1 if name holds a control character (mlpv__control_bytes), else 0. */
 int mlpv__has_control(const char *name);
 
+/* malloc(n) for a block of output rows, written whole: one of 512 kB or more is put on
+ * transparent huge pages where the kernel offers them (one fault per 2 MB instead of one
+ * per 4 kB: 6 MB of rows 16 ms -> 0.4 ms on a VM where a fault costs 13 us). free() frees
+ * it (rows_alloc.c). */
+void *mlpv__malloc_rows(unsigned long n);
+
 #endif

@@ -308,7 +308,7 @@ static void *hold(void *ptr, size_t need, size_t *held)
 {
     if (ptr && *held >= need) return ptr;
     free(ptr);
-    void *q = malloc(need ? need : 1);
+    void *q = mlpv__malloc_rows(need);
     *held = q ? need : 0;
     return q;
 }
