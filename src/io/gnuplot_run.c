@@ -388,6 +388,10 @@ int mlpv__gnuplot_start(const char *dir, const char *script, const char *png, ml
 mlpv_status mlpv__gnuplot_wait(int id, mlpv_error *err)
 {
     if (id >= JOBS) return MLPV_FAIL(err, MLPV_EINVAL, "no such plot");
+    pthread_mutex_lock(&mu);
+    int never = next_seq == 1; /* no job yet: the table (16 pages) stays untouched */
+    pthread_mutex_unlock(&mu);
+    if (never) return MLPV_OK;
     for (;;) { /* collect the matching running jobs, oldest first */
         pthread_mutex_lock(&mu);
         job *o = NULL;

@@ -18,24 +18,30 @@
 
 enum { FREE = 0, CLAIMED, READY };
 
-typedef struct {
-    atomic_int state;
-    char path[1200];
-} path_slot;
+#define PATH_LEN 1200
 
-static path_slot slot[SLOTS];
-static path_slot stage_dir, staged[STAGED];
+/* The states apart from the paths: a scan of the states touches one page, not one per slot
+ * (each page first touched costs a fault: 13 us on a VM). */
+typedef struct {
+    atomic_int *state;
+    char (*path)[PATH_LEN];
+} path_table;
+
+static atomic_int slot_state[SLOTS], staged_state[STAGED], dir_state;
+static char slot_path[SLOTS][PATH_LEN], staged_path[STAGED][PATH_LEN], dir_path[1][PATH_LEN];
+static const path_table slot = {slot_state, slot_path}, staged = {staged_state, staged_path},
+                        stage_dir = {&dir_state, dir_path};
 static atomic_int child[CHILDREN]; /* pids, 0: free */
 
-static int claim(path_slot *s, int n, const char *path)
+static int claim(const path_table *t, int n, const char *path)
 {
     size_t len = strlen(path);
-    if (len >= sizeof s[0].path) return -1;
+    if (len >= PATH_LEN) return -1;
     for (int i = 0; i < n; i++) {
         int expect = FREE;
-        if (atomic_compare_exchange_strong(&s[i].state, &expect, CLAIMED)) {
-            memcpy(s[i].path, path, len + 1);
-            atomic_store(&s[i].state, READY);
+        if (atomic_compare_exchange_strong(&t->state[i], &expect, CLAIMED)) {
+            memcpy(t->path[i], path, len + 1);
+            atomic_store(&t->state[i], READY);
             return i;
         }
     }
@@ -44,12 +50,12 @@ static int claim(path_slot *s, int n, const char *path)
 
 int mlpv__tmp_register(const char *path)
 {
-    return claim(slot, SLOTS, path); /* -1: more than SLOTS at once, not removed on a signal */
+    return claim(&slot, SLOTS, path); /* -1: more than SLOTS at once, not removed on a signal */
 }
 
 void mlpv__tmp_release(int id)
 {
-    if (id >= 0 && id < SLOTS) atomic_store(&slot[id].state, FREE);
+    if (id >= 0 && id < SLOTS) atomic_store(&slot.state[id], FREE);
 }
 
 int mlpv__tmp_stage_begin(const char *path)
@@ -59,23 +65,23 @@ int mlpv__tmp_stage_begin(const char *path)
 
 int mlpv__tmp_stage_is(const char *path)
 {
-    return atomic_load(&stage_dir.state) == READY && !strcmp(stage_dir.path, path);
+    return atomic_load(stage_dir.state) == READY && !strcmp(stage_dir.path[0], path);
 }
 
 void mlpv__tmp_stage_note(const char *path)
 {
-    if (atomic_load(&stage_dir.state) != READY) return;
-    size_t n = strlen(stage_dir.path);
-    if (strncmp(path, stage_dir.path, n) || path[n] != '/') return; /* not in the stage */
+    if (atomic_load(stage_dir.state) != READY) return;
+    size_t n = strlen(stage_dir.path[0]);
+    if (strncmp(path, stage_dir.path[0], n) || path[n] != '/') return; /* not in the stage */
     for (int i = 0; i < STAGED; i++) /* once per name */
-        if (atomic_load(&staged[i].state) == READY && !strcmp(staged[i].path, path)) return;
-    claim(staged, STAGED, path);
+        if (atomic_load(&staged.state[i]) == READY && !strcmp(staged.path[i], path)) return;
+    claim(&staged, STAGED, path);
 }
 
 void mlpv__tmp_stage_end(void)
 {
-    for (int i = 0; i < STAGED; i++) atomic_store(&staged[i].state, FREE);
-    atomic_store(&stage_dir.state, FREE);
+    for (int i = 0; i < STAGED; i++) atomic_store(&staged.state[i], FREE);
+    atomic_store(stage_dir.state, FREE);
 }
 
 int mlpv__tmp_child_register(int pid)
@@ -100,9 +106,9 @@ void mlpv_report_remove_temporaries(void)
         if (pid > 0 && kill(pid, SIGKILL) == 0) waitpid(pid, NULL, 0);
     }
     for (int i = 0; i < SLOTS; i++)
-        if (atomic_load(&slot[i].state) == READY) unlink(slot[i].path);
-    if (atomic_load(&stage_dir.state) != READY) return;
+        if (atomic_load(&slot.state[i]) == READY) unlink(slot.path[i]);
+    if (atomic_load(stage_dir.state) != READY) return;
     for (int i = 0; i < STAGED; i++)
-        if (atomic_load(&staged[i].state) == READY) unlink(staged[i].path);
-    rmdir(stage_dir.path);
+        if (atomic_load(&staged.state[i]) == READY) unlink(staged.path[i]);
+    rmdir(stage_dir.path[0]);
 }
