@@ -92,10 +92,11 @@ void cli_progress_set(cli_progress *p, double frac, const char *label);
 void cli_progress_done(cli_progress *p); /* clears the line; NULL accepted */
 
 /* Simulate a loaded scenario and write simulate.csv, simulate.json and the plots into
- * dir (created if missing). On success *sum (may be NULL) receives the summary, which
- * the caller frees. Prints a short report unless quiet. Returns an exit status. */
-int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const char *label,
-                     mlpv_sim_summary *sum);
+ * dir (created if missing), the summary and simulate.csv on `threads` threads (<= 0: the
+ * default, 2). On success *sum (may be NULL) receives the summary, which the caller
+ * frees. Prints a short report unless quiet. Returns an exit status. */
+int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
+                     const char *label, mlpv_sim_summary *sum);
 
 /* Work above CLI_SIZE_LIMIT bytes of memory or of result files (estimated from the rows,
  * points and states) is refused with "needs N GB" and CLI_USAGE, unless large. */

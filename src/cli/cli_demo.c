@@ -200,7 +200,7 @@ int cli_demo(int argc, char **argv)
         }
         snprintf(dir, sizeof dir, "%s/%s", base, CASE_NAME[k]);
         snprintf(label, sizeof label, "demo: %s suspension (%d of %d)", CASE_NAME[k], k + 1, NCASE);
-        if ((rc = cli_run_simulate(cs[k].sc, dir, 1, label, &cs[k].sum))) break;
+        if ((rc = cli_run_simulate(cs[k].sc, dir, 1, 0, label, &cs[k].sum))) break;
         cs[k].ok = 1;
         if (mlpv_report_write_text(dir, "scenario.json", text[k], &err)) {
             cli_report_error(NULL, &err);

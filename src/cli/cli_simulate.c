@@ -1,16 +1,22 @@
-/* mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [-q] */
+/* mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [--threads N] [-q] */
 #include "cli.h"
 
 #include "gnuplot_run.h"
 #include "mlpv/plot.h"
+#include "simulate_threads.h"
 
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
+/* as analyze and tune: the summary and simulate.csv after the integration, on 2 cores
+ * (measured: bench/README.md, bench_plots) */
+#define DEFAULT_THREADS 2
+
 static void usage(FILE *f)
 {
-    fputs("usage: mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [--no-plots] [--large] [-q]\n"
+    fputs("usage: mlpv simulate SCENARIO [-o DIR] [--set PATH=VALUE]... [--no-plots] [--threads N]\n"
+          "                     [--large] [-q]\n"
           "\n"
           "Time simulation of the scenario's plant from the unloaded bridge at t = 0.\n"
           "Writes into DIR:\n"
@@ -33,6 +39,8 @@ static void usage(FILE *f)
           "                        repeatable, applied in order before the scenario is checked\n"
           "  --no-plots            no PNGs and no .gp scripts (as simulate.plots: false), for\n"
           "                        scripted runs; those of an earlier run in DIR are removed\n"
+          "  --threads N           threads for the summary and simulate.csv after the\n"
+          "                        integration (default 2); the files do not depend on N\n"
           "  --large               run more than 4 GB of memory or of simulate.csv (refused without: \"needs N GB\")\n"
           "  -q, --quiet           print nothing but errors\n"
           "  -h, --help            this help\n"
@@ -58,9 +66,10 @@ static void progress_cb(void *ctx, double fraction)
     cli_progress_set(ctx, fraction, NULL);
 }
 
-int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const char *label,
-                     mlpv_sim_summary *sum_out)
+int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
+                     const char *label, mlpv_sim_summary *sum_out)
 {
+    if (threads <= 0) threads = DEFAULT_THREADS;
     mlpv_error err;
     mlpv_error_clear(&err);
     mlpv_sim_result res;
@@ -91,7 +100,7 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
                   err.message[0] ? err.message : mlpv_status_string(s));
         goto done;
     }
-    if ((s = mlpv_sim_summarize(p, &res, &sum, &err))) {
+    if ((s = mlpv__sim_summarize(p, &res, &sum, threads, &err))) {
         mlpv__stage_abort(&st);
         cli_report_error(sc->name, &err);
         goto done;
@@ -102,7 +111,7 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, const 
      * and the rest are written; the commit waits for it */
     if ((sc->plots && ((s = mlpv_plot_simulate(w, sc->name, p, &res, plotted, &err)) ||
                        (s = mlpv_plot_envelope(w, sc->name, p, &res, &sum, plotted, &err)))) ||
-        (s = mlpv_report_simulate_csv(w, p, &res, &sum, &err)) ||
+        (s = mlpv__report_simulate_csv(w, p, &res, &sum, threads, 0, &err)) ||
         (s = mlpv_report_simulate_json(w, sc->name, p, &res, &sum, &err)) ||
         (mlpv_report_has_road(p) && (s = mlpv_report_road_csv(w, p, &res, &err)))) {
         cli_stage_fail(&st, &err);
@@ -165,10 +174,10 @@ done:
 
 int cli_simulate(int argc, char **argv)
 {
-    const char *no_plots = NULL;
-    cli_extra_flag extra[] = {{"--no-plots", 0, &no_plots}};
+    const char *no_plots = NULL, *threads_s = NULL;
+    cli_extra_flag extra[] = {{"--no-plots", 0, &no_plots}, {"--threads", 1, &threads_s}};
     cli_args a;
-    int rc = cli_parse("simulate", argc, argv, extra, 1, &a);
+    int rc = cli_parse("simulate", argc, argv, extra, 2, &a);
     if (rc) return rc;
     if (a.help) {
         usage(stdout);
@@ -179,11 +188,14 @@ int cli_simulate(int argc, char **argv)
                   a.npos ? "expected one scenario file" : "missing the SCENARIO file");
         return CLI_USAGE;
     }
+    int threads = DEFAULT_THREADS;
+    if (threads_s && (rc = cli_threads_flag("simulate", threads_s, &threads))) return rc;
     mlpv_scenario *sc = NULL;
     char dir[1024];
     if ((rc = cli_open_scenario(&a, &sc, dir, sizeof dir))) return rc;
     if (no_plots) sc->plots = 0;
-    if (!(rc = cli_check_simulate_size(sc, a.large))) rc = cli_run_simulate(sc, dir, a.quiet, "simulating", NULL);
+    if (!(rc = cli_check_simulate_size(sc, a.large)))
+        rc = cli_run_simulate(sc, dir, a.quiet, threads, "simulating", NULL);
     mlpv_scenario_free(sc);
     return rc;
 }

@@ -1,6 +1,7 @@
 /* Allocation failure: every malloc, calloc and realloc the library makes is failed in turn
  * (the test is linked with --wrap for them, see tests/CMakeLists.txt) while a scenario is
- * parsed, simulated, summarised, analysed, its reports written and a controller evaluated. Each run must return
+ * parsed, simulated, summarised, analysed, its reports written and a controller evaluated (the summary
+ * and simulate.csv on one thread, then again on 3 threads as `mlpv simulate --threads 3`). Each run must return
  * an error status with a message, or succeed where the failed allocation has a fallback;
  * it must not crash, leave no temporary report file, and under AddressSanitizer it must
  * not leak or touch freed memory.
@@ -20,6 +21,8 @@
 #include "mlpv/report_analyze.h"
 #include "mlpv/scenario.h"
 #include "mlpv/synth.h"
+
+#include "io/simulate_threads.h"
 
 void *__real_malloc(size_t n);
 void *__real_calloc(size_t n, size_t m);
@@ -85,6 +88,10 @@ static mlpv_status pipeline(mlpv_error *err)
     if ((s = mlpv_report_simulate_csv(dir, sc->plant, &res, &sum, err)) ||
         (s = mlpv_report_simulate_json(dir, sc->name, sc->plant, &res, &sum, err)))
         goto done;
+    mlpv_sim_summary_clear(&sum), have_sum = 0; /* on threads: blocks of 2 rows, 11 rows */
+    if ((s = mlpv__sim_summarize(sc->plant, &res, &sum, 3, err))) goto done;
+    have_sum = 1;
+    if ((s = mlpv__report_simulate_csv(dir, sc->plant, &res, &sum, 3, 2, err))) goto done;
     const char *in[] = {"road"}, *out[] = {"w@10", "W"};
     if ((s = mlpv_lpv_channels_parse(sc->plant, in, 1, out, 2, &ch, err))) goto done;
     mlpv_analyze_opts o;

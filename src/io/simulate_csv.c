@@ -1,0 +1,134 @@
+/* simulate.csv (mlpv/report.h): the rows formatted on several threads in blocks, each
+ * into its own buffer, the buffers written in row order (simulate_threads.h). A long
+ * run's file has millions of numbers (~35 ns each by mlpv__fmt_g, the bulk of a process
+ * after its integration); a --large one gigabytes: never held whole. */
+#include "afile.h"
+#include "ordered_blocks.h"
+#include "simulate_threads.h"
+#include "util.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+/* The longest text of a number as %.10g, "-1.234567891e-308", and its comma. The buffers
+ * have room for MLPV_FMT_SIZE a number all the same (mlpv__fmt_g's contract). */
+#define CSV_NUMBER_TEXT 18
+
+typedef struct {
+    const mlpv_sim_result *res;
+    const mlpv_sim_summary *sum;
+    int rows; /* per block */
+    FILE *f;
+    char **buf; /* per slot: a block's text */
+    size_t *len;
+} csv_job;
+
+/* Rows [k0, k1) as printf's %.10g, by mlpv__fmt_g (no printf per number); returns the length. */
+static size_t format_rows(const mlpv_sim_result *res, const mlpv_sim_summary *sum, int k0, int k1,
+                          char *out)
+{
+    int np = res->npoints, m = res->ncontacts, mr = sum->ncontacts;
+    size_t n = 0;
+    for (int k = k0; k < k1; k++) {
+        size_t kp = (size_t)k * np, km = (size_t)k * m;
+#define CSV_NUM(x) (n += (size_t)mlpv__fmt_g(out + n, (x), 10), out[n++] = ',')
+        CSV_NUM(res->t[k]);
+        for (int i = 0; i < np; i++) CSV_NUM(res->w[kp + i]);
+        for (int j = 0; j < mr; j++) CSV_NUM(res->W[km + j]);
+        for (int i = 0; i < np; i++) CSV_NUM(res->v[kp + i]);
+        for (int i = 0; i < np; i++) CSV_NUM(res->a[kp + i]);
+        for (int j = 0; j < mr; j++) CSV_NUM(res->zeta[km + j]);
+        CSV_NUM(sum->w_static_mid[k]);
+        for (int j = mr; j < m; j++) CSV_NUM(res->W[km + j]); /* the actuators' forces */
+#undef CSV_NUM
+        out[n - 1] = '\n';
+    }
+    return n;
+}
+
+static int make_block(void *ctx, int block, int slot)
+{
+    csv_job *j = ctx;
+    int k0 = block * j->rows, k1 = k0 + j->rows < j->res->nt ? k0 + j->rows : j->res->nt;
+    j->len[slot] = format_rows(j->res, j->sum, k0, k1, j->buf[slot]);
+    return 0;
+}
+
+/* A failed write stops the file: the commit reports it (ferror) and removes it. */
+static int write_block(void *ctx, int block, int slot)
+{
+    csv_job *j = ctx;
+    (void)block;
+    return fwrite(j->buf[slot], 1, j->len[slot], j->f) != j->len[slot];
+}
+
+static void write_header(FILE *f, const mlpv_sim_result *res, const mlpv_sim_summary *sum)
+{
+    int np = res->npoints, m = res->ncontacts, mr = sum->ncontacts;
+    char lab[64];
+    fputs("t", f);
+    for (int i = 0; i < np; i++)
+        mlpv__report_point_label(lab, sizeof lab, "w", res->points[i]), fprintf(f, ",%s", lab);
+    for (int j = 0; j < mr; j++)
+        fprintf(f, ",W%d", j + 1);
+    for (int i = 0; i < np; i++)
+        mlpv__report_point_label(lab, sizeof lab, "v", res->points[i]), fprintf(f, ",%s", lab);
+    for (int i = 0; i < np; i++)
+        mlpv__report_point_label(lab, sizeof lab, "a", res->points[i]), fprintf(f, ",%s", lab);
+    for (int j = 0; j < mr; j++)
+        fprintf(f, ",pos%d", j + 1);
+    mlpv__report_point_label(lab, sizeof lab, "w_static", sum->mid);
+    fprintf(f, ",%s", lab);
+    for (int j = mr; j < m; j++)
+        fprintf(f, ",actuator%d", j - mr + 1);
+    fputc('\n', f);
+}
+
+mlpv_status mlpv__report_simulate_csv(const char *dir, const mlpv_plant *p,
+                                      const mlpv_sim_result *res, const mlpv_sim_summary *sum,
+                                      int threads, int block_rows, mlpv_error *err)
+{
+    if (!dir || !p || !res || !sum) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    if (threads < 1) threads = 1;
+    if (threads > MLPV_BLOCKS_MAX_THREADS) threads = MLPV_BLOCKS_MAX_THREADS;
+    /* blocks of at most MLPV_CSV_BLOCK_TEXT of text; their buffers with room for
+     * MLPV_FMT_SIZE bytes a number as it is written (its NUL overwritten by the comma) */
+    size_t cols = 2 + 3 * (size_t)res->npoints + 2 * (size_t)res->ncontacts;
+    size_t row_max = cols * (MLPV_FMT_SIZE + 1), row_text = cols * CSV_NUMBER_TEXT;
+    int nt = res->nt, rows = block_rows;
+    if (rows <= 0) rows = row_text < MLPV_CSV_BLOCK_TEXT ? (int)(MLPV_CSV_BLOCK_TEXT / row_text) : 1;
+    if (rows > nt) rows = nt > 0 ? nt : 1;
+    int nblocks = nt > 0 ? (int)(((size_t)nt + (size_t)rows - 1) / (size_t)rows) : 0;
+    int slots = threads == 1 ? 1 : 2 * threads; /* one made while one is written, a thread */
+    if (slots > nblocks) slots = nblocks ? nblocks : 1;
+    mlpv__afile a;
+    mlpv_status s = mlpv__afile_open(&a, dir, "simulate.csv", err);
+    if (s) return s;
+    write_header(a.f, res, sum);
+    csv_job j = {.res = res, .sum = sum, .rows = rows, .f = a.f};
+    j.buf = calloc((size_t)slots, sizeof *j.buf), j.len = calloc((size_t)slots, sizeof *j.len);
+    int ok = j.buf && j.len;
+    for (int i = 0; ok && i < slots; i++) ok = (j.buf[i] = malloc((size_t)rows * row_max + 1)) != NULL;
+    if (!ok) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: %d buffers of %d rows", slots, rows);
+    } else {
+        mlpv__blocks b = {.nblocks = nblocks, .threads = threads, .slots = slots,
+                          .make = make_block, .use = write_block, .ctx = &j};
+        if (mlpv__blocks_run(&b, NULL) < 0)
+            s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: cannot start its threads");
+    }
+    for (int i = 0; j.buf && i < slots; i++) free(j.buf[i]);
+    free(j.buf), free(j.len);
+    if (s) {
+        mlpv__afile_abort(&a);
+        return s;
+    }
+    return mlpv__afile_commit(&a, err); /* a failed write: the message, nothing in DIR */
+}
+
+mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,
+                                     const mlpv_sim_result *res, const mlpv_sim_summary *sum,
+                                     mlpv_error *err)
+{
+    return mlpv__report_simulate_csv(dir, p, res, sum, 1, 0, err);
+}
