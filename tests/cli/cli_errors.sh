@@ -123,24 +123,33 @@ check modal_overflow 1 'non-finite' "" -- "$MLPV" simulate good.json -o out_over
     --set 'vehicles[0]={"model": "force", "mass": 1000, "position": 0, "speed": 20}'
 check step_budget_bad 2 'simulate.max_steps' "" -- "$MLPV" simulate good.json -q --set simulate.max_steps=5
 check analyze_bad_threads 2 '--threads' "" -- "$MLPV" analyze good.json --threads 0
+check simulate_bad_threads 2 '--threads: expected an integer in 1..256' out_bt -- "$MLPV" simulate good.json -o out_bt --threads 257
 check tune_no_section 2 'has no tune section' "" -- "$MLPV" tune good.json
 
 # A write that fails half way (file size limit) leaves the previous good result intact
-# and no temporary file behind.
+# and no temporary file behind: with plots (simulate_plot.bin fails), and without, at the
+# first block of simulate.csv (8 kB) and after a few (300 kB of its 650 kB), its rows
+# formatted on one thread and on three.
 "$MLPV" simulate good.json -o keep -q || fail "simulate into keep/"
 before=$(cat keep/simulate.csv keep/simulate.json | cksum)
-ncase=$((ncase + 1))
-(
-    trap '' XFSZ
-    ulimit -f 8
-    exec "$MLPV" simulate good.json -o keep -q --set simulate.output_step=0.0005
-) >write_fail.stdout 2>write_fail.stderr
-rc=$?
-[ $rc -eq 1 ] || fail "write_fail: exit $rc, expected 1: $(cat write_fail.stderr)"
-grep -q 'cannot write' write_fail.stderr || fail "write_fail: message: $(cat write_fail.stderr)"
-[ "$(cat keep/simulate.csv keep/simulate.json | cksum)" = "$before" ] || fail "write_fail: previous result clobbered"
-if ls -A keep | grep -q '\.tmp\.'; then fail "write_fail: temporary file left: $(ls -A keep)"; fi
-echo "ok: write_fail: $(head -n 1 write_fail.stderr)"
+for run in "8 2 --plots" "8 1 --no-plots" "8 3 --no-plots" "300 1 --no-plots" "300 3 --no-plots"; do
+    read -r limit threads plots <<<"$run"
+    extra=()
+    [ "$plots" = --no-plots ] && extra=(--no-plots)
+    ncase=$((ncase + 1))
+    (
+        trap '' XFSZ
+        ulimit -f "$limit"
+        exec "$MLPV" simulate good.json -o keep -q --set simulate.output_step=0.0005 --threads "$threads" "${extra[@]}"
+    ) >write_fail.stdout 2>write_fail.stderr
+    rc=$?
+    w="write_fail ($run)"
+    [ $rc -eq 1 ] || fail "$w: exit $rc, expected 1: $(cat write_fail.stderr)"
+    grep -q 'cannot write' write_fail.stderr || fail "$w: message: $(cat write_fail.stderr)"
+    [ "$(cat keep/simulate.csv keep/simulate.json | cksum)" = "$before" ] || fail "$w: previous result clobbered"
+    if ls -A keep | grep -q '\.tmp\.\|\.mlpv-run'; then fail "$w: temporary file left: $(ls -A keep)"; fi
+    echo "ok: $w: $(head -n 1 write_fail.stderr)"
+done
 
 # A bad scenario run into a folder with a good result leaves it alone.
 check bad_into_good 2 'vehicles\[0\]\.mass' "" -- "$MLPV" simulate negative_mass.json -o keep
