@@ -2,7 +2,11 @@
  * examples/paper_hard.json and examples/train_hslm_a1.json, best of --reps runs each:
  *   - the integration in this process (mlpv_simulate, the result's rows filled),
  *   - the process without plots (`mlpv simulate EX -q --no-plots`: load, integrate,
- *     summarise, write simulate.csv and simulate.json through the staging folder),
+ *     summarise, write simulate.csv and simulate.json through the staging folder), with
+ *     --threads 1 and --threads 2 (the summary and simulate.csv on threads after the
+ *     integration),
+ *   - with --before PATH, the same without plots by another build of mlpv (one without
+ *     --threads: main before it), in the same run as the baseline of the threads,
  *   - the process with plots (one gnuplot started before the integration, fed
  *     simulate.gp, positions.gp as they are written, drawing while simulate.csv is),
  *   - with --old, the old way's plotting as the baseline of the plots: gnuplot on a script
@@ -102,13 +106,15 @@ static void write_old_script(const char *dir, char *path, size_t size)
 int main(int argc, char **argv)
 {
     const char *mlpv = MLPV_BENCH_CLI;
+    const char *before = NULL;
     int reps = 5, old = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--reps") && i + 1 < argc) reps = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--mlpv") && i + 1 < argc) mlpv = argv[++i];
+        else if (!strcmp(argv[i], "--before") && i + 1 < argc) before = argv[++i];
         else if (!strcmp(argv[i], "--old")) old = 1;
         else {
-            fprintf(stderr, "usage: bench_plots [--reps N] [--mlpv PATH] [--old]\n");
+            fprintf(stderr, "usage: bench_plots [--reps N] [--mlpv PATH] [--before PATH] [--old]\n");
             return 2;
         }
     }
@@ -127,8 +133,10 @@ int main(int argc, char **argv)
     printf("floor (links the command's libraries, does nothing): %.1f ms wall, %.1f ms cpu; "
            "mlpv --version: %.1f ms wall, %.1f ms cpu\n",
            1e3 * fw, 1e3 * fc, 1e3 * vw, 1e3 * vc);
-    printf("%-20s %6s %19s %24s %24s%s\n", "example", "rows", "integrate wall/cpu",
-           "no plots wall/cpu (x)", "plots wall/cpu (x)", old ? "   old plots (full CSV)" : "");
+    printf("%-20s %6s %19s %33s %33s%s %33s%s\n", "example", "rows", "integrate wall/cpu",
+           "no plots, 1 thread wall/cpu (x)", "no plots, 2 threads wall/cpu (x)",
+           before ? "   no plots, --before wall/cpu (x)" : "", "plots wall/cpu (x)",
+           old ? "   old plots (full CSV)" : "");
     const char *ex[] = {"paper_hard.json", "train_hslm_a1.json", "train_hslm_a1.json"};
     const char *set[] = {NULL, NULL, "simulate.output_step=2.5e-4"};
     const char *label[] = {"paper_hard", "train_hslm_a1", "train, 0.25 ms step"};
@@ -137,13 +145,24 @@ int main(int argc, char **argv)
         snprintf(file, sizeof file, "%s/%s", MLPV_BENCH_EXAMPLES, ex[e]);
         snprintf(outdir, sizeof outdir, "%s/%d", dir, e);
         int rows = 0;
-        double tw, tc, w0, c0, w1, c1, w2 = NAN, c2 = NAN;
+        double tw, tc, w0[3], c0[3], w1, c1, w2 = NAN, c2 = NAN;
         integrate(file, set[e], reps, &rows, &tw, &tc);
-        char *a0[] = {(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", outdir, "--set",
-                      (char *)set[e], NULL};
+        /* no plots on 1 and 2 threads, and by the --before build (no --threads flag) */
+        char *a0[3][12] = {{(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", outdir,
+                            "--threads", "1", "--set", (char *)set[e], NULL},
+                           {(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", outdir,
+                            "--threads", "2", "--set", (char *)set[e], NULL},
+                           {(char *)before, "simulate", file, "-q", "--no-plots", "-o", outdir,
+                            "--set", (char *)set[e], NULL}};
         char *a1[] = {(char *)mlpv, "simulate", file, "-q", "-o", outdir, "--set", (char *)set[e], NULL};
-        if (!set[e]) a0[7] = a1[6] = NULL;
-        run_best(a0, reps, &w0, &c0);
+        if (!set[e]) a0[0][9] = a0[1][9] = a0[2][7] = a1[6] = NULL;
+        for (int k = 0; k < 3; k++) w0[k] = c0[k] = NAN;
+        for (int r = 0; r < reps; r++) /* interleaved: the same load for each */
+            for (int k = 0; k < (before ? 3 : 2); k++) {
+                double w, c;
+                run_best(a0[k], 1, &w, &c);
+                w0[k] = r ? fmin(w0[k], w) : w, c0[k] = r ? fmin(c0[k], c) : c;
+            }
         run_best(a1, reps, &w1, &c1);
         char gnuplot[1024];
         if (old && mlpv__gnuplot_find(gnuplot, sizeof gnuplot)) {
@@ -153,9 +172,10 @@ int main(int argc, char **argv)
             char *a3[] = {gnuplot, "-e", cd, gp, NULL};
             run_best(a3, reps, &w2, &c2);
         }
-        printf("%-20s %6d %8.1f/%5.1f ms %7.1f/%6.1f ms %4.1f/%3.1fx %7.1f/%6.1f ms %4.1f/%3.1fx", label[e],
-               rows, 1e3 * tw, 1e3 * tc, 1e3 * w0, 1e3 * c0, w0 / tw, c0 / tc, 1e3 * w1, 1e3 * c1,
-               w1 / tw, c1 / tc);
+        printf("%-20s %6d %8.1f/%5.1f ms", label[e], rows, 1e3 * tw, 1e3 * tc);
+        for (int k = 0; k < (before ? 3 : 2); k++)
+            printf(" %13.1f/%6.1f ms %4.1f/%3.1fx", 1e3 * w0[k], 1e3 * c0[k], w0[k] / tw, c0[k] / tc);
+        printf(" %13.1f/%6.1f ms %4.1f/%3.1fx", 1e3 * w1, 1e3 * c1, w1 / tw, c1 / tc);
         if (old) printf(" %8.1f/%6.1f ms %4.0fx", 1e3 * w2, 1e3 * c2, w2 / tw);
         printf("\n");
     }
