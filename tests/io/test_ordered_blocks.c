@@ -34,9 +34,9 @@ typedef struct {
 
 static long work(int block) /* a few microseconds, the block's own result */
 {
-    volatile long x = block;
-    for (int i = 0; i < 2000 + 37 * (block % 11); i++) x = x * 31 + i;
-    return (long)block * 1000003 + (x & 1);
+    volatile unsigned long x = (unsigned long)block;
+    for (int i = 0; i < 2000 + 37 * (block % 11); i++) x = x * 31 + (unsigned long)i;
+    return (long)block * 1000003 + (long)(x & 1);
 }
 
 static int make(void *ctx, int block, int slot)
