@@ -100,6 +100,13 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int th
                   err.message[0] ? err.message : mlpv_status_string(s));
         goto done;
     }
+    /* the plots first, simulate.png and positions.png before the summary (they need none):
+     * gnuplot draws them from their own plot-sized data while the summary, simulate.csv and
+     * the rest are computed and written; the commit waits for it */
+    if (sc->plots && (s = mlpv_plot_simulate(w, sc->name, p, &res, plotted, &err))) {
+        cli_stage_fail(&st, &err);
+        goto done;
+    }
     if ((s = mlpv__sim_summarize(p, &res, &sum, threads, &err))) {
         mlpv__stage_abort(&st);
         cli_report_error(sc->name, &err);
@@ -107,10 +114,7 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int th
     }
     have_sum = 1;
     int envelope = res.npoints >= MLPV_PLOT_ENVELOPE_MIN_POINTS;
-    /* the plots first: gnuplot draws them from their own plot-sized data while simulate.csv
-     * and the rest are written; the commit waits for it */
-    if ((sc->plots && ((s = mlpv_plot_simulate(w, sc->name, p, &res, plotted, &err)) ||
-                       (s = mlpv_plot_envelope(w, sc->name, p, &res, &sum, plotted, &err)))) ||
+    if ((sc->plots && (s = mlpv_plot_envelope(w, sc->name, p, &res, &sum, plotted, &err))) ||
         (s = mlpv__report_simulate_csv(w, p, &res, &sum, threads, 0, &err)) ||
         (s = mlpv_report_simulate_json(w, sc->name, p, &res, &sum, &err)) ||
         (mlpv_report_has_road(p) && (s = mlpv_report_road_csv(w, p, &res, &err)))) {
