@@ -5,8 +5,9 @@
  *     summarise, write simulate.csv and simulate.json through the staging folder), with
  *     --threads 1 and --threads 2 (the summary and simulate.csv on threads after the
  *     integration),
- *   - with --before PATH, the same without plots by another build of mlpv (one without
- *     --threads: main before it), in the same run as the baseline of the threads,
+ *   - with --before PATH, the same without and with plots by another build of mlpv (one
+ *     without --threads: main before it), interleaved with this build's runs rep by rep,
+ *     as the baseline of the change,
  *   - the process with plots (one gnuplot started before the integration, fed
  *     simulate.gp, positions.gp as they are written, drawing while simulate.csv is),
  *   - with --old, the old way's plotting as the baseline of the plots: gnuplot on a script
@@ -133,10 +134,16 @@ int main(int argc, char **argv)
     printf("floor (links the command's libraries, does nothing): %.1f ms wall, %.1f ms cpu; "
            "mlpv --version: %.1f ms wall, %.1f ms cpu\n",
            1e3 * fw, 1e3 * fc, 1e3 * vw, 1e3 * vc);
-    printf("%-20s %6s %19s %33s %33s%s %33s%s\n", "example", "rows", "integrate wall/cpu",
-           "no plots, 1 thread wall/cpu (x)", "no plots, 2 threads wall/cpu (x)",
-           before ? "   no plots, --before wall/cpu (x)" : "", "plots wall/cpu (x)",
-           old ? "   old plots (full CSV)" : "");
+    /* the processes timed, interleaved rep by rep so that each sees the same load: no plots
+     * on 1 and 2 threads, with plots (2 threads, the default), and by the --before build
+     * (without --threads) no plots and plots */
+    enum { NOPLOT_1, NOPLOT_2, PLOTS, NOPLOT_BEFORE, PLOTS_BEFORE, NRUN };
+    const char *head[NRUN] = {"no plots, 1 thread", "no plots, 2 threads", "plots",
+                              "no plots, --before", "plots, --before"};
+    int nrun = before ? NRUN : PLOTS + 1;
+    printf("%-20s %6s %19s", "example", "rows", "integrate wall/cpu");
+    for (int k = 0; k < nrun; k++) printf(" %21s wall/cpu (x)", head[k]);
+    printf("%s\n", old ? "   old plots (full CSV)" : "");
     const char *ex[] = {"paper_hard.json", "train_hslm_a1.json", "train_hslm_a1.json"};
     const char *set[] = {NULL, NULL, "simulate.output_step=2.5e-4"};
     const char *label[] = {"paper_hard", "train_hslm_a1", "train, 0.25 ms step"};
@@ -145,25 +152,25 @@ int main(int argc, char **argv)
         snprintf(file, sizeof file, "%s/%s", MLPV_BENCH_EXAMPLES, ex[e]);
         snprintf(outdir, sizeof outdir, "%s/%d", dir, e);
         int rows = 0;
-        double tw, tc, w0[3], c0[3], w1, c1, w2 = NAN, c2 = NAN;
+        double tw, tc, w0[NRUN], c0[NRUN], w2 = NAN, c2 = NAN;
         integrate(file, set[e], reps, &rows, &tw, &tc);
-        /* no plots on 1 and 2 threads, and by the --before build (no --threads flag) */
-        char *a0[3][12] = {{(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", outdir,
-                            "--threads", "1", "--set", (char *)set[e], NULL},
-                           {(char *)mlpv, "simulate", file, "-q", "--no-plots", "-o", outdir,
-                            "--threads", "2", "--set", (char *)set[e], NULL},
-                           {(char *)before, "simulate", file, "-q", "--no-plots", "-o", outdir,
-                            "--set", (char *)set[e], NULL}};
-        char *a1[] = {(char *)mlpv, "simulate", file, "-q", "-o", outdir, "--set", (char *)set[e], NULL};
-        if (!set[e]) a0[0][9] = a0[1][9] = a0[2][7] = a1[6] = NULL;
-        for (int k = 0; k < 3; k++) w0[k] = c0[k] = NAN;
-        for (int r = 0; r < reps; r++) /* interleaved: the same load for each */
-            for (int k = 0; k < (before ? 3 : 2); k++) {
+        char *av[NRUN][12];
+        for (int k = 0; k < NRUN; k++) {
+            int n = 0, mine = k < NOPLOT_BEFORE;
+            av[k][n++] = (char *)(mine ? mlpv : before);
+            av[k][n++] = "simulate", av[k][n++] = file, av[k][n++] = "-q";
+            av[k][n++] = "-o", av[k][n++] = outdir;
+            if (k == NOPLOT_1 || k == NOPLOT_2 || k == NOPLOT_BEFORE) av[k][n++] = "--no-plots";
+            if (k == NOPLOT_1 || k == NOPLOT_2) av[k][n++] = "--threads", av[k][n++] = k == NOPLOT_2 ? "2" : "1";
+            if (set[e]) av[k][n++] = "--set", av[k][n++] = (char *)set[e];
+            av[k][n] = NULL;
+        }
+        for (int r = 0; r < reps; r++)
+            for (int k = 0; k < nrun; k++) {
                 double w, c;
-                run_best(a0[k], 1, &w, &c);
+                run_best(av[k], 1, &w, &c);
                 w0[k] = r ? fmin(w0[k], w) : w, c0[k] = r ? fmin(c0[k], c) : c;
             }
-        run_best(a1, reps, &w1, &c1);
         char gnuplot[1024];
         if (old && mlpv__gnuplot_find(gnuplot, sizeof gnuplot)) {
             write_old_script(outdir, gp, sizeof gp);
@@ -173,9 +180,8 @@ int main(int argc, char **argv)
             run_best(a3, reps, &w2, &c2);
         }
         printf("%-20s %6d %8.1f/%5.1f ms", label[e], rows, 1e3 * tw, 1e3 * tc);
-        for (int k = 0; k < (before ? 3 : 2); k++)
+        for (int k = 0; k < nrun; k++)
             printf(" %13.1f/%6.1f ms %4.1f/%3.1fx", 1e3 * w0[k], 1e3 * c0[k], w0[k] / tw, c0[k] / tc);
-        printf(" %13.1f/%6.1f ms %4.1f/%3.1fx", 1e3 * w1, 1e3 * c1, w1 / tw, c1 / tc);
         if (old) printf(" %8.1f/%6.1f ms %4.0fx", 1e3 * w2, 1e3 * c2, w2 / tw);
         printf("\n");
     }
