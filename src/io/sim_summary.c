@@ -164,6 +164,7 @@ typedef struct {
     double *xdot;           /* slots x nx */
     body_max *bm;           /* slots x nveh */
     char *has;              /* nveh: has a body state (the summary's maxima change meanwhile) */
+    double *on_pos, *on_d;  /* slots x ncontacts: the row's contacts on the span, their d_j */
     mlpv_status *st;        /* per slot: a failed block's status and message */
     mlpv_error *errs;
 } rows_job;
@@ -186,9 +187,17 @@ static int rows_make(void *ctx, int block, int slot)
             wm = res->w[(size_t)k * np + j->imid];
         else
             mlpv_plant_bridge(p, res->x + (size_t)k * nx, NULL, sum->mid, &wm, NULL, NULL);
+        /* the static loads on the span: off it a contact's shapes are exactly zero (the plant
+         * skips them too: plant_geometry.c), so leaving them out changes no bit of the sum
+         * and spares most evaluations of a long train's */
+        const double *zeta = res->zeta + (size_t)k * m;
+        double *on_pos = j->on_pos + (size_t)slot * (size_t)m, *on_d = j->on_d + (size_t)slot * (size_t)m;
+        int non = 0;
+        for (int c = 0; c < m; c++)
+            if (zeta[c] >= 0 && zeta[c] <= p->cont->length) on_pos[non] = zeta[c], on_d[non++] = p->d[c];
         mlpv_status s;
-        if (m > 0 && (s = mlpv_continuum_static(p->cont, m, res->zeta + (size_t)k * m, p->d,
-                                                sum->mid, &ws, &j->errs[slot]))) {
+        if (m > 0 && (s = mlpv_continuum_static(p->cont, non, on_pos, on_d, sum->mid, &ws,
+                                                &j->errs[slot]))) {
             j->st[slot] = s;
             return 1 + slot; /* where the message is */
         }
@@ -238,8 +247,10 @@ static mlpv_status per_row(const mlpv_plant *p, const mlpv_sim_result *res, mlpv
     j.bm = malloc(ns * nv * sizeof *j.bm);
     j.st = calloc(ns, sizeof *j.st), j.errs = calloc(ns, sizeof *j.errs);
     j.has = malloc(nv);
+    j.on_pos = malloc(ns * (size_t)(res->ncontacts ? res->ncontacts : 1) * sizeof *j.on_pos);
+    j.on_d = malloc(ns * (size_t)(res->ncontacts ? res->ncontacts : 1) * sizeof *j.on_d);
     for (int v = 0; j.has && v < p->nveh; v++) j.has[v] = !isnan(sum->max_body_acc[v]);
-    mlpv_status s = j.work && j.xdot && j.bm && j.st && j.errs && j.has
+    mlpv_status s = j.work && j.xdot && j.bm && j.st && j.errs && j.has && j.on_pos && j.on_d
                         ? MLPV_OK
                         : MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary");
     for (int i = 0; !s && sum->nbody && i < slots; i++) s = mlpv_plant_work_create(p, &j.work[i], err);
@@ -256,6 +267,7 @@ static mlpv_status per_row(const mlpv_plant *p, const mlpv_sim_result *res, mlpv
     }
     for (int i = 0; j.work && i < slots; i++) mlpv_plant_work_free(j.work[i]);
     free(j.work), free(j.xdot), free(j.bm), free(j.st), free(j.errs), free(j.has);
+    free(j.on_pos), free(j.on_d);
     return s;
 }
 
