@@ -7,31 +7,63 @@
 #include "simulate_threads.h"
 #include "util.h"
 
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* The longest text of a number as %.10g, "-1.234567891e-308", and its comma. The buffers
  * have room for MLPV_FMT_SIZE a number all the same (mlpv__fmt_g's contract). */
 #define CSV_NUMBER_TEXT 18
 
+/* A column's number in the row above, within the block: the same double has the same
+ * text, copied instead of formatted again (a train's forces and positions off the span
+ * repeat row after row: 45 % of the long train's numbers). */
+typedef struct {
+    uint64_t bits;
+    size_t at, len; /* its text in the block's buffer */
+} csv_prev;
+
 typedef struct {
     const mlpv_sim_result *res;
     const mlpv_sim_summary *sum;
     int rows; /* per block */
+    size_t cols;
     FILE *f;
     char **buf; /* per slot: a block's text */
     size_t *len;
+    csv_prev *prev; /* slots x cols */
 } csv_job;
 
-/* Rows [k0, k1) as printf's %.10g, by mlpv__fmt_g (no printf per number); returns the length. */
+/* x's text at out + *n, then a comma: as printf's %.10g, by mlpv__fmt_g (no printf per
+ * number), or copied from the row above when x is the same double (same = in the block). */
+static void put_number(char *out, size_t *n, double x, csv_prev *pv, int same_block)
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    size_t at = *n, len;
+    if (same_block && pv->bits == bits) {
+        len = pv->len;
+        memcpy(out + at, out + pv->at, len); /* earlier in the buffer: no overlap */
+    } else {
+        len = (size_t)mlpv__fmt_g(out + at, x, 10);
+    }
+    pv->bits = bits, pv->at = at, pv->len = len;
+    out[at + len] = ',';
+    *n = at + len + 1;
+}
+
+/* Rows [k0, k1) into out; returns the length. */
 static size_t format_rows(const mlpv_sim_result *res, const mlpv_sim_summary *sum, int k0, int k1,
-                          char *out)
+                          char *out, csv_prev *prev)
 {
     int np = res->npoints, m = res->ncontacts, mr = sum->ncontacts;
     size_t n = 0;
     for (int k = k0; k < k1; k++) {
         size_t kp = (size_t)k * np, km = (size_t)k * m;
-#define CSV_NUM(x) (n += (size_t)mlpv__fmt_g(out + n, (x), 10), out[n++] = ',')
+        csv_prev *pv = prev;
+        int same = k > k0;
+#define CSV_NUM(x) put_number(out, &n, (x), pv++, same)
         CSV_NUM(res->t[k]);
         for (int i = 0; i < np; i++) CSV_NUM(res->w[kp + i]);
         for (int j = 0; j < mr; j++) CSV_NUM(res->W[km + j]);
@@ -50,7 +82,7 @@ static int make_block(void *ctx, int block, int slot)
 {
     csv_job *j = ctx;
     int k0 = block * j->rows, k1 = k0 + j->rows < j->res->nt ? k0 + j->rows : j->res->nt;
-    j->len[slot] = format_rows(j->res, j->sum, k0, k1, j->buf[slot]);
+    j->len[slot] = format_rows(j->res, j->sum, k0, k1, j->buf[slot], j->prev + (size_t)slot * j->cols);
     return 0;
 }
 
@@ -105,9 +137,10 @@ mlpv_status mlpv__report_simulate_csv(const char *dir, const mlpv_plant *p,
     mlpv_status s = mlpv__afile_open(&a, dir, "simulate.csv", err);
     if (s) return s;
     write_header(a.f, res, sum);
-    csv_job j = {.res = res, .sum = sum, .rows = rows, .f = a.f};
+    csv_job j = {.res = res, .sum = sum, .rows = rows, .cols = cols, .f = a.f};
     j.buf = calloc((size_t)slots, sizeof *j.buf), j.len = calloc((size_t)slots, sizeof *j.len);
-    int ok = j.buf && j.len;
+    j.prev = malloc((size_t)slots * cols * sizeof *j.prev);
+    int ok = j.buf && j.len && j.prev;
     for (int i = 0; ok && i < slots; i++) ok = (j.buf[i] = malloc((size_t)rows * row_max + 1)) != NULL;
     if (!ok) {
         s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: %d buffers of %d rows", slots, rows);
@@ -118,7 +151,7 @@ mlpv_status mlpv__report_simulate_csv(const char *dir, const mlpv_plant *p,
             s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: cannot start its threads");
     }
     for (int i = 0; j.buf && i < slots; i++) free(j.buf[i]);
-    free(j.buf), free(j.len);
+    free(j.buf), free(j.len), free(j.prev);
     if (s) {
         mlpv__afile_abort(&a);
         return s;
