@@ -29,19 +29,26 @@ set -m # job control: a background job of a script would otherwise ignore SIGINT
 "$MLPV" simulate "$EX" -o D -q --no-plots --set simulate.output_step=1e-5 2>term.err &
 pid=$!
 seen=0
-for _ in $(seq 1 1200); do # up to 120 s for the simulation to end and the writing to start
+# up to 120 s for the simulation to end and the writing to start; the file is written in
+# ~0.1-0.2 s now (on two threads): look often and stop the run at once
+for _ in $(seq 1 12000); do
     if ls -A D/.mlpv-run.* 2>/dev/null | grep -q '^\.simulate\.csv\.tmp\.'; then seen=1; break; fi
     kill -0 "$pid" 2>/dev/null || break
-    sleep 0.1
+    sleep 0.01
 done
 [ "$seen" -eq 1 ] || fail "no temporary simulate.csv seen while the run wrote it"
-sleep 0.1
 stop_and_check TERM 143 "while writing"
 
 # --- SIGINT while simulating: nothing written, nothing left ---
 "$MLPV" simulate "$EX" -o D -q --set simulate.output_step=1e-5 2>int.err &
 pid=$!
-sleep 1
+# the staging folder is made just before the integration starts; the whole run takes
+# 0.7-0.9 s now, so a fixed second could miss it
+for _ in $(seq 1 1000); do
+    ls -d D/.mlpv-run.* >/dev/null 2>&1 && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.01
+done
 stop_and_check INT 130 "while simulating"
 
 finish
