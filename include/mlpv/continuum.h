@@ -38,7 +38,9 @@ struct mlpv_continuum {
      * 0 means length / 2 (one span, or spans the model does not know: tables) */
     double midspan;
     double *a11, *a12, *a21, *a22; /* N each */
-    /* Evaluate the vectors at x; any output pointer may be NULL. */
+    /* Evaluate the vectors at x; any output pointer may be NULL. Outside [0, length] every
+     * vector is exactly zero (a contact off the span acts on nothing): the plant and the
+     * summary skip contacts there without calling it. */
     void (*eval)(const mlpv_continuum *c, double x, double *bw, double *cw, double *cv, double *cx);
     void *impl;
     void (*free_impl)(void *impl);
