@@ -3,13 +3,15 @@
 
 #include "gnuplot_run.h"
 #include "mlpv/plot.h"
+#include "sim_abandon.h"
+#include "simulate_pipeline.h"
 #include "simulate_threads.h"
 
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
-/* as analyze and tune: the summary and simulate.csv after the integration, on 2 cores
+/* as analyze and tune: the summary and simulate.csv during and after the integration, on 2 cores
  * (measured: bench/README.md, bench_plots) */
 #define DEFAULT_THREADS 2
 
@@ -61,9 +63,27 @@ static const char *const SIMULATE_FILES[] = {
     "positions.png", "positions.gp",  "envelope.png", "envelope.gp",  MLPV_PLOT_DATA,
     NULL};
 
+/* The integration's progress on the terminal, and its rows handed to the pipeline: rows
+ * 0..i are recorded when the fraction is i / nt (sim_abandon.h). */
+typedef struct {
+    cli_progress *prog;
+    mlpv__pipeline *pl;
+    const mlpv_sim_result *res; /* the one being integrated */
+} sim_watch;
+
 static void progress_cb(void *ctx, double fraction)
 {
-    cli_progress_set(ctx, fraction, NULL);
+    sim_watch *w = ctx;
+    cli_progress_set(w->prog, fraction, NULL);
+    if (w->pl) mlpv__pipeline_rows(w->pl, w->res, (int)(fraction * w->res->nt + 0.5) + 1);
+}
+
+/* Before a failed integration frees its rows, and before the staging folder goes. */
+static void stop_pipeline(void *ctx)
+{
+    sim_watch *w = ctx;
+    mlpv__pipeline_abandon(w->pl);
+    w->pl = NULL;
 }
 
 int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int threads,
@@ -76,6 +96,7 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int th
     mlpv_sim_summary sum;
     memset(&res, 0, sizeof res);
     memset(&sum, 0, sizeof sum);
+    sim_watch watch = {.res = &res};
     int rc = CLI_FAILED, have_sum = 0;
     const mlpv_plant *p = sc->plant;
 
@@ -88,13 +109,19 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int th
      * once they are written (a failure to start it here: the plots start it themselves) */
     if (plotted) mlpv__gnuplot_prestart(w, &err), mlpv_error_clear(&err);
 
-    cli_progress *prog = cli_progress_start(label ? label : "simulating", quiet);
+    /* on 2 threads or more the summary's per-row part and simulate.csv are made while the
+     * crossing is integrated (simulate_pipeline.h); on 1, or if its thread cannot start,
+     * after it: the same files */
+    if (threads >= 2 && mlpv__pipeline_start(&watch.pl, w, p, threads, &err))
+        watch.pl = NULL, mlpv_error_clear(&err);
+    watch.prog = cli_progress_start(label ? label : "simulating", quiet);
     mlpv_sim_options opt = sc->sim;
     opt.progress = progress_cb;
-    opt.progress_ctx = prog;
-    mlpv_status s = mlpv_simulate(p, &opt, &res, &err);
-    cli_progress_done(prog);
+    opt.progress_ctx = &watch;
+    mlpv_status s = mlpv__simulate_abandoned(p, &opt, stop_pipeline, &watch, &res, &err);
+    cli_progress_done(watch.prog);
     if (s) {
+        stop_pipeline(&watch);
         mlpv__stage_abort(&st);
         cli_error("%s: simulation failed: %s", sc->name,
                   err.message[0] ? err.message : mlpv_status_string(s));
@@ -103,11 +130,21 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int th
     /* the plots first, simulate.png and positions.png before the summary (they need none):
      * gnuplot draws them from their own plot-sized data while the summary, simulate.csv and
      * the rest are computed and written; the commit waits for it */
+    if (watch.pl) mlpv__pipeline_rows(watch.pl, &res, res.nt); /* all of them */
     if (sc->plots && (s = mlpv_plot_simulate(w, sc->name, p, &res, plotted, &err))) {
+        stop_pipeline(&watch);
         cli_stage_fail(&st, &err);
         goto done;
     }
-    if ((s = mlpv__sim_summarize(p, &res, &sum, threads, &err))) {
+    int pipelined = watch.pl != NULL;
+    if (pipelined) { /* simulate.csv is in the staging folder with the summary */
+        s = mlpv__pipeline_finish(watch.pl, &sum, &err);
+        watch.pl = NULL;
+        if (s) {
+            cli_stage_fail(&st, &err);
+            goto done;
+        }
+    } else if ((s = mlpv__sim_summarize(p, &res, &sum, threads, &err))) {
         mlpv__stage_abort(&st);
         cli_report_error(sc->name, &err);
         goto done;
@@ -115,7 +152,7 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int th
     have_sum = 1;
     int envelope = res.npoints >= MLPV_PLOT_ENVELOPE_MIN_POINTS;
     if ((sc->plots && (s = mlpv_plot_envelope(w, sc->name, p, &res, &sum, plotted, &err))) ||
-        (s = mlpv__report_simulate_csv(w, p, &res, &sum, threads, 0, &err)) ||
+        (!pipelined && (s = mlpv__report_simulate_csv(w, p, &res, &sum, threads, 0, &err))) ||
         (s = mlpv_report_simulate_json(w, sc->name, p, &res, &sum, &err)) ||
         (mlpv_report_has_road(p) && (s = mlpv_report_road_csv(w, p, &res, &err)))) {
         cli_stage_fail(&st, &err);
@@ -168,6 +205,7 @@ int cli_run_simulate(const mlpv_scenario *sc, const char *dir, int quiet, int th
     }
     rc = CLI_OK;
 done:
+    stop_pipeline(&watch); /* (none left: every path stops it before the staging folder goes) */
     mlpv_sim_result_clear(&res);
     if (rc == CLI_OK && sum_out)
         *sum_out = sum;

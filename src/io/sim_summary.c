@@ -154,12 +154,13 @@ static void body_take(body_max *b, double a, double t, int state)
 
 /* The per-row work, by blocks of rows (ordered_blocks.h): w_mid and w_static_mid of each
  * row, and per slot (its workspace, its partial body maxima) the body accelerations. */
-typedef struct {
+struct mlpv__sum_rows {
     const mlpv_plant *p;
     const mlpv_sim_result *res;
     mlpv_sim_summary *sum;
     int imid; /* midspan's output point, or -1 */
-    int slots;
+    int slots, nblocks;
+    int first;              /* the block that blocks_run's block 0 is (the rows from there) */
     mlpv_plant_work **work; /* per slot, when there are body states */
     double *xdot;           /* slots x nx */
     body_max *bm;           /* slots x nveh */
@@ -167,7 +168,8 @@ typedef struct {
     double *on_pos, *on_d;  /* slots x ncontacts: the row's contacts on the span, their d_j */
     mlpv_status *st;        /* per slot: a failed block's status and message */
     mlpv_error *errs;
-} rows_job;
+};
+typedef mlpv__sum_rows rows_job;
 
 static int rows_make(void *ctx, int block, int slot)
 {
@@ -176,6 +178,7 @@ static int rows_make(void *ctx, int block, int slot)
     const mlpv_sim_result *res = j->res;
     mlpv_sim_summary *sum = j->sum;
     int np = res->npoints, m = res->ncontacts, nx = res->nx, nv = p->nveh;
+    block += j->first;
     int k0 = block * SUMMARY_BLOCK_ROWS, k1 = k0 + SUMMARY_BLOCK_ROWS;
     if (k1 > res->nt) k1 = res->nt;
     double *xdot = j->xdot + (size_t)slot * (size_t)nx;
@@ -221,6 +224,7 @@ static int rows_use(void *ctx, int block, int slot)
 {
     rows_job *j = ctx;
     mlpv_sim_summary *sum = j->sum;
+    block += j->first;
     const body_max *bm = j->bm + (size_t)slot * (size_t)(j->p->nveh ? j->p->nveh : 1);
     for (int v = 0; sum->nbody && v < j->p->nveh; v++) {
         if (!j->has[v] || bm[v].state < 0) continue;
@@ -231,48 +235,70 @@ static int rows_use(void *ctx, int block, int slot)
     return 0;
 }
 
-/* The per-row work on up to `threads` threads, each slot with its own plant workspace. */
-static mlpv_status per_row(const mlpv_plant *p, const mlpv_sim_result *res, mlpv_sim_summary *sum,
-                           int imid, int threads, mlpv_error *err)
+static void rows_free(rows_job *j)
 {
+    if (!j) return;
+    for (int i = 0; j->work && i < j->slots; i++) mlpv_plant_work_free(j->work[i]);
+    free(j->work), free(j->xdot), free(j->bm), free(j->st), free(j->errs), free(j->has);
+    free(j->on_pos), free(j->on_d);
+    free(j);
+}
+
+/* The per-row work's job, each of its slots with its own plant workspace. */
+static mlpv_status rows_open(const mlpv_plant *p, const mlpv_sim_result *res, mlpv_sim_summary *sum,
+                             int imid, int threads, rows_job **out, mlpv_error *err)
+{
+    *out = NULL;
     int nt = res->nt, nblocks = (nt + SUMMARY_BLOCK_ROWS - 1) / SUMMARY_BLOCK_ROWS;
     if (threads < 1) threads = 1;
     if (threads > MLPV_BLOCKS_MAX_THREADS) threads = MLPV_BLOCKS_MAX_THREADS;
     int slots = threads == 1 ? 1 : 2 * threads;
     if (slots > nblocks) slots = nblocks;
     size_t ns = (size_t)slots, nv = (size_t)(p->nveh ? p->nveh : 1);
-    rows_job j = {.p = p, .res = res, .sum = sum, .imid = imid, .slots = slots};
-    j.work = calloc(ns, sizeof *j.work);
-    j.xdot = malloc(ns * (size_t)res->nx * sizeof *j.xdot);
-    j.bm = malloc(ns * nv * sizeof *j.bm);
-    j.st = calloc(ns, sizeof *j.st), j.errs = calloc(ns, sizeof *j.errs);
-    j.has = malloc(nv);
-    j.on_pos = malloc(ns * (size_t)(res->ncontacts ? res->ncontacts : 1) * sizeof *j.on_pos);
-    j.on_d = malloc(ns * (size_t)(res->ncontacts ? res->ncontacts : 1) * sizeof *j.on_d);
-    for (int v = 0; j.has && v < p->nveh; v++) j.has[v] = !isnan(sum->max_body_acc[v]);
-    mlpv_status s = j.work && j.xdot && j.bm && j.st && j.errs && j.has && j.on_pos && j.on_d
+    rows_job *j = calloc(1, sizeof *j);
+    if (!j) return MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary");
+    *j = (rows_job){.p = p, .res = res, .sum = sum, .imid = imid, .slots = slots, .nblocks = nblocks};
+    j->work = calloc(ns, sizeof *j->work);
+    j->xdot = malloc(ns * (size_t)res->nx * sizeof *j->xdot);
+    j->bm = malloc(ns * nv * sizeof *j->bm);
+    j->st = calloc(ns, sizeof *j->st), j->errs = calloc(ns, sizeof *j->errs);
+    j->has = malloc(nv);
+    j->on_pos = malloc(ns * (size_t)(res->ncontacts ? res->ncontacts : 1) * sizeof *j->on_pos);
+    j->on_d = malloc(ns * (size_t)(res->ncontacts ? res->ncontacts : 1) * sizeof *j->on_d);
+    for (int v = 0; j->has && v < p->nveh; v++) j->has[v] = !isnan(sum->max_body_acc[v]);
+    mlpv_status s = j->work && j->xdot && j->bm && j->st && j->errs && j->has && j->on_pos && j->on_d
                         ? MLPV_OK
                         : MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary");
-    for (int i = 0; !s && sum->nbody && i < slots; i++) s = mlpv_plant_work_create(p, &j.work[i], err);
-    if (!s) {
-        mlpv__blocks b = {.nblocks = nblocks, .threads = threads, .slots = slots,
-                          .make = rows_make, .use = rows_use, .ctx = &j};
-        int rc = mlpv__blocks_run(&b, NULL);
-        if (rc > 0) {
-            s = j.st[rc - 1];
-            if (err) *err = j.errs[rc - 1];
-        } else if (rc < 0) {
-            s = MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary: cannot start its threads");
-        }
-    }
-    for (int i = 0; j.work && i < slots; i++) mlpv_plant_work_free(j.work[i]);
-    free(j.work), free(j.xdot), free(j.bm), free(j.st), free(j.errs), free(j.has);
-    free(j.on_pos), free(j.on_d);
+    for (int i = 0; !s && sum->nbody && i < slots; i++) s = mlpv_plant_work_create(p, &j->work[i], err);
+    if (s) rows_free(j);
+    else *out = j;
     return s;
 }
 
-mlpv_status mlpv__sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
-                                mlpv_sim_summary *sum, int threads, mlpv_error *err)
+/* Blocks first.. on up to `threads` threads (at most the job's slots). */
+static mlpv_status rows_run(rows_job *j, int first, int threads, mlpv_error *err)
+{
+    if (first >= j->nblocks) return MLPV_OK;
+    j->first = first;
+    int slots = j->slots < j->nblocks - first ? j->slots : j->nblocks - first;
+    if (threads > slots) threads = slots;
+    if (threads < 1) threads = 1;
+    mlpv__blocks b = {.nblocks = j->nblocks - first, .threads = threads, .slots = slots,
+                      .make = rows_make, .use = rows_use, .ctx = j};
+    int rc = mlpv__blocks_run(&b, NULL);
+    mlpv_status s = MLPV_OK;
+    if (rc > 0) {
+        s = j->st[rc - 1];
+        if (err) *err = j->errs[rc - 1];
+    } else if (rc < 0) {
+        s = MLPV_FAIL(err, MLPV_ENOMEM, "simulation summary: cannot start its threads");
+    }
+    return s;
+}
+
+/* The summary's arrays, its maxima started, midspan and its output point (before any row). */
+static mlpv_status summary_begin(const mlpv_plant *p, const mlpv_sim_result *res,
+                                 mlpv_sim_summary *sum, int *imid_out, mlpv_error *err)
 {
     if (!p || !res || !sum) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(sum, 0, sizeof *sum);
@@ -282,7 +308,7 @@ mlpv_status mlpv__sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
         return MLPV_FAIL(err, MLPV_EINVAL, "the result does not belong to this plant");
     int mr = mlpv_plant_road_contacts(p), na = m - mr; /* then the actuators */
     size_t pn = (size_t)(np ? np : 1), mn = (size_t)(m ? m : 1);
-    sum->npoints = np, sum->ncontacts = mr, sum->nt = nt, sum->t_end = res->t[nt - 1];
+    sum->npoints = np, sum->ncontacts = mr, sum->nt = nt;
     sum->nactuators = na;
     sum->max_actuator_force = calloc((size_t)(na ? na : 1), sizeof(double));
     sum->max_w = malloc(pn * sizeof(double)), sum->min_w = malloc(pn * sizeof(double));
@@ -310,8 +336,19 @@ mlpv_status mlpv__sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
     int imid = -1; /* is midspan an output point? */
     for (int i = 0; i < np; i++)
         if (fabs(res->points[i] - sum->mid) <= 1e-12 * L) imid = i;
-    /* the rows' costly part on the threads: w_mid, w_static_mid, the body accelerations */
-    if ((s = body_setup(p, sum, err)) || (s = per_row(p, res, sum, imid, threads, err))) goto done;
+    *imid_out = imid;
+    s = body_setup(p, sum, err);
+done:
+    if (s) mlpv_sim_summary_clear(sum);
+    return s;
+}
+
+/* Once every row's per-row part is in: the maxima over the rows, the DAF, the warnings. */
+static void summary_end(const mlpv_plant *p, const mlpv_sim_result *res, mlpv_sim_summary *sum)
+{
+    int np = res->npoints, m = res->ncontacts, nt = res->nt;
+    int mr = sum->ncontacts, na = sum->nactuators;
+    sum->t_end = res->t[nt - 1];
     sum->max_w_mid = -INFINITY, sum->max_w_static_mid = -INFINITY;
     for (int k = 0; k < nt; k++) {
         const double *w = res->w + (size_t)k * np, *W = res->W + (size_t)k * m;
@@ -342,9 +379,64 @@ mlpv_status mlpv__sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
     for (int v = 0; v < p->nveh; v++)
         sum->rail |= !strcmp(p->veh[v].model, "train");
     find_warnings(p, res, sum);
-done:
-    if (s) mlpv_sim_summary_clear(sum);
+}
+
+mlpv_status mlpv__summary_open(const mlpv_plant *p, const mlpv_sim_result *res,
+                               mlpv_sim_summary *sum, int threads, mlpv__sum_rows **out,
+                               mlpv_error *err)
+{
+    int imid = -1;
+    *out = NULL;
+    mlpv_status s = summary_begin(p, res, sum, &imid, err);
+    if (!s && (s = rows_open(p, res, sum, imid, threads, out, err))) mlpv_sim_summary_clear(sum);
     return s;
+}
+
+int mlpv__summary_block_end(const mlpv__sum_rows *j, int block)
+{
+    int k1 = (block + 1) * SUMMARY_BLOCK_ROWS;
+    return k1 < j->res->nt ? k1 : j->res->nt;
+}
+
+int mlpv__summary_blocks(const mlpv__sum_rows *j)
+{
+    return j->nblocks;
+}
+
+mlpv_status mlpv__summary_block(mlpv__sum_rows *j, int block, mlpv_error *err)
+{
+    j->first = 0;
+    if (rows_make(j, block, 0)) {
+        if (err) *err = j->errs[0];
+        return j->st[0];
+    }
+    rows_use(j, block, 0);
+    return MLPV_OK;
+}
+
+mlpv_status mlpv__summary_close(mlpv__sum_rows *j, int first, int threads, mlpv_error *err)
+{
+    if (!j) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    mlpv_status s = rows_run(j, first, threads, err);
+    if (!s) summary_end(j->p, j->res, j->sum);
+    else mlpv_sim_summary_clear(j->sum);
+    rows_free(j);
+    return s;
+}
+
+void mlpv__summary_discard(mlpv__sum_rows *j)
+{
+    if (!j) return;
+    mlpv_sim_summary_clear(j->sum);
+    rows_free(j);
+}
+
+mlpv_status mlpv__sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,
+                                mlpv_sim_summary *sum, int threads, mlpv_error *err)
+{
+    mlpv__sum_rows *j;
+    mlpv_status s = mlpv__summary_open(p, res, sum, threads, &j, err);
+    return s ? s : mlpv__summary_close(j, 0, threads, err);
 }
 
 mlpv_status mlpv_sim_summarize(const mlpv_plant *p, const mlpv_sim_result *res,

@@ -24,16 +24,19 @@ typedef struct {
     size_t at, len; /* its text in the block's buffer */
 } csv_prev;
 
-typedef struct {
+struct mlpv__simcsv_stream {
     const mlpv_sim_result *res;
     const mlpv_sim_summary *sum;
     int rows; /* per block */
+    int nblocks, slots, first, failed;
     size_t cols;
     FILE *f;
+    mlpv__afile a;
     char **buf; /* per slot: a block's text */
     size_t *len;
     csv_prev *prev; /* slots x cols */
-} csv_job;
+};
+typedef mlpv__simcsv_stream csv_job;
 
 /* x's text at out + *n, then a comma: as printf's %.10g, by mlpv__fmt_g (no printf per
  * number), or copied from the row above when x is the same double (same = in the block). */
@@ -81,6 +84,7 @@ static size_t format_rows(const mlpv_sim_result *res, const mlpv_sim_summary *su
 static int make_block(void *ctx, int block, int slot)
 {
     csv_job *j = ctx;
+    block += j->first;
     int k0 = block * j->rows, k1 = k0 + j->rows < j->res->nt ? k0 + j->rows : j->res->nt;
     j->len[slot] = format_rows(j->res, j->sum, k0, k1, j->buf[slot], j->prev + (size_t)slot * j->cols);
     return 0;
@@ -91,7 +95,8 @@ static int write_block(void *ctx, int block, int slot)
 {
     csv_job *j = ctx;
     (void)block;
-    return fwrite(j->buf[slot], 1, j->len[slot], j->f) != j->len[slot];
+    j->failed |= fwrite(j->buf[slot], 1, j->len[slot], j->f) != j->len[slot];
+    return j->failed;
 }
 
 static void write_header(FILE *f, const mlpv_sim_result *res, const mlpv_sim_summary *sum)
@@ -116,10 +121,18 @@ static void write_header(FILE *f, const mlpv_sim_result *res, const mlpv_sim_sum
     fputc('\n', f);
 }
 
-mlpv_status mlpv__report_simulate_csv(const char *dir, const mlpv_plant *p,
-                                      const mlpv_sim_result *res, const mlpv_sim_summary *sum,
-                                      int threads, int block_rows, mlpv_error *err)
+static void csv_free(csv_job *j)
 {
+    for (int i = 0; j->buf && i < j->slots; i++) free(j->buf[i]);
+    free(j->buf), free(j->len), free(j->prev);
+    free(j);
+}
+
+mlpv_status mlpv__simcsv_open(const char *dir, const mlpv_plant *p, const mlpv_sim_result *res,
+                           const mlpv_sim_summary *sum, int threads, int block_rows,
+                           mlpv__simcsv_stream **out, mlpv_error *err)
+{
+    *out = NULL;
     if (!dir || !p || !res || !sum) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     if (threads < 1) threads = 1;
     if (threads > MLPV_BLOCKS_MAX_THREADS) threads = MLPV_BLOCKS_MAX_THREADS;
@@ -133,30 +146,82 @@ mlpv_status mlpv__report_simulate_csv(const char *dir, const mlpv_plant *p,
     int nblocks = nt > 0 ? (int)(((size_t)nt + (size_t)rows - 1) / (size_t)rows) : 0;
     int slots = threads == 1 ? 1 : 2 * threads; /* one made while one is written, a thread */
     if (slots > nblocks) slots = nblocks ? nblocks : 1;
-    mlpv__afile a;
-    mlpv_status s = mlpv__afile_open(&a, dir, "simulate.csv", err);
-    if (s) return s;
-    write_header(a.f, res, sum);
-    csv_job j = {.res = res, .sum = sum, .rows = rows, .cols = cols, .f = a.f};
-    j.buf = calloc((size_t)slots, sizeof *j.buf), j.len = calloc((size_t)slots, sizeof *j.len);
-    j.prev = malloc((size_t)slots * cols * sizeof *j.prev);
-    int ok = j.buf && j.len && j.prev;
-    for (int i = 0; ok && i < slots; i++) ok = (j.buf[i] = malloc((size_t)rows * row_max + 1)) != NULL;
+    csv_job *j = calloc(1, sizeof *j);
+    if (!j) return MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv");
+    *j = (csv_job){.res = res, .sum = sum, .rows = rows, .cols = cols, .nblocks = nblocks,
+                   .slots = slots};
+    mlpv_status s = mlpv__afile_open(&j->a, dir, "simulate.csv", err);
+    if (s) return free(j), s;
+    j->f = j->a.f;
+    write_header(j->f, res, sum);
+    j->buf = calloc((size_t)slots, sizeof *j->buf), j->len = calloc((size_t)slots, sizeof *j->len);
+    j->prev = malloc((size_t)slots * cols * sizeof *j->prev);
+    int ok = j->buf && j->len && j->prev;
+    for (int i = 0; ok && i < slots; i++) ok = (j->buf[i] = malloc((size_t)rows * row_max + 1)) != NULL;
     if (!ok) {
-        s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: %d buffers of %d rows", slots, rows);
-    } else {
-        mlpv__blocks b = {.nblocks = nblocks, .threads = threads, .slots = slots,
-                          .make = make_block, .use = write_block, .ctx = &j};
+        mlpv__afile_abort(&j->a);
+        csv_free(j);
+        return MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: %d buffers of %d rows", slots, rows);
+    }
+    *out = j;
+    return MLPV_OK;
+}
+
+int mlpv__simcsv_blocks(const mlpv__simcsv_stream *j)
+{
+    return j->nblocks;
+}
+
+int mlpv__simcsv_block_end(const mlpv__simcsv_stream *j, int block)
+{
+    long k1 = (long)(block + 1) * j->rows;
+    return k1 < j->res->nt ? (int)k1 : j->res->nt;
+}
+
+void mlpv__simcsv_block(mlpv__simcsv_stream *j, int block)
+{
+    if (j->failed) return; /* the commit reports it */
+    j->first = 0;
+    make_block(j, block, 0);
+    write_block(j, block, 0);
+}
+
+mlpv_status mlpv__simcsv_close(mlpv__simcsv_stream *j, int first, int threads, mlpv_error *err)
+{
+    mlpv_status s = MLPV_OK;
+    if (!j->failed && first < j->nblocks) {
+        j->first = first;
+        int slots = j->slots < j->nblocks - first ? j->slots : j->nblocks - first;
+        if (threads > slots) threads = slots;
+        if (threads < 1) threads = 1;
+        mlpv__blocks b = {.nblocks = j->nblocks - first, .threads = threads, .slots = slots,
+                          .make = make_block, .use = write_block, .ctx = j};
         if (mlpv__blocks_run(&b, NULL) < 0)
             s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: cannot start its threads");
     }
-    for (int i = 0; j.buf && i < slots; i++) free(j.buf[i]);
-    free(j.buf), free(j.len), free(j.prev);
+    mlpv__afile a = j->a;
+    csv_free(j);
     if (s) {
         mlpv__afile_abort(&a);
         return s;
     }
     return mlpv__afile_commit(&a, err); /* a failed write: the message, nothing in DIR */
+}
+
+void mlpv__simcsv_discard(mlpv__simcsv_stream *j)
+{
+    if (!j) return;
+    mlpv__afile_abort(&j->a);
+    csv_free(j);
+}
+
+mlpv_status mlpv__report_simulate_csv(const char *dir, const mlpv_plant *p,
+                                      const mlpv_sim_result *res, const mlpv_sim_summary *sum,
+                                      int threads, int block_rows, mlpv_error *err)
+{
+    mlpv__simcsv_stream *j;
+    mlpv_status s = mlpv__simcsv_open(dir, p, res, sum, threads, block_rows, &j, err);
+    return s ? s : mlpv__simcsv_close(j, 0, threads, err);
 }
 
 mlpv_status mlpv_report_simulate_csv(const char *dir, const mlpv_plant *p,

@@ -16,6 +16,7 @@
 
 #include "defaults.h"
 #include "mlpv/element.h"
+#include "sim_abandon.h"
 #include "sim_linsol.h"
 #include "sim_modal.h"
 #include "sim_nvector.h"
@@ -664,7 +665,8 @@ mlpv_status mlpv_simulate(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_s
 }
 
 static mlpv_status run(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_event_fn event,
-                       void *event_ctx, mlpv_sim_result *res, mlpv_error *err);
+                       void *event_ctx, void (*abandon)(void *), void *abandon_ctx,
+                       mlpv_sim_result *res, mlpv_error *err);
 
 mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
                                  mlpv_sim_event_fn event, void *event_ctx, mlpv_sim_result *res,
@@ -672,7 +674,7 @@ mlpv_status mlpv_simulate_events(const mlpv_plant *p, const mlpv_sim_options *o,
 {
     if (!p || !o || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(res, 0, sizeof *res);
-    return run(p, o, event, event_ctx, res, err);
+    return run(p, o, event, event_ctx, NULL, NULL, res, err);
 }
 
 mlpv_status mlpv_simulate_into(const mlpv_plant *p, const mlpv_sim_options *o,
@@ -680,11 +682,21 @@ mlpv_status mlpv_simulate_into(const mlpv_plant *p, const mlpv_sim_options *o,
 {
     if (!p || !o || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
     memset(&res->stats, 0, sizeof res->stats);
-    return run(p, o, NULL, NULL, res, err);
+    return run(p, o, NULL, NULL, NULL, NULL, res, err);
+}
+
+mlpv_status mlpv__simulate_abandoned(const mlpv_plant *p, const mlpv_sim_options *o,
+                                     void (*abandon)(void *), void *ctx, mlpv_sim_result *res,
+                                     mlpv_error *err)
+{
+    if (!p || !o || !res) return MLPV_FAIL(err, MLPV_EINVAL, "argument is NULL");
+    memset(res, 0, sizeof *res);
+    return run(p, o, NULL, NULL, abandon, ctx, res, err);
 }
 
 static mlpv_status run(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_event_fn event,
-                       void *event_ctx, mlpv_sim_result *res, mlpv_error *err)
+                       void *event_ctx, void (*abandon)(void *), void *abandon_ctx,
+                       mlpv_sim_result *res, mlpv_error *err)
 {
     sim_run r = {.p = p, .o = o, .event = event, .event_ctx = event_ctx, .res = res, .err = err,
                  .c = {.p = p, .err = err}};
@@ -695,6 +707,7 @@ static mlpv_status run(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_
                                            "(moving forces)");
     if (o->method == MLPV_SIM_MODAL || (o->method == MLPV_SIM_AUTO && mlpv__sim_modal_applies(p))) {
         s = mlpv__sim_modal(p, o, r.T, r.dt, res, err); /* sim_modal.c */
+        if (s && abandon) abandon(abandon_ctx);
         if (s) mlpv_sim_result_clear(res);
         return s;
     }
@@ -713,6 +726,7 @@ static mlpv_status run(const mlpv_plant *p, const mlpv_sim_options *o, mlpv_sim_
     res->stats.cpu_seconds =
         (double)(c1.tv_sec - c0.tv_sec) + 1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
     free_run(&r);
+    if (s && abandon) abandon(abandon_ctx);
     if (s) mlpv_sim_result_clear(res);
     return s;
 }
