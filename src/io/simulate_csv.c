@@ -7,6 +7,7 @@
 #include "simulate_threads.h"
 #include "util.h"
 
+#include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,6 +30,7 @@ struct mlpv__simcsv_stream {
     const mlpv_sim_summary *sum;
     int rows; /* per block */
     int nblocks, slots, first, failed;
+    int write_errno; /* the failed write's (errno is the writing thread's) */
     size_t cols;
     FILE *f;
     mlpv__afile a;
@@ -95,7 +97,8 @@ static int write_block(void *ctx, int block, int slot)
 {
     csv_job *j = ctx;
     (void)block;
-    j->failed |= fwrite(j->buf[slot], 1, j->len[slot], j->f) != j->len[slot];
+    if (fwrite(j->buf[slot], 1, j->len[slot], j->f) != j->len[slot])
+        j->failed = 1, j->write_errno = errno;
     return j->failed;
 }
 
@@ -200,7 +203,9 @@ mlpv_status mlpv__simcsv_close(mlpv__simcsv_stream *j, int first, int threads, m
             s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: cannot start its threads");
     }
     mlpv__afile a = j->a;
+    int failed = j->failed, e = j->write_errno;
     csv_free(j);
+    if (failed) errno = e; /* for the commit's message, whichever thread wrote */
     if (s) {
         mlpv__afile_abort(&a);
         return s;

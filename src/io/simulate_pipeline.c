@@ -51,6 +51,20 @@ static void take_rows(mlpv__pipeline *pl, int done)
     }
 }
 
+/* The summary's arrays and the temporary simulate.csv with its header, once the rows'
+ * arrays exist (pl->st set on failure). */
+static mlpv_status open_outputs(mlpv__pipeline *pl)
+{
+    if ((pl->st = mlpv__summary_open(pl->p, &pl->res, &pl->sum, pl->threads, &pl->rows, &pl->err)))
+        return pl->st;
+    if ((pl->st = mlpv__simcsv_open(pl->dir, pl->p, &pl->res, &pl->sum, pl->threads, 0, &pl->csv,
+                                    &pl->err))) {
+        mlpv__summary_discard(pl->rows);
+        pl->rows = NULL;
+    }
+    return pl->st;
+}
+
 static void *pipeline_thread(void *arg)
 {
     mlpv__pipeline *pl = arg;
@@ -60,15 +74,8 @@ static void *pipeline_thread(void *arg)
         while (!pl->stop && !(pl->have_res && pl->done > seen)) pthread_cond_wait(&pl->cv, &pl->mu);
         if (pl->stop) break;
         seen = pl->done;
-        mlpv_sim_result *res = &pl->res;
         pthread_mutex_unlock(&pl->mu);
-        if (!pl->rows && !pl->st &&
-            !(pl->st = mlpv__summary_open(pl->p, res, &pl->sum, pl->threads, &pl->rows, &pl->err)) &&
-            (pl->st = mlpv__simcsv_open(pl->dir, pl->p, res, &pl->sum, pl->threads, 0, &pl->csv,
-                                     &pl->err))) {
-            mlpv__summary_discard(pl->rows);
-            pl->rows = NULL;
-        }
+        if (!pl->rows && !pl->st) open_outputs(pl);
         if (!pl->st) take_rows(pl, seen);
         pthread_mutex_lock(&pl->mu);
         if (pl->st) break; /* reported by finish */
@@ -139,7 +146,10 @@ mlpv_status mlpv__pipeline_finish(mlpv__pipeline *pl, mlpv_sim_summary *sum, mlp
     join(pl);
     mlpv_status s = pl->st;
     if (s && err) *err = pl->err;
-    if (!s && !pl->rows) s = MLPV_FAIL(err, MLPV_EINVAL, "simulate pipeline: no rows handed over");
+    if (!s && !pl->have_res) s = MLPV_FAIL(err, MLPV_EINVAL, "simulate pipeline: no rows handed over");
+    if (!s && !pl->rows) /* the thread stopped before it saw the rows (a short run) */
+        s = open_outputs(pl);
+    if (s && pl->st && err) *err = pl->err;
     /* the rows the thread had not reached, on every thread: the summary's, then the CSV's */
     if (!s) s = mlpv__summary_close(pl->rows, pl->next_sum, pl->threads, err), pl->rows = NULL;
     if (!s) {
