@@ -98,3 +98,14 @@ int mlpv__blocks_run(const mlpv__blocks *b, int *started)
     if (started) *started = nstarted + 1;
     return result;
 }
+
+int mlpv__blocks_run_from(const mlpv__blocks *b, int first)
+{
+    if (!b || first < 0) return -1;
+    if (first >= b->nblocks) return 0;
+    mlpv__blocks rest = *b;
+    rest.nblocks = b->nblocks - first;
+    if (rest.slots > rest.nblocks) rest.slots = rest.nblocks;
+    if (rest.threads > rest.slots) rest.threads = rest.slots;
+    return mlpv__blocks_run(&rest, NULL);
+}

@@ -32,4 +32,10 @@ typedef struct {
  * included. */
 int mlpv__blocks_run(const mlpv__blocks *b, int *started);
 
+/* The blocks first..nblocks-1 of a job of nblocks (b's nblocks), the rest of it after some
+ * were made and used one by one: make and use see them numbered from 0 (the caller adds
+ * first), on at most b's threads and slots, both capped by the blocks left. Returns as
+ * mlpv__blocks_run (0 when none is left). */
+int mlpv__blocks_run_from(const mlpv__blocks *b, int first);
+
 #endif

@@ -278,14 +278,12 @@ static mlpv_status rows_open(const mlpv_plant *p, const mlpv_sim_result *res, ml
 /* Blocks first.. on up to `threads` threads (at most the job's slots). */
 static mlpv_status rows_run(rows_job *j, int first, int threads, mlpv_error *err)
 {
-    if (first >= j->nblocks) return MLPV_OK;
     j->first = first;
-    int slots = j->slots < j->nblocks - first ? j->slots : j->nblocks - first;
-    if (threads > slots) threads = slots;
     if (threads < 1) threads = 1;
-    mlpv__blocks b = {.nblocks = j->nblocks - first, .threads = threads, .slots = slots,
+    if (threads > MLPV_BLOCKS_MAX_THREADS) threads = MLPV_BLOCKS_MAX_THREADS;
+    mlpv__blocks b = {.nblocks = j->nblocks, .threads = threads, .slots = j->slots,
                       .make = rows_make, .use = rows_use, .ctx = j};
-    int rc = mlpv__blocks_run(&b, NULL);
+    int rc = mlpv__blocks_run_from(&b, first);
     mlpv_status s = MLPV_OK;
     if (rc > 0) {
         s = j->st[rc - 1];

@@ -192,14 +192,13 @@ void mlpv__simcsv_block(mlpv__simcsv_stream *j, int block)
 mlpv_status mlpv__simcsv_close(mlpv__simcsv_stream *j, int first, int threads, mlpv_error *err)
 {
     mlpv_status s = MLPV_OK;
-    if (!j->failed && first < j->nblocks) {
+    if (threads < 1) threads = 1;
+    if (threads > MLPV_BLOCKS_MAX_THREADS) threads = MLPV_BLOCKS_MAX_THREADS;
+    if (!j->failed) {
         j->first = first;
-        int slots = j->slots < j->nblocks - first ? j->slots : j->nblocks - first;
-        if (threads > slots) threads = slots;
-        if (threads < 1) threads = 1;
-        mlpv__blocks b = {.nblocks = j->nblocks - first, .threads = threads, .slots = slots,
-                          .make = make_block, .use = write_block, .ctx = j};
-        if (mlpv__blocks_run(&b, NULL) < 0)
+        mlpv__blocks b = {.nblocks = j->nblocks, .threads = threads,
+                          .slots = j->slots, .make = make_block, .use = write_block, .ctx = j};
+        if (mlpv__blocks_run_from(&b, first) < 0)
             s = MLPV_FAIL(err, MLPV_ENOMEM, "simulate.csv: cannot start its threads");
     }
     mlpv__afile a = j->a;
