@@ -2,8 +2,10 @@
  * (plot_data.h). */
 #include "plot_data.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 mlpv_status mlpv__plot_data_open(mlpv__plot_data *d, const char *dir, const char *name,
                                  mlpv_error *err)
@@ -15,7 +17,7 @@ mlpv_status mlpv__plot_data_open(mlpv__plot_data *d, const char *dir, const char
 static void put(mlpv__plot_data *d, double t, double y, long *count)
 {
     double p[2] = {t, y * d->mul / d->div};
-    if (fwrite(p, sizeof p[0], 2, d->f.f) != 2) d->bad = 1;
+    if (fwrite(p, sizeof p[0], 2, d->f.f) != 2 && !d->bad) d->bad = errno ? errno : EIO;
     d->bytes += (long)sizeof p, (*count)++;
 }
 
@@ -62,7 +64,7 @@ mlpv_status mlpv__plot_data_commit(mlpv__plot_data *d, mlpv_error *err)
 {
     if (d->bad) {
         mlpv__afile_abort(&d->f);
-        return MLPV_FAIL(err, MLPV_EIO, "cannot write %s", d->name);
+        return MLPV_FAIL(err, MLPV_EIO, "cannot write %s: %s", d->name, strerror(d->bad));
     }
     return mlpv__afile_commit(&d->f, err);
 }

@@ -26,7 +26,7 @@ typedef struct {
     mlpv__afile f;
     const char *name; /* the file name, for the scripts */
     long bytes;       /* written so far: the next curve's offset */
-    int bad;          /* a write failed (reported at commit) */
+    int bad;          /* a write failed: its errno (reported at commit), else 0 */
     double mul, div;  /* the current curve's scale */
 } mlpv__plot_data;
 

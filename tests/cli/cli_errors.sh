@@ -146,6 +146,8 @@ for run in "8 2 --plots" "8 1 --no-plots" "8 3 --no-plots" "300 1 --no-plots" "3
     w="write_fail ($run)"
     [ $rc -eq 1 ] || fail "$w: exit $rc, expected 1: $(cat write_fail.stderr)"
     grep -q 'cannot write' write_fail.stderr || fail "$w: message: $(cat write_fail.stderr)"
+    # the reason is the system's, whichever thread wrote (not "Success": errno lost)
+    grep -q 'File too large' write_fail.stderr || fail "$w: reason not given: $(cat write_fail.stderr)"
     [ "$(cat keep/simulate.csv keep/simulate.json | cksum)" = "$before" ] || fail "$w: previous result clobbered"
     if ls -A keep | grep -q '\.tmp\.\|\.mlpv-run'; then fail "$w: temporary file left: $(ls -A keep)"; fi
     echo "ok: $w: $(head -n 1 write_fail.stderr)"
