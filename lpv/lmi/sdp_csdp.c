@@ -62,18 +62,19 @@ static void csdp_load(void)
 #define CSDP_GET(name)                                                                      \
     if (!(*(void **)&csdp.name = dlsym(h, #name))) {                                        \
         snprintf(csdp_why, sizeof csdp_why, "CSDP (%s) has no %s", MLPV_CSDP_SONAME, #name); \
+        csdp.free_mat_packed = NULL; /* the last: csdp_error reads it */                  \
+        dlclose(h);                                                                         \
         return;                                                                             \
     }
     CSDP_ROUTINES(CSDP_GET)
 #undef CSDP_GET
-    csdp_why[0] = 0;
 }
 
-/* NULL once CSDP is ready, else why not. */
+/* NULL once CSDP is ready (every routine found: the last one is), else why not. */
 static const char *csdp_error(void)
 {
     pthread_once(&csdp_once, csdp_load);
-    return csdp.free_mat_packed && !csdp_why[0] ? NULL : csdp_why;
+    return csdp.free_mat_packed ? NULL : csdp_why;
 }
 
 /* CSDP's iteration count. sdp() does not return it, but calls user_exit() (CSDP's hook that a

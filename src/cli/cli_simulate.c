@@ -76,7 +76,7 @@ static void progress_cb(void *ctx, double fraction)
 {
     sim_watch *w = ctx;
     cli_progress_set(w->prog, fraction, NULL);
-    if (w->pl) mlpv__pipeline_rows(w->pl, w->res, (int)(fraction * w->res->nt + 0.5) + 1);
+    if (w->pl) mlpv__pipeline_progress(w->pl, w->res, fraction);
 }
 
 /* Before a failed integration frees its rows, and before the staging folder goes. */

@@ -118,6 +118,11 @@ void mlpv__pipeline_rows(mlpv__pipeline *pl, const mlpv_sim_result *res, int don
     pthread_mutex_unlock(&pl->mu);
 }
 
+void mlpv__pipeline_progress(mlpv__pipeline *pl, const mlpv_sim_result *res, double fraction)
+{
+    mlpv__pipeline_rows(pl, res, (int)(fraction * res->nt + 0.5) + 1);
+}
+
 /* Stop the thread after its block and join it; the rows and the CSV are the caller's. */
 static void join(mlpv__pipeline *pl)
 {

@@ -18,6 +18,9 @@ mlpv_status mlpv__pipeline_start(mlpv__pipeline **out, const char *dir, const ml
 /* On the integrating thread: rows 0 .. done-1 of res (its arrays allocated, nt set) are
  * recorded; the thread may read them once it has the lock after this. */
 void mlpv__pipeline_rows(mlpv__pipeline *pl, const mlpv_sim_result *res, int done);
+/* The same from the simulator's progress callback: rows 0..i are recorded when the
+ * fraction is i / nt (sim_abandon.h). */
+void mlpv__pipeline_progress(mlpv__pipeline *pl, const mlpv_sim_result *res, double fraction);
 /* After a successful integration with every row handed over: the rest of the rows on up
  * to `threads` threads, the summary completed into *sum and simulate.csv committed in dir.
  * Frees pl, whatever the outcome (on failure sum is cleared, no simulate.csv is left). */

@@ -5,13 +5,7 @@
 # cpu_seconds, on linear, rail, modal (moving forces), nonlinear and lift-off runs. A run
 # whose integration fails (its step budget) leaves the folder as it was.
 # Usage: bash cli_simulate_pipeline.sh MLPV_BINARY SOURCE_DIR
-set -u
-MLPV=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-SRC=$(cd "$2" && pwd)
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+source "$(dirname "$0")/../security/common.sh" "$@"
 
 # same NAME SCENARIO [--set ...]: the files of 2 and 3 threads against those of 1
 same() {
@@ -71,5 +65,4 @@ for n in 2 3; do
 done
 echo "ok: failed integration"
 
-[ "$fails" -eq 0 ] || { echo "$fails failure(s)"; exit 1; }
-echo "all passed"
+finish

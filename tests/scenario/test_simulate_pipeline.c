@@ -20,6 +20,7 @@
 #include "mlpv/scenario.h"
 #include "mlpv/sim.h"
 #include "sim/sim_abandon.h"
+#include "sim_compare.h"
 
 typedef struct {
     mlpv__pipeline *pl;
@@ -31,7 +32,7 @@ static void progress(void *ctx, double fraction)
 {
     watch_t *w = ctx;
     w->handovers++;
-    mlpv__pipeline_rows(w->pl, w->res, (int)(fraction * w->res->nt + 0.5) + 1);
+    mlpv__pipeline_progress(w->pl, w->res, fraction);
 }
 
 static void abandon(void *ctx)
@@ -39,20 +40,6 @@ static void abandon(void *ctx)
     watch_t *w = ctx;
     mlpv__pipeline_abandon(w->pl);
     w->pl = NULL, w->abandoned = 1;
-}
-
-static mlpv_scenario *load(const char *example, const char *set)
-{
-    const char *src = getenv("MLPV_SOURCE_DIR");
-    char file[1024];
-    snprintf(file, sizeof file, "%s/examples/%s", src ? src : "../..", example);
-    mlpv_error e;
-    mlpv_error_clear(&e);
-    mlpv_scenario *sc = NULL;
-    mlpv_status s = mlpv_scenario_load(file, &set, set ? 1 : 0, &sc, &e);
-    if (s) print_error("%s: %s\n", file, e.message);
-    assert_int_equal(s, 0);
-    return sc;
 }
 
 static char *slurp(const char *path, size_t *len)
@@ -95,33 +82,10 @@ static int files_in(const char *dir)
     return n;
 }
 
-#define SAME_ARRAY(a, b, n) assert_memory_equal((a), (b), (size_t)(n) * sizeof *(a))
-
-static void same_summary(const mlpv_sim_summary *a, const mlpv_sim_summary *b)
-{
-    SAME_ARRAY(a->max_w, b->max_w, a->npoints), SAME_ARRAY(a->min_w, b->min_w, a->npoints);
-    SAME_ARRAY(a->max_abs_a, b->max_abs_a, a->npoints);
-    SAME_ARRAY(a->max_W, b->max_W, a->ncontacts), SAME_ARRAY(a->min_W, b->min_W, a->ncontacts);
-    SAME_ARRAY(a->max_dynamic_force, b->max_dynamic_force, a->ncontacts);
-    SAME_ARRAY(a->w_mid, b->w_mid, a->nt), SAME_ARRAY(a->w_static_mid, b->w_static_mid, a->nt);
-    SAME_ARRAY(a->max_actuator_force, b->max_actuator_force, a->nactuators);
-    SAME_ARRAY(a->max_body_acc, b->max_body_acc, a->nveh);
-    SAME_ARRAY(a->t_max_body_acc, b->t_max_body_acc, a->nveh);
-    SAME_ARRAY(a->body_state, b->body_state, a->nveh);
-    double sa[] = {a->max_w_mid, a->t_max_w_mid, a->max_w_static_mid, a->t_max_static, a->DAF,
-                   a->max_a_deck, a->x_max_a_deck, a->t_max_a_deck, a->t_end};
-    double sb[] = {b->max_w_mid, b->t_max_w_mid, b->max_w_static_mid, b->t_max_static, b->DAF,
-                   b->max_a_deck, b->x_max_a_deck, b->t_max_a_deck, b->t_end};
-    assert_memory_equal(sa, sb, sizeof sa);
-    assert_int_equal(a->i_max_a, b->i_max_a);
-    assert_int_equal(a->nwarnings, b->nwarnings);
-    assert_int_equal(a->nt, b->nt);
-}
-
 /* Pipelined on `threads` against after the integration on 1. */
 static void compare(const char *example, const char *set, int threads)
 {
-    mlpv_scenario *sc = load(example, set);
+    mlpv_scenario *sc = test_load_example(example, set);
     const mlpv_plant *p = sc->plant;
     char dir[] = "/tmp/test_simulate_pipeline.XXXXXX";
     assert_non_null(mkdtemp(dir));
@@ -153,7 +117,7 @@ static void compare(const char *example, const char *set, int threads)
     unlink(path);
     print_message("%s on %d threads: %d rows, %zu bytes, %d hand-overs\n", example, threads,
                   res.nt, n1, w.handovers);
-    same_summary(&piped, &after);
+    test_same_summary(&piped, &after);
     assert_int_equal(n1, n2);
     assert_memory_equal(csv1, csv2, n1);
     assert_int_equal(files_in(dir), 0);
@@ -182,7 +146,7 @@ static void test_long_train(void **state)
 static void test_failed_integration(void **state)
 {
     (void)state;
-    mlpv_scenario *sc = load("paper_hard.json", "simulate.max_steps=1000");
+    mlpv_scenario *sc = test_load_example("paper_hard.json", "simulate.max_steps=1000");
     char dir[] = "/tmp/test_simulate_pipeline.XXXXXX";
     assert_non_null(mkdtemp(dir));
     for (int threads = 2; threads <= 3; threads++) {

@@ -30,6 +30,7 @@
 #include "mlpv/plant.h"
 #include "mlpv/scenario.h"
 #include "mlpv/sim.h"
+#include "sim_compare.h"
 
 typedef struct {
     mlpv_scenario *sc;
@@ -38,17 +39,12 @@ typedef struct {
 
 static void load_and_run(const char *example, const char *set, run_t *r)
 {
-    const char *src = getenv("MLPV_SOURCE_DIR");
-    char file[1024];
-    snprintf(file, sizeof file, "%s/examples/%s", src ? src : "../..", example);
+    memset(r, 0, sizeof *r);
+    r->sc = test_load_example(example, set);
     mlpv_error e;
     mlpv_error_clear(&e);
-    memset(r, 0, sizeof *r);
-    mlpv_status s = mlpv_scenario_load(file, &set, set ? 1 : 0, &r->sc, &e);
-    if (s) print_error("%s: %s\n", file, e.message);
-    assert_int_equal(s, 0);
-    s = mlpv_simulate(r->sc->plant, &r->sc->sim, &r->res, &e);
-    if (s) print_error("%s: %s\n", file, e.message);
+    mlpv_status s = mlpv_simulate(r->sc->plant, &r->sc->sim, &r->res, &e);
+    if (s) print_error("%s: %s\n", example, e.message);
     assert_int_equal(s, 0);
 }
 
@@ -188,26 +184,6 @@ static void test_csv_long_train(void **state)
     run_free(&r);
 }
 
-#define SAME_ARRAY(x, n) assert_memory_equal(a->x, b->x, (size_t)(n) * sizeof *a->x)
-#define SAME(x) assert_memory_equal(&a->x, &b->x, sizeof a->x)
-
-static void same_summary(const mlpv_sim_summary *a, const mlpv_sim_summary *b)
-{
-    SAME(npoints), SAME(ncontacts), SAME(nt), SAME(nactuators), SAME(nveh), SAME(nbody);
-    SAME_ARRAY(max_w, a->npoints), SAME_ARRAY(min_w, a->npoints);
-    SAME_ARRAY(max_abs_a, a->npoints);
-    SAME_ARRAY(max_W, a->ncontacts), SAME_ARRAY(min_W, a->ncontacts);
-    SAME_ARRAY(max_dynamic_force, a->ncontacts), SAME_ARRAY(static_force, a->ncontacts);
-    SAME_ARRAY(w_mid, a->nt), SAME_ARRAY(w_static_mid, a->nt);
-    SAME(mid), SAME(max_w_mid), SAME(t_max_w_mid), SAME(max_w_static_mid), SAME(t_max_static);
-    SAME(DAF), SAME(t_end), SAME(nwarnings), SAME(warnings);
-    SAME(i_max_a), SAME(max_a_deck), SAME(x_max_a_deck), SAME(t_max_a_deck);
-    SAME(modes), SAME(rail);
-    SAME_ARRAY(max_body_acc, a->nveh), SAME_ARRAY(t_max_body_acc, a->nveh);
-    SAME_ARRAY(body_state, a->nveh);
-    SAME_ARRAY(max_actuator_force, a->nactuators);
-}
-
 static int is_body_state(const char *name) /* report.h: vz, v_b, v_b1 .. v_bn */
 {
     if (!strcmp(name, "vz")) return 1;
@@ -280,7 +256,7 @@ static void check_summary(const char *example, const char *set, int want_body, i
     const int threads[] = {2, 3, 8};
     for (int a = 0; a < 3; a++) {
         summarize(&r, threads[a], &many);
-        same_summary(&one, &many);
+        test_same_summary(&one, &many);
         mlpv_sim_summary_clear(&many);
     }
     mlpv_sim_summary_clear(&one);
